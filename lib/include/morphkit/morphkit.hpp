@@ -1,0 +1,114 @@
+// morphkit's library API: each pipeline stage's entry points, over the plain data in types.hpp.
+// Stages return errors as values; warnings go to the caller's Diagnostics. Nothing here prints.
+#pragma once
+
+#include "morphkit/types.hpp"
+#include "morphkit/version.hpp"
+
+#include <array>
+#include <map>
+
+namespace morphkit {
+
+// --- obj_import.cpp ----------------------------------------------------------------------------
+Result<std::string> readTextFile(const std::string& path);
+// Reads an OBJ and every mtllib it names (relative to the OBJ).
+Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag);
+// The same from memory: `path` is used in messages, `textureDir` resolves map_Kd.
+Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
+                             const std::string& textureDir, Diagnostics& diag);
+
+// --- triangulate.cpp ---------------------------------------------------------------------------
+// Triangles as corner indices into `polygon`, winding preserved; handles concave polygons.
+std::vector<std::array<uint32_t, 3>> triangulatePolygon(const std::vector<glm::vec3>& polygon);
+
+// --- mesh_build.cpp ----------------------------------------------------------------------------
+Result<Mesh> buildMesh(const ObjFile& neutral, const BuildOptions& options, Diagnostics& diag);
+// Every triangle of the mesh as OBJ position indices (3 per triangle).
+std::vector<uint32_t> positionTriangles(const Mesh& mesh);
+
+// --- normals.cpp -------------------------------------------------------------------------------
+// Area-weighted smooth normals per position; zero-length ones become +Z and are counted in `fixed`.
+std::vector<glm::vec3> smoothNormals(const std::vector<glm::vec3>& positions,
+                                     const std::vector<uint32_t>& triangles, size_t& fixed);
+glm::vec3 unitOr(const glm::vec3& n, size_t& fixed);
+
+// --- morph.cpp ---------------------------------------------------------------------------------
+// What every target's deltas are computed against, computed once per neutral.
+struct MorphBasis {
+    std::vector<uint32_t> triangles;      // positionTriangles(mesh)
+    std::vector<glm::vec3> smoothNormals;  // of the neutral, per OBJ position
+};
+MorphBasis makeMorphBasis(const ObjFile& neutral, const Mesh& mesh);
+// Same vertex count and the same face list (corner for corner); the error names the first difference.
+Result<Unit> checkCorrespondence(const ObjFile& neutral, const ObjFile& target);
+Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const ObjFile& target,
+                             const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
+                             Diagnostics& diag);
+
+// --- pipeline.cpp ------------------------------------------------------------------------------
+struct TargetInput {
+    std::string name;  // unique
+    std::string path;
+};
+// The neutral and every target, imported and turned into an Asset (no clips yet).
+Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
+                        const BuildOptions& options, Diagnostics& diag);
+// `--targets-dir`: every .obj in `dir` except `neutralPath`, in name order, named by file stem.
+Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath);
+
+// --- gltf_build.cpp + gltf_write.cpp -----------------------------------------------------------
+struct EncodedFile {
+    std::string path;
+    std::vector<uint8_t> bytes;
+};
+// .glb -> one file; .gltf -> the JSON and a .bin beside it (same stem). Nothing touches the disk.
+Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
+                                             const std::string& outputPath);
+
+// --- file_io.cpp -------------------------------------------------------------------------------
+// Each file goes to a temporary file in its folder, then is renamed over the target: a failure
+// leaves no partial file and the old outputs untouched.
+Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files);
+Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);
+
+// --- inspect.cpp -------------------------------------------------------------------------------
+struct InspectTarget {
+    std::string name;
+    double maxDisplacement = 0;  // largest |POSITION delta| over the mesh's primitives, file units
+    bool sparse = false;         // any of its POSITION accessors sparse
+};
+struct InspectPrimitive {
+    size_t vertices = 0;
+    size_t triangles = 0;  // 0 for non-triangle modes
+    int mode = 4;
+    std::string material;
+    std::vector<std::string> attributes;
+    std::vector<std::string> compression;  // extensions on the primitive (e.g. draco)
+};
+struct InspectMesh {
+    std::string name;
+    std::vector<InspectPrimitive> primitives;
+    std::vector<InspectTarget> targets;
+};
+struct InspectAnimation {
+    std::string name;
+    double duration = 0;      // seconds
+    size_t keys = 0;          // of its largest sampler
+    std::vector<std::string> interpolations;
+    std::string curve;        // morphkit's authored curve, from extras, when present
+    double fps = 0;           // from extras, 0 when absent
+    size_t channels = 0;
+};
+struct InspectReport {
+    std::string file;
+    std::string generator;
+    std::vector<std::string> extensionsUsed;
+    std::vector<InspectMesh> meshes;
+    std::vector<InspectAnimation> animations;
+    std::map<std::string, size_t> bytesByCategory;  // geometry, targets, animation, images, other
+    size_t fileBytes = 0;
+};
+Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag);
+
+}  // namespace morphkit

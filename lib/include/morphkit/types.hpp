@@ -1,0 +1,168 @@
+// morphkit's plain data: every stage reads and writes these structs, nothing else.
+// No behaviour here beyond trivial accessors; invariants are written as trailing comments.
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace morphkit {
+
+// ---------------------------------------------------------------------------------------------
+// Errors and warnings (library code never prints: it returns these)
+
+enum class ErrorKind {
+    Usage,   // the caller asked for something inconsistent (bad option value, duplicate name)
+    Input,   // an input file is missing, unreadable or does not correspond
+    Output,  // the output could not be written
+};
+
+struct Error {
+    ErrorKind kind = ErrorKind::Input;
+    std::string file;     // the file at fault, empty when none
+    int line = 0;         // 1-based line in `file`, 0 when unknown or not applicable
+    std::string message;  // what is wrong
+    std::string advice;   // what to do about it, may be empty
+};
+
+struct Warning {
+    std::string file;     // the file concerned, may be empty
+    int line = 0;         // 1-based, 0 when not applicable
+    std::string message;  // names what was ignored or changed, and why
+};
+
+// A sink the caller owns; stages append to it.
+struct Diagnostics {
+    std::vector<Warning> warnings;
+};
+
+template <class T>
+class [[nodiscard]] Result {
+public:
+    Result(T value) : v_(std::move(value)) {}
+    Result(Error error) : v_(std::move(error)) {}
+    bool ok() const { return v_.index() == 0; }
+    explicit operator bool() const { return ok(); }
+    T& value() { return std::get<0>(v_); }
+    const T& value() const { return std::get<0>(v_); }
+    const Error& error() const { return std::get<1>(v_); }
+
+private:
+    std::variant<T, Error> v_;
+};
+
+struct Unit {};  // the value of a Result that carries nothing but success
+
+// ---------------------------------------------------------------------------------------------
+// OBJ import
+
+struct ObjCorner {
+    int position = -1;  // 0-based index into ObjFile::positions
+    int texcoord = -1;  // 0-based, -1 when the corner has none
+    int normal = -1;    // 0-based, -1 when the corner has none
+};
+
+struct ObjMaterial {
+    std::string name;
+    glm::vec4 baseColor{1.0f, 1.0f, 1.0f, 1.0f};  // Kd, alpha from d (or 1 - Tr)
+    std::string textureName;                        // map_Kd as written in the .mtl, may be empty
+    std::string texturePath;                        // map_Kd resolved against the .mtl folder
+};
+
+// One OBJ file as parsed, polygons untouched, faces in file order.
+struct ObjFile {
+    std::string path;
+    std::vector<glm::vec3> positions;    // `v`, in file units
+    std::vector<glm::vec2> texcoords;    // `vt`, OBJ convention (v up)
+    std::vector<glm::vec3> normals;      // `vn`, as written (not necessarily unit length)
+    std::vector<ObjCorner> corners;      // all face corners, face after face
+    std::vector<uint32_t> faceStart;     // per face: first corner; size = faces + 1
+    std::vector<int> faceMaterial;       // per face: index into `materials`, -1 for none
+    std::vector<int> faceLine;           // per face: 1-based line of its `f` record
+    std::vector<ObjMaterial> materials;  // from the mtllib files
+};
+
+// ---------------------------------------------------------------------------------------------
+// The neutral mesh, ready for glTF: one primitive per material.
+
+struct Material {
+    std::string name;
+    glm::vec4 baseColor{1.0f, 1.0f, 1.0f, 1.0f};  // linear RGBA factor
+    std::string texturePath;                        // file to embed, empty for none
+    std::vector<uint8_t> textureBytes;              // the image file's bytes (PNG or JPEG)
+    std::string textureMime;                        // "image/png" or "image/jpeg"
+};
+
+struct Primitive {
+    int material = -1;                   // index into Mesh::materials
+    std::vector<uint32_t> objPosition;   // per vertex: OBJ position index (targets are read by it)
+    std::vector<uint32_t> objCorner;     // per vertex: first OBJ corner that made it (target normals)
+    std::vector<glm::vec3> positions;    // per vertex, scaled (metres when --scale is right)
+    std::vector<glm::vec3> normals;      // per vertex, unit length; empty when the mesh has none
+    std::vector<glm::vec2> texcoords;    // per vertex, glTF convention (v down); empty when none
+    std::vector<uint32_t> indices;       // triangle list, 3 per triangle, into this primitive's vertices
+};
+
+enum class NormalSource { None, File, Smooth };
+
+struct Mesh {
+    std::string name;                    // from the neutral's file stem
+    NormalSource normalSource = NormalSource::None;
+    std::vector<Primitive> primitives;   // never empty once imported
+    std::vector<Material> materials;
+};
+
+// A morph target: deltas over every vertex of every primitive of the Mesh.
+struct Target {
+    std::string name;
+    std::string sourceFile;
+    std::vector<std::vector<glm::vec3>> positionDeltas;  // [primitive][vertex], scaled units
+    std::vector<std::vector<glm::vec3>> normalDeltas;    // [primitive][vertex]; empty when no normals
+};
+
+// ---------------------------------------------------------------------------------------------
+// Animation
+
+enum class Interpolation { Step, Linear, CubicSpline };  // the glTF sampler modes
+
+// One clip = one glTF animation with one `weights` channel on the mesh node.
+struct Clip {
+    std::string name;
+    Interpolation interpolation = Interpolation::Linear;
+    std::string curve;                  // authored curve: step, linear, hermite, catmull-rom, cubic
+    double fps = 24.0;                  // the artist's frame rate, kept so viewers show frames
+    std::vector<float> times;           // key times in seconds, strictly increasing
+    std::vector<float> values;          // keys x targets: each key's weights together
+    std::vector<float> inTangents;      // keys x targets, weight per second; CubicSpline only
+    std::vector<float> outTangents;     // keys x targets, weight per second; CubicSpline only
+};
+
+// ---------------------------------------------------------------------------------------------
+// Options: every switch and its default, once. The CLI's --help prints these defaults.
+
+enum class NormalsMode { Auto, None };        // auto: use the neutral's normals, else compute smooth ones
+enum class SparseMode { Auto, Always, Never };  // auto: per accessor, sparse when smaller
+
+struct BuildOptions {
+    float scale = 1.0f;                   // multiplies positions and deltas (cm -> m: 0.01)
+    NormalsMode normals = NormalsMode::Auto;
+    SparseMode sparse = SparseMode::Auto;
+    float deltaEpsilon = 0.0f;            // delta components below this (scaled units) count as zero
+    std::string generator;                // asset.generator, filled in by the library when empty
+};
+
+// What `build` puts in a glTF file.
+struct Asset {
+    Mesh mesh;
+    std::vector<Target> targets;  // in the order given by the user
+    std::vector<Clip> clips;
+};
+
+}  // namespace morphkit

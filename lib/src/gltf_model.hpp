@@ -1,0 +1,22 @@
+// Internal: the only header that exposes tinygltf. Included by the glTF assembly, writer and reader.
+#pragma once
+
+#include "morphkit/morphkit.hpp"
+
+#include <tiny_gltf.h>
+
+namespace morphkit {
+
+// gltf_build.cpp: Asset -> tinygltf model (one buffer, one node, one mesh).
+Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options);
+
+// gltf_write.cpp: model -> GLB bytes (deterministic).
+Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model);
+
+// gltf_read.cpp: any .glb / .gltf -> model, external buffers and images resolved next to it.
+Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag);
+// An accessor's elements as floats (normalized integers mapped per the spec, sparse applied),
+// `components` per element. Errors name the accessor.
+Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int accessor, int& components);
+
+}  // namespace morphkit

@@ -1,0 +1,147 @@
+// `inspect`: what a glTF file holds, for any valid glTF 2.0 file.
+#include "gltf_model.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+namespace morphkit {
+namespace {
+
+// Which part of the file a bufferView serves; the first use found wins.
+struct Categories {
+    std::vector<std::string> ofView;
+    void mark(const tinygltf::Model& model, int accessor, const char* category) {
+        if (accessor < 0 || size_t(accessor) >= model.accessors.size()) return;
+        const auto& acc = model.accessors[size_t(accessor)];
+        markView(acc.bufferView, category);
+        if (acc.sparse.isSparse) {
+            markView(acc.sparse.indices.bufferView, category);
+            markView(acc.sparse.values.bufferView, category);
+        }
+    }
+    void markView(int view, const char* category) {
+        if (view >= 0 && size_t(view) < ofView.size() && ofView[size_t(view)].empty()) ofView[size_t(view)] = category;
+    }
+};
+
+std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
+    Categories cat{std::vector<std::string>(model.bufferViews.size())};
+    for (const auto& mesh : model.meshes)
+        for (const auto& prim : mesh.primitives) {
+            cat.mark(model, prim.indices, "geometry");
+            for (const auto& [name, acc] : prim.attributes) cat.mark(model, acc, "geometry");
+            for (const auto& target : prim.targets)
+                for (const auto& [name, acc] : target) cat.mark(model, acc, "targets");
+        }
+    for (const auto& anim : model.animations)
+        for (const auto& s : anim.samplers) {
+            cat.mark(model, s.input, "animation");
+            cat.mark(model, s.output, "animation");
+        }
+    for (const auto& image : model.images) cat.markView(image.bufferView, "images");
+    std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
+    for (size_t v = 0; v < model.bufferViews.size(); ++v)
+        bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] += model.bufferViews[v].byteLength;
+    for (const auto& image : model.images)  // images stored outside the buffers
+        if (image.bufferView < 0 && !image.uri.empty() && image.uri.rfind("data:", 0) != 0) bytes["images"] += 0;
+    return bytes;
+}
+
+std::vector<std::string> targetNames(const tinygltf::Mesh& mesh, size_t count) {
+    std::vector<std::string> names;
+    if (mesh.extras.Has("targetNames") && mesh.extras.Get("targetNames").IsArray()) {
+        const auto& arr = mesh.extras.Get("targetNames");
+        for (size_t i = 0; i < arr.ArrayLen(); ++i)
+            names.push_back(arr.Get(int(i)).IsString() ? arr.Get(int(i)).Get<std::string>() : "");
+    }
+    if (names.size() != count) {  // missing or inconsistent: number them, as three.js does
+        names.clear();
+        for (size_t i = 0; i < count; ++i) names.push_back("target " + std::to_string(i));
+    }
+    return names;
+}
+
+InspectMesh inspectMesh(const tinygltf::Model& model, const tinygltf::Mesh& mesh) {
+    InspectMesh out;
+    out.name = mesh.name;
+    size_t targets = 0;
+    for (const auto& prim : mesh.primitives) {
+        InspectPrimitive p;
+        p.mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        auto pos = prim.attributes.find("POSITION");
+        if (pos != prim.attributes.end() && size_t(pos->second) < model.accessors.size())
+            p.vertices = model.accessors[size_t(pos->second)].count;
+        const size_t elements = prim.indices >= 0 && size_t(prim.indices) < model.accessors.size()
+                                    ? model.accessors[size_t(prim.indices)].count
+                                    : p.vertices;
+        if (p.mode == TINYGLTF_MODE_TRIANGLES) p.triangles = elements / 3;
+        else if (p.mode == TINYGLTF_MODE_TRIANGLE_STRIP || p.mode == TINYGLTF_MODE_TRIANGLE_FAN)
+            p.triangles = elements >= 2 ? elements - 2 : 0;
+        if (prim.material >= 0 && size_t(prim.material) < model.materials.size())
+            p.material = model.materials[size_t(prim.material)].name;
+        for (const auto& [name, acc] : prim.attributes) p.attributes.push_back(name);
+        for (const auto& [name, ext] : prim.extensions) p.compression.push_back(name);
+        targets = std::max(targets, prim.targets.size());
+        out.primitives.push_back(std::move(p));
+    }
+    const auto names = targetNames(mesh, targets);
+    for (size_t t = 0; t < targets; ++t) {
+        InspectTarget it;
+        it.name = names[t];
+        for (const auto& prim : mesh.primitives) {
+            if (t >= prim.targets.size()) continue;
+            auto pos = prim.targets[t].find("POSITION");
+            if (pos == prim.targets[t].end()) continue;
+            if (size_t(pos->second) < model.accessors.size() && model.accessors[size_t(pos->second)].sparse.isSparse)
+                it.sparse = true;
+            int comps = 0;
+            auto d = readAccessor(model, pos->second, comps);
+            if (!d || comps != 3) continue;
+            for (size_t i = 0; i + 2 < d.value().size(); i += 3) {
+                const double x = d.value()[i], y = d.value()[i + 1], z = d.value()[i + 2];
+                it.maxDisplacement = std::max(it.maxDisplacement, std::sqrt(x * x + y * y + z * z));
+            }
+        }
+        out.targets.push_back(std::move(it));
+    }
+    return out;
+}
+
+InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::Animation& anim) {
+    InspectAnimation out;
+    out.name = anim.name;
+    out.channels = anim.channels.size();
+    std::set<std::string> modes;
+    for (const auto& s : anim.samplers) {
+        modes.insert(s.interpolation.empty() ? "LINEAR" : s.interpolation);
+        if (s.input < 0 || size_t(s.input) >= model.accessors.size()) continue;
+        const auto& input = model.accessors[size_t(s.input)];
+        out.keys = std::max(out.keys, input.count);
+        if (!input.maxValues.empty()) out.duration = std::max(out.duration, input.maxValues[0]);
+    }
+    out.interpolations.assign(modes.begin(), modes.end());
+    if (anim.extras.Has("fps") && anim.extras.Get("fps").IsNumber()) out.fps = anim.extras.Get("fps").GetNumberAsDouble();
+    if (anim.extras.Has("curve") && anim.extras.Get("curve").IsString()) out.curve = anim.extras.Get("curve").Get<std::string>();
+    return out;
+}
+
+}  // namespace
+
+Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
+    auto model = loadModel(path, diag);
+    if (!model) return model.error();
+    const tinygltf::Model& m = model.value();
+    InspectReport report;
+    report.file = path;
+    report.generator = m.asset.generator;
+    report.extensionsUsed = m.extensionsUsed;
+    std::error_code ec;
+    report.fileBytes = size_t(std::filesystem::file_size(path, ec));
+    for (const auto& mesh : m.meshes) report.meshes.push_back(inspectMesh(m, mesh));
+    for (const auto& anim : m.animations) report.animations.push_back(inspectAnimation(m, anim));
+    report.bytesByCategory = bytesByCategory(m);
+    return report;
+}
+
+}  // namespace morphkit

@@ -1,0 +1,157 @@
+// Stage 2: the neutral ObjFile -> Mesh: triangulated, one primitive per material, glTF vertices
+// made from unique (position, texcoord, normal) index triples, normals from the file or smoothed.
+#include "morphkit/morphkit.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <unordered_map>
+
+namespace fs = std::filesystem;
+
+namespace morphkit {
+namespace {
+
+struct CornerKey {
+    int p, t, n;
+    bool operator==(const CornerKey& o) const { return p == o.p && t == o.t && n == o.n; }
+};
+struct CornerKeyHash {
+    size_t operator()(const CornerKey& k) const {
+        uint64_t h = uint64_t(uint32_t(k.p)) * 0x9E3779B97F4A7C15ull;
+        h ^= uint64_t(uint32_t(k.t)) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+        h ^= uint64_t(uint32_t(k.n)) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+        return size_t(h);
+    }
+};
+
+bool allCornersHave(const ObjFile& obj, int ObjCorner::*field, size_t count) {
+    if (count == 0) return false;
+    for (const auto& c : obj.corners)
+        if (c.*field < 0 || size_t(c.*field) >= count) return false;
+    return true;
+}
+
+std::string mimeFor(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext == ".png") return "image/png";
+    if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
+    return {};
+}
+
+Material loadMaterial(const ObjFile& obj, int id, Diagnostics& diag) {
+    Material m;
+    if (id < 0 || size_t(id) >= obj.materials.size()) {
+        m.name = "default";
+        return m;
+    }
+    const ObjMaterial& src = obj.materials[size_t(id)];
+    m.name = src.name;
+    m.baseColor = glm::clamp(src.baseColor, glm::vec4(0.0f), glm::vec4(1.0f));
+    if (src.texturePath.empty()) return m;
+    const std::string mime = mimeFor(src.texturePath);
+    std::ifstream in(src.texturePath, std::ios::binary);
+    if (mime.empty()) {
+        diag.warnings.push_back({obj.path, 0, "texture '" + src.textureName + "' of material '" + m.name +
+                                                  "' ignored: only PNG and JPEG can be embedded in glTF"});
+    } else if (!in) {
+        diag.warnings.push_back({obj.path, 0, "texture '" + src.textureName + "' of material '" + m.name +
+                                                  "' not found at " + src.texturePath +
+                                                  "; the material has no texture"});
+    } else {
+        m.texturePath = src.texturePath;
+        m.textureMime = mime;
+        m.textureBytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    return m;
+}
+
+}  // namespace
+
+Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnostics& diag) {
+    const bool hasTexcoords = allCornersHave(obj, &ObjCorner::texcoord, obj.texcoords.size());
+    const bool fileNormals = options.normals == NormalsMode::Auto &&
+                             allCornersHave(obj, &ObjCorner::normal, obj.normals.size());
+    if (!hasTexcoords && std::any_of(obj.corners.begin(), obj.corners.end(),
+                                     [](const ObjCorner& c) { return c.texcoord >= 0; }))
+        diag.warnings.push_back({obj.path, 0, "texture coordinates ignored: only some face corners have them"});
+    if (options.normals == NormalsMode::Auto && !fileNormals &&
+        std::any_of(obj.corners.begin(), obj.corners.end(), [](const ObjCorner& c) { return c.normal >= 0; }))
+        diag.warnings.push_back({obj.path, 0, "normals in the file ignored: only some face corners have them; "
+                                              "smooth normals are computed instead"});
+
+    Mesh mesh;
+    mesh.name = fs::path(obj.path).stem().string();
+    // Primitives in the order their material is first used in the file.
+    std::map<int, size_t> primitiveOf;
+    std::vector<std::unordered_map<CornerKey, uint32_t, CornerKeyHash>> vertexOf;
+    std::vector<glm::vec3> poly;
+    const size_t faces = obj.faceStart.size() - 1;
+    for (size_t f = 0; f < faces; ++f) {
+        const int matId = obj.faceMaterial[f];
+        auto it = primitiveOf.find(matId);
+        if (it == primitiveOf.end()) {
+            it = primitiveOf.emplace(matId, mesh.primitives.size()).first;
+            mesh.primitives.emplace_back();
+            mesh.primitives.back().material = int(mesh.materials.size());
+            mesh.materials.push_back(loadMaterial(obj, matId, diag));
+            vertexOf.emplace_back();
+        }
+        Primitive& prim = mesh.primitives[it->second];
+        auto& lookup = vertexOf[it->second];
+        const uint32_t first = obj.faceStart[f], count = obj.faceStart[f + 1] - first;
+        poly.clear();
+        for (uint32_t c = 0; c < count; ++c) poly.push_back(obj.positions[size_t(obj.corners[first + c].position)]);
+        for (const auto& tri : triangulatePolygon(poly)) {
+            for (uint32_t k : tri) {
+                const uint32_t corner = first + k;
+                const ObjCorner& oc = obj.corners[corner];
+                const CornerKey key{oc.position, hasTexcoords ? oc.texcoord : -1, fileNormals ? oc.normal : -1};
+                auto [vit, added] = lookup.emplace(key, uint32_t(prim.objPosition.size()));
+                if (added) {
+                    prim.objPosition.push_back(uint32_t(oc.position));
+                    prim.objCorner.push_back(corner);
+                    prim.positions.push_back(obj.positions[size_t(oc.position)] * options.scale);
+                    if (hasTexcoords) {
+                        const glm::vec2 uv = obj.texcoords[size_t(oc.texcoord)];
+                        prim.texcoords.push_back({uv.x, 1.0f - uv.y});  // OBJ v points up, glTF v down
+                    }
+                }
+                prim.indices.push_back(vit->second);
+            }
+        }
+    }
+    if (options.normals == NormalsMode::Auto) {
+        size_t fixed = 0;
+        mesh.normalSource = fileNormals ? NormalSource::File : NormalSource::Smooth;
+        if (fileNormals) {
+            for (auto& prim : mesh.primitives) {
+                prim.normals.reserve(prim.objCorner.size());
+                for (uint32_t corner : prim.objCorner)
+                    prim.normals.push_back(unitOr(obj.normals[size_t(obj.corners[corner].normal)], fixed));
+            }
+        } else {
+            const auto smooth = smoothNormals(obj.positions, positionTriangles(mesh), fixed);
+            for (auto& prim : mesh.primitives)
+                for (uint32_t p : prim.objPosition) prim.normals.push_back(smooth[p]);
+        }
+        if (fixed > 0)
+            diag.warnings.push_back({obj.path, 0, std::to_string(fixed) +
+                                                      " normal(s) of zero length (degenerate faces) set to +Z"});
+    }
+    return mesh;
+}
+
+std::vector<uint32_t> positionTriangles(const Mesh& mesh) {
+    std::vector<uint32_t> tris;
+    for (const auto& prim : mesh.primitives)
+        for (uint32_t i : prim.indices) tris.push_back(prim.objPosition[i]);
+    return tris;
+}
+
+}  // namespace morphkit

@@ -1,0 +1,104 @@
+// Orchestration of the import stages: neutral -> Mesh, then every target -> Target.
+// Targets are parsed on worker threads (parsing dominates at rig scale); results keep input order.
+#include "morphkit/morphkit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <atomic>
+#include <filesystem>
+#include <set>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace morphkit {
+namespace {
+
+struct TargetSlot {
+    std::optional<Target> target;
+    std::optional<Error> error;
+    Diagnostics diag;
+};
+
+Result<Unit> checkOptions(const BuildOptions& options) {
+    if (!(options.scale > 0.0f) || !std::isfinite(options.scale))
+        return Error{ErrorKind::Usage, "", 0, "--scale must be a positive number",
+                     "for centimetres to metres use --scale 0.01"};
+    if (!(options.deltaEpsilon >= 0.0f) || !std::isfinite(options.deltaEpsilon))
+        return Error{ErrorKind::Usage, "", 0, "--delta-epsilon must be zero or positive", ""};
+    return Unit{};
+}
+
+}  // namespace
+
+Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
+                        const BuildOptions& options, Diagnostics& diag) {
+    if (auto ok = checkOptions(options); !ok) return ok.error();
+    std::set<std::string> names;
+    for (const auto& t : targets) {
+        if (t.name.empty())
+            return Error{ErrorKind::Usage, t.path, 0, "target has an empty name", "use --target NAME=PATH"};
+        if (!names.insert(t.name).second)
+            return Error{ErrorKind::Usage, t.path, 0, "duplicate target name '" + t.name + "'",
+                         "give each target a unique name with --target NAME=PATH"};
+    }
+    auto neutral = parseObjFile(neutralPath, diag);
+    if (!neutral) return neutral.error();
+    auto mesh = buildMesh(neutral.value(), options, diag);
+    if (!mesh) return mesh.error();
+    const MorphBasis basis = makeMorphBasis(neutral.value(), mesh.value());
+
+    std::vector<TargetSlot> slots(targets.size());
+    std::atomic<size_t> next{0};
+    auto work = [&]() {
+        for (size_t i = next++; i < targets.size(); i = next++) {
+            TargetSlot& slot = slots[i];
+            auto obj = parseObjFile(targets[i].path, slot.diag);
+            if (!obj) {
+                slot.error = obj.error();
+                continue;
+            }
+            auto t = computeTarget(targets[i].name, neutral.value(), obj.value(), mesh.value(), basis, options,
+                                   slot.diag);
+            if (t) slot.target = std::move(t.value());
+            else slot.error = t.error();
+        }
+    };
+    const size_t workers = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), targets.size());
+    std::vector<std::thread> pool;
+    for (size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+
+    Asset asset;
+    asset.mesh = std::move(mesh.value());
+    for (auto& slot : slots) {  // in input order: the first failing target is the one reported
+        diag.warnings.insert(diag.warnings.end(), slot.diag.warnings.begin(), slot.diag.warnings.end());
+        if (slot.error) return *slot.error;
+        asset.targets.push_back(std::move(*slot.target));
+    }
+    return asset;
+}
+
+Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        return Error{ErrorKind::Input, dir, 0, "--targets-dir is not a folder", "pass a folder of .obj files"};
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        std::string ext = entry.path().extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        if (entry.is_regular_file() && ext == ".obj") files.push_back(entry.path());
+    }
+    if (ec) return Error{ErrorKind::Input, dir, 0, "cannot list folder: " + ec.message(), ""};
+    std::sort(files.begin(), files.end());
+    const fs::path neutral = fs::weakly_canonical(neutralPath, ec);
+    std::vector<TargetInput> out;
+    for (const auto& f : files) {
+        if (fs::weakly_canonical(f, ec) == neutral) continue;
+        out.push_back({f.stem().string(), f.string()});
+    }
+    return out;
+}
+
+}  // namespace morphkit

@@ -1,0 +1,27 @@
+// The morphkit command line: messages, exit codes and progress belong here, not in the library.
+#pragma once
+
+#include "morphkit/morphkit.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace morphkit::cli {
+
+// Documented in README.md ("Exit codes"); never renumber.
+enum ExitCode : int {
+    kOk = 0,
+    kInternal = 1,  // a bug: please report it
+    kUsage = 2,     // bad command line or option values
+    kInput = 3,     // an input file is missing, unreadable, malformed or does not correspond
+    kOutput = 4,    // the output could not be written
+};
+
+int exitCodeFor(const Error& e);
+// `morphkit: error: FILE:LINE: message`, then the advice, on stderr. Returns the exit code.
+int reportError(const Error& e);
+void reportWarnings(const Diagnostics& diag);
+
+void addBuildCommand(CLI::App& app, int& exitCode);
+void addInspectCommand(CLI::App& app, int& exitCode);
+
+}  // namespace morphkit::cli

@@ -1,0 +1,101 @@
+// `morphkit inspect`: what a glTF file holds, as text or JSON.
+#include "cli.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+namespace morphkit::cli {
+namespace {
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+    std::string out;
+    for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
+    return out;
+}
+
+nlohmann::json toJson(const InspectReport& r) {
+    nlohmann::json j;
+    j["file"] = r.file;
+    j["fileBytes"] = r.fileBytes;
+    j["generator"] = r.generator;
+    j["extensionsUsed"] = r.extensionsUsed;
+    j["bytes"] = r.bytesByCategory;
+    j["meshes"] = nlohmann::json::array();
+    for (const auto& m : r.meshes) {
+        nlohmann::json jm{{"name", m.name}, {"primitives", nlohmann::json::array()}, {"targets", nlohmann::json::array()}};
+        for (const auto& p : m.primitives)
+            jm["primitives"].push_back({{"vertices", p.vertices}, {"triangles", p.triangles}, {"mode", p.mode},
+                                        {"material", p.material}, {"attributes", p.attributes},
+                                        {"compression", p.compression}});
+        for (const auto& t : m.targets)
+            jm["targets"].push_back({{"name", t.name}, {"maxDisplacement", t.maxDisplacement}, {"sparse", t.sparse}});
+        j["meshes"].push_back(jm);
+    }
+    j["animations"] = nlohmann::json::array();
+    for (const auto& a : r.animations)
+        j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
+                                   {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
+                                   {"channels", a.channels}});
+    return j;
+}
+
+void printText(const InspectReport& r) {
+    std::printf("%s: %zu bytes, generator '%s'\n", r.file.c_str(), r.fileBytes, r.generator.c_str());
+    if (!r.extensionsUsed.empty()) std::printf("extensions: %s\n", join(r.extensionsUsed, ", ").c_str());
+    for (size_t i = 0; i < r.meshes.size(); ++i) {
+        const auto& m = r.meshes[i];
+        size_t v = 0, t = 0;
+        for (const auto& p : m.primitives) v += p.vertices, t += p.triangles;
+        std::printf("mesh %zu '%s': %zu primitives, %zu vertices, %zu triangles, %zu targets\n", i, m.name.c_str(),
+                    m.primitives.size(), v, t, m.targets.size());
+        for (size_t p = 0; p < m.primitives.size(); ++p) {
+            const auto& pr = m.primitives[p];
+            std::printf("  primitive %zu: material '%s', %zu vertices, %zu triangles, %s%s%s\n", p, pr.material.c_str(),
+                        pr.vertices, pr.triangles, join(pr.attributes, " ").c_str(),
+                        pr.compression.empty() ? "" : ", ", join(pr.compression, " ").c_str());
+        }
+        for (size_t k = 0; k < m.targets.size(); ++k)
+            std::printf("  target %zu '%s': max displacement %.6g%s\n", k, m.targets[k].name.c_str(),
+                        m.targets[k].maxDisplacement, m.targets[k].sparse ? " (sparse)" : "");
+    }
+    for (size_t i = 0; i < r.animations.size(); ++i) {
+        const auto& a = r.animations[i];
+        std::printf("animation %zu '%s': %.4g s, %zu keys, %s", i, a.name.c_str(), a.duration, a.keys,
+                    join(a.interpolations, "+").c_str());
+        if (!a.curve.empty()) std::printf(" (%s", a.curve.c_str());
+        if (a.fps > 0) std::printf("%s%.4g fps", a.curve.empty() ? " (" : ", ", a.fps);
+        if (!a.curve.empty() || a.fps > 0) std::printf(")");
+        std::printf("\n");
+    }
+    std::printf("buffer bytes:");
+    for (const char* k : {"geometry", "targets", "animation", "images", "other"}) {
+        auto it = r.bytesByCategory.find(k);
+        std::printf(" %s %zu", k, it == r.bytesByCategory.end() ? size_t(0) : it->second);
+    }
+    std::printf("\n");
+}
+
+}  // namespace
+
+void addInspectCommand(CLI::App& app, int& exitCode) {
+    auto file = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
+    CLI::App* cmd = app.add_subcommand("inspect", "Describe a glTF file: meshes, targets, animations, sizes");
+    cmd->add_option("file", *file, "A .glb or .gltf file (from any tool)")->required();
+    cmd->add_flag("--json", *json, "Print JSON instead of text");
+    cmd->callback([file, json, &exitCode]() {
+        Diagnostics diag;
+        auto report = inspectFile(*file, diag);
+        reportWarnings(diag);
+        if (!report) {
+            exitCode = reportError(report.error());
+            return;
+        }
+        if (*json) std::printf("%s\n", toJson(report.value()).dump(2).c_str());
+        else printText(report.value());
+        exitCode = kOk;
+    });
+}
+
+}  // namespace morphkit::cli

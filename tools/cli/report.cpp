@@ -1,0 +1,35 @@
+#include "cli.hpp"
+
+#include <cstdio>
+
+namespace morphkit::cli {
+namespace {
+
+std::string where(const std::string& file, int line) {
+    if (file.empty()) return {};
+    return line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
+}
+
+}  // namespace
+
+int exitCodeFor(const Error& e) {
+    switch (e.kind) {
+        case ErrorKind::Usage: return kUsage;
+        case ErrorKind::Input: return kInput;
+        case ErrorKind::Output: return kOutput;
+    }
+    return kInternal;
+}
+
+int reportError(const Error& e) {
+    std::fprintf(stderr, "morphkit: error: %s%s\n", where(e.file, e.line).c_str(), e.message.c_str());
+    if (!e.advice.empty()) std::fprintf(stderr, "morphkit: hint: %s\n", e.advice.c_str());
+    return exitCodeFor(e);
+}
+
+void reportWarnings(const Diagnostics& diag) {
+    for (const auto& w : diag.warnings)
+        std::fprintf(stderr, "morphkit: warning: %s%s\n", where(w.file, w.line).c_str(), w.message.c_str());
+}
+
+}  // namespace morphkit::cli

@@ -1,0 +1,73 @@
+#!/usr/bin/env node
+// Validate .glb/.gltf files with the Khronos glTF-Validator (npm gltf-validator).
+//
+//   node tools/js/validate.mjs [--json] FILE...
+//
+// Exit status: 0 if every file has 0 errors and 0 warnings, 1 otherwise,
+// 2 on a usage error or a file that cannot be read.
+// Infos and hints are counted but never fail a file.
+import { readFile } from 'node:fs/promises';
+import path from 'node:path';
+import validator from 'gltf-validator';
+
+const SEVERITY = ['error', 'warning', 'info', 'hint']; // validator's numeric severities 0..3
+
+function usage(msg) {
+  if (msg) console.error(`validate: ${msg}`);
+  console.error('usage: node tools/js/validate.mjs [--json] FILE...');
+  process.exit(2);
+}
+
+const args = process.argv.slice(2);
+const json = args.includes('--json');
+const files = args.filter((a) => a !== '--json');
+for (const a of files) if (a.startsWith('--')) usage(`unknown option ${a}`);
+if (files.length === 0) usage('no input files');
+
+// Resolve external resources (.bin buffers, image files) relative to the asset,
+// so a .gltf with side files is validated as a whole. data: URIs never reach
+// this function: the validator decodes them itself.
+function resourceReader(file) {
+  const dir = path.dirname(path.resolve(file));
+  return async (uri) => new Uint8Array(await readFile(path.resolve(dir, decodeURIComponent(uri))));
+}
+
+let status = 0;
+const reports = [];
+for (const file of files) {
+  let bytes;
+  try {
+    bytes = new Uint8Array(await readFile(file));
+  } catch (e) {
+    console.error(`validate: ${file}: cannot read: ${e.message}`);
+    status = 2;
+    continue;
+  }
+  let report;
+  try {
+    report = await validator.validateBytes(bytes, {
+      uri: file,
+      externalResourceFunction: resourceReader(file),
+      maxIssues: 0, // 0 = unlimited; the default (100) would hide issues in big files
+      writeTimestamp: false, // keep --json output reproducible
+    });
+  } catch (e) {
+    // The promise rejects when the format cannot even be detected (e.g. an
+    // empty or garbage file): that is an invalid asset, not a usage error.
+    report = { uri: file, rejected: String(e), issues: { numErrors: 1, numWarnings: 0, numInfos: 0, numHints: 0, messages: [] } };
+  }
+  reports.push(report);
+  const is = report.issues;
+  if (is.numErrors > 0 || is.numWarnings > 0) status = Math.max(status, 1);
+  if (json) continue;
+  console.log(`validate: ${file}: ${is.numErrors} errors, ${is.numWarnings} warnings, ${is.numInfos} infos, ${is.numHints} hints`);
+  if (report.rejected) console.log(`  error: validator rejected the file: ${report.rejected}`);
+  for (const m of is.messages) {
+    if (m.severity > 1) continue; // infos/hints: counted above, listed only with --json
+    // JSON issues carry a JSON pointer, GLB/binary issues a byte offset instead.
+    const where = m.pointer ?? (m.offset !== undefined ? `@${m.offset}` : '-');
+    console.log(`  ${SEVERITY[m.severity]}: ${m.code} ${where}: ${m.message}`);
+  }
+}
+if (json) console.log(JSON.stringify(reports, null, 2));
+process.exit(status);
