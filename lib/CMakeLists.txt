@@ -6,18 +6,10 @@ target_include_directories(morphkit_tinygltf PRIVATE /usr/include/stb)
 target_link_libraries(morphkit_tinygltf PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(morphkit_tinygltf PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(morphkit STATIC
-  src/obj_import.cpp
-  src/triangulate.cpp
-  src/mesh_build.cpp
-  src/normals.cpp
-  src/morph.cpp
-  src/pipeline.cpp
-  src/gltf_build.cpp
-  src/gltf_write.cpp
-  src/gltf_read.cpp
-  src/inspect.cpp
-  src/file_io.cpp
+# One source file per pipeline stage; every .cpp in src/ except the tinygltf unit belongs here.
+file(GLOB MORPHKIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM MORPHKIT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/tinygltf_impl.cpp)
+add_library(morphkit STATIC ${MORPHKIT_SOURCES}
   $<TARGET_OBJECTS:morphkit_tinygltf>)
 add_library(morphkit::morphkit ALIAS morphkit)
 target_include_directories(morphkit

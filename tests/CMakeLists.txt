@@ -1,8 +1,25 @@
 # Unit tests: one file per stage, tiny fixtures built in code.
-add_executable(morphkit_tests
-  test_main.cpp
-  obj_import_test.cpp)
+# Every tests/*_test.cpp is a unit test file of the library (headgen_test.cpp belongs to tools/headgen).
+file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(REMOVE_ITEM UNIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/headgen_test.cpp)
+add_executable(morphkit_tests test_main.cpp ${UNIT_TESTS})
 target_link_libraries(morphkit_tests PRIVATE morphkit::morphkit Catch2::Catch2)
 target_include_directories(morphkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 morphkit_warnings(morphkit_tests)
 catch_discover_tests(morphkit_tests)
+
+# End-to-end tests: the CLI on real files, every output through the Khronos validator and three.js.
+find_program(NODE node REQUIRED)
+function(morphkit_node_test name file)
+  add_test(NAME ${name} COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${file}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "MORPHKIT_BIN=$<TARGET_FILE:morphkit_cli>" TIMEOUT 900)
+endfunction()
+# Every tests/e2e/*.test.mjs is one ctest test.
+file(GLOB E2E_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.test.mjs)
+foreach(file ${E2E_TESTS})
+  get_filename_component(stem ${file} NAME_WE)
+  morphkit_node_test(e2e_${stem} ${stem}.test.mjs)
+endforeach()
+add_test(NAME js_tools COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tools/js/selftest.test.mjs
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 
 #include "morphkit/types.hpp"
 #include "morphkit/version.hpp"
+#include "morphkit/animation.hpp"
 
 #include <array>
 #include <map>
