@@ -54,10 +54,8 @@ LineScan scanLines(const std::string& text) {
         } else if (eol - s >= 2 && s[0] == 'v' && isSpace(s[1])) {
             ++scan.vertexLines;
         } else if (eol - s > 7 && std::strncmp(s, "mtllib", 6) == 0 && isSpace(s[6])) {
-            std::string rest(s + 7, eol);
-            while (!rest.empty() && isSpace(rest.back())) rest.pop_back();
-            size_t first = rest.find_first_not_of(" \t");
-            if (first != std::string::npos) scan.mtllibs.push_back(rest.substr(first));
+            std::istringstream names(std::string(s + 7, eol));  // one or more file names
+            for (std::string name; names >> name;) scan.mtllibs.push_back(name);
         }
         p = eol;
         if (p < end && *p == '\r') ++p;

@@ -3,3 +3,123 @@
 #pragma once
 
 #include "morphkit/types.hpp"
+
+namespace morphkit {
+
+// ---------------------------------------------------------------------------------------------
+// Curves and options
+
+// The authored curve of a clip. All targets of a clip share it (one glTF sampler per node).
+enum class Curve {
+    Step,        // hold each key until the next           -> glTF STEP
+    Linear,      // lerp between keys                       -> glTF LINEAR
+    Hermite,     // cubic, zero tangents at every key (seed eq. 3-5)       -> CUBICSPLINE
+    CatmullRom,  // cubic, m_k = (v_k+1 - v_k-1) / (t_k+1 - t_k-1), 0 at the ends -> CUBICSPLINE
+    Cubic,       // cubic, tangents written on the keys     -> CUBICSPLINE
+};
+
+// Every animation switch of `morphkit build` and its default, once. --help prints these.
+struct AnimationOptions {
+    int frames = 0;                        // --frames N: one clip per target, neutral -> target; 0 = none
+    Curve interpolation = Curve::Linear;   // curve of the --frames clips (linear or hermite)
+    double fps = 24.0;                     // frames per second of --frames clips (timelines carry their own)
+    double bakeFps = 0.0;                  // --bake FPS: resample every clip as LINEAR keys; 0 = keep curves
+    double bakeTolerance = 1e-4;           // weight: a baked key linear interpolation reproduces this well is dropped
+};
+
+// "step", "linear", "hermite", "catmull-rom", "cubic"; nullopt for anything else.
+std::optional<Curve> curveFromName(const std::string& name);
+const char* curveName(Curve curve);
+
+// ---------------------------------------------------------------------------------------------
+// Timeline: clips resolved to target indices and seconds (timeline.cpp)
+
+struct TimelineKey {
+    double time = 0;               // seconds, strictly increasing within a clip
+    double frame = 0;              // the same instant in frames (time * fps), for messages
+    std::vector<double> weights;   // one per target; targets a key does not name are 0
+    std::vector<double> inSlope;   // one per target, weight per second; Curve::Cubic only (else empty)
+    std::vector<double> outSlope;  // one per target, weight per second; Curve::Cubic only (else empty)
+};
+
+struct TimelineClip {
+    std::string name;               // unique within a timeline
+    Curve curve = Curve::Linear;
+    double fps = 24.0;              // frames per second the keys were authored in
+    std::vector<TimelineKey> keys;  // at least 2
+};
+
+struct Timeline {
+    double fps = 24.0;
+    std::vector<TimelineClip> clips;
+};
+
+// The JSON Schema (schema/timeline.schema.json, embedded at build time).
+const char* timelineSchemaText();
+// Parses, checks against the schema, then semantically against `targetNames`. `path` names the
+// file in errors; errors carry the JSON pointer and the offending value.
+Result<Timeline> parseTimeline(const std::string& text, const std::string& path,
+                               const std::vector<std::string>& targetNames);
+Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames);
+// Schema check only (no target names needed): for tools and tests that vet timeline files.
+Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path);
+
+// ---------------------------------------------------------------------------------------------
+// Curves (curves.cpp)
+
+// The seed's run: one clip per target, named after it, weight 0 at frame 0 to 1 at frame N.
+Timeline seedTimeline(const std::vector<std::string>& targetNames, const AnimationOptions& options);
+// Tangents of `clip` for every key and target, weight per second (zeros for step/linear/hermite).
+void clipTangents(const TimelineClip& clip, std::vector<std::vector<double>>& in,
+                  std::vector<std::vector<double>>& out);
+// The timeline's own evaluation: every target's weight at `seconds` (clamped outside the keys).
+std::vector<double> evaluateClip(const TimelineClip& clip, double seconds);
+// A glTF-ready clip: STEP, LINEAR or CUBICSPLINE with per-second tangents.
+Clip exportClip(const TimelineClip& clip);
+// Checks the options, then exports every clip (baked when options.bakeFps > 0).
+Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options);
+Result<Unit> checkAnimationOptions(const AnimationOptions& options);
+// Seconds as a glTF float key time, rounded toward zero so that a player evaluating at exactly
+// frame / fps (in double) is at or after the key, never just before it (matters for STEP).
+float keyTime(double seconds);
+
+// ---------------------------------------------------------------------------------------------
+// Baking (bake.cpp)
+
+// LINEAR keys at every multiple of 1/fps within the clip (plus its authored key times), minus
+// those that linear interpolation of the kept keys reproduces within `tolerance` (weight) at every
+// sampled instant. Step clips stay STEP: they are already plain keys, and a ramp could only approximate a jump.
+Clip bakeClip(const TimelineClip& clip, double fps, double tolerance);
+
+// ---------------------------------------------------------------------------------------------
+// Sampling any glTF file per the spec (sample.cpp); independent of the timeline code above.
+
+struct SampleOptions {
+    std::string clip;  // animation name; empty = every animation
+    double fps = 0;    // frames per second to sample at; 0 = the animation's extras.fps, else 24
+};
+
+struct SampledClip {
+    std::string name;
+    double fps = 0;                          // the rate it was sampled at
+    double duration = 0;                     // seconds: the largest input time of its samplers
+    std::vector<std::string> columns;        // one per weight: target name (node.target with several nodes)
+    std::vector<double> times;               // per frame k: k / fps, seconds
+    std::vector<std::vector<double>> rows;   // per frame: one weight per column
+};
+
+struct SampleReport {
+    std::string file;
+    std::vector<SampledClip> clips;          // file order; animations without weights channels are skipped
+};
+
+// glTF sampler modes, as in the file.
+enum class SamplerMode { Step, Linear, CubicSpline };
+// Evaluates element `i` of a sampler with `n` weights per key at `t` seconds, per glTF 2.0
+// (Animations, Appendix C): clamped outside the key range. `output` is as stored (CUBICSPLINE:
+// in-tangents, values, out-tangents per key).
+double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output, SamplerMode mode,
+                       size_t n, size_t i, double t);
+Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag);
+
+}  // namespace morphkit

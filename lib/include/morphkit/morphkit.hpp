@@ -15,7 +15,8 @@ namespace morphkit {
 Result<std::string> readTextFile(const std::string& path);
 // Reads an OBJ and every mtllib it names (relative to the OBJ).
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag);
-// The same from memory: `path` is used in messages, `textureDir` resolves map_Kd.
+// The same from memory: `path` is used in messages, `textureDir` resolves map_Kd. `mtlText`
+// (all material libraries) is read at the first `mtllib` line, as tinyobjloader does.
 Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
                              const std::string& textureDir, Diagnostics& diag);
 

@@ -1,0 +1,40 @@
+// Tiny meshes built in code for the unit tests.
+#pragma once
+
+#include "morphkit/morphkit.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+namespace fixtures {
+
+// A unit quad (4 positions, 4 UVs, one face) or its moved copy.
+inline std::string quad(float lift = 0.0f) {
+    return "v 0 0 0\nv 1 0 0\nv 1 1 " + std::to_string(lift) +
+           "\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n";
+}
+
+// Two quads sharing an edge whose UVs are split along it: a UV seam (positions 2 and 5 reused).
+inline std::string seamStrip(float lift = 0.0f) {
+    return "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 " + std::to_string(lift) +
+           "\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+           "f 1/1 2/2 5/4 4/3\nf 2/5 3/6 6/8 5/7\n";
+}
+
+inline morphkit::ObjFile parse(const std::string& text, const std::string& mtl = "",
+                               const std::string& path = "mem.obj") {
+    morphkit::Diagnostics diag;
+    auto obj = morphkit::parseObjText(text, mtl, path, ".", diag);
+    if (!obj) FAIL("parse failed: " << obj.error().message);
+    return obj.value();
+}
+
+inline morphkit::Mesh mesh(const morphkit::ObjFile& obj, morphkit::BuildOptions options = {}) {
+    morphkit::Diagnostics diag;
+    auto m = morphkit::buildMesh(obj, options, diag);
+    if (!m) FAIL("buildMesh failed: " << m.error().message);
+    return m.value();
+}
+
+}  // namespace fixtures
