@@ -1,0 +1,87 @@
+// `morphkit build` end to end: bundled sample and the real ICT rig, every output through the
+// Khronos validator and three.js, deltas checked independently against the OBJ files.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, readdirSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { build, assertValid, threeLoad, tempDir, HEAD, ICT, ictSkip, morphkit } from './lib.mjs';
+import { readGlb, readObj, checkTarget } from './objcheck.mjs';
+
+const EKMAN = ['anger', 'disgust', 'fear', 'happiness', 'sadness', 'surprise'];
+const headSkip = existsSync(path.join(HEAD, 'neutral.obj')) ? false : 'samples/head not generated yet';
+
+function assertDeltas(glbFile, neutral, targets, scale) {
+  const glb = readGlb(glbFile);
+  const n = readObj(neutral);
+  targets.forEach((file, t) => {
+    const r = checkTarget(glb, n, readObj(file), t, scale);
+    assert.equal(r.unmatched, 0, `${file}: ${r.unmatched} glTF vertices match no neutral position`);
+    assert.ok(r.worst <= r.tol, `${file}: base + delta is off by ${r.worst} (tolerance ${r.tol})`);
+    assert.equal(r.unreached, 0, `${file}: ${r.unreached} positions used by faces are never reached`);
+  });
+}
+
+test('bundled head sample: six Ekman targets, valid, three.js names in order, exact deltas', { skip: headSkip }, () => {
+  const out = path.join(tempDir(), 'head.glb');
+  const r = build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '-o', out);
+  assert.match(r.stdout, /6 targets/);
+  assertValid(out);
+  const three = threeLoad(out);
+  assert.deepEqual(three.meshes[0].targetNames, EKMAN);
+  assert.equal(three.meshes[0].consistent, true);
+  assertDeltas(out, path.join(HEAD, 'neutral.obj'), EKMAN.map((e) => path.join(HEAD, `${e}.obj`)), 1);
+});
+
+test('.gltf output writes JSON plus .bin, valid and loadable', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const out = path.join(dir, 'head.gltf');
+  build(path.join(HEAD, 'neutral.obj'), '--target', `smile=${path.join(HEAD, 'happiness.obj')}`, '-o', out);
+  assert.ok(existsSync(path.join(dir, 'head.bin')));
+  assertValid(out);
+  assert.deepEqual(threeLoad(out).meshes[0].targetNames, ['smile']);
+});
+
+test('same inputs give byte-identical output', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD];
+  build(...args, '-o', path.join(dir, 'a.glb'));
+  build(...args, '-o', path.join(dir, 'b.glb'));
+  assert.ok(readFileSync(path.join(dir, 'a.glb')).equals(readFileSync(path.join(dir, 'b.glb'))));
+});
+
+test('ICT rig: ten expressions in the order given, valid, loadable, exact deltas', { skip: ictSkip }, () => {
+  const neutral = path.join(ICT, 'generic_neutral_mesh.obj');
+  const names = readdirSync(ICT).filter((f) => f.endsWith('.obj') && f !== 'generic_neutral_mesh.obj')
+    .map((f) => f.slice(0, -4)).sort().reverse();  // reverse name order: order given must be kept
+  assert.equal(names.length, 10);
+  const out = path.join(tempDir(), 'ict.glb');
+  const r = build(neutral, ...names.flatMap((n) => ['--target', `${n}=${path.join(ICT, n + '.obj')}`]),
+    '--scale', '0.01', '-o', out);
+  assert.match(r.stdout, /10 targets/);
+  assertValid(out);
+  const three = threeLoad(out);
+  assert.deepEqual(three.meshes[0].targetNames, names);
+  assert.equal(three.meshes[0].primitives, 12);
+  assert.equal(three.meshes[0].consistent, true);
+  assertDeltas(out, neutral, names.map((n) => path.join(ICT, n + '.obj')), 0.01);
+});
+
+test('ICT rig with --sparse never and --normals none is valid too', { skip: ictSkip }, () => {
+  const out = path.join(tempDir(), 'ict-dense.glb');
+  build(path.join(ICT, 'generic_neutral_mesh.obj'), '--targets-dir', ICT, '--sparse', 'never', '--normals', 'none',
+    '-o', out);
+  assertValid(out);
+  assert.equal(threeLoad(out).meshes[0].targetNames.length, 10);
+});
+
+test('inspect reports meshes, targets and byte categories, as text and JSON', { skip: headSkip }, () => {
+  const out = path.join(tempDir(), 'head.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '-o', out);
+  const text = morphkit('inspect', out);
+  assert.equal(text.code, 0, text.stderr);
+  assert.match(text.stdout, /target 3 'happiness': max displacement/);
+  const json = JSON.parse(morphkit('inspect', out, '--json').stdout);
+  assert.deepEqual(json.meshes[0].targets.map((t) => t.name), EKMAN);
+  assert.ok(json.bytes.targets > 0 && json.bytes.geometry > 0);
+  assert.ok(json.meshes[0].targets.every((t) => t.maxDisplacement > 0));
+});
