@@ -173,9 +173,13 @@ TEST_CASE("action units are localised and plausible", "[headgen]") {
         CHECK(s.moved * 4 < nv);
         CHECK(s.maxLength >= 0.001);
         CHECK(s.maxLength <= 0.03);
-        // Only skin moves; eyes, ears and the mouth cavity are rigid.
-        for (std::size_t i = 0; i < nv; ++i)
-            if (m.part[i] != Part::Skin) REQUIRE(pos[i] == m.positions[i]);
+        // Only skin (and the lower teeth with the jaw) moves; eyes, ears,
+        // upper teeth and the mouth cavity are rigid.
+        for (std::size_t i = 0; i < nv; ++i) {
+            if (m.part[i] == Part::Skin) continue;
+            if (m.part[i] == Part::TeethLower && au.id == ActionUnit::AU26) continue;
+            REQUIRE(pos[i] == m.positions[i]);
+        }
         CHECK(flippedFaces(m, pos) == 0);
     }
 }

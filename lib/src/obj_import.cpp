@@ -170,7 +170,7 @@ Result<std::string> readTextFile(const std::string& path) {
     return ss.str();
 }
 
-Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag) {
+Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read) {
     std::error_code ec;
     if (fs::is_directory(path, ec))
         return inputError(path, 0, "is a folder, not an OBJ file", "pass the .obj file itself");
@@ -183,6 +183,14 @@ Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag) {
     const fs::path dir = fs::path(path).parent_path();
     std::string mtlText;
     std::string textureDir = dir.string();
+    if (read == ObjRead::GeometryOnly) {
+        // A target's materials are the neutral's: tinyobjloader would only warn about each usemtl.
+        Diagnostics ignored;
+        auto obj = parseObjText(text.value(), mtlText, path, textureDir, ignored);
+        for (auto& w : ignored.warnings)
+            if (w.message.find("not found in .mtl") == std::string::npos) diag.warnings.push_back(std::move(w));
+        return obj;
+    }
     for (size_t i = 0; i < scan.mtllibs.size(); ++i) {
         const fs::path mtlPath = dir / scan.mtllibs[i];
         auto mtl = readTextFile(mtlPath.string());

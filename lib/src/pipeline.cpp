@@ -53,7 +53,7 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
     auto work = [&]() {
         for (size_t i = next++; i < targets.size(); i = next++) {
             TargetSlot& slot = slots[i];
-            auto obj = parseObjFile(targets[i].path, slot.diag);
+            auto obj = parseObjFile(targets[i].path, slot.diag, ObjRead::GeometryOnly);
             if (!obj) {
                 slot.error = obj.error();
                 continue;

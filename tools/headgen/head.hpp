@@ -18,15 +18,18 @@ namespace morphkit::headgen {
 using Vec2 = glm::dvec2;
 using Vec3 = glm::dvec3;
 
-/// Which shell a vertex belongs to. Only `Skin` vertices are deformed.
-enum class Part : std::uint8_t { Skin, Ear, EyeLeft, EyeRight, MouthInterior };
+/// Which shell a vertex belongs to. Only `Skin` vertices are deformed (and
+/// the lower teeth, which follow the jaw drop rigidly).
+enum class Part : std::uint8_t {
+    Skin, Ear, EyeLeft, EyeRight, MouthInterior, TeethUpper, TeethLower
+};
 
 /// Vertices along the mouth slit exist twice (same neutral position):
 /// one copy belongs to the upper lip, the other one to the lower lip.
 enum class LipSide : std::uint8_t { None, Upper, Lower };
 
 /// Material ids (index into HeadMesh::materials).
-enum Material : std::uint8_t { kSkin = 0, kLips = 1, kEyes = 2, kMouth = 3 };
+enum Material : std::uint8_t { kSkin = 0, kLips = 1, kEyes = 2, kMouth = 3, kTeeth = 4 };
 
 struct Corner {
     std::uint32_t p = 0;  ///< position index (also the normal index)

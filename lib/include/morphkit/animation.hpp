@@ -74,6 +74,8 @@ void clipTangents(const TimelineClip& clip, std::vector<std::vector<double>>& in
                   std::vector<std::vector<double>>& out);
 // The timeline's own evaluation: every target's weight at `seconds` (clamped outside the keys).
 std::vector<double> evaluateClip(const TimelineClip& clip, double seconds);
+// The same at many instants (tangents computed once): one row of weights per time.
+std::vector<std::vector<double>> sampleClip(const TimelineClip& clip, const std::vector<double>& times);
 // A glTF-ready clip: STEP, LINEAR or CUBICSPLINE with per-second tangents.
 Clip exportClip(const TimelineClip& clip);
 // Checks the options, then exports every clip (baked when options.bakeFps > 0).

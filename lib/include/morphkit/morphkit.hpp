@@ -13,8 +13,9 @@ namespace morphkit {
 
 // --- obj_import.cpp ----------------------------------------------------------------------------
 Result<std::string> readTextFile(const std::string& path);
-// Reads an OBJ and every mtllib it names (relative to the OBJ).
-Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag);
+enum class ObjRead { WithMaterials, GeometryOnly };  // targets need no materials
+// Reads an OBJ and (WithMaterials) every mtllib it names, relative to the OBJ.
+Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read = ObjRead::WithMaterials);
 // The same from memory: `path` is used in messages, `textureDir` resolves map_Kd. `mtlText`
 // (all material libraries) is read at the first `mtllib` line, as tinyobjloader does.
 Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,

@@ -1,0 +1,67 @@
+// Baking: any curve -> LINEAR keys, for engines whose CUBICSPLINE support is weak (glTFast, old Godot).
+// Samples at every multiple of 1/fps inside the clip plus its authored keys (peaks and corners sit
+// there), then drops each sample that the linear interpolation of its kept neighbours reproduces
+// within the tolerance (weight units) at every sampled instant it would cover.
+#include "morphkit/morphkit.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace morphkit {
+namespace {
+
+// Authored key times and the grid k / fps strictly between the first and last key, in order,
+// without instants that would share a float key time.
+std::vector<double> sampleTimes(const TimelineClip& clip, double fps) {
+    std::vector<double> times;
+    for (const auto& key : clip.keys) times.push_back(key.time);
+    const double first = clip.keys.front().time, last = clip.keys.back().time;
+    for (long k = long(std::floor(first * fps)) + 1; double(k) / fps < last; ++k)
+        if (double(k) / fps > first) times.push_back(double(k) / fps);
+    std::sort(times.begin(), times.end());
+    std::vector<double> unique;
+    for (double t : times)
+        if (unique.empty() || keyTime(t) > keyTime(unique.back())) unique.push_back(t);
+    return unique;
+}
+
+// Whether lerp(rows[a], rows[b]) matches every row strictly between a and b within `tolerance`.
+bool linearCovers(const std::vector<double>& times, const std::vector<std::vector<double>>& rows, size_t a, size_t b,
+                  double tolerance) {
+    for (size_t j = a + 1; j < b; ++j) {
+        const double s = (times[j] - times[a]) / (times[b] - times[a]);
+        for (size_t i = 0; i < rows[j].size(); ++i)
+            if (std::abs(rows[a][i] + s * (rows[b][i] - rows[a][i]) - rows[j][i]) > tolerance) return false;
+    }
+    return true;
+}
+
+// Greedy, left to right: keep a sample only when skipping it would break the tolerance.
+std::vector<size_t> keptSamples(const std::vector<double>& times, const std::vector<std::vector<double>>& rows,
+                                double tolerance) {
+    std::vector<size_t> kept{0};
+    for (size_t j = 1; j + 1 < times.size(); ++j)
+        if (!linearCovers(times, rows, kept.back(), j + 1, tolerance)) kept.push_back(j);
+    if (times.size() > 1) kept.push_back(times.size() - 1);
+    return kept;
+}
+
+}  // namespace
+
+Clip bakeClip(const TimelineClip& clip, double fps, double tolerance) {
+    if (clip.curve == Curve::Step || clip.keys.size() < 2) return exportClip(clip);
+    const std::vector<double> times = sampleTimes(clip, fps);
+    const std::vector<std::vector<double>> rows = sampleClip(clip, times);
+    Clip c;
+    c.name = clip.name;
+    c.curve = curveName(clip.curve);  // the authored curve; the sampler says LINEAR
+    c.fps = clip.fps;
+    c.interpolation = Interpolation::Linear;
+    for (size_t j : keptSamples(times, rows, tolerance)) {
+        c.times.push_back(keyTime(times[j]));
+        for (double w : rows[j]) c.values.push_back(float(w));
+    }
+    return c;
+}
+
+}  // namespace morphkit

@@ -1,0 +1,170 @@
+// `sample`: evaluates the morph-weight animations of any glTF 2.0 file frame by frame, written from
+// the specification (Animations; Appendix C) and reading only the file: no timeline or Clip code,
+// so a round trip through it checks the exporter rather than repeating it.
+#include "gltf_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace morphkit {
+namespace {
+
+// One `weights` channel, its sampler's data read out of the file.
+struct WeightTrack {
+    std::vector<float> input;   // key times, seconds
+    std::vector<float> output;  // as stored: n per key (x3 for CUBICSPLINE)
+    SamplerMode mode = SamplerMode::Linear;
+    size_t n = 0;               // weights per key = the mesh's target count
+    std::vector<std::string> names;
+};
+
+std::optional<SamplerMode> modeOf(const std::string& interpolation) {
+    if (interpolation == "STEP") return SamplerMode::Step;
+    if (interpolation == "LINEAR" || interpolation.empty()) return SamplerMode::Linear;  // the spec's default
+    if (interpolation == "CUBICSPLINE") return SamplerMode::CubicSpline;
+    return std::nullopt;
+}
+
+// mesh.extras.targetNames when it names every target (the three.js / Blender convention), else target<i>.
+std::vector<std::string> targetNames(const tinygltf::Mesh& mesh, size_t n) {
+    std::vector<std::string> names;
+    if (mesh.extras.Has("targetNames") && mesh.extras.Get("targetNames").IsArray() &&
+        mesh.extras.Get("targetNames").ArrayLen() == n)
+        for (size_t i = 0; i < n; ++i) {
+            const auto& v = mesh.extras.Get("targetNames").Get(int(i));
+            names.push_back(v.IsString() ? v.Get<std::string>() : "target" + std::to_string(i));
+        }
+    for (size_t i = names.size(); i < n; ++i) names.push_back("target" + std::to_string(i));
+    return names;
+}
+
+Error fileError(const std::string& path, const std::string& what) {
+    return Error{ErrorKind::Input, path, 0, what, "check the file with the Khronos glTF-Validator"};
+}
+
+Result<WeightTrack> readTrack(const tinygltf::Model& model, const tinygltf::Animation& anim,
+                              const tinygltf::AnimationChannel& ch, const std::string& path) {
+    const std::string where = "animation '" + anim.name + "': ";
+    if (ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size()) return fileError(path, where + "channel has no sampler");
+    if (ch.target_node < 0 || size_t(ch.target_node) >= model.nodes.size()) return fileError(path, where + "channel has no node");
+    const auto& node = model.nodes[size_t(ch.target_node)];
+    if (node.mesh < 0 || size_t(node.mesh) >= model.meshes.size() || model.meshes[size_t(node.mesh)].primitives.empty())
+        return fileError(path, where + "weights channel targets a node without a mesh");
+    const auto& mesh = model.meshes[size_t(node.mesh)];
+    const auto& sampler = anim.samplers[size_t(ch.sampler)];
+    WeightTrack track;
+    const auto mode = modeOf(sampler.interpolation);
+    if (!mode) return fileError(path, where + "unknown interpolation '" + sampler.interpolation + "'");
+    track.mode = *mode;
+    track.n = mesh.primitives[0].targets.size();  // the count the validator checks against, too
+    track.names = targetNames(mesh, track.n);
+    int components = 0;
+    auto input = readAccessor(model, sampler.input, components);
+    if (!input) return Error{input.error().kind, path, 0, where + input.error().message, input.error().advice};
+    auto output = readAccessor(model, sampler.output, components);
+    if (!output) return Error{output.error().kind, path, 0, where + output.error().message, output.error().advice};
+    track.input = std::move(input.value());
+    track.output = std::move(output.value());
+    const size_t per = track.mode == SamplerMode::CubicSpline ? 3 : 1;
+    if (track.input.empty() || track.output.size() != track.input.size() * track.n * per)
+        return fileError(path, where + "sampler output holds " + std::to_string(track.output.size()) +
+                                   " values, expected " + std::to_string(per) + " x keys x targets");
+    return track;
+}
+
+double durationOf(const tinygltf::Model& model, const tinygltf::Animation& anim) {
+    double duration = 0;
+    for (const auto& s : anim.samplers)
+        if (s.input >= 0 && size_t(s.input) < model.accessors.size() && !model.accessors[size_t(s.input)].maxValues.empty())
+            duration = std::max(duration, model.accessors[size_t(s.input)].maxValues[0]);
+    return duration;
+}
+
+double fpsOf(const tinygltf::Animation& anim, double requested) {
+    if (requested > 0) return requested;
+    if (anim.extras.Has("fps") && anim.extras.Get("fps").IsNumber() && anim.extras.Get("fps").GetNumberAsDouble() > 0)
+        return anim.extras.Get("fps").GetNumberAsDouble();
+    return 24.0;
+}
+
+Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model, const tinygltf::Animation& anim,
+                                                   const SampleOptions& options, const std::string& path) {
+    std::vector<WeightTrack> tracks;
+    std::vector<std::string> nodeNames;
+    for (const auto& ch : anim.channels) {
+        if (ch.target_path != "weights") continue;
+        auto track = readTrack(model, anim, ch, path);
+        if (!track) return track.error();
+        tracks.push_back(std::move(track.value()));
+        const auto& node = model.nodes[size_t(ch.target_node)];
+        nodeNames.push_back(node.name.empty() ? "node" + std::to_string(ch.target_node) : node.name);
+    }
+    if (tracks.empty()) return std::optional<SampledClip>{};
+    SampledClip clip;
+    clip.name = anim.name;
+    clip.fps = fpsOf(anim, options.fps);
+    clip.duration = durationOf(model, anim);
+    for (size_t c = 0; c < tracks.size(); ++c)
+        for (const auto& name : tracks[c].names) clip.columns.push_back(tracks.size() == 1 ? name : nodeNames[c] + "." + name);
+    const long last = std::lround(clip.duration * clip.fps);
+    for (long k = 0; k <= last; ++k) {
+        const double t = double(k) / clip.fps;
+        std::vector<double> row;
+        for (const auto& tr : tracks)
+            for (size_t i = 0; i < tr.n; ++i) row.push_back(evaluateSampler(tr.input, tr.output, tr.mode, tr.n, i, t));
+        clip.times.push_back(t);
+        clip.rows.push_back(std::move(row));
+    }
+    return std::optional<SampledClip>{std::move(clip)};
+}
+
+}  // namespace
+
+double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output, SamplerMode mode, size_t n,
+                       size_t i, double t) {
+    const size_t keys = input.size();
+    const bool cubic = mode == SamplerMode::CubicSpline;
+    // CUBICSPLINE stores per key: n in-tangents a, n values v, n out-tangents b.
+    auto v = [&](size_t k) { return double(output[(cubic ? 3 * k + 1 : k) * n + i]); };
+    if (keys == 0) return 0;
+    if (t <= input.front()) return v(0);
+    if (t >= input.back()) return v(keys - 1);
+    const size_t k = size_t(std::upper_bound(input.begin(), input.end(), t,
+                                             [](double x, float key) { return x < double(key); }) -
+                            input.begin()) - 1;  // t_k <= t < t_k+1
+    if (mode == SamplerMode::Step) return v(k);
+    const double td = double(input[k + 1]) - double(input[k]);
+    const double s = (t - double(input[k])) / td;
+    if (mode == SamplerMode::Linear) return v(k) * (1 - s) + v(k + 1) * s;
+    const double b = output[(3 * k + 2) * n + i];    // out-tangent of key k, per second
+    const double a = output[(3 * k + 3) * n + i];    // in-tangent of key k+1, per second
+    const double s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * v(k) + td * (s3 - 2 * s2 + s) * b + (-2 * s3 + 3 * s2) * v(k + 1) + td * (s3 - s2) * a;
+}
+
+Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag) {
+    if (options.fps < 0 || !std::isfinite(options.fps))
+        return Error{ErrorKind::Usage, "", 0, "--fps must be a positive number", ""};
+    auto model = loadModel(path, diag);
+    if (!model) return model.error();
+    SampleReport report;
+    report.file = path;
+    std::vector<std::string> names;
+    for (const auto& anim : model.value().animations) {
+        names.push_back(anim.name);
+        if (!options.clip.empty() && anim.name != options.clip) continue;
+        auto clip = sampleAnimation(model.value(), anim, options, path);
+        if (!clip) return clip.error();
+        if (clip.value()) report.clips.push_back(std::move(*clip.value()));
+        else diag.warnings.push_back({path, 0, "animation '" + anim.name + "' has no weights channel; skipped"});
+    }
+    if (!options.clip.empty() && std::find(names.begin(), names.end(), options.clip) == names.end()) {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        return Error{ErrorKind::Usage, path, 0, "no animation named '" + options.clip + "'",
+                     names.empty() ? "the file has no animations" : "animations: " + list};
+    }
+    return report;
+}
+
+}  // namespace morphkit

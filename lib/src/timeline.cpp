@@ -1,0 +1,308 @@
+// Timeline files: JSON text -> schema check (valijson, schema/timeline.schema.json compiled in)
+// -> semantic check against the rig's target names -> Timeline (keys in seconds, one weight per target).
+// Every error names the file and the JSON pointer of the offending value, and shows the value.
+#include "morphkit/morphkit.hpp"
+
+#include "timeline_schema.hpp"
+
+#include <nlohmann/json.hpp>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validation_results.hpp>
+#include <valijson/validator.hpp>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <set>
+
+namespace morphkit {
+namespace {
+
+using json = nlohmann::json;
+
+const char* const kSeeDocs = "see docs/timeline.md (the schema is schema/timeline.schema.json)";
+
+// RFC 6901: '~' -> "~0", '/' -> "~1".
+std::string pointerToken(const std::string& s) {
+    std::string out;
+    for (char c : s) out += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+    return out;
+}
+
+std::string child(const std::string& pointer, const std::string& token) { return pointer + "/" + pointerToken(token); }
+std::string child(const std::string& pointer, size_t index) { return pointer + "/" + std::to_string(index); }
+
+// The value as JSON, cut to a readable length for a one-line message.
+std::string shortDump(const json& v) {
+    std::string s = v.dump();
+    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+std::string frameText(double frame) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", frame);
+    return buf;
+}
+
+Error problem(const std::string& path, const std::string& pointer, const json& value, const std::string& what,
+              const std::string& advice = kSeeDocs) {
+    return Error{ErrorKind::Input, path, 0,
+                 (pointer.empty() ? std::string("/") : pointer) + ": " + what + " (value: " + shortDump(value) + ")",
+                 advice};
+}
+
+// 1-based line and column of a byte offset (nlohmann reports the byte after the bad token).
+std::pair<int, int> lineColumn(const std::string& text, size_t byte) {
+    int line = 1, column = 1;
+    for (size_t i = 0; i < byte && i < text.size(); ++i) {
+        if (text[i] == '\n') line++, column = 1;
+        else column++;
+    }
+    return {line, column};
+}
+
+Result<json> parseJson(const std::string& text, const std::string& path) {
+    try {
+        return json::parse(text);
+    } catch (const json::parse_error& e) {
+        const auto [line, column] = lineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
+        std::string what = e.what();
+        if (const size_t at = what.find(": syntax error"); at != std::string::npos) what = what.substr(at + 2);
+        return Error{ErrorKind::Input, path, line, "column " + std::to_string(column) + ": not valid JSON: " + what,
+                     "fix the JSON syntax; " + std::string(kSeeDocs)};
+    }
+}
+
+// The embedded schema, parsed once (a function-local static: thread-safe initialisation).
+const valijson::Schema& compiledSchema() {
+    static const std::unique_ptr<valijson::Schema> schema = [] {
+        auto s = std::make_unique<valijson::Schema>();  // not copyable nor movable
+        const json doc = json::parse(kTimelineSchema);
+        valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+        valijson::adapters::NlohmannJsonAdapter adapter(doc);
+        parser.populateSchema(adapter, *s);
+        return s;
+    }();
+    return *schema;
+}
+
+// valijson's context is {"<root>", "[clips]", "[0]", ...}: strip the brackets, join as a pointer.
+std::string pointerOf(const std::vector<std::string>& context) {
+    std::string pointer;
+    for (size_t i = 1; i < context.size(); ++i) {
+        const std::string& c = context[i];
+        pointer = child(pointer, c.size() >= 2 && c.front() == '[' && c.back() == ']' ? c.substr(1, c.size() - 2) : c);
+    }
+    return pointer;
+}
+
+const json& valueAt(const json& doc, const std::string& pointer) {
+    static const json missing;
+    try {
+        return doc.at(json::json_pointer(pointer));
+    } catch (const json::exception&) {
+        return missing;
+    }
+}
+
+Result<Unit> validateAgainstSchema(const json& doc, const std::string& path) {
+    valijson::Validator validator;
+    valijson::ValidationResults results;
+    valijson::adapters::NlohmannJsonAdapter adapter(doc);
+    if (validator.validate(compiledSchema(), adapter, &results)) return Unit{};
+    // valijson lists the innermost failure first; the rest are its enclosing "failed to validate" echoes.
+    valijson::ValidationResults::Error first;
+    results.popError(first);
+    const std::string pointer = pointerOf(first.context);
+    std::string what = first.description;
+    if (!what.empty() && what.back() == '.') what.pop_back();
+    std::string advice = kSeeDocs;
+    if (pointer.size() >= 14 && pointer.compare(pointer.size() - 14, 14, "/interpolation") == 0)
+        advice = "interpolation is one of step, linear, hermite, catmull-rom, cubic";
+    return problem(path, pointer, valueAt(doc, pointer), "does not match the timeline schema: " + what, advice);
+}
+
+// --- semantic resolution -------------------------------------------------------------------------
+
+struct Resolver {
+    const std::string& path;
+    const std::vector<std::string>& names;
+    std::map<std::string, size_t> index;  // target name -> position
+
+    std::string targetList() const {
+        std::string out;
+        for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+        return names.empty() ? "the build has no targets" : "targets: " + out;
+    }
+
+    Result<size_t> target(const std::string& name, const std::string& pointer, const json& value) const {
+        const auto it = index.find(name);
+        if (it == index.end()) return problem(path, pointer, value, "unknown target '" + name + "'", targetList());
+        return it->second;
+    }
+
+    // A pose object {name: weight} or a target name (that target at 1); absent = all zeros.
+    Result<std::vector<double>> pose(const json* v, const std::string& pointer) const {
+        std::vector<double> w(names.size(), 0.0);
+        if (!v) return w;
+        if (v->is_string()) {
+            auto t = target(v->get<std::string>(), pointer, *v);
+            if (!t) return t.error();
+            w[t.value()] = 1.0;
+            return w;
+        }
+        for (const auto& [name, weight] : v->items()) {
+            auto t = target(name, child(pointer, name), weight);
+            if (!t) return t.error();
+            w[t.value()] = weight.get<double>();
+        }
+        return w;
+    }
+};
+
+const json* member(const json& obj, const char* name) {
+    const auto it = obj.find(name);
+    return it == obj.end() ? nullptr : &*it;
+}
+
+// The first key not after its predecessor, 0 when every key is. Compared as the float seconds
+// glTF stores, not just as written, so two keys can never collapse into one.
+size_t firstNotIncreasing(const TimelineClip& clip) {
+    for (size_t k = 1; k < clip.keys.size(); ++k)
+        if (!(keyTime(clip.keys[k].time) > keyTime(clip.keys[k - 1].time))) return k;
+    return 0;
+}
+
+Result<TimelineKey> keyOf(const Resolver& r, const json& key, const std::string& pointer, Curve curve, double fps) {
+    TimelineKey out;
+    if (const json* f = member(key, "frame")) out.frame = f->get<double>(), out.time = out.frame / fps;
+    else out.time = key["time"].get<double>(), out.frame = out.time * fps;
+    auto w = r.pose(member(key, "weights"), child(pointer, "weights"));
+    if (!w) return w.error();
+    out.weights = std::move(w.value());
+    for (const char* name : {"slope", "in", "out"})
+        if (curve != Curve::Cubic && member(key, name))
+            return problem(r.path, child(pointer, name), key[name],
+                           "tangents apply to \"interpolation\": \"cubic\" only",
+                           "remove them, or make the clip cubic");
+    if (curve != Curve::Cubic) return out;
+    auto slope = r.pose(member(key, "slope"), child(pointer, "slope"));
+    if (!slope) return slope.error();
+    out.inSlope = out.outSlope = slope.value();
+    // "in" / "out" override "slope" only for the targets they name.
+    for (auto [name, dest] : {std::pair{"in", &out.inSlope}, std::pair{"out", &out.outSlope}}) {
+        const json* side = member(key, name);
+        if (!side) continue;
+        auto given = r.pose(side, child(pointer, name));
+        if (!given) return given.error();
+        for (const auto& [target, value] : side->items()) (*dest)[r.index.at(target)] = value.get<double>();
+    }
+    return out;
+}
+
+Result<TimelineClip> keysClip(const Resolver& r, const json& clipJson, const std::string& pointer, TimelineClip clip) {
+    for (const char* name : {"from", "start"})
+        if (member(clipJson, name))
+            return problem(r.path, child(pointer, name), clipJson[name], "\"" + std::string(name) +
+                           "\" applies to \"sequence\" clips only", "give the first key the starting pose instead");
+    const json& keys = clipJson["keys"];
+    const std::string keysPointer = child(pointer, "keys");
+    for (size_t k = 0; k < keys.size(); ++k) {
+        auto key = keyOf(r, keys[k], child(keysPointer, k), clip.curve, clip.fps);
+        if (!key) return key.error();
+        clip.keys.push_back(std::move(key.value()));
+    }
+    if (const size_t k = firstNotIncreasing(clip)) {
+        const char* field = keys[k].contains("time") ? "time" : "frame";
+        return problem(r.path, child(child(keysPointer, k), field), keys[k][field],
+                       "keys must be strictly increasing in time: this key is not after the previous one (frame " +
+                           frameText(clip.keys[k - 1].frame) + ")",
+                       "list keys in time order, each later than the one before");
+    }
+    return clip;
+}
+
+TimelineKey poseKey(double frame, double fps, const std::vector<double>& weights, Curve curve) {
+    TimelineKey key{frame / fps, frame, weights, {}, {}};
+    if (curve == Curve::Cubic) key.inSlope = key.outSlope = std::vector<double>(weights.size(), 0.0);
+    return key;
+}
+
+// from (or neutral) at `start`; each step: blend to `to` over `frames`, then hold it `hold` frames.
+Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const std::string& pointer, TimelineClip clip) {
+    auto from = r.pose(member(clipJson, "from"), child(pointer, "from"));
+    if (!from) return from.error();
+    double frame = clipJson.value("start", 0.0);
+    clip.keys.push_back(poseKey(frame, clip.fps, from.value(), clip.curve));
+    const json& steps = clipJson["sequence"];
+    for (size_t s = 0; s < steps.size(); ++s) {
+        const std::string stepPointer = child(child(pointer, "sequence"), s);
+        auto to = r.pose(&steps[s]["to"], child(stepPointer, "to"));
+        if (!to) return to.error();
+        frame += steps[s]["frames"].get<double>();
+        clip.keys.push_back(poseKey(frame, clip.fps, to.value(), clip.curve));
+        const double hold = steps[s].value("hold", 0.0);
+        if (hold > 0) {
+            frame += hold;
+            clip.keys.push_back(poseKey(frame, clip.fps, to.value(), clip.curve));
+        }
+    }
+    // Frames and holds are > 0 by the schema; only float rounding of huge frame numbers can collide.
+    if (firstNotIncreasing(clip))
+        return problem(r.path, child(pointer, "sequence"), clipJson["sequence"],
+                       "sequence frames are too large to tell its keys apart as float seconds", kSeeDocs);
+    return clip;
+}
+
+Result<Timeline> resolve(const json& doc, const std::string& path, const std::vector<std::string>& targetNames) {
+    Resolver r{path, targetNames, {}};
+    for (size_t i = 0; i < targetNames.size(); ++i) r.index[targetNames[i]] = i;
+    Timeline timeline;
+    timeline.fps = doc.value("fps", Timeline{}.fps);
+    std::set<std::string> seen;
+    const json& clips = doc["clips"];
+    for (size_t c = 0; c < clips.size(); ++c) {
+        const std::string pointer = child("/clips", c);
+        const json& cj = clips[c];
+        TimelineClip clip;
+        clip.name = cj["name"].get<std::string>();
+        clip.curve = *curveFromName(cj["interpolation"].get<std::string>());  // the schema's enum
+        clip.fps = timeline.fps;
+        if (!seen.insert(clip.name).second)
+            return problem(path, child(pointer, "name"), cj["name"], "duplicate clip name",
+                           "each clip becomes a glTF animation and needs its own name");
+        auto made = cj.contains("keys") ? keysClip(r, cj, pointer, std::move(clip))
+                                        : sequenceClip(r, cj, pointer, std::move(clip));
+        if (!made) return made.error();
+        timeline.clips.push_back(std::move(made.value()));
+    }
+    return timeline;
+}
+
+}  // namespace
+
+const char* timelineSchemaText() { return kTimelineSchema; }
+
+Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path) {
+    auto doc = parseJson(text, path);
+    if (!doc) return doc.error();
+    return validateAgainstSchema(doc.value(), path);
+}
+
+Result<Timeline> parseTimeline(const std::string& text, const std::string& path,
+                               const std::vector<std::string>& targetNames) {
+    auto doc = parseJson(text, path);
+    if (!doc) return doc.error();
+    if (auto ok = validateAgainstSchema(doc.value(), path); !ok) return ok.error();
+    return resolve(doc.value(), path, targetNames);
+}
+
+Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames) {
+    auto text = readTextFile(path);
+    if (!text) return text.error();
+    return parseTimeline(text.value(), path, targetNames);
+}
+
+}  // namespace morphkit
