@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The main job on the bundled sample: sets up, builds, turns samples/head (a generated head with
+# Ekman's six expressions) into build/demo/head.glb, validates it and says how to look at it.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$root/tools/setup.sh"
+"$root/tools/build.sh" >/dev/null
+cd "$root"
+mkdir -p build/demo
+timeline=samples/timelines/demo.json
+anim=()
+[ -f "$timeline" ] && anim=(--timeline "$timeline")
+./build/morphkit build samples/head/neutral.obj --targets-dir samples/head "${anim[@]}" -o build/demo/head.glb
+node tools/js/validate.mjs build/demo/head.glb
+./build/morphkit inspect build/demo/head.glb
+cat <<TXT
+
+The file: $root/build/demo/head.glb
+Look at it: ./build/morphkit view build/demo/head.glb   (or drop it into tools/viewer/index.html,
+three.js editor, Babylon.js sandbox or Blender's glTF importer)
+TXT
