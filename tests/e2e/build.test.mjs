@@ -85,3 +85,15 @@ test('inspect reports meshes, targets and byte categories, as text and JSON', { 
   assert.ok(json.bytes.targets > 0 && json.bytes.geometry > 0);
   assert.ok(json.meshes[0].targets.every((t) => t.maxDisplacement > 0));
 });
+
+test('scale: 52 triangle-only targets over the ICT topology build, validate and load in order', { skip: ictSkip }, async () => {
+  const { makeRig } = await import('../../tools/bench/make_rig.mjs');
+  const dir = tempDir('morphkit-rig-');
+  const rig = makeRig(dir, { count: 52, triangles: true, ict: ICT });
+  const out = path.join(dir, 'rig.glb');
+  const r = build(rig.neutral, '--targets-dir', dir, '--scale', '0.01', '-o', out);
+  assert.match(r.stdout, /52 targets/);
+  assert.equal(r.stderr, '', 'a clean rig gives no warnings');
+  assertValid(out);
+  assert.deepEqual(threeLoad(out).meshes[0].targetNames, rig.names);
+});
