@@ -15,9 +15,12 @@ add_library(morphkit::morphkit ALIAS morphkit)
 target_include_directories(morphkit
   PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include
   PRIVATE src /usr/include/stb)
+# Compression (docs/compression.md): meshoptimizer 0.18 from Debian (CMake config, no pkg-config).
+find_package(meshoptimizer CONFIG REQUIRED)
 target_link_libraries(morphkit
   PUBLIC glm::glm
-  PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json Threads::Threads
+          meshoptimizer::meshoptimizer)
 morphkit_warnings(morphkit)
 
 # The timeline JSON Schema is compiled in from schema/timeline.schema.json (one source of truth);

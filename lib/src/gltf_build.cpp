@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -37,51 +38,113 @@ struct BufferWriter {
     }
 };
 
-std::pair<std::vector<double>, std::vector<double>> bounds(const std::vector<glm::vec3>& v) {
-    std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
-    for (const auto& p : v)
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], double(p[k]));
-            hi[k] = std::max(hi[k], double(p[k]));
-        }
-    return {lo, hi};
+// One vertex attribute, encoded: `count` elements of `packed` meaningful bytes, laid out `stride`
+// bytes apart in `dense` (stride > packed when vertex elements are padded to 4-byte alignment).
+struct Stream {
+    std::vector<uint8_t> dense;
+    size_t count = 0;
+    size_t stride = 0;
+    size_t packed = 0;
+    int componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    int type = TINYGLTF_TYPE_VEC3;
+    bool normalized = false;
+};
+
+template <class T, size_t N>
+Stream makeStream(const std::vector<std::array<T, N>>& v, int components, int componentType, int type,
+                  bool normalized) {
+    Stream s;
+    s.count = v.size();
+    s.stride = sizeof(T) * N;
+    s.packed = sizeof(T) * size_t(components);
+    s.componentType = componentType;
+    s.type = type;
+    s.normalized = normalized;
+    s.dense.resize(v.size() * s.stride);
+    if (!v.empty()) std::memcpy(s.dense.data(), v.data(), s.dense.size());
+    return s;
 }
 
-int addVec3(BufferWriter& w, const std::vector<glm::vec3>& v, bool withBounds) {
+// Float VEC3; -0 becomes +0, so that "zero" means all-zero bytes and sparse choices are stable.
+Stream floatVec3(const std::vector<glm::vec3>& v) {
+    std::vector<std::array<float, 3>> a(v.size());
+    for (size_t i = 0; i < v.size(); ++i) a[i] = {v[i].x + 0.0f, v[i].y + 0.0f, v[i].z + 0.0f};
+    return makeStream(a, 3, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, false);
+}
+
+double rawComponent(const uint8_t* p, int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return v; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return v; }
+        case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t v; std::memcpy(&v, p, 1); return v; }
+        default: return p[0];
+    }
+}
+
+const uint8_t* element(const Stream& s, size_t i) { return s.dense.data() + i * s.stride; }
+
+bool isZero(const Stream& s, size_t i) {
+    const uint8_t* e = element(s, i);
+    return std::all_of(e, e + s.packed, [](uint8_t b) { return b == 0; });
+}
+
+// Bounds over the given elements, in the stored (raw, for integers: quantized) units.
+void addBounds(tinygltf::Accessor& acc, const Stream& s, const std::vector<uint32_t>* only) {
+    const int comps = tinygltf::GetNumComponentsInType(uint32_t(s.type));
+    const size_t csize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(s.componentType)));
+    acc.minValues.assign(size_t(comps), std::numeric_limits<double>::infinity());
+    acc.maxValues.assign(size_t(comps), -std::numeric_limits<double>::infinity());
+    const size_t n = only ? only->size() : s.count;
+    for (size_t j = 0; j < n; ++j) {
+        const uint8_t* e = element(s, only ? (*only)[j] : j);
+        for (size_t k = 0; k < size_t(comps); ++k) {
+            const double v = rawComponent(e + k * csize, s.componentType);
+            acc.minValues[k] = std::min(acc.minValues[k], v);
+            acc.maxValues[k] = std::max(acc.maxValues[k], v);
+        }
+    }
+}
+
+tinygltf::Accessor accessorOf(const Stream& s) {
     tinygltf::Accessor acc;
-    acc.bufferView = w.addView(v.data(), v.size() * sizeof(glm::vec3), kArrayBuffer);
-    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    acc.type = TINYGLTF_TYPE_VEC3;
-    acc.count = v.size();
-    if (withBounds) std::tie(acc.minValues, acc.maxValues) = bounds(v);
+    acc.componentType = s.componentType;
+    acc.type = s.type;
+    acc.normalized = s.normalized;
+    acc.count = s.count;
+    return acc;
+}
+
+int addAttribute(BufferWriter& w, const Stream& s, bool withBounds) {
+    tinygltf::Accessor acc = accessorOf(s);
+    acc.bufferView = w.addView(s.dense.data(), s.dense.size(), kArrayBuffer);
+    if (s.stride != s.packed) w.model.bufferViews.back().byteStride = s.stride;
+    if (withBounds) addBounds(acc, s, nullptr);
     return w.addAccessor(std::move(acc));
 }
 
 // A target attribute: dense, or sparse (no bufferView: the base is zeros) when that is smaller.
 // An all-zero target stays dense: some engines crash on accessors without a bufferView.
-int addDelta(BufferWriter& w, const std::vector<glm::vec3>& d, bool withBounds, SparseMode mode) {
+int addDelta(BufferWriter& w, const Stream& d, bool withBounds, SparseMode mode) {
     std::vector<uint32_t> nonzero;
-    for (size_t i = 0; i < d.size(); ++i)
-        if (d[i] != glm::vec3(0.0f)) nonzero.push_back(uint32_t(i));
-    const bool wideIndices = d.size() > 65535;
+    for (size_t i = 0; i < d.count; ++i)
+        if (!isZero(d, i)) nonzero.push_back(uint32_t(i));
+    const bool wideIndices = d.count > 65535;
     const size_t indexBytes = wideIndices ? 4 : 2;
-    const size_t denseBytes = d.size() * 12;
-    const size_t sparseBytes = ((nonzero.size() * indexBytes + 3) & ~size_t(3)) + nonzero.size() * 12;
+    const size_t denseBytes = d.count * d.stride;
+    const size_t sparseBytes = ((nonzero.size() * indexBytes + 3) & ~size_t(3)) + nonzero.size() * d.packed;
     const bool sparse = !nonzero.empty() &&
                         (mode == SparseMode::Always || (mode == SparseMode::Auto && sparseBytes < denseBytes));
-    if (!sparse) return addVec3(w, d, withBounds);
+    if (!sparse) return addAttribute(w, d, withBounds);
 
-    tinygltf::Accessor acc;
-    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    acc.type = TINYGLTF_TYPE_VEC3;
-    acc.count = d.size();
+    tinygltf::Accessor acc = accessorOf(d);
     acc.sparse.isSparse = true;
     acc.sparse.count = int(nonzero.size());
     acc.sparse.indices.byteOffset = 0;  // tinygltf leaves these uninitialised
     acc.sparse.values.byteOffset = 0;
-    std::vector<glm::vec3> values;
-    values.reserve(nonzero.size());
-    for (uint32_t i : nonzero) values.push_back(d[i]);
+    std::vector<uint8_t> values;  // packed: sparse values views have no byteStride
+    values.reserve(nonzero.size() * d.packed);
+    for (uint32_t i : nonzero) values.insert(values.end(), element(d, i), element(d, i) + d.packed);
     if (wideIndices) {
         acc.sparse.indices.bufferView = w.addView(nonzero.data(), nonzero.size() * 4, 0);
         acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
@@ -90,18 +153,58 @@ int addDelta(BufferWriter& w, const std::vector<glm::vec3>& d, bool withBounds, 
         acc.sparse.indices.bufferView = w.addView(narrow.data(), narrow.size() * 2, 0);
         acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
     }
-    acc.sparse.values.bufferView = w.addView(values.data(), values.size() * 12, 0);
+    acc.sparse.values.bufferView = w.addView(values.data(), values.size(), 0);
     if (withBounds) {
         // Bounds describe the array after substitution: the untouched zeros count too.
-        std::tie(acc.minValues, acc.maxValues) = bounds(values);
-        if (values.size() < d.size())
-            for (int k = 0; k < 3; ++k) {
-                acc.minValues[size_t(k)] = std::min(acc.minValues[size_t(k)], 0.0);
-                acc.maxValues[size_t(k)] = std::max(acc.maxValues[size_t(k)], 0.0);
+        addBounds(acc, d, &nonzero);
+        if (nonzero.size() < d.count)
+            for (size_t k = 0; k < acc.minValues.size(); ++k) {
+                acc.minValues[k] = std::min(acc.minValues[k], 0.0);
+                acc.maxValues[k] = std::max(acc.maxValues[k], 0.0);
             }
     }
     return w.addAccessor(std::move(acc));
 }
+
+// The encodings of one primitive's streams, float or quantized (KHR_mesh_quantization).
+struct Encoder {
+    bool quantize = false;
+    PositionGrid grid;
+
+    Stream positions(const std::vector<glm::vec3>& p) const {
+        if (!quantize) return floatVec3(p);
+        return makeStream(quantizePositions(p, grid), 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, true);
+    }
+    Stream positionDeltas(const std::vector<glm::vec3>& d) const {
+        if (!quantize) return floatVec3(d);
+        return makeStream(quantizeDeltas(d, grid), 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, true);
+    }
+    Stream normals(const std::vector<glm::vec3>& n) const {
+        if (!quantize) return floatVec3(n);
+        return makeStream(quantizeNormals(n), 3, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC3, true);
+    }
+    // Normal deltas reach [-2, 2]; snorm8 holds [-1, 1], so larger ones stay float rather than clip.
+    Stream normalDeltas(const std::vector<glm::vec3>& d) const {
+        const bool fits = std::all_of(d.begin(), d.end(), [](const glm::vec3& v) {
+            return std::fabs(v.x) <= 1.0f && std::fabs(v.y) <= 1.0f && std::fabs(v.z) <= 1.0f;
+        });
+        return quantize && fits ? normals(d) : floatVec3(d);
+    }
+    // unorm16 when every coordinate is in [0, 1] (the common case); otherwise float.
+    Stream texcoords(const std::vector<glm::vec2>& t) const {
+        const bool unit = std::all_of(t.begin(), t.end(), [](const glm::vec2& v) {
+            return v.x >= 0.0f && v.x <= 1.0f && v.y >= 0.0f && v.y <= 1.0f;
+        });
+        if (quantize && unit) {
+            std::vector<std::array<uint16_t, 2>> q(t.size());
+            for (size_t i = 0; i < t.size(); ++i) q[i] = {quantizeUnorm16(t[i].x), quantizeUnorm16(t[i].y)};
+            return makeStream(q, 2, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC2, true);
+        }
+        std::vector<std::array<float, 2>> f(t.size());
+        for (size_t i = 0; i < t.size(); ++i) f[i] = {t[i].x, t[i].y};
+        return makeStream(f, 2, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, false);
+    }
+};
 
 int addIndices(BufferWriter& w, const std::vector<uint32_t>& idx, size_t vertexCount) {
     tinygltf::Accessor acc;
@@ -161,26 +264,20 @@ int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool
     return int(model.materials.size() - 1);
 }
 
-void addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& asset, size_t p, const BuildOptions& options) {
+void addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& asset, size_t p, const Encoder& enc,
+                  SparseMode sparse) {
     const Primitive& src = asset.mesh.primitives[p];
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
     prim.indices = addIndices(w, src.indices, src.positions.size());
-    prim.attributes["POSITION"] = addVec3(w, src.positions, true);
-    if (!src.normals.empty()) prim.attributes["NORMAL"] = addVec3(w, src.normals, false);
-    if (!src.texcoords.empty()) {
-        tinygltf::Accessor acc;
-        acc.bufferView = w.addView(src.texcoords.data(), src.texcoords.size() * 8, kArrayBuffer);
-        acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-        acc.type = TINYGLTF_TYPE_VEC2;
-        acc.count = src.texcoords.size();
-        prim.attributes["TEXCOORD_0"] = w.addAccessor(std::move(acc));
-    }
+    prim.attributes["POSITION"] = addAttribute(w, enc.positions(src.positions), true);
+    if (!src.normals.empty()) prim.attributes["NORMAL"] = addAttribute(w, enc.normals(src.normals), false);
+    if (!src.texcoords.empty()) prim.attributes["TEXCOORD_0"] = addAttribute(w, enc.texcoords(src.texcoords), false);
     prim.material = addMaterial(model, w, asset.mesh.materials[size_t(src.material)], !src.texcoords.empty());
     for (const Target& t : asset.targets) {
         std::map<std::string, int> attrs;
-        attrs["POSITION"] = addDelta(w, t.positionDeltas[p], true, options.sparse);
-        if (!src.normals.empty()) attrs["NORMAL"] = addDelta(w, t.normalDeltas[p], false, options.sparse);
+        attrs["POSITION"] = addDelta(w, enc.positionDeltas(t.positionDeltas[p]), true, sparse);
+        if (!src.normals.empty()) attrs["NORMAL"] = addDelta(w, enc.normalDeltas(t.normalDeltas[p]), false, sparse);
         prim.targets.push_back(std::move(attrs));
     }
     model.meshes[0].primitives.push_back(std::move(prim));
@@ -246,7 +343,15 @@ Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, 
 
 }  // namespace
 
-Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options) {
+Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& options) {
+    // meshopt compresses best, and renders fastest, in vertex cache and fetch order: reorder a copy
+    // (base and targets together) before anything is written.
+    Asset reordered;
+    if (options.compress == Compression::Meshopt) {
+        reordered = input;
+        reorderForCompression(reordered);
+    }
+    const Asset& asset = options.compress == Compression::Meshopt ? reordered : input;
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = options.generator.empty() ? std::string("morphkit ") + kVersion : options.generator;
@@ -264,13 +369,24 @@ Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& op
         mesh.extras = tinygltf::Value(extras);
     }
     model.meshes.push_back(std::move(mesh));
-    for (size_t p = 0; p < asset.mesh.primitives.size(); ++p) addPrimitive(model, w, asset, p, options);
+    Encoder enc;
+    enc.quantize = options.quantize;
+    if (enc.quantize) enc.grid = positionGrid(asset);
+    // meshopt compresses whole bufferViews and sparse ones gain little: its targets are dense.
+    const SparseMode sparse = options.compress == Compression::Meshopt ? SparseMode::Never : options.sparse;
+    for (size_t p = 0; p < asset.mesh.primitives.size(); ++p) addPrimitive(model, w, asset, p, enc, sparse);
     for (const Clip& clip : asset.clips)
         if (auto ok = addClip(model, w, clip, asset.targets.size()); !ok) return ok.error();
 
     tinygltf::Node node;
     node.name = asset.mesh.name;
     node.mesh = 0;
+    if (enc.quantize) {  // the dequantisation of positions and position deltas (KHR_mesh_quantization)
+        node.translation = {enc.grid.offset.x, enc.grid.offset.y, enc.grid.offset.z};
+        node.scale = {enc.grid.scale, enc.grid.scale, enc.grid.scale};
+        model.extensionsUsed.push_back("KHR_mesh_quantization");
+        model.extensionsRequired.push_back("KHR_mesh_quantization");
+    }
     model.nodes.push_back(node);
     tinygltf::Scene scene;
     scene.nodes.push_back(0);

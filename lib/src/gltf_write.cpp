@@ -59,6 +59,10 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
     if (!model) return model.error();
     auto glb = serializeGlb(model.value());
     if (!glb) return glb.error();
+    if (options.compress == Compression::Meshopt) {  // a pass over the finished GLB (meshopt_encode.cpp)
+        glb = meshoptCompressGlb(glb.value());
+        if (!glb) return glb.error();
+    }
     if (ext == ".glb") return std::vector<EncodedFile>{{outputPath, std::move(glb.value())}};
 
     GlbChunks chunks = splitGlb(glb.value());

@@ -1,7 +1,10 @@
 // `inspect`: what a glTF file holds, for any valid glTF 2.0 file.
 #include "gltf_model.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <set>
 
@@ -25,6 +28,14 @@ struct Categories {
     }
 };
 
+// The bytes a view occupies in the file: a meshopt-compressed view's are its compressed ones.
+size_t storedBytes(const tinygltf::BufferView& view) {
+    auto ext = view.extensions.find("EXT_meshopt_compression");
+    if (ext != view.extensions.end() && ext->second.Has("byteLength") && ext->second.Get("byteLength").IsNumber())
+        return size_t(ext->second.Get("byteLength").GetNumberAsInt());
+    return view.byteLength;
+}
+
 std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
     Categories cat{std::vector<std::string>(model.bufferViews.size())};
     for (const auto& mesh : model.meshes)
@@ -42,7 +53,7 @@ std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
     for (const auto& image : model.images) cat.markView(image.bufferView, "images");
     std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
     for (size_t v = 0; v < model.bufferViews.size(); ++v)
-        bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] += model.bufferViews[v].byteLength;
+        bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] += storedBytes(model.bufferViews[v]);
     for (const auto& image : model.images)  // images stored outside the buffers
         if (image.bufferView < 0 && !image.uri.empty() && image.uri.rfind("data:", 0) != 0) bytes["images"] += 0;
     return bytes;
@@ -126,12 +137,80 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
     return out;
 }
 
+bool usesMeshopt(const std::vector<uint8_t>& b) {
+    if (b.size() < 20 || std::memcmp(b.data(), "glTF", 4) != 0) return false;
+    uint32_t len;
+    std::memcpy(&len, b.data() + 12, 4);
+    if (20 + size_t(len) > b.size()) return false;
+    const std::string json(reinterpret_cast<const char*>(b.data() + 20), len);
+    return json.find("\"EXT_meshopt_compression\"") != std::string::npos;
+}
+
+// Per bufferView of a GLB, the bytes it takes in the file (compressed ones for meshopt views).
+std::vector<size_t> storedViewBytes(const std::vector<uint8_t>& b) {
+    uint32_t len;
+    std::memcpy(&len, b.data() + 12, 4);
+    const auto doc = nlohmann::json::parse(b.begin() + 20, b.begin() + 20 + long(len), nullptr, false);
+    std::vector<size_t> out;
+    if (doc.is_discarded() || !doc.contains("bufferViews")) return out;
+    for (const auto& v : doc["bufferViews"]) {
+        const auto* ext = v.contains("extensions") && v["extensions"].contains("EXT_meshopt_compression")
+                              ? &v["extensions"]["EXT_meshopt_compression"] : &v;
+        out.push_back(ext->value("byteLength", size_t(0)));
+    }
+    return out;
+}
+
+Result<tinygltf::Model> modelFromGlb(const std::vector<uint8_t>& b, const std::string& path) {
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
+                             int, void*) { return true; }, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    if (!loader.LoadBinaryFromMemory(&model, &err, &warn, b.data(), unsigned(b.size()), ""))
+        return Error{ErrorKind::Input, path, 0, "not a readable glTF 2.0 file: " + err,
+                     "check the file with the Khronos glTF-Validator"};
+    return model;
+}
+
 }  // namespace
 
+Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb) {
+    // tinygltf cannot read a meshopt file's data-less fallback buffer, but the categories only need
+    // the JSON: read the decoded copy and take the compressed sizes from the original views.
+    if (!usesMeshopt(glb)) {
+        auto model = modelFromGlb(glb, "");
+        if (!model) return model.error();
+        return bytesByCategory(model.value());
+    }
+    auto plain = meshoptDecompressGlb(glb);
+    if (!plain) return plain.error();
+    auto model = modelFromGlb(plain.value(), "");
+    if (!model) return model.error();
+    const auto original = storedViewBytes(glb);
+    for (size_t v = 0; v < model.value().bufferViews.size() && v < original.size(); ++v)
+        model.value().bufferViews[v].byteLength = original[v];
+    return bytesByCategory(model.value());
+}
+
 Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
-    auto model = loadModel(path, diag);
+    auto bytes = readBinaryFile(path);
+    if (!bytes) return bytes.error();
+    std::map<std::string, size_t> categories;
+    Result<tinygltf::Model> model = Error{};
+    if (usesMeshopt(bytes.value())) {  // decode it, so targets and bounds can be read
+        auto sizes = bytesByCategoryOfGlb(bytes.value());
+        if (!sizes) return sizes.error();
+        categories = sizes.value();
+        auto plain = meshoptDecompressGlb(bytes.value());
+        if (!plain) return Error{ErrorKind::Input, path, 0, plain.error().message, "check the file with the Khronos glTF-Validator"};
+        model = modelFromGlb(plain.value(), path);
+    } else {
+        model = loadModel(path, diag);
+    }
     if (!model) return model.error();
     const tinygltf::Model& m = model.value();
+    if (categories.empty()) categories = bytesByCategory(m);
     InspectReport report;
     report.file = path;
     report.generator = m.asset.generator;
@@ -140,7 +219,7 @@ Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
     report.fileBytes = size_t(std::filesystem::file_size(path, ec));
     for (const auto& mesh : m.meshes) report.meshes.push_back(inspectMesh(m, mesh));
     for (const auto& anim : m.animations) report.animations.push_back(inspectAnimation(m, anim));
-    report.bytesByCategory = bytesByCategory(m);
+    report.bytesByCategory = categories;
     return report;
 }
 

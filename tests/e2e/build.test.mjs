@@ -41,12 +41,17 @@ test('.gltf output writes JSON plus .bin, valid and loadable', { skip: headSkip 
   assert.deepEqual(threeLoad(out).meshes[0].targetNames, ['smile']);
 });
 
-test('same inputs give byte-identical output', { skip: headSkip }, () => {
-  const dir = tempDir();
+test('same inputs give byte-identical output; the mesh is named after the output or --name', { skip: headSkip }, () => {
+  // The default mesh name is the output's stem, so both runs write head.glb (in two folders).
+  const [a, b] = [tempDir(), tempDir()].map((d) => path.join(d, 'head.glb'));
   const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD];
-  build(...args, '-o', path.join(dir, 'a.glb'));
-  build(...args, '-o', path.join(dir, 'b.glb'));
-  assert.ok(readFileSync(path.join(dir, 'a.glb')).equals(readFileSync(path.join(dir, 'b.glb'))));
+  build(...args, '-o', a);
+  build(...args, '-o', b);
+  assert.ok(readFileSync(a).equals(readFileSync(b)));
+  const c = path.join(tempDir(), 'other.glb');
+  build(...args, '--name', 'head', '-o', c);
+  assert.ok(readFileSync(a).equals(readFileSync(c)));
+  assert.equal(threeLoad(a).meshes[0].name, 'head');
 });
 
 test('ICT rig: ten expressions in the order given, valid, loadable, exact deltas', { skip: ictSkip }, () => {
@@ -96,4 +101,14 @@ test('scale: 52 triangle-only targets over the ICT topology build, validate and 
   assert.equal(r.stderr, '', 'a clean rig gives no warnings');
   assertValid(out);
   assert.deepEqual(threeLoad(out).meshes[0].targetNames, rig.names);
+});
+
+test('the demo: six targets, a Hermite clip per expression and the tour; valid, loads in three.js', { skip: headSkip }, () => {
+  const out = path.join(tempDir(), 'head.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline',
+    path.join(HEAD, '..', 'timelines', 'demo.json'), '-o', out);
+  assertValid(out);
+  const three = threeLoad(out);
+  assert.deepEqual(three.meshes[0].targetNames, EKMAN);
+  assert.deepEqual(three.animations.map((a) => a.name), [...EKMAN, 'tour']);
 });

@@ -1,4 +1,13 @@
-add_executable(morphkit_cli main.cpp cmd_build.cpp cmd_inspect.cpp report.cpp)
+# The morphkit CLI: one file per command over the library; messages and exit codes live here.
+add_executable(morphkit_cli
+  main.cpp
+  report.cpp
+  cmd_build.cpp
+  compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)
+  cmd_inspect.cpp
+  cmd_sample.cpp        # the spec evaluator of weight animations (docs/timeline.md)
+  cmd_view.cpp)         # runs tools/viewer/serve.mjs from the source tree (env MORPHKIT_VIEWER overrides)
 set_target_properties(morphkit_cli PROPERTIES OUTPUT_NAME morphkit RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(morphkit_cli PRIVATE MORPHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(morphkit_cli PRIVATE morphkit::morphkit CLI11::CLI11 nlohmann_json::nlohmann_json)
 morphkit_warnings(morphkit_cli)

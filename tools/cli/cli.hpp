@@ -23,5 +23,7 @@ void reportWarnings(const Diagnostics& diag);
 
 void addBuildCommand(CLI::App& app, int& exitCode);
 void addInspectCommand(CLI::App& app, int& exitCode);
+void addSampleCommand(CLI::App& app, int& exitCode);
+void addViewCommand(CLI::App& app, int& exitCode);
 
 }  // namespace morphkit::cli

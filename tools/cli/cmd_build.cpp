@@ -1,5 +1,6 @@
 // `morphkit build`: neutral + targets -> .glb / .gltf.
 #include "cli.hpp"
+#include "compress_options.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -14,9 +15,13 @@ struct BuildArgs {
     std::vector<std::string> targets;  // NAME=PATH or PATH
     std::vector<std::string> targetDirs;
     std::string output;
+    std::string name;  // of the glTF mesh and node; empty: the output's file stem
     std::string normals;
     std::string sparse;
     BuildOptions options;
+    std::string timeline;       // --timeline FILE, empty for none
+    std::string interpolation;  // --interpolation of --frames clips
+    AnimationOptions animation;
 };
 
 const std::map<std::string, NormalsMode> kNormalsModes{{"auto", NormalsMode::Auto}, {"none", NormalsMode::None}};
@@ -79,16 +84,45 @@ size_t countTriangles(const Mesh& mesh) {
     return n;
 }
 
+std::vector<std::string> namesOf(const std::vector<TargetInput>& targets) {
+    std::vector<std::string> names;
+    for (const auto& t : targets) names.push_back(t.name);
+    return names;
+}
+
+// The clips to export, from --timeline or --frames; checked before any OBJ is read.
+Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<TargetInput>& targets) {
+    const bool bake = args.animation.bakeFps > 0;
+    if (args.timeline.empty() && args.animation.frames == 0) {
+        if (bake) return Error{ErrorKind::Usage, "", 0, "--bake needs clips to bake", "add --timeline FILE or --frames N"};
+        return std::vector<Clip>{};
+    }
+    Timeline timeline;
+    if (!args.timeline.empty()) {
+        auto loaded = loadTimeline(args.timeline, namesOf(targets));
+        if (!loaded) return loaded.error();
+        timeline = std::move(loaded.value());
+    } else {
+        timeline = seedTimeline(namesOf(targets), args.animation);
+    }
+    return exportClips(timeline, args.animation);
+}
+
 int runBuild(const CLI::App& cmd, BuildArgs& args) {
     args.options.normals = kNormalsModes.at(args.normals);
     args.options.sparse = kSparseModes.at(args.sparse);
     if (auto ok = checkOutputPath(args.output); !ok) return reportError(ok.error());
     auto targets = collectTargets(cmd, args);
     if (!targets) return reportError(targets.error());
+    args.animation.interpolation = *curveFromName(args.interpolation);  // CLI11 checked the name
+    auto clips = planClips(args, targets.value());
+    if (!clips) return reportError(clips.error());
     Diagnostics diag;
     auto asset = importRig(args.neutral, targets.value(), args.options, diag);
     reportWarnings(diag);
     if (!asset) return reportError(asset.error());
+    asset.value().clips = std::move(clips.value());
+    asset.value().mesh.name = args.name.empty() ? fs::path(args.output).stem().string() : args.name;
     auto files = encodeAsset(asset.value(), args.options, args.output);
     if (!files) return reportError(files.error());
     if (auto ok = writeFilesAtomically(files.value()); !ok) return reportError(ok.error());
@@ -98,7 +132,36 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     std::printf("morphkit: wrote %s: %zu vertices, %zu triangles, %zu primitives, %zu targets, %zu clips, %zu bytes\n",
                 args.output.c_str(), countVertices(a.mesh), countTriangles(a.mesh), a.mesh.primitives.size(),
                 a.targets.size(), a.clips.size(), bytes);
+    printSizeReport(args.options, a, files.value(), args.neutral, targets.value());
     return kOk;
+}
+
+// Defaults come from AnimationOptions (bound below) and show in --help.
+void addAnimationOptions(CLI::App& cmd, BuildArgs& args) {
+    args.interpolation = curveName(args.animation.interpolation);
+    CLI::Option* timeline = cmd.add_option("--timeline", args.timeline,
+                                           "Animation clips from a timeline JSON file (docs/timeline.md)");
+    CLI::Option* frames =
+        cmd.add_option("--frames", args.animation.frames,
+                       "Without a timeline: one clip per target, named after it, from neutral at frame 0 to the "
+                       "target at weight 1 at frame N")
+            ->check(CLI::Range(1, 1000000));
+    timeline->excludes(frames);
+    cmd.add_option("--interpolation", args.interpolation, "Curve of the --frames clips: linear (w = t) or hermite "
+                                                          "(w = -2t^3 + 3t^2)")
+        ->check(CLI::IsMember({"linear", "hermite"}))
+        ->needs(frames)
+        ->capture_default_str();
+    cmd.add_option("--fps", args.animation.fps, "Frames per second of the --frames clips")
+        ->check(CLI::PositiveNumber)
+        ->needs(frames)
+        ->capture_default_str();
+    char bakeHelp[200];
+    std::snprintf(bakeHelp, sizeof bakeHelp,
+                  "Export every clip as LINEAR keys sampled at FPS, dropping keys that linear interpolation "
+                  "reproduces within %g weight (step clips stay STEP)",
+                  args.animation.bakeTolerance);
+    cmd.add_option("--bake", args.animation.bakeFps, bakeHelp)->check(CLI::PositiveNumber)->type_name("FPS");
 }
 
 }  // namespace
@@ -120,6 +183,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("-o,--output", args->output, "Output file: .glb (binary) or .gltf (JSON + .bin)")->required();
+    cmd->add_option("--name", args->name, "Name of the glTF mesh and node (default: the output file's stem)");
     cmd->add_option("--scale", args->options.scale, "Multiply positions and deltas (0.01: centimetres to metres)")
         ->capture_default_str();
     cmd->add_option("--normals", args->normals,
@@ -132,6 +196,8 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--delta-epsilon", args->options.deltaEpsilon,
                     "Delta components with magnitude below this (output units) count as zero")
         ->capture_default_str();
+    addCompressionOptions(cmd, args->options);
+    addAnimationOptions(*cmd, *args);
     cmd->callback([cmd, args, &exitCode]() { exitCode = runBuild(*cmd, *args); });
 }
 

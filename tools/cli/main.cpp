@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     int exitCode = kOk;
     addBuildCommand(app, exitCode);
     addInspectCommand(app, exitCode);
+    addSampleCommand(app, exitCode);
+    addViewCommand(app, exitCode);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

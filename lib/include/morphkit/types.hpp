@@ -149,6 +149,7 @@ struct Clip {
 
 enum class NormalsMode { Auto, None };        // auto: use the neutral's normals, else compute smooth ones
 enum class SparseMode { Auto, Always, Never };  // auto: per accessor, sparse when smaller
+enum class Compression { None, Meshopt };  // meshopt forces dense targets (docs/compression.md)
 
 struct BuildOptions {
     float scale = 1.0f;                   // multiplies positions and deltas (cm -> m: 0.01)
@@ -156,6 +157,8 @@ struct BuildOptions {
     SparseMode sparse = SparseMode::Auto;
     float deltaEpsilon = 0.0f;            // delta components below this (scaled units) count as zero
     std::string generator;                // asset.generator, filled in by the library when empty
+    bool quantize = false;                // KHR_mesh_quantization: int16 positions, int8 normals, uint16 UVs
+    Compression compress = Compression::None;
 };
 
 // What `build` puts in a glTF file.

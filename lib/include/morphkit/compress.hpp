@@ -1,0 +1,59 @@
+// Compact output: quantisation (KHR_mesh_quantization), vertex reordering and meshopt
+// (EXT_meshopt_compression) over morphkit's plain data. See docs/compression.md.
+#pragma once
+
+#include "morphkit/types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace morphkit {
+
+// --- quantize.cpp ------------------------------------------------------------------------------
+// One grid for the whole mesh (one node): a position p is stored as q = round((p - offset) / scale * 32767)
+// in normalized SHORT, and the node transform (translation = offset, uniform scale = scale) maps it back.
+// Deltas use the same scale and no offset. Uniform, so the node transform does not bend normals.
+struct PositionGrid {
+    glm::vec3 offset{0.0f};  // node.translation: the centre of the base bounds
+    float scale = 1.0f;      // node.scale (uniform): half the largest extent, or the largest |delta|
+};
+PositionGrid positionGrid(const Asset& asset);
+int16_t quantizeSnorm16(float v);  // v in [-1, 1]
+int8_t quantizeSnorm8(float v);    // v in [-1, 1]
+uint16_t quantizeUnorm16(float v); // v in [0, 1]
+// 4 shorts per vertex (the 4th is padding: vertex elements are 4-byte aligned).
+std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p, const PositionGrid& g);
+std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& d, const PositionGrid& g);
+// 4 bytes per vertex, snorm8 (the 4th is padding).
+std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>& n);
+
+// The largest per-axis error of the quantized file against the float data, in output units:
+// base positions, and base + delta of every target at weight 1.
+struct QuantizationError {
+    double step = 0;         // one quantisation step: scale / 32767
+    double maxBase = 0;      // <= step / 2
+    double maxMorphed = 0;   // <= step (two roundings)
+};
+QuantizationError quantizationError(const Asset& asset, const PositionGrid& grid);
+
+// --- reorder.cpp -------------------------------------------------------------------------------
+// Vertex cache then vertex fetch order (meshoptimizer) for each primitive; the base streams and
+// every target's deltas are permuted with the same remap, so the targets still line up.
+void reorderForCompression(Asset& asset);
+
+// --- meshopt_encode.cpp ------------------------------------------------------------------------
+// A GLB (as gltf_write.cpp makes it) -> the same GLB with every vertex, index and animation
+// bufferView compressed with EXT_meshopt_compression (required, no fallback data).
+Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb);
+// The inverse, for readers without the extension: every compressed view decoded into buffer 0.
+Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glb);
+
+// --- size report (inspect.cpp) ----------------------------------------------------------------
+// Bytes stored in the file's buffers per category (geometry, targets, animation, images, other);
+// a meshopt-compressed view counts its compressed bytes.
+Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb);
+
+}  // namespace morphkit

@@ -1,0 +1,242 @@
+// EXT_meshopt_compression over a finished GLB: every vertex, index and animation bufferView is
+// encoded with meshoptimizer 0.18's codecs into buffer 0; the decoded views live in buffer 1, which
+// has no data ("fallback": the extension is required). Working on the GLB's JSON keeps the rest of
+// the pipeline unaware of compression. The decoder is here too, for `inspect`.
+#include "morphkit/compress.hpp"
+
+#include <meshoptimizer.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+
+namespace morphkit {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kExt = "EXT_meshopt_compression";
+
+struct Glb {
+    json doc;
+    std::vector<uint8_t> bin;
+};
+
+uint32_t readU32(const std::vector<uint8_t>& b, size_t at) {
+    uint32_t v;
+    std::memcpy(&v, b.data() + at, 4);
+    return v;
+}
+
+Result<Glb> parseGlb(const std::vector<uint8_t>& glb) {
+    const Error bad{ErrorKind::Input, "", 0, "not a GLB file", ""};
+    if (glb.size() < 20 || std::memcmp(glb.data(), "glTF", 4) != 0) return bad;
+    Glb out;
+    size_t at = 12;
+    bool haveJson = false;
+    while (at + 8 <= glb.size()) {
+        const uint32_t len = readU32(glb, at), type = readU32(glb, at + 4);
+        if (at + 8 + len > glb.size()) return bad;
+        const auto* data = glb.data() + at + 8;
+        if (type == 0x4E4F534Au) {  // "JSON"
+            out.doc = json::parse(data, data + len, nullptr, false);
+            haveJson = !out.doc.is_discarded();
+        } else if (type == 0x004E4942u) {  // "BIN\0"
+            out.bin.assign(data, data + len);
+        }
+        at += 8 + len;
+    }
+    if (!haveJson) return bad;
+    return out;
+}
+
+void putU32(std::vector<uint8_t>& b, uint32_t v) {
+    const auto* p = reinterpret_cast<const uint8_t*>(&v);
+    b.insert(b.end(), p, p + 4);
+}
+
+std::vector<uint8_t> writeGlb(const json& doc, std::vector<uint8_t> bin) {
+    std::string text = doc.dump();
+    text.resize((text.size() + 3) & ~size_t(3), ' ');
+    bin.resize((bin.size() + 3) & ~size_t(3), 0);
+    std::vector<uint8_t> out;
+    putU32(out, 0x46546C67u);  // "glTF"
+    putU32(out, 2);
+    putU32(out, uint32_t(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size())));
+    putU32(out, uint32_t(text.size()));
+    putU32(out, 0x4E4F534Au);
+    out.insert(out.end(), text.begin(), text.end());
+    if (!bin.empty()) {
+        putU32(out, uint32_t(bin.size()));
+        putU32(out, 0x004E4942u);
+        out.insert(out.end(), bin.begin(), bin.end());
+    }
+    return out;
+}
+
+size_t componentSize(int type) {
+    switch (type) {
+        case 5120: case 5121: return 1;
+        case 5122: case 5123: return 2;
+        default: return 4;
+    }
+}
+
+size_t componentCount(const std::string& type) {
+    if (type == "SCALAR") return 1;
+    if (type == "VEC2") return 2;
+    if (type == "VEC3") return 3;
+    if (type == "VEC4" || type == "MAT2") return 4;
+    if (type == "MAT3") return 9;
+    if (type == "MAT4") return 16;
+    return 0;
+}
+
+void addExtension(json& doc, const char* list) {
+    if (!doc.contains(list)) doc[list] = json::array();
+    for (const auto& e : doc[list])
+        if (e == kExt) return;
+    doc[list].push_back(kExt);
+}
+
+void align4(std::vector<uint8_t>& b) { b.resize((b.size() + 3) & ~size_t(3), 0); }
+
+}  // namespace
+
+Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbBytes) {
+    auto parsed = parseGlb(glbBytes);
+    if (!parsed) return parsed.error();
+    json& doc = parsed.value().doc;
+    const std::vector<uint8_t>& bin = parsed.value().bin;
+    if (!doc.contains("bufferViews")) return glbBytes;
+    json& views = doc["bufferViews"];
+
+    // Element size of each view, from the accessors that read it (dense data only: our sparse
+    // parts are never written when compressing, see gltf_build.cpp).
+    std::vector<size_t> elementSize(views.size(), 0);
+    std::vector<bool> sparsePart(views.size(), false);
+    for (const auto& acc : doc.value("accessors", json::array())) {
+        if (acc.contains("bufferView")) {
+            const size_t v = acc["bufferView"];
+            if (v < views.size())
+                elementSize[v] = componentSize(acc.value("componentType", 5126)) * componentCount(acc.value("type", ""));
+        }
+        if (acc.contains("sparse")) {
+            for (const char* part : {"indices", "values"}) {
+                const size_t v = acc["sparse"][part].value("bufferView", size_t(0));
+                if (v < views.size()) sparsePart[v] = true;
+            }
+        }
+    }
+
+    std::vector<uint8_t> out;       // buffer 0: compressed data and the views left as they were
+    size_t fallbackBytes = 0;       // buffer 1: where the decoded views go
+    for (size_t v = 0; v < views.size(); ++v) {
+        json& view = views[v];
+        const size_t offset = view.value("byteOffset", size_t(0));
+        const size_t length = view["byteLength"];
+        if (view.value("buffer", 0) != 0 || offset + length > bin.size())
+            return Error{ErrorKind::Output, "", 0, "bufferView " + std::to_string(v) + " is outside the GLB body", ""};
+        const uint8_t* data = bin.data() + offset;
+        const int target = view.value("target", 0);
+        const size_t stride = view.value("byteStride", elementSize[v]);
+        json ext;
+        std::vector<uint8_t> encoded;
+        if (target == 34963 && (stride == 2 || stride == 4) && length % (3 * stride) == 0) {
+            const size_t count = length / stride;
+            std::vector<unsigned int> idx(count);
+            unsigned int maxIndex = 0;
+            for (size_t i = 0; i < count; ++i) {
+                if (stride == 2) { uint16_t s; std::memcpy(&s, data + 2 * i, 2); idx[i] = s; }
+                else std::memcpy(&idx[i], data + 4 * i, 4);
+                maxIndex = std::max(maxIndex, idx[i]);
+            }
+            encoded.resize(meshopt_encodeIndexBufferBound(count, size_t(maxIndex) + 1));
+            encoded.resize(meshopt_encodeIndexBuffer(encoded.data(), encoded.size(), idx.data(), count));
+            ext = {{"byteStride", stride}, {"count", count}, {"mode", "TRIANGLES"}};
+        } else if (!sparsePart[v] && stride > 0 && stride % 4 == 0 && stride <= 256 && length % stride == 0 &&
+                   elementSize[v] > 0) {
+            // Vertex streams (base and morph targets alike) and animation keys and values.
+            const size_t count = length / stride;
+            encoded.resize(meshopt_encodeVertexBufferBound(count, stride));
+            encoded.resize(meshopt_encodeVertexBuffer(encoded.data(), encoded.size(), data, count, stride));
+            ext = {{"byteStride", stride}, {"count", count}, {"mode", "ATTRIBUTES"}};
+        } else {  // images and anything the codecs cannot take: stored as is in buffer 0
+            align4(out);
+            view["byteOffset"] = out.size();
+            out.insert(out.end(), data, data + length);
+            continue;
+        }
+        align4(out);
+        ext["buffer"] = 0;
+        ext["byteOffset"] = out.size();
+        ext["byteLength"] = encoded.size();
+        out.insert(out.end(), encoded.begin(), encoded.end());
+        fallbackBytes = (fallbackBytes + 3) & ~size_t(3);
+        view["buffer"] = 1;
+        view["byteOffset"] = fallbackBytes;
+        fallbackBytes += length;
+        view["extensions"][kExt] = ext;
+    }
+    align4(out);
+    doc["buffers"] = json::array({json{{"byteLength", out.size()}},
+                                  json{{"byteLength", fallbackBytes}, {"extensions", {{kExt, {{"fallback", true}}}}}}});
+    addExtension(doc, "extensionsUsed");
+    addExtension(doc, "extensionsRequired");
+    return writeGlb(doc, std::move(out));
+}
+
+// The inverse: a GLB whose meshopt views are decoded into buffer 0, extension removed, so that a
+// plain glTF reader (tinygltf) can read it. Filters are undone as the extension specifies.
+Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glbBytes) {
+    auto parsed = parseGlb(glbBytes);
+    if (!parsed) return parsed.error();
+    json& doc = parsed.value().doc;
+    const std::vector<uint8_t>& bin = parsed.value().bin;
+    if (!doc.contains("bufferViews")) return glbBytes;
+    std::vector<uint8_t> out;
+    size_t v = 0;
+    for (json& view : doc["bufferViews"]) {
+        const Error bad{ErrorKind::Input, "", 0, "bufferView " + std::to_string(v++) + ": cannot decode", ""};
+        const bool compressed = view.contains("extensions") && view["extensions"].contains(kExt);
+        const json& src = compressed ? view["extensions"][kExt] : view;
+        if (src.value("buffer", 0) != 0) return bad;
+        const size_t offset = src.value("byteOffset", size_t(0)), length = src.value("byteLength", size_t(0));
+        if (offset + length > bin.size()) return bad;
+        align4(out);
+        const size_t at = out.size();
+        if (!compressed) {
+            out.insert(out.end(), bin.begin() + long(offset), bin.begin() + long(offset + length));
+        } else {
+            const size_t stride = src["byteStride"], count = src["count"];
+            const std::string mode = src.value("mode", "ATTRIBUTES"), filter = src.value("filter", "NONE");
+            out.resize(at + stride * count);
+            int rc = -1;
+            if (mode == "ATTRIBUTES") {
+                rc = meshopt_decodeVertexBuffer(out.data() + at, count, stride, bin.data() + offset, length);
+                if (rc == 0 && filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out.data() + at, count, stride);
+                if (rc == 0 && filter == "QUATERNION") meshopt_decodeFilterQuat(out.data() + at, count, stride);
+                if (rc == 0 && filter == "EXPONENTIAL") meshopt_decodeFilterExp(out.data() + at, count, stride);
+            } else if (mode == "TRIANGLES") {
+                rc = meshopt_decodeIndexBuffer(out.data() + at, count, stride, bin.data() + offset, length);
+            } else if (mode == "INDICES") {
+                rc = meshopt_decodeIndexSequence(out.data() + at, count, stride, bin.data() + offset, length);
+            }
+            if (rc != 0) return bad;
+            view.erase("extensions");
+        }
+        view["buffer"] = 0;
+        view["byteOffset"] = at;
+    }
+    align4(out);
+    doc["buffers"] = json::array({json{{"byteLength", out.size()}}});
+    for (const char* list : {"extensionsUsed", "extensionsRequired"})
+        if (doc.contains(list)) {
+            json kept = json::array();
+            for (const auto& e : doc[list])
+                if (e != kExt) kept.push_back(e);
+            doc[list] = kept;
+        }
+    return writeGlb(doc, std::move(out));
+}
+
+}  // namespace morphkit

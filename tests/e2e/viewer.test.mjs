@@ -1,0 +1,415 @@
+// The browser viewer (tools/viewer) in real headless Chromium (Debian's chromium through
+// playwright-core): drag and drop, sliders, pixels, clips against an independent glTF sampler
+// and `morphkit sample`, error panel, the ICT rig, Babylon.js on the same file, `morphkit view`.
+// Pages are served on 127.0.0.1 by tools/viewer/serve.mjs and closed when the tests end.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, spawnSync } from 'node:child_process';
+import { existsSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
+import path from 'node:path';
+import { ROOT, BIN, HEAD, ICT, ictSkip, build, morphkit, tempDir } from './lib.mjs';
+import { startServer } from '../../tools/viewer/serve.mjs';
+import { launch, waitLoaded } from '../../tools/viewer/browser.mjs';
+import { readGlb, writeGlb, addWeightClip, sampleWeights } from '../../tools/viewer/glb.mjs';
+
+const EKMAN = ['anger', 'disgust', 'fear', 'happiness', 'sadness', 'surprise'];
+const headSkip = existsSync(path.join(HEAD, 'neutral.obj')) ? false : `skipped: ${HEAD} is absent (samples/head not generated yet)`;
+const help = morphkit('build', '--help').stdout ?? '';
+const haveFrames = /--frames/.test(help);
+const haveTimeline = /--timeline/.test(help);
+const CURVES = path.join(ROOT, 'samples/timelines/curves.json');
+// Subcommands the CLI lists (an unknown one with --help would print the top-level help).
+const commands = (morphkit('--help').stdout ?? '').split('\n').map((l) => /^  (\w+)\s/.exec(l)?.[1]).filter(Boolean);
+const haveSample = commands.includes('sample');
+const haveView = commands.includes('view');
+
+const dir = tempDir('morphkit-viewer-');
+const files = {};   // name -> path inside `dir`, all served under /model/NAME
+let srv, browser, page;
+const pageErrors = [];
+
+function targetNamesOf(file) {
+  return readGlb(file).json.meshes[0].extras?.targetNames ?? [];
+}
+
+before(async () => {
+  // Fail loudly without Chromium: tools/setup.sh installs it.
+  if (!headSkip) {
+    files.head = path.join(dir, 'head.glb');
+    build(path.join(HEAD, 'neutral.obj'), ...EKMAN.flatMap((e) => ['--target', `${e}=${path.join(HEAD, `${e}.obj`)}`]),
+          ...(haveFrames ? ['--frames', '24', '--interpolation', 'hermite'] : []), '-o', files.head);
+    // The clips to check: the sample timeline with every curve kind (step, linear, catmull-rom,
+    // cubic, hermite) when the CLI takes --timeline, plus two clips written by the test itself
+    // (LINEAR, and CUBICSPLINE with non-zero tangents), so playback is checked whatever the CLI has.
+    let base = files.head;
+    if (haveTimeline && existsSync(CURVES)) {
+      base = path.join(dir, 'curves.glb');
+      build(path.join(HEAD, 'neutral.obj'), ...EKMAN.flatMap((e) => ['--target', `${e}=${path.join(HEAD, `${e}.obj`)}`]),
+            '--timeline', CURVES, '-o', base);
+    }
+    const glb = readGlb(base);
+    const n = EKMAN.length;
+    const ramp = (f) => Array.from({ length: n }, (_, j) => f(j));
+    addWeightClip(glb, { name: 'viewer_linear', interpolation: 'LINEAR', curve: 'linear', fps: 24, keys: [
+      { t: 0, w: ramp(() => 0) }, { t: 0.5, w: ramp((j) => (j + 1) / n) }, { t: 1.25, w: ramp((j) => (j % 2) * 0.3) }] });
+    addWeightClip(glb, { name: 'viewer_cubic', interpolation: 'CUBICSPLINE', curve: 'cubic', fps: 30, keys: [
+      { t: 0, w: ramp(() => 0), b: ramp((j) => 0.5 + j * 0.1) },
+      { t: 0.7, w: ramp((j) => 1 - j / n), a: ramp(() => -0.4), b: ramp(() => 0.8) },
+      { t: 1.5, w: ramp(() => 0.25), a: ramp((j) => j * 0.2) }] });
+    files.animated = path.join(dir, 'animated.glb');
+    writeGlb(files.animated, glb);
+    // Corrupt inputs: garbage bytes, a truncated GLB, a GLB whose JSON is not JSON.
+    files.garbage = path.join(dir, 'garbage.glb');
+    writeFileSync(files.garbage, Buffer.from('this is not a glTF file at all\n'.repeat(40)));
+    files.truncated = path.join(dir, 'truncated.glb');
+    writeFileSync(files.truncated, readFileSync(files.head).subarray(0, 4000));
+    files.badjson = path.join(dir, 'badjson.glb');
+    const b = Buffer.from(readFileSync(files.head));
+    b.write('{"asset": {"version": "2.0"', 20, 'utf8'); // clobbers the start of the JSON chunk
+    writeFileSync(files.badjson, b);
+  }
+  files.index = path.join(dir, 'index.txt'); // the server needs one file; everything in `dir` is served
+  writeFileSync(files.index, 'morphkit viewer test files\n');
+  srv = await startServer({ file: files.index, port: 0 });
+  browser = await launch({ width: 1100, height: 800 });
+  page = browser.page;
+  page.on('pageerror', (e) => pageErrors.push(String(e?.stack ?? e)));
+});
+
+after(async () => {
+  await browser?.close();
+  await srv?.close();
+  rmSync(dir, { recursive: true, force: true });
+});
+
+const model = (name) => `/model/${path.basename(files[name])}`;
+
+// Opens the viewer (fresh page state) and, with `src`, waits for that load.
+async function openViewer(src) {
+  await page.goto(`${srv.url}tools/viewer/index.html${src ? `?src=${encodeURIComponent(src)}` : ''}`);
+  await page.waitForFunction(() => !!window.morphkitViewer);
+  if (src) return waitLoaded(page, 1);
+  return null;
+}
+
+// A synthetic drop: the page fetches the bytes, wraps them in a File inside a DataTransfer and
+// dispatches dragenter/dragover/drop on the canvas, as a user's drag from the desktop does.
+async function dropFile(url, name) {
+  const before = await page.evaluate(() => window.morphkitViewer.loadCount);
+  await page.evaluate(async ({ url, name }) => {
+    const bytes = await (await fetch(url)).arrayBuffer();
+    const dt = new DataTransfer();
+    dt.items.add(new File([bytes], name, { type: 'model/gltf-binary' }));
+    const target = document.getElementById('canvas');
+    for (const type of ['dragenter', 'dragover', 'drop'])
+      target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, { url, name });
+  return waitLoaded(page, before + 1);
+}
+
+// Pixels of the face region (top 60% of the model's projected box), kept in the page.
+async function snapshot(key) {
+  return page.evaluate((key) => {
+    const v = window.morphkitViewer;
+    v.renderNow();
+    const c = v.canvas;
+    const [x0, y0, x1, y1] = v.screenBounds();
+    const rx = Math.floor(x0 * c.width), ry = Math.floor(y0 * c.height);
+    const rw = Math.max(1, Math.floor((x1 - x0) * c.width)), rh = Math.max(1, Math.floor((y1 - y0) * 0.6 * c.height));
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const ctx = t.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    (window.__snaps ??= {})[key] = ctx.getImageData(rx, ry, rw, rh).data;
+    return { region: [rx, ry, rw, rh], canvas: [c.width, c.height] };
+  }, key);
+}
+async function compare(a, b) {
+  return page.evaluate(([a, b]) => {
+    const p = window.__snaps[a], q = window.__snaps[b];
+    let sum = 0, changed = 0, max = 0;
+    for (let i = 0; i < p.length; i += 4) {
+      const d = Math.max(Math.abs(p[i] - q[i]), Math.abs(p[i + 1] - q[i + 1]), Math.abs(p[i + 2] - q[i + 2]));
+      sum += d; if (d > 8) changed++; if (d > max) max = d;
+    }
+    const n = p.length / 4;
+    return { meanAbs: sum / n, changedFraction: changed / n, maxAbs: max };
+  }, [a, b]);
+}
+
+test('1. dropping the sample .glb: one slider per target, named as the file\'s targetNames', { skip: headSkip }, async () => {
+  await openViewer();
+  const r = await dropFile(model('head'), 'head.glb');
+  assert.equal(r.status, 'loaded', `load failed: ${r.error}`);
+  const expected = targetNamesOf(files.head);
+  assert.deepEqual(expected, EKMAN);
+  const sliders = await page.evaluate(() => window.morphkitViewer.sliderNames());
+  assert.deepEqual(sliders, expected);
+  const labels = await page.$$eval('#sliders label', (ls) => ls.map((l) => l.textContent));
+  assert.deepEqual(labels, expected);
+  assert.equal(await page.locator('#sliders input[type=range]').count(), expected.length);
+  assert.equal(await page.isVisible('#filter'), false, 'the filter box is for 50+ targets');
+  assert.deepEqual(pageErrors, []);
+});
+
+test('with 50+ targets a filter box narrows the sliders', { skip: headSkip }, async () => {
+  // 54 targets: the sample's six accessors reused nine times, with their own names.
+  const glb = readGlb(files.head);
+  const names = Array.from({ length: 54 }, (_, i) => `t${String(i).padStart(2, '0')}_${EKMAN[i % 6]}`);
+  for (const prim of glb.json.meshes[0].primitives) prim.targets = names.map((_, i) => prim.targets[i % 6]);
+  glb.json.meshes[0].extras.targetNames = names;
+  delete glb.json.meshes[0].weights;
+  delete glb.json.animations;
+  files.many = path.join(dir, 'many.glb');
+  writeGlb(files.many, glb);
+  const r = await openViewer(model('many'));
+  assert.equal(r.status, 'loaded', r.error);
+  assert.equal(await page.isVisible('#filter'), true);
+  await page.fill('#filter', 'happi');
+  const shown = await page.$$eval('#sliders .slider', (rows) => rows.filter((x) => !x.hidden).map((x) => x.dataset.name));
+  assert.deepEqual(shown, names.filter((n) => n.includes('happi')));
+  assert.deepEqual(pageErrors, []);
+});
+
+test('2. "happiness" slider at 1 changes the face; back to 0 restores it', { skip: headSkip }, async () => {
+  await openViewer(model('head'));
+  const region = await snapshot('neutral');
+  // Drive the real <input type=range> as a user would (fill sets the value and fires input).
+  const slider = page.locator('#sliders input[data-target="happiness"]');
+  await slider.fill('1');
+  assert.equal((await page.evaluate(() => window.morphkitViewer.namedInfluences())).happiness, 1);
+  await snapshot('happy');
+  const d1 = await compare('neutral', 'happy');
+  console.log(`# happiness=1 vs neutral, face region ${JSON.stringify(region.region)} of ${region.canvas}: ` +
+              `mean |diff| ${d1.meanAbs.toFixed(3)}, changed ${(d1.changedFraction * 100).toFixed(2)}%, max ${d1.maxAbs}`);
+  assert.ok(d1.changedFraction > 0.01 && d1.meanAbs > 0.3, `face barely changed: ${JSON.stringify(d1)}`);
+  await slider.fill('0');
+  await snapshot('back');
+  const d0 = await compare('neutral', 'back');
+  console.log(`# happiness back to 0 vs neutral: mean |diff| ${d0.meanAbs.toFixed(4)}, max ${d0.maxAbs}`);
+  assert.ok(d0.maxAbs <= 2, `not restored: ${JSON.stringify(d0)}`);
+  // Reset clears every weight.
+  await slider.fill('0.7');
+  await page.click('#reset');
+  assert.ok(Object.values(await page.evaluate(() => window.morphkitViewer.namedInfluences())).every((w) => w === 0));
+  assert.deepEqual(pageErrors, []);
+});
+
+test('3. seeking a clip to frame k gives the glTF sampler\'s weights (and morphkit sample\'s)', { skip: headSkip }, async () => {
+  await openViewer(model('animated'));
+  const clips = await page.evaluate(() => window.morphkitViewer.clips);
+  const glb = readGlb(files.animated);
+  const expected = sampleWeights(glb);
+  assert.deepEqual(clips.map((c) => c.name), expected.map((c) => c.name));
+  // The clip's interpolation is shown: sampler mode and extras.curve.
+  await page.selectOption('#clip', { label: 'viewer_cubic' });
+  assert.match(await page.textContent('#clip-info'), /CUBICSPLINE, curve cubic/);
+  assert.match(await page.textContent('#clip-info'), /at 30 fps/);
+
+  let worst = 0;
+  const check = (label, got, want) => {
+    assert.equal(got.length, want.length, `${label}: ${got.length} weights, expected ${want.length}`);
+    got.forEach((w, i) => {
+      const e = Math.abs(w - want[i]);
+      worst = Math.max(worst, e);
+      assert.ok(e <= 1e-4, `${label}: weight ${i} is ${w}, expected ${want[i]}`);
+    });
+  };
+  for (const clip of expected) {
+    // Play first (it must run), then seek every frame and read the mesh's morphTargetInfluences.
+    await page.evaluate((name) => window.morphkitViewer.play(name), clip.name);
+    await page.waitForTimeout(150);
+    const frames = clip.rows.map((_, k) => k);
+    const got = await page.evaluate(({ name, frames }) => frames.map((k) => {
+      window.morphkitViewer.seek(name, k);
+      return window.morphkitViewer.influences();
+    }), { name: clip.name, frames });
+    got.forEach((row, k) => check(`${clip.name} frame ${k}`, row, clip.rows[k]));
+    // The scrub bar and the frame label follow a seek.
+    const k = Math.floor(frames.length / 2);
+    await page.evaluate(({ name, k }) => window.morphkitViewer.seek(name, k), { name: clip.name, k });
+    assert.equal(await page.inputValue('#scrub'), String(k));
+    assert.match(await page.textContent('#frame'), new RegExp(`^frame ${k} / ${frames.length - 1}`));
+  }
+  console.log(`# clips ${expected.map((c) => `${c.name} (${c.mode}, ${c.rows.length} frames)`).join(', ')}: ` +
+              `max |three.js - glTF sampler| ${worst.toExponential(2)}`);
+
+  if (haveFrames) {
+    // head.glb was built with --frames 24 --interpolation hermite: clip j goes 0 -> 1 on target j,
+    // w = 3s^2 - 2s^3 with s = k/24; the viewer must show exactly that.
+    await openViewer(model('head'));
+    const seed = sampleWeights(readGlb(files.head));
+    assert.deepEqual(seed.map((c) => c.name), EKMAN);
+    for (const clip of seed) {
+      const viewer = await page.evaluate(({ name, n }) => Array.from({ length: n }, (_, k) =>
+        (window.morphkitViewer.seek(name, k), window.morphkitViewer.influences())), { name: clip.name, n: clip.rows.length });
+      assert.equal(clip.rows.length, 25);
+      viewer.forEach((row, k) => check(`${clip.name} frame ${k} (viewer)`, row, clip.rows[k]));
+      const j = EKMAN.indexOf(clip.name);
+      clip.rows.forEach((row, k) => {
+        const s = k / (clip.rows.length - 1);
+        assert.ok(Math.abs(row[j] - (3 * s * s - 2 * s * s * s)) <= 1e-4, `${clip.name} frame ${k}: hermite formula`);
+      });
+    }
+  }
+  if (haveSample) {
+    const r = morphkit('sample', files.animated, '--format', 'json');
+    assert.equal(r.code, 0, r.stderr);
+    const rep = JSON.parse(r.stdout);
+    await openViewer(model('animated'));
+    let sworst = 0, sampled = 0;
+    for (const sc of rep.clips ?? []) {
+      // { name, fps, duration, targets: [names], times: [s], weights: [[w per target] per frame] }
+      const rows = sc.weights, names = sc.targets;
+      assert.ok(Array.isArray(rows) && Array.isArray(names), `unexpected morphkit sample JSON: ${Object.keys(sc)}`);
+      const got = await page.evaluate(({ name, n }) => Array.from({ length: n }, (_, k) =>
+        (window.morphkitViewer.seek(name, k), window.morphkitViewer.namedInfluences())), { name: sc.name, n: rows.length });
+      assert.equal(got.length, clips.find((c) => c.name === sc.name).frames + 1, `${sc.name}: frame count`);
+      rows.forEach((want, k) => names.forEach((n, i) => {
+        const e = Math.abs(got[k][n] - want[i]);
+        sworst = Math.max(sworst, e);
+        assert.ok(e <= 1e-4, `${sc.name} frame ${k} ${n}: viewer ${got[k][n]}, morphkit sample ${want[i]}`);
+      }));
+      sampled += rows.length;
+    }
+    assert.equal(rep.clips.length, expected.length, 'morphkit sample: one entry per clip');
+    console.log(`# ${sampled} frames of ${rep.clips.length} clips: max |three.js - morphkit sample| ${sworst.toExponential(2)}`);
+  } else {
+    console.log('# morphkit sample not available yet: compared against the independent sampler only');
+  }
+  assert.deepEqual(pageErrors, []);
+});
+
+test('4. a corrupt file shows the error panel with a message and raises no page error', { skip: headSkip }, async () => {
+  await openViewer();
+  const errorsBefore = pageErrors.length;
+  let count = 0;
+  for (const name of ['garbage', 'truncated', 'badjson']) {
+    // Dropped, and through ?src=.
+    const r = await dropFile(model(name), `${name}.glb`);
+    assert.equal(r.status, 'error', `${name} loaded?`);
+    assert.equal(await page.isVisible('#error'), true, `${name}: no error panel`);
+    const msg = await page.textContent('#error-message');
+    assert.match(msg, new RegExp(`^${name}\\.glb: .{8,}`), `${name}: message "${msg}"`);
+    console.log(`# ${name}.glb: ${msg}`);
+    count++;
+  }
+  const r = await openViewer(model('truncated'));
+  assert.equal(r.status, 'error');
+  assert.equal(await page.isVisible('#error'), true);
+  const r404 = await openViewer('/model/missing.glb');
+  assert.equal(r404.status, 'error');
+  assert.match(await page.textContent('#error-message'), /404/);
+  // A good file after a bad one clears the panel.
+  assert.equal((await dropFile(model('head'), 'head.glb')).status, 'loaded');
+  assert.equal(await page.isVisible('#error'), false);
+  assert.equal(count, 3);
+  assert.deepEqual(pageErrors.slice(errorsBefore), [], 'uncaught page errors');
+});
+
+test('5. the ICT rig loads with its ten sliders', { skip: ictSkip }, async () => {
+  files.ict = path.join(dir, 'ict.glb');
+  build(path.join(ICT, 'generic_neutral_mesh.obj'), '--targets-dir', ICT, '--scale', '0.01', '-o', files.ict);
+  const expected = targetNamesOf(files.ict);
+  assert.equal(expected.length, 10);
+  const r = await openViewer(model('ict'));
+  assert.equal(r.status, 'loaded', r.error);
+  assert.deepEqual(await page.evaluate(() => window.morphkitViewer.sliderNames()), expected);
+  // A slider moves the real mesh too.
+  await snapshot('ict0');
+  await page.locator('#sliders input[data-target="jawOpen"]').fill('1');
+  await snapshot('ict1');
+  const d = await compare('ict0', 'ict1');
+  console.log(`# ICT jawOpen=1 vs neutral: mean |diff| ${d.meanAbs.toFixed(3)}, changed ${(d.changedFraction * 100).toFixed(2)}%`);
+  assert.ok(d.changedFraction > 0.005, JSON.stringify(d));
+  assert.deepEqual(pageErrors, []);
+});
+
+test('Babylon.js loads the same file: same target names and animation names', { skip: headSkip }, async () => {
+  const three = await openViewer(model('animated'));
+  assert.equal(three.status, 'loaded');
+  const threeNames = await page.evaluate(() => ({ targets: window.morphkitViewer.targetNames,
+                                                  clips: window.morphkitViewer.clips.map((c) => c.name) }));
+  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(model('animated'))}`);
+  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
+  const bab = await page.evaluate(() => window.babylonResult);
+  assert.equal(bab.status, 'loaded', bab.error);
+  const { json } = readGlb(files.animated);
+  assert.deepEqual(bab.targetNames, json.meshes[0].extras.targetNames);
+  for (const m of bab.meshes) assert.deepEqual(m.targetNames, bab.targetNames, `${m.name}: targets differ`);
+  assert.deepEqual(bab.animationNames, json.animations.map((a) => a.name));
+  assert.deepEqual(bab.targetNames, threeNames.targets);
+  assert.deepEqual(bab.animationNames, threeNames.clips);
+  console.log(`# ${bab.engine}: ${bab.meshes.length} morphed meshes, targets ${bab.targetNames.join(',')}, animations ${bab.animationNames.join(',')}`);
+  assert.deepEqual(pageErrors, []);
+});
+
+// Runs a server command, reads the URL it prints, checks the page and the model, then stops it.
+async function checkServerCommand(cmd, args, file) {
+  const child = spawn(cmd, args, { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env } });
+  const killer = setTimeout(() => child.kill('SIGKILL'), 30000); // bounded lifetime, whatever happens
+  try {
+    let out = '', err = '';
+    child.stderr.on('data', (d) => { err += d; });
+    const url = await new Promise((resolve, reject) => {
+      child.stdout.on('data', (d) => { out += d; const m = /(http:\/\/127\.0\.0\.1:\d+\/\S*)/.exec(out); if (m) resolve(m[1]); });
+      child.on('exit', (code) => reject(new Error(`exited ${code} before printing a URL:\n${out}${err}`)));
+    });
+    const page = await fetch(url);
+    assert.equal(page.status, 200);
+    assert.match(await page.text(), /morphkit viewer/);
+    const src = new URL(url).searchParams.get('src');
+    const bytes = Buffer.from(await (await fetch(new URL(src, url))).arrayBuffer());
+    assert.ok(bytes.equals(readFileSync(file)), 'served model differs from the file');
+    assert.equal((await fetch(new URL('/node_modules/three/build/three.module.js', url))).status, 200);
+    assert.equal((await fetch(new URL('/package.json', url))).status, 404, 'serves only the viewer, engines and model');
+    assert.equal((await fetch(new URL('/model/..%2F..%2Fetc%2Fpasswd', url))).status, 403);
+    return url;
+  } finally {
+    clearTimeout(killer);
+    child.kill('SIGTERM');
+  }
+}
+
+test('serve.mjs serves the page, three.js and the file on 127.0.0.1 only', { skip: headSkip }, async () => {
+  const url = await checkServerCommand(process.execPath, [path.join(ROOT, 'tools/viewer/serve.mjs'), files.head, '--port', '0', '--no-open'], files.head);
+  assert.match(url, /^http:\/\/127\.0\.0\.1:/);
+});
+
+test('morphkit view FILE --no-open prints a working URL', { skip: headSkip || (haveView ? false : 'skipped: this morphkit has no view command yet') }, async () => {
+  await checkServerCommand(BIN, ['view', files.head, '--port', '0', '--no-open'], files.head);
+});
+
+// meshopt (EXT_meshopt_compression, via gltfpack -cc) and Draco (KHR_draco_mesh_compression, via
+// draco_transcoder, which refuses morph targets, so on a target-less build) load with the decoders
+// from three's addons, served locally.
+const which = (tool) => ['/usr/bin', '/usr/local/bin'].map((d) => path.join(d, tool)).find((p) => existsSync(p));
+const compressSkip = headSkip || (which('gltfpack') && which('draco_transcoder') ? false
+  : 'skipped: needs gltfpack and draco_transcoder (Debian packages gltfpack, draco)');
+test('meshopt- and Draco-compressed files load', { skip: compressSkip }, async () => {
+  const run = (cmd, ...args) => {
+    const r = spawnSync(cmd, args, { encoding: 'utf8' });
+    assert.equal(r.status, 0, `${cmd} ${args.join(' ')}:\n${r.stdout}${r.stderr}`);
+  };
+  files.meshopt = path.join(dir, 'meshopt.glb');
+  run(which('gltfpack'), '-i', files.head, '-o', files.meshopt, '-cc');
+  files.plain = path.join(dir, 'plain.glb');
+  build(path.join(HEAD, 'neutral.obj'), '-o', files.plain);
+  files.draco = path.join(dir, 'draco.glb');
+  run(which('draco_transcoder'), '-i', files.plain, '-o', files.draco);
+  assert.ok(readGlb(files.meshopt).json.extensionsUsed.includes('EXT_meshopt_compression'));
+  assert.ok(readGlb(files.draco).json.extensionsUsed.includes('KHR_draco_mesh_compression'));
+
+  const m = await openViewer(model('meshopt'));
+  assert.equal(m.status, 'loaded', m.error);
+  assert.deepEqual(await page.evaluate(() => window.morphkitViewer.sliderNames()), EKMAN);
+  await snapshot('m0');
+  await page.locator('#sliders input[data-target="happiness"]').fill('1');
+  await snapshot('m1');
+  assert.ok((await compare('m0', 'm1')).changedFraction > 0.005, 'meshopt file: happiness changes nothing');
+  const d = await openViewer(model('draco'));
+  assert.equal(d.status, 'loaded', d.error);
+  const drawn = await page.evaluate(() => window.morphkitViewer.screenBounds());
+  assert.ok(drawn && drawn[2] - drawn[0] > 0.1, `Draco file: model not on screen ${drawn}`);
+  assert.deepEqual(pageErrors, []);
+});

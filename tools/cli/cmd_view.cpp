@@ -1,0 +1,84 @@
+// `morphkit view`: serve the browser viewer and a file on 127.0.0.1 (tools/viewer/serve.mjs, run by node).
+#include "cli.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#ifndef MORPHKIT_SOURCE_DIR
+#define MORPHKIT_SOURCE_DIR "."
+#endif
+
+namespace morphkit::cli {
+namespace {
+
+bool isDirectory(const std::string& p) {
+    struct stat st {};
+    return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+bool isFile(const std::string& p) {
+    struct stat st {};
+    return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+// MORPHKIT_VIEWER (serve.mjs itself, or the folder holding it) overrides the source tree's copy.
+std::string serverScript() {
+    if (const char* env = std::getenv("MORPHKIT_VIEWER"); env && *env) {
+        std::string p = env;
+        return isDirectory(p) ? p + "/serve.mjs" : p;
+    }
+    return std::string(MORPHKIT_SOURCE_DIR) + "/tools/viewer/serve.mjs";
+}
+
+}  // namespace
+
+void addViewCommand(CLI::App& app, int& exitCode) {
+    auto* cmd = app.add_subcommand("view", "Open a glTF file in the browser viewer: serves the viewer page and the file on "
+                                           "127.0.0.1, prints the URL and tries xdg-open (needs node)");
+    auto file = std::make_shared<std::string>();
+    auto port = std::make_shared<int>(-1);
+    auto noOpen = std::make_shared<bool>(false);
+    cmd->add_option("file", *file, "A .glb or .gltf file (optional: without one the page takes drag and drop)");
+    cmd->add_option("--port", *port, "Port on 127.0.0.1 (default 8642, or any free port when that is taken; 0 = any)")
+        ->check(CLI::Range(0, 65535));
+    cmd->add_flag("--no-open", *noOpen, "Only print the URL; do not run xdg-open");
+    cmd->callback([file, port, noOpen, &exitCode] {
+        if (!file->empty() && !isFile(*file)) {
+            std::fprintf(stderr, "morphkit: error: %s: no such file\n", file->c_str());
+            exitCode = kInput;
+            return;
+        }
+        const std::string script = serverScript();
+        if (!isFile(script)) {
+            std::fprintf(stderr,
+                         "morphkit: error: viewer not found at %s\n"
+                         "morphkit: hint: set MORPHKIT_VIEWER to tools/viewer/serve.mjs of a morphkit checkout\n",
+                         script.c_str());
+            exitCode = kInternal;
+            return;
+        }
+        const char* nodeEnv = std::getenv("MORPHKIT_NODE");
+        const std::string node = nodeEnv && *nodeEnv ? nodeEnv : "node";
+        std::vector<std::string> args{node, script};
+        if (!file->empty()) args.push_back(*file);
+        if (*port >= 0) args.insert(args.end(), {"--port", std::to_string(*port)});
+        if (*noOpen) args.push_back("--no-open");
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        std::fflush(stdout);
+        std::fflush(stderr);
+        ::execvp(argv[0], argv.data());  // returns only on failure
+        std::fprintf(stderr, "morphkit: error: cannot run %s: %s\nmorphkit: hint: install Node.js 20 (tools/setup.sh)\n",
+                     node.c_str(), std::strerror(errno));
+        exitCode = kInternal;
+    });
+}
+
+}  // namespace morphkit::cli

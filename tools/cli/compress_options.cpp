@@ -1,0 +1,57 @@
+// `morphkit build` options for compact output, and the size report printed after a build.
+#include "compress_options.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace morphkit::cli {
+
+void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
+    const std::map<std::string, Compression> modes{
+        {"none", Compression::None}, {"meshopt", Compression::Meshopt}};  // draco: not yet (docs/compression.md)
+    std::string defaultMode;
+    for (const auto& [name, mode] : modes)
+        if (mode == options.compress) defaultMode = name;
+    cmd->add_flag("--quantize", options.quantize,
+                  "KHR_mesh_quantization: positions and their deltas as 16-bit integers (error <= half a step, "
+                  "extent/65534/2), normals as 8-bit, texcoords in [0,1] as 16-bit");
+    cmd->add_option("--compress", options.compress,
+                    "none; meshopt: EXT_meshopt_compression (targets are written dense). Draco is not supported yet")
+        ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
+        ->default_str(defaultMode);
+}
+
+void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,
+                     const std::string& neutral, const std::vector<TargetInput>& targets) {
+    size_t in = 0, out = 0;
+    std::error_code ec;
+    std::vector<std::string> inputs{neutral};
+    for (const auto& t : targets) inputs.push_back(t.path);
+    for (const auto& path : inputs) {
+        const auto n = std::filesystem::file_size(path, ec);
+        if (!ec) in += size_t(n);
+    }
+    for (const auto& m : asset.mesh.materials) in += m.textureBytes.size();
+    for (const auto& f : files) out += f.bytes.size();
+    std::printf("morphkit: size: input %zu bytes, output %zu bytes", in, out);
+    // The categories come from the GLB (a .gltf's .bin carries the same views).
+    for (const auto& f : files) {
+        if (f.bytes.size() < 4 || std::string(f.bytes.begin(), f.bytes.begin() + 4) != "glTF") continue;
+        auto sizes = bytesByCategoryOfGlb(f.bytes);
+        if (!sizes) break;
+        std::printf(":");
+        for (const char* k : {"geometry", "targets", "animation", "images", "other"}) {
+            auto it = sizes.value().find(k);
+            const size_t n = it == sizes.value().end() ? 0 : it->second;
+            if (n > 0 || std::string(k) != "other") std::printf(" %s %zu", k, n);
+        }
+    }
+    std::printf("\n");
+    if (options.quantize) {
+        const auto e = quantizationError(asset, positionGrid(asset));
+        std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
+                    e.step, e.maxBase, e.maxMorphed);
+    }
+}
+
+}  // namespace morphkit::cli

@@ -1,0 +1,18 @@
+// `morphkit build` options for compact output (docs/compression.md), and the size report.
+#pragma once
+
+#include "morphkit/morphkit.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace morphkit::cli {
+
+// --quantize and --compress, bound to `options` (defaults from BuildOptions).
+void addCompressionOptions(CLI::App* cmd, BuildOptions& options);
+
+// After a build: input bytes, output bytes by category, and (with --quantize) the largest position
+// error against the float data. Input bytes: the neutral and target OBJs and the embedded textures.
+void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,
+                     const std::string& neutral, const std::vector<TargetInput>& targets);
+
+}  // namespace morphkit::cli

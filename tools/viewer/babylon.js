@@ -1,0 +1,67 @@
+// Loads ?src=URL with Babylon.js and reports what it sees: morph target names per mesh and the
+// animation group names. window.babylonResult = { status: 'loaded'|'error', targetNames, meshes,
+// animationNames, error }.
+import { Engine } from '@babylonjs/core/Engines/engine.js';
+import { Scene } from '@babylonjs/core/scene.js';
+import { ArcRotateCamera } from '@babylonjs/core/Cameras/arcRotateCamera.js';
+import { HemisphericLight } from '@babylonjs/core/Lights/hemisphericLight.js';
+import { Vector3 } from '@babylonjs/core/Maths/math.vector.js';
+import { LoadAssetContainerAsync } from '@babylonjs/core/Loading/sceneLoader.js';
+import '@babylonjs/loaders/glTF/index.js'; // registers the glTF/GLB loader plugin
+
+const out = document.getElementById('out');
+const canvas = document.getElementById('canvas');
+window.babylonResult = { status: 'loading' };
+
+async function main() {
+  const src = new URLSearchParams(location.search).get('src');
+  if (!src) throw new Error('no ?src=URL given');
+  const engine = new Engine(canvas, true, { preserveDrawingBuffer: true });
+  const scene = new Scene(engine);
+  const camera = new ArcRotateCamera('camera', -Math.PI / 2, Math.PI / 2, 1, Vector3.Zero(), scene);
+  camera.attachControl(canvas, true);
+  new HemisphericLight('light', new Vector3(0, 1, 1), scene);
+  const res = await fetch(src);
+  if (!res.ok) throw new Error(`HTTP ${res.status} for ${src}`);
+  const bytes = new Uint8Array(await res.arrayBuffer());
+  const ext = /\.gltf$/i.test(new URL(src, location.href).pathname) ? '.gltf' : '.glb';
+  const container = await LoadAssetContainerAsync(bytes, scene, { pluginExtension: ext });
+  container.addAllToScene();
+  const meshes = [];
+  for (const m of scene.meshes) {
+    const mtm = m.morphTargetManager;
+    if (!mtm) continue;
+    const names = [];
+    for (let i = 0; i < mtm.numTargets; i++) names.push(mtm.getTarget(i).name);
+    meshes.push({ name: m.name, targetNames: names });
+  }
+  const animationNames = scene.animationGroups.map((g) => g.name);
+  for (const g of scene.animationGroups) g.stop();
+  // Frame the model from the front (glTF +Z is Babylon's -Z) and draw, so a broken render path shows too.
+  const { min, max } = scene.meshes.filter((m) => m.getTotalVertices() > 0).reduce((acc, m) => {
+    m.computeWorldMatrix(true);
+    const b = m.getBoundingInfo().boundingBox;
+    return { min: Vector3.Minimize(acc.min, b.minimumWorld), max: Vector3.Maximize(acc.max, b.maximumWorld) };
+  }, { min: new Vector3(Infinity, Infinity, Infinity), max: new Vector3(-Infinity, -Infinity, -Infinity) });
+  if (Number.isFinite(min.x)) {
+    camera.setTarget(min.add(max).scale(0.5));
+    camera.radius = max.subtract(min).length() * 1.6;
+    camera.minZ = camera.radius / 100;
+  }
+  await scene.whenReadyAsync();
+  scene.render();
+  engine.runRenderLoop(() => scene.render());
+  window.babylonResult = {
+    status: 'loaded',
+    targetNames: meshes[0]?.targetNames ?? [],
+    meshes,
+    animationNames,
+    engine: `Babylon.js ${Engine.Version}`,
+  };
+}
+
+main().catch((e) => {
+  window.babylonResult = { status: 'error', error: e?.message ?? String(e) };
+}).finally(() => {
+  out.textContent = JSON.stringify(window.babylonResult, null, 2);
+});

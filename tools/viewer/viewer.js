@@ -1,0 +1,539 @@
+// morphkit viewer: load a .glb/.gltf, drive each morph target with a slider, play its weight clips.
+// Plain ES modules, three.js from the project's node_modules through the page's import map.
+// Test and render hook: window.morphkitViewer (see the bottom of this file and docs/viewer.md).
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
+import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
+
+const $ = (id) => document.getElementById(id);
+const params = new URLSearchParams(location.search);
+const renderMode = params.has('render');
+const FILTER_AT = 50; // a filter box appears from this many targets on
+
+// ---------------------------------------------------------------------------------------------
+// Scene
+
+const canvas = $('canvas');
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(renderMode ? 1 : Math.min(window.devicePixelRatio, 2));
+renderer.outputColorSpace = THREE.SRGBColorSpace;
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0x3a3d44);
+const camera = new THREE.PerspectiveCamera(30, 1, 0.001, 1000);
+camera.position.set(0, 0, 1);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x444450, 1.6));
+const key = new THREE.DirectionalLight(0xffffff, 2.2);
+key.position.set(0.6, 0.8, 1.0);
+scene.add(key);
+const fill = new THREE.DirectionalLight(0xb0c4ff, 0.7);
+fill.position.set(-1, 0.2, 0.6);
+scene.add(fill);
+const controls = new OrbitControls(camera, canvas);
+controls.enableDamping = !renderMode;
+
+if (renderMode) {
+  document.body.classList.add('render');
+  const size = Number(params.get('size')) || 512;
+  const stage = $('stage');
+  stage.style.width = `${size}px`;
+  stage.style.height = `${size}px`;
+}
+
+function resize() {
+  const w = canvas.clientWidth || 1, h = canvas.clientHeight || 1;
+  if (canvas.width !== Math.round(w * renderer.getPixelRatio()) || canvas.height !== Math.round(h * renderer.getPixelRatio())) {
+    renderer.setSize(w, h, false);
+  }
+  camera.aspect = w / h;
+  camera.updateProjectionMatrix();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loader: meshopt and Draco decoders from three's addons, served locally.
+
+const loader = new GLTFLoader();
+loader.setMeshoptDecoder(MeshoptDecoder);
+const draco = new DRACOLoader();
+draco.setDecoderPath(new URL('libs/draco/', import.meta.resolve('three/addons/')).href);
+loader.setDRACOLoader(draco);
+
+// ---------------------------------------------------------------------------------------------
+// State
+
+const state = {
+  status: 'empty',     // empty | loading | loaded | error
+  loadCount: 0,        // increments on every finished load (ok or failed)
+  fileName: null,
+  gltf: null,
+  root: null,
+  morphMeshes: [],     // every THREE.Mesh with morph targets
+  targetNames: [],     // union over morph meshes, in index order
+  clips: [],           // { clip, name, fps, frames, interpolation, curve, action }
+  current: -1,         // index into clips
+  playing: false,
+  mixer: null,
+  lastError: null,
+  weights: [],         // slider values (used when no clip drives the mesh)
+};
+const timer = new THREE.Timer();
+
+function setStatus(text) { $('status').textContent = text; }
+
+function showError(message) {
+  state.lastError = message;
+  $('error-message').textContent = message;
+  $('error').hidden = false;
+}
+function hideError() { $('error').hidden = true; }
+$('error-close').addEventListener('click', hideError);
+
+function clearModel() {
+  if (state.mixer) { state.mixer.stopAllAction(); state.mixer.uncacheRoot(state.root); }
+  if (state.root) {
+    scene.remove(state.root);
+    state.root.traverse((o) => {
+      if (o.geometry) o.geometry.dispose();
+      for (const m of [].concat(o.material ?? [])) m.dispose?.();
+    });
+  }
+  Object.assign(state, { gltf: null, root: null, morphMeshes: [], targetNames: [], clips: [], current: -1,
+                         playing: false, mixer: null, weights: [] });
+  $('sliders').replaceChildren();
+  $('clip').replaceChildren();
+  $('targets-section').hidden = true;
+  $('clips-section').hidden = true;
+}
+
+function parse(buffer, resourcePath) {
+  return new Promise((resolve, reject) => {
+    try {
+      loader.parse(buffer, resourcePath, resolve, (e) => reject(e instanceof Error ? e : new Error(String(e))));
+    } catch (e) {
+      reject(e);
+    }
+  });
+}
+
+// Loads one file. `source` is a label for messages; `resourcePath` resolves a .gltf's side files.
+async function loadBuffer(buffer, source, resourcePath = '') {
+  clearModel();
+  hideError();
+  state.status = 'loading';
+  state.lastError = null;
+  state.fileName = source;
+  setStatus(`loading ${source}…`);
+  try {
+    if (!(buffer instanceof ArrayBuffer) || buffer.byteLength === 0) throw new Error('the file is empty');
+    const gltf = await parse(buffer, resourcePath);
+    install(gltf);
+    state.status = 'loaded';
+    setStatus(`${source}: ${state.targetNames.length} targets, ${state.clips.length} clips`);
+  } catch (e) {
+    clearModel();
+    state.status = 'error';
+    const msg = (e && e.message) ? e.message : String(e);
+    showError(`${source}: ${msg}`);
+    setStatus(`${source}: failed to load`);
+  } finally {
+    state.loadCount++;
+    renderNow();
+  }
+}
+
+async function loadUrl(url) {
+  const abs = new URL(url, location.href);
+  const label = decodeURIComponent(abs.pathname.split('/').pop() || abs.href);
+  let buffer;
+  try {
+    const res = await fetch(abs);
+    if (!res.ok) throw new Error(`HTTP ${res.status} ${res.statusText} for ${abs.href}`);
+    buffer = await res.arrayBuffer();
+  } catch (e) {
+    clearModel();
+    state.status = 'error';
+    showError(`${label}: cannot fetch: ${e.message}`);
+    setStatus(`${label}: failed to load`);
+    state.loadCount++;
+    return;
+  }
+  await loadBuffer(buffer, label, new URL('.', abs).href);
+}
+
+async function loadFile(file) {
+  let buffer;
+  try {
+    buffer = await file.arrayBuffer();
+  } catch (e) {
+    state.status = 'error';
+    showError(`${file.name}: cannot read: ${e.message}`);
+    state.loadCount++;
+    return;
+  }
+  await loadBuffer(buffer, file.name);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model setup
+
+function install(gltf) {
+  const root = gltf.scene || gltf.scenes?.[0];
+  if (!root) throw new Error('the file has no scene');
+  state.gltf = gltf;
+  state.root = root;
+  scene.add(root);
+  root.traverse((o) => {
+    if (o.isMesh && o.morphTargetInfluences && o.morphTargetInfluences.length) state.morphMeshes.push(o);
+  });
+  for (const mesh of state.morphMeshes) {
+    const names = meshTargetNames(mesh);
+    for (const n of names) if (!state.targetNames.includes(n)) state.targetNames.push(n);
+  }
+  state.weights = state.targetNames.map(() => 0);
+  applyWireframe();
+  buildSliders();
+  buildClips(gltf);
+  frameModel();
+}
+
+// Names in index order (morphTargetDictionary maps name -> index; three falls back to the index
+// as the name when the file has no extras.targetNames).
+function meshTargetNames(mesh) {
+  const names = new Array(mesh.morphTargetInfluences.length).fill(null);
+  for (const [name, i] of Object.entries(mesh.morphTargetDictionary ?? {})) names[i] = name;
+  return names.map((n, i) => n ?? String(i));
+}
+
+// Fits the camera on the model, looking along -Z (the head faces +Z). `fit` = [lo, hi]: the part
+// of the model's height to fill the view (0 = bottom, 1 = top); `yaw` turns the camera (degrees).
+function frameModel({ fit = [0, 1], yaw = 0 } = {}) {
+  if (!state.root) return;
+  resize();
+  const box = new THREE.Box3().setFromObject(state.root);
+  if (box.isEmpty()) return;
+  const size = box.getSize(new THREE.Vector3());
+  const lo = box.min.y + size.y * fit[0], hi = box.min.y + size.y * fit[1];
+  const center = new THREE.Vector3((box.min.x + box.max.x) / 2, (lo + hi) / 2, (box.min.z + box.max.z) / 2);
+  const fov = THREE.MathUtils.degToRad(camera.fov);
+  const fitH = (hi - lo) / 2 / Math.tan(fov / 2);
+  const fitW = size.x / 2 / Math.tan(fov / 2) / camera.aspect;
+  const dist = Math.max(fitH, fitW) * 1.15 + size.z / 2;
+  camera.near = dist / 100;
+  camera.far = dist * 100;
+  const a = THREE.MathUtils.degToRad(yaw);
+  camera.position.set(center.x + dist * Math.sin(a), center.y, center.z + dist * Math.cos(a));
+  camera.updateProjectionMatrix();
+  controls.target.copy(center);
+  controls.update();
+}
+
+function buildSliders() {
+  const box = $('sliders');
+  const n = state.targetNames.length;
+  $('targets-section').hidden = n === 0;
+  $('target-count').textContent = `(${n})`;
+  $('filter').hidden = n < FILTER_AT;
+  $('filter').value = '';
+  state.targetNames.forEach((name, i) => {
+    const row = document.createElement('div');
+    row.className = 'slider';
+    row.dataset.name = name;
+    const id = `w${i}`;
+    const label = document.createElement('label');
+    label.htmlFor = id;
+    label.textContent = name;
+    label.title = name;
+    const input = document.createElement('input');
+    Object.assign(input, { type: 'range', id, min: '0', max: '1', step: '0.01', value: '0' });
+    input.dataset.target = name;
+    const out = document.createElement('output');
+    out.htmlFor = id;
+    out.textContent = '0.00';
+    input.addEventListener('input', () => setWeight(name, Number(input.value)));
+    row.append(label, input, out);
+    box.append(row);
+  });
+}
+
+$('filter').addEventListener('input', () => {
+  const q = $('filter').value.trim().toLowerCase();
+  for (const row of $('sliders').children) row.hidden = q !== '' && !row.dataset.name.toLowerCase().includes(q);
+});
+
+function syncSliders() {
+  const inf = namedInfluences();
+  for (const row of $('sliders').children) {
+    const w = inf[row.dataset.name] ?? 0;
+    const input = row.querySelector('input');
+    if (document.activeElement !== input) input.value = String(w);
+    row.querySelector('output').textContent = w.toFixed(2);
+  }
+}
+
+// Sets a target's weight on every mesh that has it. Stops a clip that would override it.
+function setWeight(name, w) {
+  const i = state.targetNames.indexOf(name);
+  if (i < 0) throw new Error(`no target "${name}"`);
+  stopClip();
+  state.weights[i] = w;
+  applyWeights();
+  syncSliders();
+  return true;
+}
+
+function resetWeights() {
+  stopClip();
+  state.weights.fill(0);
+  applyWeights();
+  syncSliders();
+}
+$('reset').addEventListener('click', resetWeights);
+
+function applyWeights() {
+  for (const mesh of state.morphMeshes) {
+    const dict = mesh.morphTargetDictionary ?? {};
+    state.targetNames.forEach((name, i) => {
+      const k = dict[name] ?? (Number.isInteger(Number(name)) ? Number(name) : undefined);
+      if (k !== undefined && k < mesh.morphTargetInfluences.length) mesh.morphTargetInfluences[k] = state.weights[i];
+    });
+  }
+}
+
+function namedInfluences() {
+  const out = {};
+  for (const mesh of state.morphMeshes) {
+    meshTargetNames(mesh).forEach((n, k) => { if (!(n in out)) out[n] = mesh.morphTargetInfluences[k]; });
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Clips
+
+function buildClips(gltf) {
+  const json = gltf.parser?.json ?? {};
+  state.mixer = new THREE.AnimationMixer(state.root);
+  state.clips = gltf.animations.map((clip, i) => {
+    const ja = json.animations?.[i] ?? {};
+    const extras = ja.extras ?? {};
+    const fps = Number(extras.fps) > 0 ? Number(extras.fps) : 24;
+    const modes = [...new Set((ja.samplers ?? []).map((s) => s.interpolation ?? 'LINEAR'))];
+    return {
+      clip,
+      name: clip.name || `animation ${i}`,
+      fps,
+      frames: Math.round(clip.duration * fps),
+      interpolation: modes.join(', ') || 'LINEAR',
+      curve: typeof extras.curve === 'string' ? extras.curve : null,
+      action: null,
+    };
+  });
+  const sel = $('clip');
+  state.clips.forEach((c, i) => {
+    const opt = document.createElement('option');
+    opt.value = String(i);
+    opt.textContent = c.name;
+    sel.append(opt);
+  });
+  $('clips-section').hidden = state.clips.length === 0;
+  if (state.clips.length) selectClip(0);
+}
+
+function clipIndex(c) {
+  if (typeof c === 'number') return c;
+  const i = state.clips.findIndex((x) => x.name === c);
+  if (i < 0) throw new Error(`no clip "${c}"`);
+  return i;
+}
+
+function actionOf(c) {
+  if (!c.action) {
+    c.action = state.mixer.clipAction(c.clip);
+    c.action.clampWhenFinished = true;
+  }
+  c.action.setLoop($('loop').checked ? THREE.LoopRepeat : THREE.LoopOnce, Infinity);
+  c.action.timeScale = Number($('speed').value) || 1;
+  return c.action;
+}
+
+function selectClip(i) {
+  if (i === state.current) return;
+  stopClip();
+  state.current = i;
+  $('clip').value = String(i);
+  const c = state.clips[i];
+  $('scrub').max = String(c.frames);
+  $('scrub').value = '0';
+  const curve = c.curve ? `, curve ${c.curve}` : '';
+  $('clip-info').textContent = `${c.clip.duration.toFixed(3)} s, ${c.frames} frames at ${c.fps} fps; ${c.interpolation}${curve}`;
+  updateFrameLabel(0);
+}
+$('clip').addEventListener('change', () => selectClip(Number($('clip').value)));
+
+function stopClip() {
+  state.playing = false;
+  $('play').textContent = 'Play';
+  for (const c of state.clips) if (c.action) c.action.stop();
+  // stop() hands the bindings back, which restores the influences the clip found; re-apply ours.
+  applyWeights();
+}
+
+function play(c = state.current) {
+  const i = clipIndex(c);
+  selectClip(i);
+  const clip = state.clips[i];
+  const action = actionOf(clip);
+  for (const o of state.clips) if (o !== clip && o.action) o.action.stop();
+  if (!action.isRunning() && action.time >= clip.clip.duration) action.reset();
+  action.paused = false;
+  action.enabled = true;
+  action.play();
+  state.playing = true;
+  $('play').textContent = 'Pause';
+  return true;
+}
+
+function pause() {
+  const c = state.clips[state.current];
+  if (c?.action) c.action.paused = true;
+  state.playing = false;
+  $('play').textContent = 'Play';
+}
+
+// Shows frame `frame` of clip `c` (at the clip's fps) and holds it: the mixer evaluates the
+// clip at exactly frame / fps seconds.
+function seek(c, frame) {
+  const i = clipIndex(c);
+  selectClip(i);
+  const clip = state.clips[i];
+  const action = actionOf(clip);
+  for (const o of state.clips) if (o !== clip && o.action) o.action.stop();
+  action.enabled = true;
+  action.play();
+  action.paused = true;        // a paused action adds no time on update
+  action.time = Math.min(Math.max(frame / clip.fps, 0), clip.clip.duration);
+  state.mixer.update(0);
+  state.playing = false;
+  $('play').textContent = 'Play';
+  $('scrub').value = String(frame);
+  updateFrameLabel(frame);
+  syncSliders();
+  renderNow();
+  return true;
+}
+
+function updateFrameLabel(frame) {
+  const c = state.clips[state.current];
+  if (!c) return;
+  $('frame').textContent = `frame ${frame} / ${c.frames} (${(frame / c.fps).toFixed(3)} s)`;
+}
+
+$('play').addEventListener('click', () => (state.playing ? pause() : play()));
+$('scrub').addEventListener('input', () => seek(state.current, Number($('scrub').value)));
+$('loop').addEventListener('change', () => { const c = state.clips[state.current]; if (c?.action) actionOf(c); });
+$('speed').addEventListener('change', () => { const c = state.clips[state.current]; if (c?.action) actionOf(c); });
+
+// ---------------------------------------------------------------------------------------------
+// View
+
+function applyWireframe() {
+  const on = $('wireframe').checked;
+  state.root?.traverse((o) => { for (const m of [].concat(o.material ?? [])) m.wireframe = on; });
+}
+$('wireframe').addEventListener('change', () => { applyWireframe(); renderNow(); });
+$('frame-model').addEventListener('click', () => frameModel());
+
+// The model's bounding box projected to the canvas: [x0, y0, x1, y1] in 0..1, y down.
+function screenBounds() {
+  if (!state.root) return null;
+  const box = new THREE.Box3().setFromObject(state.root);
+  if (box.isEmpty()) return null;
+  let x0 = 1, y0 = 1, x1 = 0, y1 = 0;
+  for (let c = 0; c < 8; c++) {
+    const p = new THREE.Vector3(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z);
+    p.project(camera);
+    const x = (p.x + 1) / 2, y = (1 - p.y) / 2;
+    x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+  }
+  return [Math.max(0, x0), Math.max(0, y0), Math.min(1, x1), Math.min(1, y1)];
+}
+
+function renderNow() {
+  resize();
+  renderer.render(scene, camera);
+}
+
+function tick(timestamp) {
+  timer.update(timestamp);
+  const dt = Math.min(timer.getDelta(), 0.1); // a hidden tab must not jump the clip
+  if (state.playing && state.mixer) {
+    state.mixer.update(dt);
+    const c = state.clips[state.current];
+    const t = c.action?.time ?? 0;
+    const frame = Math.round(t * c.fps);
+    $('scrub').value = String(frame);
+    updateFrameLabel(frame);
+    syncSliders();
+    if (c.action && c.action.paused) { state.playing = false; $('play').textContent = 'Play'; } // LoopOnce ended
+  }
+  controls.update();
+  renderNow();
+}
+if (!renderMode) renderer.setAnimationLoop(tick);
+window.addEventListener('resize', () => { resize(); if (renderMode) renderNow(); });
+
+// ---------------------------------------------------------------------------------------------
+// Inputs: file picker, drag and drop, ?src=URL
+
+$('file').addEventListener('change', () => {
+  const f = $('file').files[0];
+  if (f) loadFile(f);
+});
+let dragDepth = 0;
+document.addEventListener('dragenter', (e) => { e.preventDefault(); dragDepth++; $('drop-hint').hidden = false; });
+document.addEventListener('dragleave', () => { if (--dragDepth <= 0) { dragDepth = 0; $('drop-hint').hidden = true; } });
+document.addEventListener('dragover', (e) => { e.preventDefault(); if (e.dataTransfer) e.dataTransfer.dropEffect = 'copy'; });
+document.addEventListener('drop', (e) => {
+  e.preventDefault();
+  dragDepth = 0;
+  $('drop-hint').hidden = true;
+  const f = e.dataTransfer?.files?.[0];
+  if (f) loadFile(f);
+  else showError('the drop held no file');
+});
+
+// ---------------------------------------------------------------------------------------------
+// Hook for tests and the picture renderer (tools/viewer/render.mjs).
+
+window.morphkitViewer = {
+  get ready() { return state.status === 'loaded'; },
+  get status() { return state.status; },
+  get loadCount() { return state.loadCount; },
+  get lastError() { return state.lastError; },
+  get fileName() { return state.fileName; },
+  get targetNames() { return [...state.targetNames]; },
+  get clips() {
+    return state.clips.map((c) => ({ name: c.name, fps: c.fps, frames: c.frames, duration: c.clip.duration,
+                                     interpolation: c.interpolation, curve: c.curve }));
+  },
+  sliderNames: () => [...document.querySelectorAll('#sliders input[type=range]')].map((i) => i.dataset.target),
+  setWeight,
+  reset: resetWeights,
+  play,
+  pause,
+  seek,
+  // The first morph mesh's morphTargetInfluences, in its index order.
+  influences: () => Array.from(state.morphMeshes[0]?.morphTargetInfluences ?? []),
+  namedInfluences,
+  loadUrl,
+  loadFile,
+  setWireframe(on) { $('wireframe').checked = !!on; applyWireframe(); renderNow(); },
+  frameModel,
+  screenBounds,
+  renderNow,
+  canvas,
+};
+
+if (params.get('src')) loadUrl(params.get('src'));
+else renderNow();
