@@ -15,9 +15,10 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
     cmd->add_flag("--quantize", options.quantize,
                   "KHR_mesh_quantization: positions and their deltas as 16-bit integers (error <= half a step, "
                   "extent/65534/2), normals as 8-bit, texcoords in [0,1] as 16-bit");
-    cmd->add_option("--compress", options.compress,
-                    "none; meshopt: EXT_meshopt_compression (targets are written dense). Draco is not supported yet")
-        ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
+    cmd->add_option_function<std::string>(
+           "--compress", [&options, modes](const std::string& name) { options.compress = modes.at(name); },
+           "none; meshopt: EXT_meshopt_compression (targets are written dense). Draco is not supported yet")
+        ->check(CLI::IsMember({"none", "meshopt"}))
         ->default_str(defaultMode);
 }
 
