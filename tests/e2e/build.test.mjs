@@ -4,7 +4,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
-import { build, assertValid, threeLoad, tempDir, HEAD, ICT, ictSkip, morphkit } from './lib.mjs';
+import { spawnSync } from 'node:child_process';
+import { build, assertValid, threeLoad, tempDir, HEAD, ICT, ictSkip, morphkit, ROOT } from './lib.mjs';
 import { readGlb, readObj, checkTarget } from './objcheck.mjs';
 
 const EKMAN = ['anger', 'disgust', 'fear', 'happiness', 'sadness', 'surprise'];
@@ -111,4 +112,26 @@ test('the demo: six targets, a Hermite clip per expression and the tour; valid, 
   const three = threeLoad(out);
   assert.deepEqual(three.meshes[0].targetNames, EKMAN);
   assert.deepEqual(three.animations.map((a) => a.name), [...EKMAN, 'tour']);
+});
+
+test('inspect reads files from other tools: a hand-made fixture and gltfpack output', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const fixture = path.join(dir, 'fixture.glb');
+  const r = spawnSync(process.execPath, [path.join(ROOT, 'tools/js/make_fixture.mjs'), fixture], { encoding: 'utf8' });
+  assert.equal(r.status, 0, r.stderr);
+  const f = JSON.parse(morphkit('inspect', fixture, '--json').stdout);
+  assert.deepEqual(f.meshes[0].targets.map((t) => t.name), ['jawOpen', 'eyeBlink_L']);
+  assert.ok(f.animations.length >= 2);
+  const ours = path.join(dir, 'head.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--frames', '12', '-o', ours);
+  const packed = path.join(dir, 'packed.glb');
+  const g = spawnSync('gltfpack', ['-cc', '-i', ours, '-o', packed], { encoding: 'utf8' });
+  if (g.error) return;  // gltfpack comes with tools/setup.sh; without it only the fixture is checked
+  assert.equal(g.status, 0, g.stderr);
+  const p = morphkit('inspect', packed, '--json');
+  assert.equal(p.code, 0, p.stderr);
+  const pj = JSON.parse(p.stdout);
+  assert.match(pj.generator, /gltfpack/);
+  assert.ok(pj.extensionsUsed.length > 0);  // gltfpack quantizes (and may compress)
+  assert.deepEqual(pj.meshes.flatMap((m) => m.targets.map((t) => t.name)).slice(0, 6), EKMAN);
 });
