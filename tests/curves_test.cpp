@@ -187,7 +187,7 @@ TEST_CASE("baking keeps every sampled frame within the tolerance and drops what 
     }
 }
 
-TEST_CASE("baking a linear clip gives back its own keys; a step clip stays STEP") {
+TEST_CASE("baking a linear clip gives back its own keys, a step clip stays STEP") {
     const TimelineClip linear = clipFrom(R"({"clips": [{"name": "c", "interpolation": "linear", "keys": [
         {"frame": 0, "weights": {}}, {"frame": 5, "weights": {"anger": 1}}, {"frame": 30, "weights": {}}]}]})");
     CHECK(bakeClip(linear, 30, 1e-4).times == exportClip(linear).times);

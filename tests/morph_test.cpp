@@ -95,7 +95,7 @@ TEST_CASE("normal deltas follow the expression when the mesh has no normals") {
     CHECK(moved);  // the lifted corner tilts the second quad's normals
 }
 
-TEST_CASE("file normals are used when both files have them; --normals none drops them") {
+TEST_CASE("file normals are used when both files have them, --normals none drops them") {
     const std::string n = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nf 1//1 2//1 3//1\n";
     const std::string t = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 1 0\nf 1//1 2//1 3//1\n";
     auto r = target(parse(n), parse(t));

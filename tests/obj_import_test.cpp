@@ -82,7 +82,7 @@ TEST_CASE("materials: one primitive per material, Kd and d read, in order of fir
     CHECK(m.materials[size_t(m.primitives[1].material)].baseColor.r == Approx(0.8));
 }
 
-TEST_CASE("a missing texture is a warning naming it; the material keeps its colour") {
+TEST_CASE("a missing texture is a warning naming it, the material keeps its colour") {
     Diagnostics diag;
     auto obj = parseObjText("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n",
                             "newmtl m\nKd 1 0 0\nmap_Kd nowhere.png\n", "t.obj", "/nonexistent", diag);

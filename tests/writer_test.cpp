@@ -37,7 +37,7 @@ tinygltf::Model model(const Asset& a, SparseMode sparse = SparseMode::Auto) {
 
 }  // namespace
 
-TEST_CASE("every primitive carries every target with the same attributes; names in extras") {
+TEST_CASE("every primitive carries every target with the same attributes, names in extras") {
     const auto m = model(asset());
     REQUIRE(m.meshes.size() == 1);
     for (const auto& p : m.meshes[0].primitives) {
@@ -57,7 +57,7 @@ TEST_CASE("an all-zero target is a dense accessor with a bufferView, never a bar
     CHECK_FALSE(same.sparse.isSparse);
 }
 
-TEST_CASE("sparse auto picks sparse only when smaller; bounds include the untouched zeros") {
+TEST_CASE("sparse auto picks sparse only when smaller, bounds include the untouched zeros") {
     const auto m = model(asset(SparseMode::Auto));
     const auto& up = m.accessors[size_t(m.meshes[0].primitives[0].targets[0].at("POSITION"))];
     REQUIRE(up.sparse.isSparse);  // 1 of 8 vertices moves
