@@ -54,8 +54,6 @@ std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
     std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
     for (size_t v = 0; v < model.bufferViews.size(); ++v)
         bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] += storedBytes(model.bufferViews[v]);
-    for (const auto& image : model.images)  // images stored outside the buffers
-        if (image.bufferView < 0 && !image.uri.empty() && image.uri.rfind("data:", 0) != 0) bytes["images"] += 0;
     return bytes;
 }
 

@@ -94,10 +94,10 @@ std::vector<ObjMaterial> convertMaterials(const std::vector<tinyobj::material_t>
 
 }  // namespace
 
-Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText,
-                             const std::string& path, const std::string& textureDir,
-                             Diagnostics& diag) {
-    const LineScan scan = scanLines(text);
+namespace {
+
+Result<ObjFile> parseScanned(const std::string& text, const LineScan& scan, const std::string& mtlText,
+                             const std::string& path, const std::string& textureDir, Diagnostics& diag) {
     for (auto [line, corners] : scan.shortFaces)
         diag.warnings.push_back({path, line,
                                  "face with " + std::to_string(corners) +
@@ -159,6 +159,13 @@ Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText
     return obj;
 }
 
+}  // namespace
+
+Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
+                             const std::string& textureDir, Diagnostics& diag) {
+    return parseScanned(text, scanLines(text), mtlText, path, textureDir, diag);
+}
+
 Result<std::string> readTextFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
@@ -186,7 +193,7 @@ Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead
     if (read == ObjRead::GeometryOnly) {
         // A target's materials are the neutral's: tinyobjloader would only warn about each usemtl.
         Diagnostics ignored;
-        auto obj = parseObjText(text.value(), mtlText, path, textureDir, ignored);
+        auto obj = parseScanned(text.value(), scan, mtlText, path, textureDir, ignored);
         for (auto& w : ignored.warnings)
             if (w.message.find("not found in .mtl") == std::string::npos) diag.warnings.push_back(std::move(w));
         return obj;
@@ -203,7 +210,7 @@ Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead
         mtlText += mtl.value();
         mtlText += '\n';
     }
-    return parseObjText(text.value(), mtlText, path, textureDir, diag);
+    return parseScanned(text.value(), scan, mtlText, path, textureDir, diag);
 }
 
 }  // namespace morphkit
