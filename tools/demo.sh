@@ -11,11 +11,14 @@ timeline=samples/timelines/demo.json
 anim=()
 [ -f "$timeline" ] && anim=(--timeline "$timeline")
 ./build/morphkit build samples/head/neutral.obj --targets-dir samples/head "${anim[@]}" -o build/demo/head.glb
-node tools/js/validate.mjs build/demo/head.glb
+# A second output: the twelve FACS action units as targets (a small FACS rig), a clip each.
+./build/morphkit build samples/head/neutral.obj --targets-dir samples/head/au --frames 12 --interpolation hermite \
+  -o build/demo/facs.glb
+node tools/js/validate.mjs build/demo/head.glb build/demo/facs.glb
 ./build/morphkit inspect build/demo/head.glb
 cat <<TXT
 
-The file: $root/build/demo/head.glb
+The file: $root/build/demo/head.glb (and the FACS rig: $root/build/demo/facs.glb)
 Look at it: ./build/morphkit view build/demo/head.glb   (or drop it into tools/viewer/index.html,
 three.js editor, Babylon.js sandbox or Blender's glTF importer)
 TXT

@@ -135,3 +135,12 @@ test('inspect reads files from other tools: a hand-made fixture and gltfpack out
   assert.ok(pj.extensionsUsed.length > 0);  // gltfpack quantizes (and may compress)
   assert.deepEqual(pj.meshes.flatMap((m) => m.targets.map((t) => t.name)).slice(0, 6), EKMAN);
 });
+
+test('the FACS rig: the twelve action units as targets, valid, loads in three.js', { skip: headSkip }, () => {
+  const out = path.join(tempDir(), 'facs.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', path.join(HEAD, 'au'), '--frames', '12', '-o', out);
+  assertValid(out);
+  const names = threeLoad(out).meshes[0].targetNames;
+  assert.equal(names.length, 12);
+  assert.ok(names.every((n) => /^AU\d\d_/.test(n)), names.join(' '));
+});
