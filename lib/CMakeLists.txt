@@ -3,7 +3,8 @@ configure_file(include/morphkit/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/inclu
 # tinygltf alone in its own library: it takes ~20 s to compile and rarely changes.
 add_library(morphkit_tinygltf OBJECT src/tinygltf_impl.cpp)
 target_include_directories(morphkit_tinygltf PRIVATE /usr/include/stb)
-target_link_libraries(morphkit_tinygltf PRIVATE nlohmann_json::nlohmann_json)
+find_package(draco CONFIG REQUIRED)  # TINYGLTF_ENABLE_DRACO (reading Draco files); see below
+target_link_libraries(morphkit_tinygltf PRIVATE nlohmann_json::nlohmann_json draco::draco)
 set_target_properties(morphkit_tinygltf PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # One source file per pipeline stage; every .cpp in src/ except the tinygltf unit belongs here.
@@ -16,11 +17,13 @@ target_include_directories(morphkit
   PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include
   PRIVATE src /usr/include/stb)
 # Compression (docs/compression.md): meshoptimizer 0.18 from Debian (CMake config, no pkg-config).
+# Draco 1.5.5 from Debian: only its bitstream encoder/decoder (lib/src/draco_encode.cpp). Our tinygltf is
+# compiled with hidden visibility, so Draco's own exported tinygltf copy never clashes with it.
 find_package(meshoptimizer CONFIG REQUIRED)
 target_link_libraries(morphkit
   PUBLIC glm::glm
   PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json Threads::Threads
-          meshoptimizer::meshoptimizer)
+          meshoptimizer::meshoptimizer draco::draco)
 morphkit_warnings(morphkit)
 
 # The timeline JSON Schema is compiled in from schema/timeline.schema.json (one source of truth);

@@ -29,7 +29,7 @@ Asset quad() {
 
 TEST_CASE("quantized positions and morphs stay within half a step and one step") {
     const Asset a = quad();
-    const PositionGrid g = positionGrid(a);
+    const PositionGrid g = positionGrid(a, 16);
     CHECK(g.scale >= 2.5f);
     const QuantizationError e = quantizationError(a, g);
     CHECK(e.maxBase <= e.step / 2 + 1e-9);
@@ -48,4 +48,18 @@ TEST_CASE("reorder keeps every target aligned with its base vertex and keeps unu
         CHECK(a.targets[0].positionDeltas[0][i] == before.targets[0].positionDeltas[0][o]);
     }
     for (size_t k = 0; k < p.indices.size(); ++k) CHECK(p.indices[k] < 4);  // the unused vertex goes last
+}
+
+TEST_CASE("position bits: a coarser grid in int16 storage, step h / (2^(bits-1) - 1)") {
+    const Asset a = quad();
+    for (int bits : {8, 12, 14, 16}) {
+        const PositionGrid g = positionGrid(a, bits);
+        const double levels = double((1 << (bits - 1)) - 1);
+        const QuantizationError e = quantizationError(a, g);
+        CHECK(e.step == Approx(2.5 / levels).epsilon(1e-6));  // h = 2.5: half the 5-unit extent
+        CHECK(e.maxBase <= e.step / 2 + 1e-9);
+        CHECK(e.maxMorphed <= e.step + 1e-9);
+        for (const auto& q : quantizePositions(a.mesh.primitives[0].positions, g))
+            for (int k = 0; k < 3; ++k) CHECK(std::abs(int(q[size_t(k)])) <= int(levels));
+    }
 }

@@ -169,6 +169,7 @@ int addDelta(BufferWriter& w, const Stream& d, bool withBounds, SparseMode mode)
 // The encodings of one primitive's streams, float or quantized (KHR_mesh_quantization).
 struct Encoder {
     bool quantize = false;
+    bool clampNormalDeltas = true;
     PositionGrid grid;
 
     Stream positions(const std::vector<glm::vec3>& p) const {
@@ -183,9 +184,10 @@ struct Encoder {
         if (!quantize) return floatVec3(n);
         return makeStream(quantizeNormals(n), 3, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC3, true);
     }
-    // Normal deltas reach [-2, 2]; snorm8 holds [-1, 1], so larger ones stay float rather than clip.
+    // Normal deltas reach [-2, 2]; snorm8 holds [-1, 1]: clamped (the default), or float when any
+    // component leaves [-1, 1] and clampNormalDeltas is off.
     Stream normalDeltas(const std::vector<glm::vec3>& d) const {
-        const bool fits = std::all_of(d.begin(), d.end(), [](const glm::vec3& v) {
+        const bool fits = clampNormalDeltas || std::all_of(d.begin(), d.end(), [](const glm::vec3& v) {
             return std::fabs(v.x) <= 1.0f && std::fabs(v.y) <= 1.0f && std::fabs(v.z) <= 1.0f;
         });
         return quantize && fits ? normals(d) : floatVec3(d);
@@ -264,15 +266,53 @@ int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool
     return int(model.materials.size() - 1);
 }
 
-void addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& asset, size_t p, const Encoder& enc,
-                  SparseMode sparse) {
+// KHR_draco_mesh_compression: the base attributes and indices in one Draco bitstream (vertex order
+// kept, draco_encode.cpp); their accessors keep count, types and bounds but have no bufferView.
+Result<Unit> addDracoBase(BufferWriter& w, const Primitive& src, tinygltf::Primitive& prim) {
+    auto d = dracoEncodePrimitive(src);
+    if (!d) return d.error();
+    auto accessor = [&](int componentType, int type, size_t count) {
+        tinygltf::Accessor acc;
+        acc.componentType = componentType;
+        acc.type = type;
+        acc.count = count;
+        return acc;
+    };
+    const size_t n = src.positions.size();
+    prim.indices = w.addAccessor(accessor(n <= 65535 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT
+                                                     : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                                          TINYGLTF_TYPE_SCALAR, src.indices.size()));
+    tinygltf::Accessor pos = accessor(TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+    const glm::vec3 lo = d.value().positionMin, hi = d.value().positionMax;
+    pos.minValues = {lo.x + 0.0, lo.y + 0.0, lo.z + 0.0};
+    pos.maxValues = {hi.x + 0.0, hi.y + 0.0, hi.z + 0.0};
+    prim.attributes["POSITION"] = w.addAccessor(std::move(pos));
+    if (!src.normals.empty())
+        prim.attributes["NORMAL"] = w.addAccessor(accessor(TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n));
+    if (!src.texcoords.empty())
+        prim.attributes["TEXCOORD_0"] = w.addAccessor(accessor(TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n));
+    tinygltf::Value::Object ids, ext;
+    for (const auto& [name, id] : d.value().attributes) ids[name] = tinygltf::Value(id);
+    ext["bufferView"] = tinygltf::Value(w.addView(d.value().bytes.data(), d.value().bytes.size(), 0));
+    ext["attributes"] = tinygltf::Value(ids);
+    prim.extensions["KHR_draco_mesh_compression"] = tinygltf::Value(ext);
+    return Unit{};
+}
+
+Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& asset, size_t p, const Encoder& enc,
+                          SparseMode sparse, bool draco) {
     const Primitive& src = asset.mesh.primitives[p];
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.indices = addIndices(w, src.indices, src.positions.size());
-    prim.attributes["POSITION"] = addAttribute(w, enc.positions(src.positions), true);
-    if (!src.normals.empty()) prim.attributes["NORMAL"] = addAttribute(w, enc.normals(src.normals), false);
-    if (!src.texcoords.empty()) prim.attributes["TEXCOORD_0"] = addAttribute(w, enc.texcoords(src.texcoords), false);
+    if (draco) {
+        if (auto ok = addDracoBase(w, src, prim); !ok) return ok.error();
+    } else {
+        prim.indices = addIndices(w, src.indices, src.positions.size());
+        prim.attributes["POSITION"] = addAttribute(w, enc.positions(src.positions), true);
+        if (!src.normals.empty()) prim.attributes["NORMAL"] = addAttribute(w, enc.normals(src.normals), false);
+        if (!src.texcoords.empty())
+            prim.attributes["TEXCOORD_0"] = addAttribute(w, enc.texcoords(src.texcoords), false);
+    }
     prim.material = addMaterial(model, w, asset.mesh.materials[size_t(src.material)], !src.texcoords.empty());
     for (const Target& t : asset.targets) {
         std::map<std::string, int> attrs;
@@ -281,6 +321,7 @@ void addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& asset, s
         prim.targets.push_back(std::move(attrs));
     }
     model.meshes[0].primitives.push_back(std::move(prim));
+    return Unit{};
 }
 
 const char* samplerName(Interpolation i) {
@@ -344,6 +385,11 @@ Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, 
 }  // namespace
 
 Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& options) {
+    // Draco would need integer attributes to match KHR_mesh_quantization's accessor types: not supported.
+    if (options.compress == Compression::Draco && options.quantize)
+        return Error{ErrorKind::Usage, "", 0, "--compress draco cannot be combined with --quantize",
+                     "Draco quantises the base mesh itself (docs/compression.md); use --quantize --compress meshopt "
+                     "for the smallest files"};
     // meshopt compresses best, and renders fastest, in vertex cache and fetch order: reorder a copy
     // (base and targets together) before anything is written.
     Asset reordered;
@@ -369,12 +415,17 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
         mesh.extras = tinygltf::Value(extras);
     }
     model.meshes.push_back(std::move(mesh));
+    if (options.positionBits < 8 || options.positionBits > 16)
+        return Error{ErrorKind::Usage, "", 0, "position bits must be 8..16, not " + std::to_string(options.positionBits), ""};
     Encoder enc;
     enc.quantize = options.quantize;
-    if (enc.quantize) enc.grid = positionGrid(asset);
+    enc.clampNormalDeltas = options.clampNormalDeltas;
+    if (enc.quantize) enc.grid = positionGrid(asset, options.positionBits);
     // meshopt compresses whole bufferViews and sparse ones gain little: its targets are dense.
     const SparseMode sparse = options.compress == Compression::Meshopt ? SparseMode::Never : options.sparse;
-    for (size_t p = 0; p < asset.mesh.primitives.size(); ++p) addPrimitive(model, w, asset, p, enc, sparse);
+    const bool draco = options.compress == Compression::Draco;
+    for (size_t p = 0; p < asset.mesh.primitives.size(); ++p)
+        if (auto ok = addPrimitive(model, w, asset, p, enc, sparse, draco); !ok) return ok.error();
     for (const Clip& clip : asset.clips)
         if (auto ok = addClip(model, w, clip, asset.targets.size()); !ok) return ok.error();
 
@@ -386,6 +437,10 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
         node.scale = {enc.grid.scale, enc.grid.scale, enc.grid.scale};
         model.extensionsUsed.push_back("KHR_mesh_quantization");
         model.extensionsRequired.push_back("KHR_mesh_quantization");
+    }
+    if (draco) {  // required: the base attributes and indices exist only in the Draco bitstreams
+        model.extensionsUsed.push_back("KHR_draco_mesh_compression");
+        model.extensionsRequired.push_back("KHR_draco_mesh_compression");
     }
     model.nodes.push_back(node);
     tinygltf::Scene scene;

@@ -40,6 +40,15 @@ std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
     Categories cat{std::vector<std::string>(model.bufferViews.size())};
     for (const auto& mesh : model.meshes)
         for (const auto& prim : mesh.primitives) {
+            // Draco: the bitstream is the base mesh's bytes; the views tinygltf decoded it into are
+            // not in the file ("decoded", not counted).
+            auto draco = prim.extensions.find("KHR_draco_mesh_compression");
+            if (draco != prim.extensions.end() && draco->second.Has("bufferView") &&
+                draco->second.Get("bufferView").IsNumber()) {
+                cat.markView(draco->second.Get("bufferView").GetNumberAsInt(), "geometry");
+                cat.mark(model, prim.indices, "decoded");
+                for (const auto& [name, acc] : prim.attributes) cat.mark(model, acc, "decoded");
+            }
             cat.mark(model, prim.indices, "geometry");
             for (const auto& [name, acc] : prim.attributes) cat.mark(model, acc, "geometry");
             for (const auto& target : prim.targets)
@@ -53,7 +62,8 @@ std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
     for (const auto& image : model.images) cat.markView(image.bufferView, "images");
     std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
     for (size_t v = 0; v < model.bufferViews.size(); ++v)
-        bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] += storedBytes(model.bufferViews[v]);
+        if (cat.ofView[v] != "decoded")
+            bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] += storedBytes(model.bufferViews[v]);
     return bytes;
 }
 

@@ -7,7 +7,10 @@
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstring>
+#include <map>
+#include <string>
 
 namespace morphkit {
 namespace {
@@ -100,14 +103,137 @@ void addExtension(json& doc, const char* list) {
 
 void align4(std::vector<uint8_t>& b) { b.resize((b.size() + 3) & ~size_t(3), 0); }
 
+// What each accessor is in the meshes: "base:NAME", "target:NAME", "indices", or "" (animation...).
+std::vector<std::string> accessorRoles(const json& doc) {
+    std::vector<std::string> role(doc.value("accessors", json::array()).size());
+    auto set = [&](const json& a, const std::string& r) {
+        if (a.is_number_unsigned() && a.get<size_t>() < role.size()) {
+            std::string& cur = role[a.get<size_t>()];
+            cur = cur.empty() || cur == r ? r : "mixed";
+        }
+    };
+    for (const auto& mesh : doc.value("meshes", json::array()))
+        for (const auto& prim : mesh.value("primitives", json::array())) {
+            if (prim.contains("indices")) set(prim["indices"], "indices");
+            if (prim.contains("attributes"))
+                for (const auto& [name, a] : prim["attributes"].items()) set(a, "base:" + name);
+            if (prim.contains("targets"))
+                for (const auto& target : prim["targets"])
+                    for (const auto& [name, a] : target.items()) set(a, "target:" + name);
+        }
+    return role;
+}
+
+// Fewer, larger views: the vertex views of one role (e.g. every primitive's base POSITION, or every
+// target's NORMAL deltas) with the same stride and element type become one view, each accessor
+// pointing at its part by byteOffset (the view gets an explicit byteStride). The JSON shrinks (one view
+// and one extension object instead of hundreds) and the codec sees longer streams. Only views read
+// by dense accessors of a single role are merged; everything else is kept as it was.
+void mergeViewsByRole(json& doc, std::vector<uint8_t>& bin) {
+    json& views = doc["bufferViews"];
+    json& accessors = doc["accessors"];
+    const auto role = accessorRoles(doc);
+    std::vector<std::string> key(views.size());
+    std::vector<bool> mergeable(views.size(), true);
+    std::vector<size_t> strideOf(views.size(), 0);
+    for (size_t a = 0; a < accessors.size(); ++a) {
+        const json& acc = accessors[a];
+        if (acc.contains("sparse")) {
+            for (const char* part : {"indices", "values"}) {
+                const size_t v = acc["sparse"][part].value("bufferView", size_t(0));
+                if (v < views.size()) mergeable[v] = false;
+            }
+        }
+        if (!acc.contains("bufferView")) continue;
+        const size_t v = acc["bufferView"];
+        if (v >= views.size()) continue;
+        const json& view = views[v];
+        const int target = view.value("target", 0);
+        std::string k = role[a] + "|" + std::to_string(view.value("byteStride", 0)) + "|" +
+                        std::to_string(acc.value("componentType", 0)) + "|" + acc.value("type", std::string()) + "|" +
+                        (acc.value("normalized", false) ? "n" : "") + "|" + std::to_string(target);
+        // Index views stay apart: each primitive's indices restart at 0, which the index codec's
+        // prediction handles badly when they are concatenated (+37% on the ICT rig).
+        const bool ok = (role[a].rfind("base:", 0) == 0 && target == 34962) ||
+                        (role[a].rfind("target:", 0) == 0 && target == 34962);
+        // Two accessors in one vertex view need an explicit byteStride (a multiple of 4).
+        const size_t element = componentSize(acc.value("componentType", 5126)) *
+                               componentCount(acc.value("type", std::string()));
+        const size_t stride = view.value("byteStride", element);
+        if (target == 34962 && (stride % 4 != 0 || stride < element)) mergeable[v] = false;
+        if (!ok || (!key[v].empty() && key[v] != k)) mergeable[v] = false;
+        key[v] = k;
+        if (target == 34962) strideOf[v] = stride;
+    }
+    std::vector<uint8_t> out;
+    json merged = json::array();
+    std::map<std::string, size_t> groupView;      // key -> index in `merged`
+    std::vector<size_t> newView(views.size());
+    std::vector<size_t> shift(views.size(), 0);   // byteOffset of the old view inside the new one
+    for (size_t v = 0; v < views.size(); ++v) {
+        const json& view = views[v];
+        const size_t offset = view.value("byteOffset", size_t(0)), length = view.value("byteLength", size_t(0));
+        if (view.value("buffer", 0) != 0 || offset + length > bin.size()) return;  // the caller reports it
+        const size_t stride = view.value("byteStride", size_t(0));
+        const bool join = mergeable[v] && !key[v].empty() && (stride == 0 || length % stride == 0);
+        auto it = join ? groupView.find(key[v]) : groupView.end();
+        if (it == groupView.end()) {
+            merged.push_back(view);
+            if (join && strideOf[v] > 0) merged.back()["byteStride"] = strideOf[v];
+            newView[v] = merged.size() - 1;
+            if (join) groupView.emplace(key[v], newView[v]);
+        } else {
+            newView[v] = it->second;
+        }
+    }
+    // Write the data group by group so each merged view is contiguous.
+    std::vector<std::vector<size_t>> parts(merged.size());
+    for (size_t v = 0; v < views.size(); ++v) parts[newView[v]].push_back(v);
+    for (size_t m = 0; m < merged.size(); ++m) {
+        align4(out);
+        merged[m]["byteOffset"] = out.size();
+        size_t length = 0;
+        for (size_t v : parts[m]) {
+            const size_t offset = views[v].value("byteOffset", size_t(0)), n = views[v]["byteLength"].get<size_t>();
+            shift[v] = length;
+            out.insert(out.end(), bin.begin() + long(offset), bin.begin() + long(offset + n));
+            length += n;
+        }
+        merged[m]["byteLength"] = length;
+    }
+    for (auto& acc : accessors) {
+        if (acc.contains("bufferView")) {
+            const size_t v = acc["bufferView"];
+            if (v < views.size()) {
+                acc["bufferView"] = newView[v];
+                const size_t at = acc.value("byteOffset", size_t(0)) + shift[v];
+                if (at) acc["byteOffset"] = at;
+            }
+        }
+        if (acc.contains("sparse"))
+            for (const char* part : {"indices", "values"}) {
+                json& sp = acc["sparse"][part];
+                const size_t v = sp.value("bufferView", size_t(0));
+                if (v < views.size()) sp["bufferView"] = newView[v];  // never merged: shift is 0
+            }
+    }
+    if (doc.contains("images"))
+        for (auto& image : doc["images"])
+            if (image.contains("bufferView") && image["bufferView"].get<size_t>() < views.size())
+                image["bufferView"] = newView[image["bufferView"].get<size_t>()];
+    views = merged;
+    bin.swap(out);
+}
+
 }  // namespace
 
 Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbBytes) {
     auto parsed = parseGlb(glbBytes);
     if (!parsed) return parsed.error();
     json& doc = parsed.value().doc;
-    const std::vector<uint8_t>& bin = parsed.value().bin;
-    if (!doc.contains("bufferViews")) return glbBytes;
+    std::vector<uint8_t>& bin = parsed.value().bin;
+    if (!doc.contains("bufferViews") || !doc.contains("accessors")) return glbBytes;
+    mergeViewsByRole(doc, bin);
     json& views = doc["bufferViews"];
 
     // Element size of each view, from the accessors that read it (dense data only: our sparse
@@ -126,6 +252,28 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
                 if (v < views.size()) sparsePart[v] = true;
             }
         }
+    }
+
+    // Base normals stored as normalized BYTE VEC3 with stride 4, in a view of their own, take the
+    // OCTAHEDRAL filter (8-bit; the spec allows it for int8x4 / int16x4 storage). Target normals are
+    // deltas, not unit vectors: no filter there.
+    std::vector<bool> octahedral(views.size(), false);
+    {
+        const auto role = accessorRoles(doc);
+        std::vector<int> normals(views.size(), 0), others(views.size(), 0);
+        const json& accessors = doc["accessors"];
+        for (size_t a = 0; a < accessors.size(); ++a) {
+            const json& acc = accessors[a];
+            if (!acc.contains("bufferView") || acc["bufferView"].get<size_t>() >= views.size()) continue;
+            const size_t v = acc["bufferView"];
+            const bool unit = role[a] == "base:NORMAL" && !acc.contains("sparse") &&
+                              acc.value("componentType", 0) == 5120 && acc.value("normalized", false) &&
+                              acc.value("type", std::string()) == "VEC3" && acc.value("byteOffset", size_t(0)) % 4 == 0;
+            ++(unit ? normals : others)[v];
+        }
+        for (size_t v = 0; v < views.size(); ++v)
+            octahedral[v] = normals[v] > 0 && others[v] == 0 && views[v].value("byteStride", 0) == 4 &&
+                            views[v].value("byteLength", size_t(0)) % 4 == 0;
     }
 
     std::vector<uint8_t> out;       // buffer 0: compressed data and the views left as they were
@@ -157,9 +305,22 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
                    elementSize[v] > 0) {
             // Vertex streams (base and morph targets alike) and animation keys and values.
             const size_t count = length / stride;
+            std::vector<uint8_t> filtered;
+            if (octahedral[v]) {  // snorm8 xyz -> unit vectors -> 8-bit octahedral
+                std::vector<float> unit(count * 4, 0.0f);
+                for (size_t i = 0; i < count; ++i)
+                    for (size_t k = 0; k < 3; ++k)
+                        unit[4 * i + k] = std::max(-1.0f, float(int8_t(data[4 * i + k])) / 127.0f);
+                filtered.resize(length);
+                meshopt_encodeFilterOct(filtered.data(), count, 4, 8, unit.data());
+                data = filtered.data();
+                ext["filter"] = "OCTAHEDRAL";
+            }
             encoded.resize(meshopt_encodeVertexBufferBound(count, stride));
             encoded.resize(meshopt_encodeVertexBuffer(encoded.data(), encoded.size(), data, count, stride));
-            ext = {{"byteStride", stride}, {"count", count}, {"mode", "ATTRIBUTES"}};
+            ext["byteStride"] = stride;
+            ext["count"] = count;
+            ext["mode"] = "ATTRIBUTES";
         } else {  // images and anything the codecs cannot take: stored as is in buffer 0
             align4(out);
             view["byteOffset"] = out.size();

@@ -17,7 +17,7 @@ double clampUnit(double v) { return std::min(1.0, std::max(-1.0, v)); }
 
 }  // namespace
 
-PositionGrid positionGrid(const Asset& asset) {
+PositionGrid positionGrid(const Asset& asset, int positionBits) {
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (const auto& prim : asset.mesh.primitives)
         for (const auto& p : prim.positions) {
@@ -36,9 +36,14 @@ PositionGrid positionGrid(const Asset& asset) {
         for (const auto& prim : t.positionDeltas)
             for (const auto& d : prim)
                 for (int k = 0; k < 3; ++k) half = std::max(half, double(std::fabs(d[k])));
-    g.scale = half > 0 ? float(half) : 1.0f;
-    // float(half) may round down: make sure every value still maps into [-1, 1].
-    if (double(g.scale) < half) g.scale = std::nextafter(g.scale, std::numeric_limits<float>::infinity());
+    // A grid of `levels` steps either side of the offset, stored as normalized int16: the node scale is
+    // half * 32767 / levels, so one step is scale / 32767 and |q| <= levels.
+    const int bits = std::min(16, std::max(2, positionBits));
+    const double levels = double((1 << (bits - 1)) - 1);
+    const double wanted = half > 0 ? half * kSnorm16 / levels : 1.0;
+    g.scale = float(wanted);
+    // float() may round down: make sure every value still maps into [-levels, levels].
+    if (double(g.scale) < wanted) g.scale = std::nextafter(g.scale, std::numeric_limits<float>::infinity());
     return g;
 }
 

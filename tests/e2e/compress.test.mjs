@@ -7,7 +7,8 @@ import assert from 'node:assert/strict';
 import { statSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip } from './lib.mjs';
-import { decodePositions, comparePositions } from './glbdecode.mjs';
+import { spawnSync } from 'node:child_process';
+import { decodePositions, comparePositions, decodeWorld, positionError } from './glbdecode.mjs';
 
 const haveFlags = /--quantize/.test(morphkit('build', '--help').stdout || '');
 const flagSkip = haveFlags ? false : 'skipped: this morphkit has no --quantize/--compress (see tools/cli/compress_options.hpp)';
@@ -36,7 +37,8 @@ async function matrix(inputArgs, expectTargets) {
     const file = outs[label(m)];
     assert.deepEqual(threeLoad(file).meshes[0].targetNames, expectTargets, `${label(m)}: three.js target names`);
     const got = await decodePositions(file);
-    // Float: exact up to float rounding. Quantized: half a step (base), one step (base + delta).
+    // Float: exact up to float rounding. Quantized (docs/compression.md): half a step (base), one step
+    // (base + delta), step = node scale / 32767 = h / (2^(bits-1) - 1) with --position-bits (default 14).
     const mag = Math.max(...reference.primitives.flatMap((p) => [...p.base].map(Math.abs)));
     const eps = 4e-7 * mag;
     const step = m.quantize ? got.scale / 32767 : 0;
@@ -64,7 +66,20 @@ test('ICT rig --scale 0.01: every mode validates, loads and decodes within toler
     const r = morphkit('build', neutral, '--targets-dir', ICT, '--scale', '0.01', '-o', path.join(tempDir(), 'n.glb'));
     assert.equal(r.code, 0, r.stderr);
     const names = threeLoad(path.join(path.dirname(r.stdout.match(/wrote (\S+):/)[1]), 'n.glb')).meshes[0].targetNames;
-    await matrix([neutral, '--targets-dir', ICT, '--scale', '0.01'], names);
+    const outs = await matrix([neutral, '--targets-dir', ICT, '--scale', '0.01'], names);
+    // The benchmark's error half (docs/compression.md): our quantized meshopt output is no less
+    // accurate than gltfpack -cc applied to our float output (base and morphed, per axis and 3D).
+    const gpOut = path.join(tempDir(), 'gp.glb');
+    const gp = spawnSync('gltfpack', ['-cc', '-i', outs['never-f-none'], '-o', gpOut]);
+    if (gp.error) return;  // gltfpack not installed: nothing to compare with
+    assert.equal(gp.status, 0, String(gp.stderr));
+    const ref = await decodeWorld(outs['never-f-none']);
+    const ours = positionError(await decodeWorld(outs['auto-q-meshopt']), ref);
+    const theirs = positionError(await decodeWorld(gpOut), ref);
+    assert.equal(ours.unmatched, 0);
+    for (const k of ['base', 'morphed'])
+      for (const m of ['maxAxis', 'max'])
+        assert.ok(ours[k][m] <= theirs[k][m], `${k} ${m}: ours ${ours[k][m]} > gltfpack's ${theirs[k][m]}`);
   });
 
 test('inspect counts compressed meshopt bytes, not decoded ones', { skip: headSkip }, () => {

@@ -112,3 +112,126 @@ export function comparePositions(got, want, tolBase, tolMorphed) {
   });
   return { worstBase, worstMorphed, unmatched };
 }
+
+// Column-major 4x4 world matrices of every node (TRS or matrix, parents applied).
+function worldMatrices(json) {
+  const nodes = json.nodes || [];
+  const mul = (a, b) => {
+    const o = new Array(16).fill(0);
+    for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) o[c * 4 + r] += a[k * 4 + r] * b[c * 4 + k];
+    return o;
+  };
+  const local = (n) => {
+    if (n.matrix) return n.matrix;
+    const [x, y, z, w] = n.rotation || [0, 0, 0, 1], [sx, sy, sz] = n.scale || [1, 1, 1], t = n.translation || [0, 0, 0];
+    return [(1 - 2 * (y * y + z * z)) * sx, 2 * (x * y + z * w) * sx, 2 * (x * z - y * w) * sx, 0,
+      2 * (x * y - z * w) * sy, (1 - 2 * (x * x + z * z)) * sy, 2 * (y * z + x * w) * sy, 0,
+      2 * (x * z + y * w) * sz, 2 * (y * z - x * w) * sz, (1 - 2 * (x * x + y * y)) * sz, 0, t[0], t[1], t[2], 1];
+  };
+  const parent = new Array(nodes.length).fill(-1);
+  nodes.forEach((n, i) => (n.children || []).forEach((c) => { parent[c] = i; }));
+  const world = new Array(nodes.length);
+  const get = (i) => world[i] || (world[i] = parent[i] < 0 ? local(nodes[i]) : mul(get(parent[i]), local(nodes[i])));
+  return nodes.map((_, i) => get(i));
+}
+
+// Every vertex of every mesh instance in world units, whatever the writer (ours, gltfpack): pooled
+// across primitives (gltfpack merges them), targets keyed by name (mesh.extras.targetNames, else
+// "#i"). Returns { base: Float64Array (3 per vertex), morphed: { name: Float64Array }, count }.
+export async function decodeWorld(file) {
+  const glb = await readCompactGlb(file);
+  const mats = worldMatrices(glb.json);
+  const base = [], morphed = {};
+  (glb.json.nodes || []).forEach((node, ni) => {
+    if (node.mesh === undefined) return;
+    const mesh = glb.json.meshes[node.mesh], m = mats[ni];
+    const names = mesh.extras?.targetNames;
+    const xf = (l, i) => [0, 1, 2].map((r) => m[r] * l[3 * i] + m[4 + r] * l[3 * i + 1] + m[8 + r] * l[3 * i + 2] + m[12 + r]);
+    for (const prim of mesh.primitives) {
+      const local = readAccessor(glb, prim.attributes.POSITION);
+      const n = local.length / 3, start = base.length / 3;
+      for (let i = 0; i < n; i++) base.push(...xf(local, i));
+      (prim.targets || []).forEach((target, t) => {
+        const name = names?.[t] ?? `#${t}`;
+        if (!morphed[name]) morphed[name] = [];
+        const arr = morphed[name];
+        while (arr.length < start * 3) arr.push(NaN);  // a primitive without this target
+        const d = target.POSITION === undefined ? new Float64Array(n * 3) : readAccessor(glb, target.POSITION);
+        const moved = local.map((x, i) => x + d[i]);
+        for (let i = 0; i < n; i++) arr.push(...xf(moved, i));
+      });
+    }
+  });
+  const out = { base: Float64Array.from(base), morphed: {}, count: base.length / 3 };
+  for (const [k, v] of Object.entries(morphed)) {
+    while (v.length < base.length) v.push(NaN);
+    out.morphed[k] = Float64Array.from(v);
+  }
+  return out;
+}
+
+// Position error of `got` against the float reference `want` (both from decodeWorld), in world
+// units; writers reorder, merge and split vertices, so vertices are matched by position within
+// `radius`. Base error: distance to the nearest reference base position. Morphed error: against the
+// reference vertex that fits best overall (smallest max of base and morphed per-axis error), so two
+// distinct vertices closer than the quantisation step are not confused. Per-axis maxima (what
+// docs/compression.md bounds) plus Euclidean max and RMS.
+export function positionError(got, want, radius = 1e-3) {
+  const names = Object.keys(want.morphed).filter((k) => got.morphed[k]);
+  const cell = radius;
+  const key = (x, y, z) => `${Math.floor(x / cell)},${Math.floor(y / cell)},${Math.floor(z / cell)}`;
+  const grid = new Map();
+  for (let j = 0; j < want.count; j++) {
+    const k = key(want.base[3 * j], want.base[3 * j + 1], want.base[3 * j + 2]);
+    if (!grid.has(k)) grid.set(k, []);
+    grid.get(k).push(j);
+  }
+  const r = { vertices: got.count, targets: names.length, missingTargets: Object.keys(want.morphed).length - names.length,
+    unmatched: 0, base: { maxAxis: 0, max: 0, rms: 0 }, morphed: { maxAxis: 0, max: 0, rms: 0 } };
+  let sumB = 0, sumM = 0, nM = 0;
+  const covered = new Uint8Array(want.count);
+  const errs = (a, i, b, j) => {
+    let ax = 0, e2 = 0;
+    for (let k = 0; k < 3; k++) { const d = Math.abs(a[3 * i + k] - b[3 * j + k]); ax = Math.max(ax, d); e2 += d * d; }
+    return [ax, e2];
+  };
+  for (let i = 0; i < got.count; i++) {
+    const c = [0, 1, 2].map((k) => Math.floor(got.base[3 * i + k] / cell));
+    let best = null;
+    for (let dx = -1; dx <= 1; dx++) for (let dy = -1; dy <= 1; dy++) for (let dz = -1; dz <= 1; dz++)
+      for (const j of grid.get(`${c[0] + dx},${c[1] + dy},${c[2] + dz}`) || []) {
+        const [bAx, b2] = errs(got.base, i, want.base, j);
+        if (Math.sqrt(b2) > radius) continue;
+        let mAx = 0, mMax2 = 0, mSum2 = 0;
+        for (const n of names) {
+          const [ax, e2] = errs(got.morphed[n], i, want.morphed[n], j);
+          mAx = Math.max(mAx, ax); mMax2 = Math.max(mMax2, e2); mSum2 += e2;
+        }
+        const score = Math.max(bAx, mAx);
+        if (!best || score < best.score) best = { j, score, mAx, mMax2, mSum2, bAx: best?.bAx, b2: best?.b2 };
+        if (!(best.b2 <= b2)) { best.b2 = b2; best.bAx = bAx; }  // the nearest base position so far
+        else best.bAx = Math.min(best.bAx, bAx);
+      }
+    if (!best) { r.unmatched++; continue; }
+    covered[best.j] = 1;
+    r.base.maxAxis = Math.max(r.base.maxAxis, best.bAx);
+    r.base.max = Math.max(r.base.max, Math.sqrt(best.b2));
+    r.morphed.maxAxis = Math.max(r.morphed.maxAxis, best.mAx);
+    r.morphed.max = Math.max(r.morphed.max, Math.sqrt(best.mMax2));
+    sumB += best.b2; sumM += best.mSum2; nM += names.length;
+  }
+  const matched = got.count - r.unmatched;
+  r.base.rms = matched ? Math.sqrt(sumB / matched) : 0;
+  r.morphed.rms = nM ? Math.sqrt(sumM / nM) : 0;
+  // Reference positions no output vertex stands for (vertices at the same position count once).
+  const seen = new Set();
+  for (let j = 0; j < want.count; j++) if (covered[j]) seen.add(`${want.base[3 * j]},${want.base[3 * j + 1]},${want.base[3 * j + 2]}`);
+  let uncovered = 0;
+  const counted = new Set();
+  for (let j = 0; j < want.count; j++) {
+    const k = `${want.base[3 * j]},${want.base[3 * j + 1]},${want.base[3 * j + 2]}`;
+    if (!seen.has(k) && !counted.has(k)) { counted.add(k); uncovered++; }
+  }
+  r.uncoveredReference = uncovered;
+  return r;
+}

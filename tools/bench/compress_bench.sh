@@ -1,27 +1,44 @@
 #!/usr/bin/env bash
-# Output bytes and build time of every compact-output mode on the ICT rig, with gltfpack -cc applied
-# to our own uncompressed output side by side. Not a test: prints a table (docs/compression.md).
-#   tools/bench/compress_bench.sh [RIG_DIR]   (default ../shared/data/ict-facekit; MORPHKIT_BIN overrides)
+# Output bytes, build time and position error of every compact-output mode on the ICT rig, with
+# gltfpack -cc applied to our own uncompressed output side by side. Not a test: prints a table
+# (docs/compression.md). Errors are in metres against our float, uncompressed build, measured by
+# tools/bench/position_error.mjs (independent decoder; vertices matched by position): the largest
+# per-axis error of base positions and of morphed positions (base + each target at weight 1).
+#   tools/bench/compress_bench.sh [RIG_DIR] [-- EXTRA BUILD OPTIONS]
+#   (default ../shared/data/ict-facekit; MORPHKIT_BIN overrides the binary)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
-RIG=${1:-$ROOT/../shared/data/ict-facekit}
+RIG=$ROOT/../shared/data/ict-facekit
+if [ $# -gt 0 ] && [ "$1" != "--" ]; then RIG=$1; shift; fi
+[ "${1:-}" = "--" ] && shift
+EXTRA=("$@")
 BIN=${MORPHKIT_BIN:-$ROOT/build/morphkit}
+ERR=$ROOT/tools/bench/position_error.mjs
 NEUTRAL=$RIG/generic_neutral_mesh.obj
 [ -f "$NEUTRAL" ] || { echo "compress_bench: $NEUTRAL is absent" >&2; exit 2; }
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 
 now() { date +%s.%N; }
-printf '%-32s %12s %8s\n' mode bytes seconds
+# base and morphed per-axis max error of $2 against the reference $1
+errors() {
+  node "$ERR" "$1" "$2" --json | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);
+    const f=(x)=>x===0?"0":x.toExponential(2);console.log(`${f(r.base.maxAxis)} ${f(r.morphed.maxAxis)}`)})'
+}
+row() { printf '%-34s %10s %7s %10s %10s\n' "$@"; }
+row mode bytes seconds base-err morph-err
+REF=$OUT/never-none.glb
 for sparse in never auto; do
   for q in "" --quantize; do
     for c in none meshopt; do
-      name="sparse-$sparse${q:+ quantize} compress-$c"
+      name="sparse-$sparse${q:+ quantize} $c"
       f="$OUT/$sparse${q:+-q}-$c.glb"
       t0=$(now)
-      "$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale 0.01 --sparse "$sparse" $q --compress "$c" -o "$f" >/dev/null
+      "$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale 0.01 --sparse "$sparse" $q --compress "$c" "${EXTRA[@]}" \
+        -o "$f" >/dev/null
       t1=$(now)
-      printf '%-32s %12d %8.2f\n' "$name" "$(stat -c %s "$f")" "$(echo "$t1 - $t0" | bc)"
+      read -r eb em < <(errors "$REF" "$f")
+      row "$name" "$(stat -c %s "$f")" "$(printf '%.2f' "$(echo "$t1 - $t0" | bc)")" "$eb" "$em"
     done
   done
 done
@@ -30,7 +47,9 @@ if command -v gltfpack >/dev/null; then
     t0=$(now)
     gltfpack -cc -i "$OUT/$src.glb" -o "$OUT/gltfpack-$src.glb" >/dev/null
     t1=$(now)
-    printf '%-32s %12d %8.2f\n' "gltfpack -cc (ours: $src)" "$(stat -c %s "$OUT/gltfpack-$src.glb")" "$(echo "$t1 - $t0" | bc)"
+    read -r eb em < <(errors "$REF" "$OUT/gltfpack-$src.glb")
+    row "gltfpack -cc (ours: $src)" "$(stat -c %s "$OUT/gltfpack-$src.glb")" \
+      "$(printf '%.2f' "$(echo "$t1 - $t0" | bc)")" "$eb" "$em"
   done
 else
   echo "gltfpack not installed (tools/packages.txt)" >&2

@@ -8,17 +8,31 @@ namespace morphkit::cli {
 
 void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
     const std::map<std::string, Compression> modes{
-        {"none", Compression::None}, {"meshopt", Compression::Meshopt}};  // draco: not yet (docs/compression.md)
+        {"none", Compression::None}, {"meshopt", Compression::Meshopt}, {"draco", Compression::Draco}};
     std::string defaultMode;
     for (const auto& [name, mode] : modes)
         if (mode == options.compress) defaultMode = name;
     cmd->add_flag("--quantize", options.quantize,
-                  "KHR_mesh_quantization: positions and their deltas as 16-bit integers (error <= half a step, "
-                  "extent/65534/2), normals as 8-bit, texcoords in [0,1] as 16-bit");
+                  "KHR_mesh_quantization: positions and their deltas as 16-bit integers on a grid of "
+                  "--position-bits (error <= half a step per axis, one step morphed), normals and normal deltas "
+                  "as 8-bit, texcoords in [0,1] as 16-bit");
+    cmd->add_option("--position-bits", options.positionBits,
+                    "with --quantize: grid of 2^N - 1 steps across the largest extent for positions and their "
+                    "deltas (int16 storage; 16 = finest)")
+        ->check(CLI::Range(8, 16))
+        ->capture_default_str();
+    cmd->add_option_function<std::string>(
+           "--normal-deltas",
+           [&options](const std::string& v) { options.clampNormalDeltas = v == "clamp"; },
+           "with --quantize: clamp (snorm8, components clamped to [-1, 1]) or float (float for a target "
+           "whose normal deltas leave [-1, 1])")
+        ->check(CLI::IsMember({"clamp", "float"}))
+        ->default_str(options.clampNormalDeltas ? "clamp" : "float");
     cmd->add_option_function<std::string>(
            "--compress", [&options, modes](const std::string& name) { options.compress = modes.at(name); },
-           "none; meshopt: EXT_meshopt_compression (targets are written dense). Draco is not supported yet")
-        ->check(CLI::IsMember({"none", "meshopt"}))
+           "none; meshopt: EXT_meshopt_compression (targets are written dense); draco: KHR_draco_mesh_compression "
+           "of the base mesh only, vertex order kept, targets stay plain (not with --quantize)")
+        ->check(CLI::IsMember({"none", "meshopt", "draco"}))
         ->default_str(defaultMode);
 }
 
@@ -49,7 +63,7 @@ void printSizeReport(const BuildOptions& options, const Asset& asset, const std:
     }
     std::printf("\n");
     if (options.quantize) {
-        const auto e = quantizationError(asset, positionGrid(asset));
+        const auto e = quantizationError(asset, positionGrid(asset, options.positionBits));
         std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
                     e.step, e.maxBase, e.maxMorphed);
     }

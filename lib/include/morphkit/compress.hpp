@@ -1,5 +1,6 @@
-// Compact output: quantisation (KHR_mesh_quantization), vertex reordering and meshopt
-// (EXT_meshopt_compression) over morphkit's plain data. See docs/compression.md.
+// Compact output: quantisation (KHR_mesh_quantization), vertex reordering, meshopt
+// (EXT_meshopt_compression) and Draco (KHR_draco_mesh_compression) over morphkit's plain data.
+// See docs/compression.md.
 #pragma once
 
 #include "morphkit/types.hpp"
@@ -16,11 +17,13 @@ namespace morphkit {
 // One grid for the whole mesh (one node): a position p is stored as q = round((p - offset) / scale * 32767)
 // in normalized SHORT, and the node transform (translation = offset, uniform scale = scale) maps it back.
 // Deltas use the same scale and no offset. Uniform, so the node transform does not bend normals.
+// With B position bits, |q| <= 2^(B-1) - 1 = L: scale = h * 32767 / L, h = half the largest extent
+// (or the largest |delta| component when larger); one step = scale / 32767 = h / L.
 struct PositionGrid {
     glm::vec3 offset{0.0f};  // node.translation: the centre of the base bounds
-    float scale = 1.0f;      // node.scale (uniform): half the largest extent, or the largest |delta|
+    float scale = 1.0f;      // node.scale (uniform): h * 32767 / L
 };
-PositionGrid positionGrid(const Asset& asset);
+PositionGrid positionGrid(const Asset& asset, int positionBits);
 int16_t quantizeSnorm16(float v);  // v in [-1, 1]
 int8_t quantizeSnorm8(float v);    // v in [-1, 1]
 uint16_t quantizeUnorm16(float v); // v in [0, 1]
@@ -33,7 +36,7 @@ std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>&
 // The largest per-axis error of the quantized file against the float data, in output units:
 // base positions, and base + delta of every target at weight 1.
 struct QuantizationError {
-    double step = 0;         // one quantisation step: scale / 32767
+    double step = 0;         // one quantisation step: scale / 32767 = h / (2^(bits-1) - 1)
     double maxBase = 0;      // <= step / 2
     double maxMorphed = 0;   // <= step (two roundings)
 };
@@ -50,6 +53,27 @@ void reorderForCompression(Asset& asset);
 Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb);
 // The inverse, for readers without the extension: every compressed view decoded into buffer 0.
 Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glb);
+
+// --- draco_encode.cpp -------------------------------------------------------------------------
+// KHR_draco_mesh_compression of one primitive's POSITION, NORMAL, TEXCOORD_0 and indices, with the
+// vertex order kept (one Draco point per vertex, identity mapping, sequential connectivity), so the
+// plain morph target accessors still line up. Each attribute is quantised over its own bounding box:
+// a decoded position is within step / 2 per axis, step = the primitive's largest extent / (2^bits - 1).
+// The bitstream is decoded again before it is returned; a changed order or count is an Error.
+struct DracoSettings {
+    int positionBits = 16;
+    int normalBits = 10;
+    int texcoordBits = 12;
+};
+struct DracoPrimitive {
+    std::vector<uint8_t> bytes;              // the Draco bitstream (one bufferView)
+    std::map<std::string, int> attributes;   // glTF attribute name -> Draco attribute unique id
+    glm::vec3 positionMin{0.0f};             // bounds of the decoded positions (accessor min/max)
+    glm::vec3 positionMax{0.0f};
+    double positionStep = 0;                 // one position quantisation step
+    double maxPositionError = 0;             // measured on the decode, per axis: <= step / 2
+};
+Result<DracoPrimitive> dracoEncodePrimitive(const Primitive& primitive, const DracoSettings& settings = {});
 
 // --- size report (inspect.cpp) ----------------------------------------------------------------
 // Bytes stored in the file's buffers per category (geometry, targets, animation, images, other);

@@ -149,7 +149,8 @@ struct Clip {
 
 enum class NormalsMode { Auto, None };        // auto: use the neutral's normals, else compute smooth ones
 enum class SparseMode { Auto, Always, Never };  // auto: per accessor, sparse when smaller
-enum class Compression { None, Meshopt };  // meshopt forces dense targets (docs/compression.md)
+// meshopt forces dense targets; draco compresses the base mesh only and refuses --quantize (docs/compression.md)
+enum class Compression { None, Meshopt, Draco };
 
 struct BuildOptions {
     float scale = 1.0f;                   // multiplies positions and deltas (cm -> m: 0.01)
@@ -158,6 +159,12 @@ struct BuildOptions {
     float deltaEpsilon = 0.0f;            // delta components below this (scaled units) count as zero
     std::string generator;                // asset.generator, filled in by the library when empty
     bool quantize = false;                // KHR_mesh_quantization: int16 positions, int8 normals, uint16 UVs
+    // With --quantize (docs/compression.md): positions and position deltas use a grid of 2^bits - 1
+    // steps across the largest extent (stored as int16 whatever the bits). 14 = gltfpack's default;
+    // its step is then smaller than gltfpack's on the ICT rig (whose grid also spans the deltas).
+    int positionBits = 14;                // 8..16
+    bool clampNormalDeltas = true;        // normal deltas always snorm8, components clamped to [-1, 1]
+                                          // (false: float when any component leaves [-1, 1])
     Compression compress = Compression::None;
 };
 
