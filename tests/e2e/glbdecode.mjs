@@ -148,6 +148,7 @@ export async function decodeWorld(file) {
     const names = mesh.extras?.targetNames;
     const xf = (l, i) => [0, 1, 2].map((r) => m[r] * l[3 * i] + m[4 + r] * l[3 * i + 1] + m[8 + r] * l[3 * i + 2] + m[12 + r]);
     for (const prim of mesh.primitives) {
+      if (prim.extensions?.KHR_draco_mesh_compression) throw new Error(`${file}: Draco is not decoded here`);
       const local = readAccessor(glb, prim.attributes.POSITION);
       const n = local.length / 3, start = base.length / 3;
       for (let i = 0; i < n; i++) base.push(...xf(local, i));

@@ -21,16 +21,19 @@ trap 'rm -rf "$OUT"' EXIT
 
 now() { date +%s.%N; }
 # base and morphed per-axis max error of $2 against the reference $1
-errors() {
-  node "$ERR" "$1" "$2" --json | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);
-    const f=(x)=>x===0?"0":x.toExponential(2);console.log(`${f(r.base.maxAxis)} ${f(r.morphed.maxAxis)}`)})'
+errors() {  # n/a when the file cannot be decoded here (Draco) or vertices do not match
+  local out
+  out=$(node "$ERR" "$1" "$2" --json 2>/dev/null) || true
+  echo "${out:-{\"unmatched\":-1\}}" | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);
+    const f=(x)=>x===0?"0":x.toExponential(2);if(r.unmatched)return console.log("n/a n/a");console.log(`${f(r.base.maxAxis)} ${f(r.morphed.maxAxis)}`)})'
 }
 row() { printf '%-34s %10s %7s %10s %10s\n' "$@"; }
 row mode bytes seconds base-err morph-err
 REF=$OUT/never-none.glb
 for sparse in never auto; do
   for q in "" --quantize; do
-    for c in none meshopt; do
+    for c in none meshopt draco; do
+      [ "$c" = draco ] && [ -n "$q" ] && continue  # draco refuses --quantize (docs/compression.md)
       name="sparse-$sparse${q:+ quantize} $c"
       f="$OUT/$sparse${q:+-q}-$c.glb"
       t0=$(now)
