@@ -125,3 +125,15 @@ TEST_CASE("faces with fewer than three corners are dropped with a warning") {
     REQUIRE_FALSE(diag.warnings.empty());
     CHECK(diag.warnings[0].line == 4);
 }
+
+TEST_CASE("Latin-1 material names become UTF-8 with a warning") {
+    Diagnostics diag;
+    auto obj = parseObjText("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Terraind\xe6k\nf 1 2 3\n",
+                            "newmtl Terraind\xe6k\nKd 1 1 1\n", "t.obj", ".", diag);
+    REQUIRE(obj.ok());
+    auto m = buildMesh(obj.value(), BuildOptions{}, diag);
+    REQUIRE(m.ok());
+    CHECK(m.value().materials[0].name == "Terraind\xc3\xa6k");
+    REQUIRE(diag.warnings.size() == 1);
+    CHECK_THAT(diag.warnings[0].message, Catch::Contains("Latin-1"));
+}

@@ -51,7 +51,11 @@ Material loadMaterial(const ObjFile& obj, int id, Diagnostics& diag) {
         return m;
     }
     const ObjMaterial& src = obj.materials[size_t(id)];
-    m.name = src.name;
+    bool latin1 = false;
+    m.name = toUtf8(src.name, latin1);
+    if (latin1)
+        diag.warnings.push_back({obj.path, 0, "material name '" + m.name +
+                                                  "' was not UTF-8; it was read as Latin-1"});
     m.baseColor = glm::clamp(src.baseColor, glm::vec4(0.0f), glm::vec4(1.0f));
     if (src.texturePath.empty()) return m;
     const std::string mime = mimeFor(src.texturePath);

@@ -36,6 +36,11 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
     if (auto ok = checkOptions(options); !ok) return ok.error();
     std::set<std::string> names;
     for (const auto& t : targets) {
+        bool latin1 = false;
+        toUtf8(t.name, latin1);
+        if (latin1)
+            return Error{ErrorKind::Usage, t.path, 0, "target name '" + t.name + "' is not UTF-8",
+                         "name it with --target NAME=PATH, NAME in UTF-8"};
         if (t.name.empty())
             return Error{ErrorKind::Usage, t.path, 0, "target has an empty name", "use --target NAME=PATH"};
         if (!names.insert(t.name).second)

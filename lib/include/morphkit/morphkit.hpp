@@ -22,6 +22,10 @@ Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead
 Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
                              const std::string& textureDir, Diagnostics& diag);
 
+// --- text.cpp --------------------------------------------------------------------------------
+// `text` as UTF-8: bytes that are not valid UTF-8 are read as Latin-1; `changed` is set if any were.
+std::string toUtf8(const std::string& text, bool& changed);
+
 // --- triangulate.cpp ---------------------------------------------------------------------------
 // Triangles as corner indices into `polygon`, winding preserved; handles concave polygons.
 std::vector<std::array<uint32_t, 3>> triangulatePolygon(const std::vector<glm::vec3>& polygon);
