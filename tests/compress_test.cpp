@@ -30,7 +30,7 @@ Asset quad() {
 TEST_CASE("quantized positions and morphs stay within half a step and one step") {
     const Asset a = quad();
     const PositionGrid g = positionGrid(a, 16);
-    CHECK(g.scale >= 2.5f);
+    CHECK(double(g.scale) * 32767 >= 2.5);  // one step; 32767 steps reach the largest extent
     const QuantizationError e = quantizationError(a, g);
     CHECK(e.maxBase <= e.step / 2 + 1e-9);
     CHECK(e.maxMorphed <= e.step + 1e-9);

@@ -174,11 +174,17 @@ struct Encoder {
 
     Stream positions(const std::vector<glm::vec3>& p) const {
         if (!quantize) return floatVec3(p);
-        return makeStream(quantizePositions(p, grid), 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, true);
+        return makeStream(quantizePositions(p, grid), 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, false);
     }
+    // Grid steps, non-normalized: BYTE (padded to 4 bytes) when every component fits in [-127, 127].
     Stream positionDeltas(const std::vector<glm::vec3>& d) const {
         if (!quantize) return floatVec3(d);
-        return makeStream(quantizeDeltas(d, grid), 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, true);
+        const auto q = quantizeDeltas(d, grid);
+        if (!fitsInt8(q)) return makeStream(q, 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, false);
+        std::vector<std::array<int8_t, 4>> narrow(q.size(), {0, 0, 0, 0});
+        for (size_t i = 0; i < q.size(); ++i)
+            for (size_t k = 0; k < 3; ++k) narrow[i][k] = int8_t(q[i][k]);
+        return makeStream(narrow, 3, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC3, false);
     }
     Stream normals(const std::vector<glm::vec3>& n) const {
         if (!quantize) return floatVec3(n);
@@ -405,7 +411,8 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     BufferWriter w{model};
 
     tinygltf::Mesh mesh;
-    mesh.name = asset.mesh.name;
+    bool latin1 = false;  // the name comes from a file name: keep the JSON valid whatever it is
+    mesh.name = toUtf8(asset.mesh.name, latin1);
     if (!asset.targets.empty()) {
         mesh.weights.assign(asset.targets.size(), 0.0);
         tinygltf::Value::Array names;
@@ -430,7 +437,7 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
         if (auto ok = addClip(model, w, clip, asset.targets.size()); !ok) return ok.error();
 
     tinygltf::Node node;
-    node.name = asset.mesh.name;
+    node.name = model.meshes[0].name;
     node.mesh = 0;
     if (enc.quantize) {  // the dequantisation of positions and position deltas (KHR_mesh_quantization)
         node.translation = {enc.grid.offset.x, enc.grid.offset.y, enc.grid.offset.z};

@@ -94,6 +94,10 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
     // Primitives in the order their material is first used in the file.
     std::map<int, size_t> primitiveOf;
     std::vector<std::unordered_map<CornerKey, uint32_t, CornerKeyHash>> vertexOf;
+    // --drop-unused-texcoords: a primitive whose material has no texture gets no TEXCOORD_0, and its
+    // vertices are made from (position, normal) only, so UV-seam duplicates weld.
+    std::vector<bool> dropUV;
+    std::vector<std::unordered_map<CornerKey, uint32_t, CornerKeyHash>> withUV;  // to count the welded ones
     std::vector<glm::vec3> poly;
     const size_t faces = obj.faceStart.size() - 1;
     for (size_t f = 0; f < faces; ++f) {
@@ -105,7 +109,10 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
             mesh.primitives.back().material = int(mesh.materials.size());
             mesh.materials.push_back(loadMaterial(obj, matId, diag));
             vertexOf.emplace_back();
+            dropUV.push_back(options.dropUnusedTexcoords && hasTexcoords && mesh.materials.back().textureBytes.empty());
+            withUV.emplace_back();
         }
+        const bool keepUV = hasTexcoords && !dropUV[it->second];
         Primitive& prim = mesh.primitives[it->second];
         auto& lookup = vertexOf[it->second];
         const uint32_t first = obj.faceStart[f], count = obj.faceStart[f + 1] - first;
@@ -115,13 +122,15 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
             for (uint32_t k : tri) {
                 const uint32_t corner = first + k;
                 const ObjCorner& oc = obj.corners[corner];
-                const CornerKey key{oc.position, hasTexcoords ? oc.texcoord : -1, fileNormals ? oc.normal : -1};
+                const CornerKey key{oc.position, keepUV ? oc.texcoord : -1, fileNormals ? oc.normal : -1};
+                if (dropUV[it->second])
+                    withUV[it->second].emplace(CornerKey{oc.position, oc.texcoord, fileNormals ? oc.normal : -1}, 0);
                 auto [vit, added] = lookup.emplace(key, uint32_t(prim.objPosition.size()));
                 if (added) {
                     prim.objPosition.push_back(uint32_t(oc.position));
                     prim.objCorner.push_back(corner);
                     prim.positions.push_back(obj.positions[size_t(oc.position)] * options.scale);
-                    if (hasTexcoords) {
+                    if (keepUV) {
                         const glm::vec2 uv = obj.texcoords[size_t(oc.texcoord)];
                         prim.texcoords.push_back({uv.x, 1.0f - uv.y});  // OBJ v points up, glTF v down
                     }
@@ -129,6 +138,22 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                 prim.indices.push_back(vit->second);
             }
         }
+    }
+    {
+        std::string names;
+        size_t dropped = 0, welded = 0;
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            if (!dropUV[p]) continue;
+            ++dropped;
+            welded += withUV[p].size() - mesh.primitives[p].objPosition.size();
+            names += (names.empty() ? "'" : ", '") + mesh.materials[size_t(mesh.primitives[p].material)].name + "'";
+        }
+        if (dropped > 0)
+            diag.warnings.push_back({obj.path, 0, "TEXCOORD_0 dropped from " + std::to_string(dropped) +
+                                                      " primitive(s) (material " + names +
+                                                      "): their material has no texture "
+                                                      "(--drop-unused-texcoords); " + std::to_string(welded) +
+                                                      " vertices that differed only by texture coordinate welded"});
     }
     if (options.normals == NormalsMode::Auto) {
         size_t fixed = 0;

@@ -235,6 +235,10 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
     if (!doc.contains("bufferViews") || !doc.contains("accessors")) return glbBytes;
     mergeViewsByRole(doc, bin);
     json& views = doc["bufferViews"];
+    // Index codec version 1 (EXT_meshopt_compression allows 0 and 1; gltfpack writes 1): it codes
+    // the triangle-strip-like order reorder.cpp produces better. The setting is process-wide and
+    // always the same, so output stays deterministic.
+    meshopt_encodeIndexVersion(1);
 
     // Element size of each view, from the accessors that read it (dense data only: our sparse
     // parts are never written when compressing, see gltf_build.cpp).

@@ -1,11 +1,12 @@
-// Quantisation for KHR_mesh_quantization: positions and deltas on one int16 grid per mesh (the
-// dequantisation lives in the node transform), normals as snorm8, texcoords as unorm16.
+// Quantisation for KHR_mesh_quantization: positions and deltas as integers on one grid per mesh (the
+// dequantisation lives in the node transform: scale = one step), normals as snorm8, texcoords as unorm16.
 #include "morphkit/compress.hpp"
 
 #include <glm/common.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace morphkit {
@@ -36,11 +37,11 @@ PositionGrid positionGrid(const Asset& asset, int positionBits) {
         for (const auto& prim : t.positionDeltas)
             for (const auto& d : prim)
                 for (int k = 0; k < 3; ++k) half = std::max(half, double(std::fabs(d[k])));
-    // A grid of `levels` steps either side of the offset, stored as normalized int16: the node scale is
-    // half * 32767 / levels, so one step is scale / 32767 and |q| <= levels.
+    // A grid of `levels` steps either side of the offset, stored as non-normalized integers: the node
+    // scale is one step, half / levels, so |q| <= levels.
     const int bits = std::min(16, std::max(2, positionBits));
     const double levels = double((1 << (bits - 1)) - 1);
-    const double wanted = half > 0 ? half * kSnorm16 / levels : 1.0;
+    const double wanted = half > 0 ? half / levels : 1.0;
     g.scale = float(wanted);
     // float() may round down: make sure every value still maps into [-levels, levels].
     if (double(g.scale) < wanted) g.scale = std::nextafter(g.scale, std::numeric_limits<float>::infinity());
@@ -51,19 +52,28 @@ int16_t quantizeSnorm16(float v) { return int16_t(std::lround(clampUnit(double(v
 int8_t quantizeSnorm8(float v) { return int8_t(std::lround(clampUnit(double(v)) * 127.0)); }
 uint16_t quantizeUnorm16(float v) { return uint16_t(std::lround(std::min(1.0, std::max(0.0, double(v))) * 65535.0)); }
 
+static int16_t gridSteps(double v, float step) {
+    return int16_t(std::lround(std::min(kSnorm16, std::max(-kSnorm16, v / double(step)))));
+}
+
 std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p, const PositionGrid& g) {
     std::vector<std::array<int16_t, 4>> out(p.size(), {0, 0, 0, 0});
     for (size_t i = 0; i < p.size(); ++i)
-        for (int k = 0; k < 3; ++k)
-            out[i][size_t(k)] = quantizeSnorm16(float((double(p[i][k]) - double(g.offset[k])) / double(g.scale)));
+        for (int k = 0; k < 3; ++k) out[i][size_t(k)] = gridSteps(double(p[i][k]) - double(g.offset[k]), g.scale);
     return out;
 }
 
 std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& d, const PositionGrid& g) {
     std::vector<std::array<int16_t, 4>> out(d.size(), {0, 0, 0, 0});
     for (size_t i = 0; i < d.size(); ++i)
-        for (int k = 0; k < 3; ++k) out[i][size_t(k)] = quantizeSnorm16(float(double(d[i][k]) / double(g.scale)));
+        for (int k = 0; k < 3; ++k) out[i][size_t(k)] = gridSteps(double(d[i][k]), g.scale);
     return out;
+}
+
+bool fitsInt8(const std::vector<std::array<int16_t, 4>>& q) {
+    return std::all_of(q.begin(), q.end(), [](const std::array<int16_t, 4>& v) {
+        return std::abs(int(v[0])) <= 127 && std::abs(int(v[1])) <= 127 && std::abs(int(v[2])) <= 127;
+    });
 }
 
 std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>& n) {
@@ -76,14 +86,14 @@ std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>&
 QuantizationError quantizationError(const Asset& asset, const PositionGrid& g) {
     QuantizationError e;
     const double s = double(g.scale);
-    e.step = s / kSnorm16;
+    e.step = s;
     for (size_t p = 0; p < asset.mesh.primitives.size(); ++p) {
         const auto& pos = asset.mesh.primitives[p].positions;
         const auto qb = quantizePositions(pos, g);
         std::vector<glm::dvec3> decoded(pos.size());
         for (size_t i = 0; i < pos.size(); ++i)
             for (int k = 0; k < 3; ++k) {
-                decoded[i][k] = double(g.offset[k]) + s * qb[i][size_t(k)] / kSnorm16;
+                decoded[i][k] = double(g.offset[k]) + s * qb[i][size_t(k)];
                 e.maxBase = std::max(e.maxBase, std::fabs(decoded[i][k] - double(pos[i][k])));
             }
         for (const auto& t : asset.targets) {
@@ -91,7 +101,7 @@ QuantizationError quantizationError(const Asset& asset, const PositionGrid& g) {
             const auto qd = quantizeDeltas(d, g);
             for (size_t i = 0; i < d.size(); ++i)
                 for (int k = 0; k < 3; ++k) {
-                    const double moved = decoded[i][k] + s * qd[i][size_t(k)] / kSnorm16;
+                    const double moved = decoded[i][k] + s * qd[i][size_t(k)];
                     e.maxMorphed = std::max(e.maxMorphed, std::fabs(moved - (double(pos[i][k]) + double(d[i][k]))));
                 }
         }

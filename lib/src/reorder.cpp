@@ -25,7 +25,7 @@ void reorderForCompression(Asset& asset) {
         const size_t vertices = prim.positions.size();
         if (vertices == 0 || prim.indices.empty()) continue;
         std::vector<unsigned int> cached(prim.indices.size());
-        meshopt_optimizeVertexCache(cached.data(), prim.indices.data(), prim.indices.size(), vertices);
+        meshopt_optimizeVertexCacheStrip(cached.data(), prim.indices.data(), prim.indices.size(), vertices);
         std::vector<unsigned int> remap(vertices);
         size_t used = meshopt_optimizeVertexFetchRemap(remap.data(), cached.data(), cached.size(), vertices);
         // Vertices no triangle uses are kept, after the used ones, in their old order: the vertex

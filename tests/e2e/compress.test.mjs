@@ -9,6 +9,27 @@ import path from 'node:path';
 import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip } from './lib.mjs';
 import { spawnSync } from 'node:child_process';
 import { decodePositions, comparePositions, decodeWorld, positionError } from './glbdecode.mjs';
+import { threePositions } from '../../tools/bench/three_positions.mjs';
+
+// Quantized storage (docs/compression.md): base POSITION non-normalized SHORT with exact integer
+// min/max; target POSITION non-normalized BYTE when every component of that accessor is within
+// +-127 steps, else SHORT (then some component is beyond +-127: BYTE was not possible).
+function checkQuantizedStorage(json, name) {
+  for (const prim of json.meshes[0].primitives) {
+    const pos = json.accessors[prim.attributes.POSITION];
+    assert.equal(pos.componentType, 5122, `${name}: base POSITION type`);
+    assert.ok(!pos.normalized, `${name}: base POSITION must not be normalized`);
+    assert.ok([...pos.min, ...pos.max].every(Number.isInteger), `${name}: POSITION min/max in integer units`);
+    for (const t of prim.targets || []) {
+      const d = json.accessors[t.POSITION];
+      assert.ok(!d.normalized, `${name}: target POSITION must not be normalized`);
+      const reach = Math.max(...d.min.map(Math.abs), ...d.max.map(Math.abs));
+      assert.equal(d.componentType, reach <= 127 ? 5120 : 5122, `${name}: target POSITION type for reach ${reach}`);
+      if (d.componentType === 5120 && d.bufferView !== undefined)
+        assert.equal(json.bufferViews[d.bufferView].byteStride, 4, `${name}: BYTE VEC3 deltas padded to stride 4`);
+    }
+  }
+}
 
 const haveFlags = /--quantize/.test(morphkit('build', '--help').stdout || '');
 const flagSkip = haveFlags ? false : 'skipped: this morphkit has no --quantize/--compress (see tools/cli/compress_options.hpp)';
@@ -38,13 +59,33 @@ async function matrix(inputArgs, expectTargets) {
     assert.deepEqual(threeLoad(file).meshes[0].targetNames, expectTargets, `${label(m)}: three.js target names`);
     const got = await decodePositions(file);
     // Float: exact up to float rounding. Quantized (docs/compression.md): half a step (base), one step
-    // (base + delta), step = node scale / 32767 = h / (2^(bits-1) - 1) with --position-bits (default 14).
+    // (base + delta), step = node scale = h / (2^(bits-1) - 1) with --position-bits (default 14): positions
+    // and deltas are non-normalized grid steps.
     const mag = Math.max(...reference.primitives.flatMap((p) => [...p.base].map(Math.abs)));
     const eps = 4e-7 * mag;
-    const step = m.quantize ? got.scale / 32767 : 0;
+    const step = m.quantize ? got.scale : 0;
     const r = comparePositions(got, reference, step / 2 + eps, step + eps);
     assert.equal(r.unmatched, 0, `${label(m)}: ${r.unmatched} vertices differ from the float build beyond the bound`);
-    if (m.quantize) assert.ok(r.worstBase > 0, `${label(m)}: quantized output should not be exact`);
+    if (m.quantize) {
+      assert.ok(r.worstBase > 0, `${label(m)}: quantized output should not be exact`);
+      checkQuantizedStorage(got.json, label(m));
+      // three.js decodes the integer (BYTE/SHORT, non-normalized) positions and morph attributes to
+      // the same world positions as the independent decoder.
+      const three = await threePositions(file);
+      assert.equal(three.primitives.length, got.primitives.length);
+      let worst = 0, moved = 0;
+      three.primitives.forEach((p, i) => {
+        const q = got.primitives[i];
+        p.base.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - q.base[k])); });
+        assert.equal(p.morphed.length, q.morphed.length);
+        p.morphed.forEach((mp, t) => mp.forEach((x, k) => {
+          worst = Math.max(worst, Math.abs(x - q.morphed[t][k]));
+          moved = Math.max(moved, Math.abs(x - p.base[k]));
+        }));
+      });
+      assert.ok(worst <= eps, `${label(m)}: three.js positions differ from the decoder by ${worst}`);
+      assert.ok(moved > step, `${label(m)}: three.js morph targets do not move anything`);
+    }
   }
   for (const q of ['f', 'q'])
     for (const c of ['none', 'meshopt']) {
@@ -80,6 +121,35 @@ test('ICT rig --scale 0.01: every mode validates, loads and decodes within toler
     for (const k of ['base', 'morphed'])
       for (const m of ['maxAxis', 'max'])
         assert.ok(ours[k][m] <= theirs[k][m], `${k} ${m}: ours ${ours[k][m]} > gltfpack's ${theirs[k][m]}`);
+  });
+
+test('ICT rig --drop-unused-texcoords: warns, drops TEXCOORD_0, welds, stays valid and within tolerance',
+  { skip: flagSkip || ictSkip }, async () => {
+    const dir = tempDir('morphkit-dropuv-');
+    const neutral = path.join(ICT, 'generic_neutral_mesh.obj');
+    const ref = path.join(dir, 'f.glb'), out = path.join(dir, 'd.glb'), kept = path.join(dir, 'k.glb');
+    build(neutral, '--targets-dir', ICT, '--scale', '0.01', '-o', ref);
+    build(neutral, '--targets-dir', ICT, '--scale', '0.01', '--quantize', '--compress', 'meshopt', '-o', kept);
+    const r = build(neutral, '--targets-dir', ICT, '--scale', '0.01', '--quantize', '--compress', 'meshopt',
+      '--drop-unused-texcoords', '-o', out);
+    assert.match(r.stderr, /TEXCOORD_0 dropped from \d+ primitive\(s\).*no texture.*\d+ vertices .* welded/);
+    assert.doesNotMatch(morphkit('build', neutral, '--targets-dir', ICT, '--scale', '0.01', '-o', path.join(dir, 'x.glb')).stderr,
+      /TEXCOORD_0 dropped/, 'off by default');
+    assertValid(out);
+    const got = await decodePositions(out);
+    assert.ok(got.json.meshes[0].primitives.every((p) => p.attributes.TEXCOORD_0 === undefined));
+    checkQuantizedStorage(got.json, 'drop-uv');
+    const count = (j) => j.meshes[0].primitives.reduce((n, p) => n + j.accessors[p.attributes.POSITION].count, 0);
+    assert.ok(count(got.json) < count((await decodePositions(kept)).json), 'UV-seam vertices welded');
+    const e = positionError(await decodeWorld(out), await decodeWorld(ref));
+    assert.equal(e.unmatched, 0);
+    // Near-coincident reference positions can go uncovered by the nearest-match rule (31 on the ICT rig
+    // with or without the option): welding must not add any.
+    const k = positionError(await decodeWorld(kept), await decodeWorld(ref));
+    assert.ok(e.uncoveredReference <= k.uncoveredReference, `${e.uncoveredReference} > ${k.uncoveredReference}`);
+    assert.ok(e.base.maxAxis <= got.scale / 2 * (1 + 1e-6) && e.morphed.maxAxis <= got.scale * (1 + 1e-6),
+      `error ${e.base.maxAxis} / ${e.morphed.maxAxis} beyond the bound for step ${got.scale}`);
+    assert.ok(statSync(out).size < statSync(kept).size);
   });
 
 test('inspect counts compressed meshopt bytes, not decoded ones', { skip: headSkip }, () => {

@@ -45,6 +45,15 @@ for sparse in never auto; do
     done
   done
 done
+# Opt-in: no TEXCOORD_0 where no material has a texture, UV-seam vertices welded (what gltfpack does
+# by default), so this row compares with gltfpack on equal terms.
+f="$OUT/auto-q-meshopt-dropuv.glb"
+t0=$(now)
+"$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale 0.01 --quantize --compress meshopt --drop-unused-texcoords \
+  "${EXTRA[@]}" -o "$f" >/dev/null 2>&1
+t1=$(now)
+read -r eb em < <(errors "$REF" "$f")
+row "sparse-auto quantize meshopt drop-uv" "$(stat -c %s "$f")" "$(printf '%.2f' "$(echo "$t1 - $t0" | bc)")" "$eb" "$em"
 if command -v gltfpack >/dev/null; then
   for src in never-none auto-none; do
     t0=$(now)

@@ -13,9 +13,10 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
     for (const auto& [name, mode] : modes)
         if (mode == options.compress) defaultMode = name;
     cmd->add_flag("--quantize", options.quantize,
-                  "KHR_mesh_quantization: positions and their deltas as 16-bit integers on a grid of "
-                  "--position-bits (error <= half a step per axis, one step morphed), normals and normal deltas "
-                  "as 8-bit, texcoords in [0,1] as 16-bit");
+                  "KHR_mesh_quantization: positions as 16-bit integers on a grid of --position-bits (node scale = "
+                  "one step; error <= half a step per axis, one step morphed), their deltas on the same grid as "
+                  "8-bit when they fit in +-127 steps (else 16-bit), normals and normal deltas as 8-bit, texcoords "
+                  "in [0,1] as 16-bit");
     cmd->add_option("--position-bits", options.positionBits,
                     "with --quantize: grid of 2^N - 1 steps across the largest extent for positions and their "
                     "deltas (int16 storage; 16 = finest)")
@@ -34,6 +35,10 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
            "of the base mesh only, vertex order kept, targets stay plain (not with --quantize)")
         ->check(CLI::IsMember({"none", "meshopt", "draco"}))
         ->default_str(defaultMode);
+    cmd->add_flag("--drop-unused-texcoords", options.dropUnusedTexcoords,
+                  "drop TEXCOORD_0 from primitives whose material has no texture and weld the vertices that then "
+                  "coincide (a warning says what was dropped; gltfpack does this by default)")
+        ->default_str(options.dropUnusedTexcoords ? "true" : "false");
 }
 
 void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,

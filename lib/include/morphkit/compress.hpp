@@ -27,16 +27,18 @@ PositionGrid positionGrid(const Asset& asset, int positionBits);
 int16_t quantizeSnorm16(float v);  // v in [-1, 1]
 int8_t quantizeSnorm8(float v);    // v in [-1, 1]
 uint16_t quantizeUnorm16(float v); // v in [0, 1]
-// 4 shorts per vertex (the 4th is padding: vertex elements are 4-byte aligned).
+// Grid steps, 4 shorts per vertex (the 4th is padding: vertex elements are 4-byte aligned).
 std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p, const PositionGrid& g);
 std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& d, const PositionGrid& g);
+// Every xyz component within [-127, 127]: the deltas can be stored as BYTE.
+bool fitsInt8(const std::vector<std::array<int16_t, 4>>& q);
 // 4 bytes per vertex, snorm8 (the 4th is padding).
 std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>& n);
 
 // The largest per-axis error of the quantized file against the float data, in output units:
 // base positions, and base + delta of every target at weight 1.
 struct QuantizationError {
-    double step = 0;         // one quantisation step: scale / 32767 = h / (2^(bits-1) - 1)
+    double step = 0;         // one quantisation step: scale = h / (2^(bits-1) - 1)
     double maxBase = 0;      // <= step / 2
     double maxMorphed = 0;   // <= step (two roundings)
 };

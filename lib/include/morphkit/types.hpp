@@ -166,6 +166,9 @@ struct BuildOptions {
     bool clampNormalDeltas = true;        // normal deltas always snorm8, components clamped to [-1, 1]
                                           // (false: float when any component leaves [-1, 1])
     Compression compress = Compression::None;
+    // Drop TEXCOORD_0 from primitives whose material has no texture, welding the vertices that then
+    // coincide (same OBJ position and normal); a warning names what was dropped. gltfpack does this.
+    bool dropUnusedTexcoords = false;
 };
 
 // What `build` puts in a glTF file.
