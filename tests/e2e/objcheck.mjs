@@ -1,51 +1,12 @@
-// An independent check of morph deltas: reads the .glb with its own small parser (not morphkit's,
+// An independent check of morph deltas: reads the .glb with a small parser of its own (tools/viewer/glb.mjs, not morphkit's,
 // not three.js) and the OBJ files with a plain line parser, then verifies that base + delta of
 // every glTF vertex lands on the target OBJ's position, and that every position the target's faces
 // use is reached. Vertices are matched by position with a spatial hash, so no index map is needed.
 import { readFileSync } from 'node:fs';
+import { readGlb, readAccessor } from '../../tools/viewer/glb.mjs';
 
-export function readGlb(file) {
-  const b = readFileSync(file);
-  const jsonLen = b.readUInt32LE(12);
-  const json = JSON.parse(b.subarray(20, 20 + jsonLen).toString('utf8'));
-  const binStart = 20 + jsonLen + 8;
-  const bin = b.subarray(binStart, binStart + b.readUInt32LE(20 + jsonLen));
-  return { json, bin };
-}
-
-const SIZES = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
-const COMPS = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4 };
-
-function readView({ json, bin }, view, offset, count, comps, type) {
-  const v = json.bufferViews[view];
-  const size = SIZES[type];
-  const stride = v.byteStride || size * comps;
-  const out = new Float64Array(count * comps);
-  const base = (v.byteOffset || 0) + offset;
-  for (let i = 0; i < count; i++)
-    for (let c = 0; c < comps; c++) {
-      const at = base + i * stride + c * size;
-      out[i * comps + c] = type === 5126 ? bin.readFloatLE(at) : type === 5125 ? bin.readUInt32LE(at)
-        : type === 5123 ? bin.readUInt16LE(at) : type === 5121 ? bin.readUInt8(at) : NaN;
-    }
-  return out;
-}
-
-// Float accessor values with sparse substitution applied (the spec's rule: values replace).
-export function readAccessor(glb, index) {
-  const a = glb.json.accessors[index];
-  const comps = COMPS[a.type];
-  let out = a.bufferView === undefined ? new Float64Array(a.count * comps)
-    : readView(glb, a.bufferView, a.byteOffset || 0, a.count, comps, a.componentType);
-  if (a.sparse) {
-    const s = a.sparse;
-    const idx = readView(glb, s.indices.bufferView, s.indices.byteOffset || 0, s.count, 1, s.indices.componentType);
-    const val = readView(glb, s.values.bufferView, s.values.byteOffset || 0, s.count, comps, a.componentType);
-    for (let i = 0; i < s.count; i++)
-      for (let c = 0; c < comps; c++) out[idx[i] * comps + c] = val[i * comps + c];
-  }
-  return out;
-}
+// The GLB side comes from tools/viewer/glb.mjs (its own reader, independent of the C++ code).
+export { readGlb, readAccessor };
 
 export function readObj(file) {
   const positions = [];

@@ -46,19 +46,29 @@ const READ = {
 export function readAccessor({ json, bin }, index) {
   const a = json.accessors[index];
   const comps = COMPONENTS[a.type];
-  const [size, read, norm] = READ[a.componentType];
-  const out = new Float64Array(a.count * comps);
-  if (a.bufferView !== undefined) {
-    const v = json.bufferViews[a.bufferView];
-    const stride = v.byteStride || size * comps;
-    const base = (v.byteOffset || 0) + (a.byteOffset || 0);
-    for (let i = 0; i < a.count; i++)
-      for (let c = 0; c < comps; c++) {
-        const x = read(bin, base + i * stride + c * size);
-        out[i * comps + c] = a.normalized ? Math.max(x / norm, -1) : x;
+  // `count` elements of `n` components from a bufferView (+ offset), normalized per the accessor.
+  const view = (viewIndex, offset, count, n, type, normalized) => {
+    const [sz, rd, nm] = READ[type];
+    const v = json.bufferViews[viewIndex];
+    const stride = v.byteStride || sz * n;
+    const base = (v.byteOffset || 0) + offset;
+    const values = new Float64Array(count * n);
+    for (let i = 0; i < count; i++)
+      for (let c = 0; c < n; c++) {
+        const x = rd(bin, base + i * stride + c * sz);
+        values[i * n + c] = normalized ? Math.max(x / nm, -1) : x;
       }
+    return values;
+  };
+  const out = a.bufferView === undefined ? new Float64Array(a.count * comps)  // no bufferView: zeros
+    : view(a.bufferView, a.byteOffset || 0, a.count, comps, a.componentType, a.normalized);
+  if (a.sparse) {  // sparse values replace elements of the base array (glTF 2.0, "Sparse Accessors")
+    const s = a.sparse;
+    const idx = view(s.indices.bufferView, s.indices.byteOffset || 0, s.count, 1, s.indices.componentType, false);
+    const val = view(s.values.bufferView, s.values.byteOffset || 0, s.count, comps, a.componentType, a.normalized);
+    for (let i = 0; i < s.count; i++)
+      for (let c = 0; c < comps; c++) out[idx[i] * comps + c] = val[i * comps + c];
   }
-  if (a.sparse) throw new Error('sparse animation accessors are not supported by this helper');
   return out;
 }
 
