@@ -14,7 +14,11 @@ Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& op
 Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model);
 
 // gltf_read.cpp: any .glb / .gltf -> model, external buffers and images resolved next to it.
+// Meshopt-compressed files (.glb or .gltf) are decoded first. `parseModel` does the same from bytes.
 Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag);
+// The JSON text of a .gltf, or the JSON chunk of a .glb (empty when it has none).
+std::string gltfJsonText(const std::vector<uint8_t>& bytes);
+Result<tinygltf::Model> parseModel(std::vector<uint8_t> bytes, const std::string& path, Diagnostics& diag);
 // An accessor's elements as floats (normalized integers mapped per the spec, sparse applied),
 // `components` per element. Errors name the accessor.
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int accessor, int& components);

@@ -1,5 +1,8 @@
 // Reading any glTF 2.0 file (ours or another tool's) for inspect and sample.
 #include "gltf_model.hpp"
+#include "morphkit/compress.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <cstring>
 #include <filesystem>
@@ -53,17 +56,73 @@ bool readView(const tinygltf::Model& model, int viewIndex, size_t offset, size_t
     return true;
 }
 
+bool usesMeshopt(const std::string& json) { return json.find("\"EXT_meshopt_compression\"") != std::string::npos; }
+
 }  // namespace
 
-Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag) {
-    auto bytes = readBinaryFile(path);
-    if (!bytes) return bytes.error();
+std::string gltfJsonText(const std::vector<uint8_t>& b) {
+    if (b.size() < 4 || std::memcmp(b.data(), "glTF", 4) != 0) return std::string(b.begin(), b.end());
+    if (b.size() < 20) return {};
+    uint32_t len;
+    std::memcpy(&len, b.data() + 12, 4);
+    if (20 + size_t(len) > b.size()) return {};
+    return std::string(reinterpret_cast<const char*>(b.data() + 20), len);
+}
+
+namespace {
+
+// A .gltf whose buffer 0 is a file beside it, as a GLB in memory (JSON with that uri removed,
+// the file as BIN chunk), so a meshopt .gltf can go through the same decoder as a .glb.
+Result<std::vector<uint8_t>> gltfAsGlb(const std::vector<uint8_t>& text, const std::string& path) {
+    auto doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
+    if (doc.is_discarded() || !doc.contains("buffers") || doc["buffers"].empty() ||
+        !doc["buffers"][0].contains("uri") || !doc["buffers"][0]["uri"].is_string())
+        return Error{ErrorKind::Input, path, 0, "a meshopt-compressed .gltf needs its buffer 0 in a file beside it",
+                     "check the file with the Khronos glTF-Validator"};
+    const std::string uri = doc["buffers"][0]["uri"].get<std::string>();
+    auto bin = readBinaryFile((fs::path(path).parent_path() / uri).string());
+    if (!bin) return bin.error();
+    doc["buffers"][0].erase("uri");
+    std::string json = doc.dump();
+    json.resize((json.size() + 3) & ~size_t(3), ' ');
+    std::vector<uint8_t> data = std::move(bin.value());
+    data.resize((data.size() + 3) & ~size_t(3), 0);
+    std::vector<uint8_t> glb(12);
+    auto put = [&glb](uint32_t v) { const auto* p = reinterpret_cast<const uint8_t*>(&v); glb.insert(glb.end(), p, p + 4); };
+    std::memcpy(glb.data(), "glTF", 4);
+    const uint32_t version = 2, total = uint32_t(12 + 8 + json.size() + 8 + data.size());
+    std::memcpy(glb.data() + 4, &version, 4);
+    std::memcpy(glb.data() + 8, &total, 4);
+    put(uint32_t(json.size()));
+    put(0x4E4F534Au);
+    glb.insert(glb.end(), json.begin(), json.end());
+    put(uint32_t(data.size()));
+    put(0x004E4942u);
+    glb.insert(glb.end(), data.begin(), data.end());
+    return glb;
+}
+
+}  // namespace
+
+Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& path, Diagnostics& diag) {
+    // tinygltf cannot read meshopt's data-less fallback buffer: decode the views first.
+    const bool glb = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
+    if (usesMeshopt(gltfJsonText(b))) {
+        if (!glb) {
+            auto packed = gltfAsGlb(b, path);
+            if (!packed) return packed.error();
+            b = std::move(packed.value());
+        }
+        auto plain = meshoptDecompressGlb(b);
+        if (!plain) return Error{ErrorKind::Input, path, 0, plain.error().message,
+                                 "check the file with the Khronos glTF-Validator"};
+        b = std::move(plain.value());
+    }
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keepImageUndecoded, nullptr);
     tinygltf::Model model;
     std::string err, warn;
     const std::string baseDir = fs::path(path).parent_path().string();
-    const auto& b = bytes.value();
     bool ok;
     if (b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0)
         ok = loader.LoadBinaryFromMemory(&model, &err, &warn, b.data(), unsigned(b.size()), baseDir);
@@ -77,6 +136,12 @@ Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag) {
                      "check the file with the Khronos glTF-Validator"};
     }
     return model;
+}
+
+Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag) {
+    auto bytes = readBinaryFile(path);
+    if (!bytes) return bytes.error();
+    return parseModel(std::move(bytes.value()), path, diag);
 }
 
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int index, int& components) {

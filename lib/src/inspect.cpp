@@ -28,15 +28,8 @@ struct Categories {
     }
 };
 
-// The bytes a view occupies in the file: a meshopt-compressed view's are its compressed ones.
-size_t storedBytes(const tinygltf::BufferView& view) {
-    auto ext = view.extensions.find("EXT_meshopt_compression");
-    if (ext != view.extensions.end() && ext->second.Has("byteLength") && ext->second.Get("byteLength").IsNumber())
-        return size_t(ext->second.Get("byteLength").GetNumberAsInt());
-    return view.byteLength;
-}
-
-std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
+// `stored[v]`: the bytes view v takes in the file, when that differs from the (decoded) model's.
+std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model, const std::vector<size_t>& stored) {
     Categories cat{std::vector<std::string>(model.bufferViews.size())};
     for (const auto& mesh : model.meshes)
         for (const auto& prim : mesh.primitives) {
@@ -63,7 +56,8 @@ std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model) {
     std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
     for (size_t v = 0; v < model.bufferViews.size(); ++v)
         if (cat.ofView[v] != "decoded")
-            bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] += storedBytes(model.bufferViews[v]);
+            bytes[cat.ofView[v].empty() ? "other" : cat.ofView[v]] +=
+                v < stored.size() ? stored[v] : model.bufferViews[v].byteLength;
     return bytes;
 }
 
@@ -145,89 +139,51 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
     return out;
 }
 
-bool usesMeshopt(const std::vector<uint8_t>& b) {
-    if (b.size() < 20 || std::memcmp(b.data(), "glTF", 4) != 0) return false;
-    uint32_t len;
-    std::memcpy(&len, b.data() + 12, 4);
-    if (20 + size_t(len) > b.size()) return false;
-    const std::string json(reinterpret_cast<const char*>(b.data() + 20), len);
-    return json.find("\"EXT_meshopt_compression\"") != std::string::npos;
-}
+// The file's own JSON: per bufferView the bytes it stores (a meshopt view: its compressed bytes),
+// and the extensions it uses (the decoded copy no longer lists EXT_meshopt_compression).
+struct StoredJson {
+    std::vector<size_t> viewBytes;
+    std::vector<std::string> extensionsUsed;
+};
 
-// Per bufferView of a GLB, the bytes it takes in the file (compressed ones for meshopt views).
-std::vector<size_t> storedViewBytes(const std::vector<uint8_t>& b) {
-    uint32_t len;
-    std::memcpy(&len, b.data() + 12, 4);
-    const auto doc = nlohmann::json::parse(b.begin() + 20, b.begin() + 20 + long(len), nullptr, false);
-    std::vector<size_t> out;
-    if (doc.is_discarded() || !doc.contains("bufferViews")) return out;
-    for (const auto& v : doc["bufferViews"]) {
-        const auto* ext = v.contains("extensions") && v["extensions"].contains("EXT_meshopt_compression")
-                              ? &v["extensions"]["EXT_meshopt_compression"] : &v;
-        out.push_back(ext->value("byteLength", size_t(0)));
+StoredJson storedJson(const std::vector<uint8_t>& bytes) {
+    StoredJson out;
+    const auto doc = nlohmann::json::parse(gltfJsonText(bytes), nullptr, false);
+    if (doc.is_discarded() || !doc.is_object()) return out;
+    for (const auto& e : doc.value("extensionsUsed", nlohmann::json::array()))
+        if (e.is_string()) out.extensionsUsed.push_back(e.get<std::string>());
+    for (const auto& v : doc.value("bufferViews", nlohmann::json::array())) {
+        const bool packed = v.contains("extensions") && v["extensions"].contains("EXT_meshopt_compression");
+        out.viewBytes.push_back((packed ? v["extensions"]["EXT_meshopt_compression"] : v).value("byteLength", size_t(0)));
     }
     return out;
-}
-
-Result<tinygltf::Model> modelFromGlb(const std::vector<uint8_t>& b, const std::string& path) {
-    tinygltf::TinyGLTF loader;
-    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
-                             int, void*) { return true; }, nullptr);
-    tinygltf::Model model;
-    std::string err, warn;
-    if (!loader.LoadBinaryFromMemory(&model, &err, &warn, b.data(), unsigned(b.size()), ""))
-        return Error{ErrorKind::Input, path, 0, "not a readable glTF 2.0 file: " + err,
-                     "check the file with the Khronos glTF-Validator"};
-    return model;
 }
 
 }  // namespace
 
 Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb) {
-    // tinygltf cannot read a meshopt file's data-less fallback buffer, but the categories only need
-    // the JSON: read the decoded copy and take the compressed sizes from the original views.
-    if (!usesMeshopt(glb)) {
-        auto model = modelFromGlb(glb, "");
-        if (!model) return model.error();
-        return bytesByCategory(model.value());
-    }
-    auto plain = meshoptDecompressGlb(glb);
-    if (!plain) return plain.error();
-    auto model = modelFromGlb(plain.value(), "");
+    Diagnostics ignored;  // the caller has the file's warnings already
+    auto model = parseModel(glb, "", ignored);
     if (!model) return model.error();
-    const auto original = storedViewBytes(glb);
-    for (size_t v = 0; v < model.value().bufferViews.size() && v < original.size(); ++v)
-        model.value().bufferViews[v].byteLength = original[v];
-    return bytesByCategory(model.value());
+    return bytesByCategory(model.value(), storedJson(glb).viewBytes);
 }
 
 Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
     auto bytes = readBinaryFile(path);
     if (!bytes) return bytes.error();
-    std::map<std::string, size_t> categories;
-    Result<tinygltf::Model> model = Error{};
-    if (usesMeshopt(bytes.value())) {  // decode it, so targets and bounds can be read
-        auto sizes = bytesByCategoryOfGlb(bytes.value());
-        if (!sizes) return sizes.error();
-        categories = sizes.value();
-        auto plain = meshoptDecompressGlb(bytes.value());
-        if (!plain) return Error{ErrorKind::Input, path, 0, plain.error().message, "check the file with the Khronos glTF-Validator"};
-        model = modelFromGlb(plain.value(), path);
-    } else {
-        model = loadModel(path, diag);
-    }
+    auto model = parseModel(bytes.value(), path, diag);
     if (!model) return model.error();
     const tinygltf::Model& m = model.value();
-    if (categories.empty()) categories = bytesByCategory(m);
+    const StoredJson stored = storedJson(bytes.value());
     InspectReport report;
     report.file = path;
     report.generator = m.asset.generator;
-    report.extensionsUsed = m.extensionsUsed;
+    report.extensionsUsed = stored.extensionsUsed;
     std::error_code ec;
     report.fileBytes = size_t(std::filesystem::file_size(path, ec));
     for (const auto& mesh : m.meshes) report.meshes.push_back(inspectMesh(m, mesh));
     for (const auto& anim : m.animations) report.animations.push_back(inspectAnimation(m, anim));
-    report.bytesByCategory = categories;
+    report.bytesByCategory = bytesByCategory(m, stored.viewBytes);
     return report;
 }
 

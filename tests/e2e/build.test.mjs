@@ -144,3 +144,22 @@ test('the FACS rig: the twelve action units as targets, valid, loads in three.js
   assert.equal(names.length, 12);
   assert.ok(names.every((n) => /^AU\d\d_/.test(n)), names.join(' '));
 });
+
+test('inspect and sample read our own compressed files (.glb and .gltf) like the float one', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const timeline = path.join(HEAD, '..', 'timelines', 'demo.json');
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', timeline, '--name', 'head'];
+  const float = path.join(dir, 'float.glb');
+  build(...args, '-o', float);
+  const weights = (file) => morphkit('sample', file, '--format', 'csv').stdout;
+  for (const out of [path.join(dir, 'packed.glb'), path.join(dir, 'packed.gltf')]) {
+    build(...args, '--quantize', '--compress', 'meshopt', '-o', out);
+    const s = morphkit('sample', out, '--format', 'csv');
+    assert.equal(s.code, 0, s.stderr);
+    assert.equal(s.stdout, weights(float), `${out}: sampled weights differ from the float build`);
+    const i = JSON.parse(morphkit('inspect', out, '--json').stdout);
+    assert.ok(i.extensionsUsed.includes('EXT_meshopt_compression'));
+    assert.deepEqual(i.meshes[0].targets.map((t) => t.name), EKMAN);
+    assert.ok(i.bytes.targets > 0 && i.bytes.targets < 272318 / 2, `compressed target bytes: ${i.bytes.targets}`);
+  }
+});
