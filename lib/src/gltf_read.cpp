@@ -1,5 +1,6 @@
 // Reading any glTF 2.0 file (ours or another tool's) for inspect and sample.
 #include "gltf_model.hpp"
+#include "glb.hpp"
 #include "morphkit/compress.hpp"
 
 #include <nlohmann/json.hpp>
@@ -83,23 +84,7 @@ Result<std::vector<uint8_t>> gltfAsGlb(const std::vector<uint8_t>& text, const s
     auto bin = readBinaryFile((fs::path(path).parent_path() / uri).string());
     if (!bin) return bin.error();
     doc["buffers"][0].erase("uri");
-    std::string json = doc.dump();
-    json.resize((json.size() + 3) & ~size_t(3), ' ');
-    std::vector<uint8_t> data = std::move(bin.value());
-    data.resize((data.size() + 3) & ~size_t(3), 0);
-    std::vector<uint8_t> glb(12);
-    auto put = [&glb](uint32_t v) { const auto* p = reinterpret_cast<const uint8_t*>(&v); glb.insert(glb.end(), p, p + 4); };
-    std::memcpy(glb.data(), "glTF", 4);
-    const uint32_t version = 2, total = uint32_t(12 + 8 + json.size() + 8 + data.size());
-    std::memcpy(glb.data() + 4, &version, 4);
-    std::memcpy(glb.data() + 8, &total, 4);
-    put(uint32_t(json.size()));
-    put(0x4E4F534Au);
-    glb.insert(glb.end(), json.begin(), json.end());
-    put(uint32_t(data.size()));
-    put(0x004E4942u);
-    glb.insert(glb.end(), data.begin(), data.end());
-    return glb;
+    return writeGlb(doc, std::move(bin.value()));
 }
 
 }  // namespace

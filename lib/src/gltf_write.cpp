@@ -1,6 +1,7 @@
 // Stage 5: model -> bytes in memory. GLB is the one serialisation path; a .gltf is the GLB's JSON
 // chunk with buffers[0] pointing at a .bin that holds the BIN chunk, so both forms carry the same data.
 #include "gltf_model.hpp"
+#include "glb.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -11,34 +12,6 @@
 namespace fs = std::filesystem;
 
 namespace morphkit {
-namespace {
-
-uint32_t readU32(const std::vector<uint8_t>& b, size_t at) {
-    uint32_t v;
-    std::memcpy(&v, b.data() + at, 4);
-    return v;
-}
-
-struct GlbChunks {
-    std::string json;
-    std::vector<uint8_t> bin;
-};
-
-GlbChunks splitGlb(const std::vector<uint8_t>& glb) {
-    GlbChunks out;
-    size_t at = 12;  // after magic, version, length
-    while (at + 8 <= glb.size()) {
-        const uint32_t len = readU32(glb, at), type = readU32(glb, at + 4);
-        const auto* data = glb.data() + at + 8;
-        if (type == 0x4E4F534Au) out.json.assign(reinterpret_cast<const char*>(data), len);  // "JSON"
-        if (type == 0x004E4942u) out.bin.assign(data, data + len);                         // "BIN\0"
-        at += 8 + len;
-    }
-    return out;
-}
-
-}  // namespace
-
 Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model) {
     std::ostringstream ss;
     tinygltf::TinyGLTF writer;
@@ -65,16 +38,18 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
     }
     if (ext == ".glb") return std::vector<EncodedFile>{{outputPath, std::move(glb.value())}};
 
-    GlbChunks chunks = splitGlb(glb.value());
-    nlohmann::json doc = nlohmann::json::parse(chunks.json);
+    auto parsed = parseGlb(glb.value());
+    if (!parsed) return Error{ErrorKind::Output, outputPath, 0, "could not split the serialised GLB", ""};
+    nlohmann::json& doc = parsed.value().doc;
+    std::vector<uint8_t>& bin = parsed.value().bin;
     const fs::path binPath = fs::path(outputPath).replace_extension(".bin");
     if (doc.contains("buffers") && !doc["buffers"].empty()) {
         doc["buffers"][0]["uri"] = binPath.filename().string();
-        doc["buffers"][0]["byteLength"] = chunks.bin.size();
+        doc["buffers"][0]["byteLength"] = bin.size();
     }
     const std::string text = doc.dump(2) + "\n";
     std::vector<EncodedFile> files;
-    files.push_back({binPath.string(), std::move(chunks.bin)});
+    files.push_back({binPath.string(), std::move(bin)});
     files.push_back({outputPath, std::vector<uint8_t>(text.begin(), text.end())});
     return files;
 }
