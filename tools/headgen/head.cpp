@@ -759,21 +759,28 @@ void appendFixed(std::string& out, double v, const char* fmt) {
 }
 }  // namespace
 
+namespace {
+
+// One `v` / `vn` line with fixed precision, so the text is the same on every run.
+void appendVec3(std::string& out, const char* tag, const Vec3& v, const char* format) {
+    out += tag;
+    appendFixed(out, v.x, format);
+    out += ' ';
+    appendFixed(out, v.y, format);
+    out += ' ';
+    appendFixed(out, v.z, format);
+    out += '\n';
+}
+
+}  // namespace
+
 std::string toObj(const HeadMesh& m, const std::vector<Vec3>& pos, const std::string& mtlFileName) {
     std::string out;
     out.reserve(pos.size() * 140);
     out += "# morphkit-headgen: generic human head (metres, +Y up, facing +Z)\n";
     out += "mtllib " + mtlFileName + "\n";
     out += "o head\n";
-    for (const Vec3& p : pos) {
-        out += "v ";
-        appendFixed(out, p.x, "%.5f");
-        out += ' ';
-        appendFixed(out, p.y, "%.5f");
-        out += ' ';
-        appendFixed(out, p.z, "%.5f");
-        out += '\n';
-    }
+    for (const Vec3& p : pos) appendVec3(out, "v ", p, "%.5f");  // 0.01 mm
     for (const Vec2& t : m.texcoords) {
         out += "vt ";
         appendFixed(out, t.x, "%.4f");
@@ -781,15 +788,7 @@ std::string toObj(const HeadMesh& m, const std::vector<Vec3>& pos, const std::st
         appendFixed(out, t.y, "%.4f");
         out += '\n';
     }
-    for (const Vec3& n : computeNormals(m, pos)) {
-        out += "vn ";
-        appendFixed(out, n.x, "%.4f");
-        out += ' ';
-        appendFixed(out, n.y, "%.4f");
-        out += ' ';
-        appendFixed(out, n.z, "%.4f");
-        out += '\n';
-    }
+    for (const Vec3& n : computeNormals(m, pos)) appendVec3(out, "vn ", n, "%.4f");
     int current = -1;
     char buf[64];
     for (const Face& f : m.faces) {
