@@ -31,7 +31,7 @@ TEST_CASE("quantized positions and morphs stay within half a step and one step")
     const Asset a = quad();
     const PositionGrid g = positionGrid(a, 16);
     CHECK(double(g.scale) * 32767 >= 2.5);  // one step; 32767 steps reach the largest extent
-    const QuantizationError e = quantizationError(a, g);
+    const QuantizationError e = quantizationError(a, g, MorphRounding::Delta);
     CHECK(e.maxBase <= e.step / 2 + 1e-9);
     CHECK(e.maxMorphed <= e.step + 1e-9);
 }
@@ -55,7 +55,7 @@ TEST_CASE("position bits: a coarser grid in int16 storage, step h / (2^(bits-1) 
     for (int bits : {8, 12, 14, 16}) {
         const PositionGrid g = positionGrid(a, bits);
         const double levels = double((1 << (bits - 1)) - 1);
-        const QuantizationError e = quantizationError(a, g);
+        const QuantizationError e = quantizationError(a, g, MorphRounding::Delta);
         CHECK(e.step == Approx(2.5 / levels).epsilon(1e-6));  // h = 2.5: half the 5-unit extent
         CHECK(e.maxBase <= e.step / 2 + 1e-9);
         CHECK(e.maxMorphed <= e.step + 1e-9);

@@ -171,15 +171,16 @@ struct Encoder {
     bool quantize = false;
     bool clampNormalDeltas = true;
     PositionGrid grid;
+    MorphRounding rounding = MorphRounding::Delta;
 
     Stream positions(const std::vector<glm::vec3>& p) const {
         if (!quantize) return floatVec3(p);
         return makeStream(quantizePositions(p, grid), 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, false);
     }
     // Grid steps, non-normalized: BYTE (padded to 4 bytes) when every component fits in [-127, 127].
-    Stream positionDeltas(const std::vector<glm::vec3>& d) const {
+    Stream positionDeltas(const std::vector<glm::vec3>& base, const std::vector<glm::vec3>& d) const {
         if (!quantize) return floatVec3(d);
-        const auto q = quantizeDeltas(d, grid);
+        const auto q = quantizeDeltas(base, d, grid, rounding);
         if (!fitsInt8(q)) return makeStream(q, 3, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, false);
         std::vector<std::array<int8_t, 4>> narrow(q.size(), {0, 0, 0, 0});
         for (size_t i = 0; i < q.size(); ++i)
@@ -320,10 +321,21 @@ Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& 
             prim.attributes["TEXCOORD_0"] = addAttribute(w, enc.texcoords(src.texcoords), false);
     }
     prim.material = addMaterial(model, w, asset.mesh.materials[size_t(src.material)], !src.texcoords.empty());
+    // A target that leaves this primitive alone (ICT rig: 69 of 120 pairs) points at one shared zero
+    // accessor per attribute instead of its own: no repeated zero bytes, no repeated JSON. Dense, as
+    // engines crash on target accessors that have neither a bufferView nor a sparse part.
+    std::map<std::string, int> zero;
+    auto delta = [&](const std::string& name, const Stream& d, bool withBounds) {
+        const bool untouched = std::all_of(d.dense.begin(), d.dense.end(), [](uint8_t b) { return b == 0; });
+        if (!untouched) return addDelta(w, d, withBounds, sparse);
+        auto it = zero.find(name);
+        if (it == zero.end()) it = zero.emplace(name, addAttribute(w, d, withBounds)).first;
+        return it->second;
+    };
     for (const Target& t : asset.targets) {
         std::map<std::string, int> attrs;
-        attrs["POSITION"] = addDelta(w, enc.positionDeltas(t.positionDeltas[p]), true, sparse);
-        if (!src.normals.empty()) attrs["NORMAL"] = addDelta(w, enc.normalDeltas(t.normalDeltas[p]), false, sparse);
+        attrs["POSITION"] = delta("POSITION", enc.positionDeltas(src.positions, t.positionDeltas[p]), true);
+        if (!src.normals.empty()) attrs["NORMAL"] = delta("NORMAL", enc.normalDeltas(t.normalDeltas[p]), false);
         prim.targets.push_back(std::move(attrs));
     }
     model.meshes[0].primitives.push_back(std::move(prim));
@@ -427,7 +439,12 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     Encoder enc;
     enc.quantize = options.quantize;
     enc.clampNormalDeltas = options.clampNormalDeltas;
-    if (enc.quantize) enc.grid = positionGrid(asset, options.positionBits);
+    enc.rounding = options.morphRounding;
+    if (enc.quantize) {
+        auto grid = positionGrid(asset, options);
+        if (!grid) return grid.error();
+        enc.grid = grid.value();
+    }
     // meshopt compresses whole bufferViews and sparse ones gain little: its targets are dense.
     const SparseMode sparse = options.compress == Compression::Meshopt ? SparseMode::Never : options.sparse;
     const bool draco = options.compress == Compression::Draco;
@@ -444,6 +461,15 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
         node.scale = {enc.grid.scale, enc.grid.scale, enc.grid.scale};
         model.extensionsUsed.push_back("KHR_mesh_quantization");
         model.extensionsRequired.push_back("KHR_mesh_quantization");
+        // What only the build can know, kept for `inspect`: the error against the float data.
+        const QuantizationError e = quantizationError(asset, enc.grid, enc.rounding);
+        tinygltf::Value::Object q, morphkit, extras;
+        q["step"] = tinygltf::Value(e.step);
+        q["maxBaseError"] = tinygltf::Value(e.maxBase);
+        q["maxMorphedError"] = tinygltf::Value(e.maxMorphed);
+        morphkit["quantization"] = tinygltf::Value(q);
+        extras["morphkit"] = tinygltf::Value(morphkit);
+        model.asset.extras = tinygltf::Value(extras);
     }
     if (draco) {  // required: the base attributes and indices exist only in the Draco bitstreams
         model.extensionsUsed.push_back("KHR_draco_mesh_compression");

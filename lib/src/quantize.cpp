@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
@@ -18,34 +19,89 @@ double clampUnit(double v) { return std::min(1.0, std::max(-1.0, v)); }
 
 }  // namespace
 
-PositionGrid positionGrid(const Asset& asset, int positionBits) {
+namespace {
+
+// The grid's centre and reach: node.translation is the centre of the base bounds; h is half the
+// largest extent measured from that (float) centre, or the largest |delta component| when larger,
+// so that every base position and every delta fits in h / step steps.
+struct GridReach {
+    glm::vec3 offset{0.0f};
+    double half = 0;
+    bool empty = true;
+};
+
+GridReach gridReach(const Asset& asset) {
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (const auto& prim : asset.mesh.primitives)
         for (const auto& p : prim.positions) {
             lo = glm::min(lo, glm::dvec3(p));
             hi = glm::max(hi, glm::dvec3(p));
         }
-    PositionGrid g;
-    if (!(lo.x <= hi.x)) return g;  // no vertices
-    const glm::dvec3 centre = (lo + hi) * 0.5;
-    g.offset = glm::vec3(centre);
-    // Half the largest extent, measured from the float offset actually written to the node.
-    double half = 0;
-    for (int k = 0; k < 3; ++k) half = std::max({half, hi[k] - double(g.offset[k]), double(g.offset[k]) - lo[k]});
-    // A delta is stored on the same grid with no offset: it must fit in [-scale, scale] too.
+    GridReach r;
+    if (!(lo.x <= hi.x)) return r;  // no vertices
+    r.empty = false;
+    r.offset = glm::vec3((lo + hi) * 0.5);
+    for (int k = 0; k < 3; ++k)
+        r.half = std::max({r.half, hi[k] - double(r.offset[k]), double(r.offset[k]) - lo[k]});
     for (const auto& t : asset.targets)
         for (const auto& prim : t.positionDeltas)
             for (const auto& d : prim)
-                for (int k = 0; k < 3; ++k) half = std::max(half, double(std::fabs(d[k])));
-    // A grid of `levels` steps either side of the offset, stored as non-normalized integers: the node
-    // scale is one step, half / levels, so |q| <= levels.
+                for (int k = 0; k < 3; ++k) r.half = std::max(r.half, double(std::fabs(d[k])));
+    return r;
+}
+
+// One step as a float (it is written to node.scale), never below `wanted`: rounding the step down
+// could push a value past the levels the grid promises.
+float stepAtLeast(double wanted) {
+    float s = float(wanted);
+    if (double(s) < wanted) s = std::nextafter(s, std::numeric_limits<float>::infinity());
+    return s;
+}
+
+}  // namespace
+
+PositionGrid positionGrid(const Asset& asset, int positionBits) {
+    const GridReach r = gridReach(asset);
+    PositionGrid g;
+    if (r.empty) return g;
+    g.offset = r.offset;
+    // `levels` steps either side of the offset, stored as non-normalized integers: |q| <= levels.
     const int bits = std::min(16, std::max(2, positionBits));
     const double levels = double((1 << (bits - 1)) - 1);
-    const double wanted = half > 0 ? half / levels : 1.0;
-    g.scale = float(wanted);
-    // float() may round down: make sure every value still maps into [-levels, levels].
-    if (double(g.scale) < wanted) g.scale = std::nextafter(g.scale, std::numeric_limits<float>::infinity());
+    g.scale = stepAtLeast(r.half > 0 ? r.half / levels : 1.0);
     return g;
+}
+
+Result<PositionGrid> positionGridForError(const Asset& asset, double maxError, MorphRounding rounding) {
+    if (!(maxError > 0) || !std::isfinite(maxError))
+        return Error{ErrorKind::Usage, "", 0, "the position error must be a positive number", ""};
+    const GridReach r = gridReach(asset);
+    PositionGrid g;
+    if (r.empty) return g;
+    g.offset = r.offset;
+    // Position rounding: base and morphed positions round once each, so one step = 2 * the error.
+    // Delta rounding: a morphed position rounds twice (base, delta), so one step = the error.
+    // float() may round up by a hair: step down until the bound holds.
+    const double wanted = rounding == MorphRounding::Position ? 2.0 * maxError : maxError;
+    float s = float(wanted);
+    while (double(s) > wanted) s = std::nextafter(s, 0.0f);
+    // int16 storage: positions reach h / step; a delta may need one step more (two roundings apart).
+    if (r.half / double(s) > kSnorm16 - 1) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "--position-error %.3g is finer than 16-bit storage reaches on this mesh "
+                      "(largest reach %.4g, output units)", maxError, r.half);
+        char hint[160];
+        std::snprintf(hint, sizeof hint, "use --position-error %.3g or more, or --position-bits",
+                      r.half / (kSnorm16 - 1) / 2 * 1.0001);
+        return Error{ErrorKind::Usage, "", 0, buf, hint};
+    }
+    g.scale = s;
+    return g;
+}
+
+Result<PositionGrid> positionGrid(const Asset& asset, const BuildOptions& options) {
+    if (options.positionError > 0) return positionGridForError(asset, options.positionError, options.morphRounding);
+    return positionGrid(asset, options.positionBits);
 }
 
 int16_t quantizeSnorm16(float v) { return int16_t(std::lround(clampUnit(double(v)) * kSnorm16)); }
@@ -63,10 +119,20 @@ std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec
     return out;
 }
 
-std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& d, const PositionGrid& g) {
+std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& base, const std::vector<glm::vec3>& d,
+                                                 const PositionGrid& g, MorphRounding rounding) {
     std::vector<std::array<int16_t, 4>> out(d.size(), {0, 0, 0, 0});
     for (size_t i = 0; i < d.size(); ++i)
-        for (int k = 0; k < 3; ++k) out[i][size_t(k)] = gridSteps(double(d[i][k]), g.scale);
+        for (int k = 0; k < 3; ++k) {
+            if (d[i][k] == 0.0f) continue;  // an unmoved component stays exactly 0
+            if (rounding == MorphRounding::Delta) {
+                out[i][size_t(k)] = gridSteps(double(d[i][k]), g.scale);
+                continue;
+            }
+            const double b = double(base[i][k]) - double(g.offset[k]);
+            const int q = int(gridSteps(b + double(d[i][k]), g.scale)) - int(gridSteps(b, g.scale));
+            out[i][size_t(k)] = int16_t(std::min(32767, std::max(-32767, q)));
+        }
     return out;
 }
 
@@ -83,7 +149,7 @@ std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>&
     return out;
 }
 
-QuantizationError quantizationError(const Asset& asset, const PositionGrid& g) {
+QuantizationError quantizationError(const Asset& asset, const PositionGrid& g, MorphRounding rounding) {
     QuantizationError e;
     const double s = double(g.scale);
     e.step = s;
@@ -98,7 +164,7 @@ QuantizationError quantizationError(const Asset& asset, const PositionGrid& g) {
             }
         for (const auto& t : asset.targets) {
             const auto& d = t.positionDeltas[p];
-            const auto qd = quantizeDeltas(d, g);
+            const auto qd = quantizeDeltas(pos, d, g, rounding);
             for (size_t i = 0; i < d.size(); ++i)
                 for (int k = 0; k < 3; ++k) {
                     const double moved = decoded[i][k] + s * qd[i][size_t(k)];

@@ -22,6 +22,21 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
                     "deltas (int16 storage; 16 = finest)")
         ->check(CLI::Range(8, 16))
         ->capture_default_str();
+    cmd->add_option("--position-error", options.positionError,
+                    "with --quantize, instead of --position-bits: the largest per-axis error wanted for base and "
+                    "morphed positions alike, in output units (after --scale; 2e-5 = 20 um in metres). The grid "
+                    "step is that (--morph-rounding delta) or twice it (position)")
+        ->check(CLI::PositiveNumber)
+        ->excludes("--position-bits");
+    cmd->add_option_function<std::string>(
+           "--morph-rounding",
+           [&options](const std::string& v) {
+               options.morphRounding = v == "position" ? MorphRounding::Position : MorphRounding::Delta;
+           },
+           "with --quantize: delta (each delta rounded to whole steps: morphed positions within one step, "
+           "smallest files) or position (the target position rounded: morphed within half a step, ~5% larger)")
+        ->check(CLI::IsMember({"delta", "position"}))
+        ->default_str(options.morphRounding == MorphRounding::Position ? "position" : "delta");
     cmd->add_option_function<std::string>(
            "--normal-deltas",
            [&options](const std::string& v) { options.clampNormalDeltas = v == "clamp"; },
@@ -68,7 +83,9 @@ void printSizeReport(const BuildOptions& options, const Asset& asset, const std:
     }
     std::printf("\n");
     if (options.quantize) {
-        const auto e = quantizationError(asset, positionGrid(asset, options.positionBits));
+        const auto grid = positionGrid(asset, options);
+        if (!grid) return;  // the build itself would have failed
+        const auto e = quantizationError(asset, grid.value(), options.morphRounding);
         std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
                     e.step, e.maxBase, e.maxMorphed);
     }

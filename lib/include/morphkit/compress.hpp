@@ -14,22 +14,34 @@
 namespace morphkit {
 
 // --- quantize.cpp ------------------------------------------------------------------------------
-// One grid for the whole mesh (one node): a position p is stored as q = round((p - offset) / scale * 32767)
-// in normalized SHORT, and the node transform (translation = offset, uniform scale = scale) maps it back.
-// Deltas use the same scale and no offset. Uniform, so the node transform does not bend normals.
-// With B position bits, |q| <= 2^(B-1) - 1 = L: scale = h * 32767 / L, h = half the largest extent
-// (or the largest |delta| component when larger); one step = scale / 32767 = h / L.
+// One grid for the whole mesh (one node): a position p is stored as the non-normalized integer
+// q = round((p - offset) / step), and the node transform (translation = offset, uniform scale = step)
+// maps it back. Uniform, so the node transform does not bend normals. h = half the largest extent of
+// the base (or the largest |delta component| when larger). With B position bits,
+// |q| <= L = 2^(B-1) - 1 and step = h / L; with a position error E, step = 2E (int16 must reach h).
 struct PositionGrid {
     glm::vec3 offset{0.0f};  // node.translation: the centre of the base bounds
-    float scale = 1.0f;      // node.scale (uniform): h * 32767 / L
+    float scale = 1.0f;      // node.scale (uniform): one step, output units
 };
 PositionGrid positionGrid(const Asset& asset, int positionBits);
+// The coarsest step that keeps base and morphed positions within maxError per axis: 2 * maxError
+// with position rounding, maxError with delta rounding; an Error (usage) when int16 cannot reach
+// the mesh at that step.
+Result<PositionGrid> positionGridForError(const Asset& asset, double maxError, MorphRounding rounding);
+// The grid `build` uses: options.positionError when set, else options.positionBits.
+Result<PositionGrid> positionGrid(const Asset& asset, const BuildOptions& options);
 int16_t quantizeSnorm16(float v);  // v in [-1, 1]
 int8_t quantizeSnorm8(float v);    // v in [-1, 1]
 uint16_t quantizeUnorm16(float v); // v in [0, 1]
 // Grid steps, 4 shorts per vertex (the 4th is padding: vertex elements are 4-byte aligned).
 std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p, const PositionGrid& g);
-std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& d, const PositionGrid& g);
+// A delta in whole steps. Delta rounding: round(delta / step), so a morphed position is within one
+// step (two roundings); smooth deltas stay smooth, which compresses best. Position rounding: the
+// rounded target position minus the rounded base position, so base + delta is the grid point
+// nearest the target (within half a step, like the base); costs ~5% more bytes on the ICT rig.
+// A zero component stays zero either way.
+std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& base, const std::vector<glm::vec3>& d,
+                                                 const PositionGrid& g, MorphRounding rounding);
 // Every xyz component within [-127, 127]: the deltas can be stored as BYTE.
 bool fitsInt8(const std::vector<std::array<int16_t, 4>>& q);
 // 4 bytes per vertex, snorm8 (the 4th is padding).
@@ -38,11 +50,11 @@ std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>&
 // The largest per-axis error of the quantized file against the float data, in output units:
 // base positions, and base + delta of every target at weight 1.
 struct QuantizationError {
-    double step = 0;         // one quantisation step: scale = h / (2^(bits-1) - 1)
+    double step = 0;         // one quantisation step (node.scale)
     double maxBase = 0;      // <= step / 2
-    double maxMorphed = 0;   // <= step (two roundings)
+    double maxMorphed = 0;   // <= step (delta rounding), <= step / 2 (position rounding)
 };
-QuantizationError quantizationError(const Asset& asset, const PositionGrid& grid);
+QuantizationError quantizationError(const Asset& asset, const PositionGrid& grid, MorphRounding rounding);
 
 // --- reorder.cpp -------------------------------------------------------------------------------
 // Vertex cache then vertex fetch order (meshoptimizer) for each primitive; the base streams and

@@ -151,6 +151,9 @@ enum class NormalsMode { Auto, None };        // auto: use the neutral's normals
 enum class SparseMode { Auto, Always, Never };  // auto: per accessor, sparse when smaller
 // meshopt forces dense targets; draco compresses the base mesh only and refuses --quantize (docs/compression.md)
 enum class Compression { None, Meshopt, Draco };
+// How --quantize rounds a position delta (compress.hpp, quantizeDeltas): delta = round(delta / step),
+// morphed within one step; position = round(target) - round(base), morphed within half a step.
+enum class MorphRounding { Delta, Position };
 
 struct BuildOptions {
     float scale = 1.0f;                   // multiplies positions and deltas (cm -> m: 0.01)
@@ -163,6 +166,11 @@ struct BuildOptions {
     // steps across the largest extent (stored as int16 whatever the bits). 14 = gltfpack's default;
     // its step is then smaller than gltfpack's on the ICT rig (whose grid also spans the deltas).
     int positionBits = 14;                // 8..16
+    // > 0: the largest per-axis position error wanted instead (output units, e.g. metres), base and
+    // morphed positions alike: the grid step is that (delta rounding) or twice it (position
+    // rounding), and positionBits is not used.
+    double positionError = 0;
+    MorphRounding morphRounding = MorphRounding::Delta;
     bool clampNormalDeltas = true;        // normal deltas always snorm8, components clamped to [-1, 1]
                                           // (false: float when any component leaves [-1, 1])
     Compression compress = Compression::None;
