@@ -63,3 +63,61 @@ TEST_CASE("position bits: a coarser grid in int16 storage, step h / (2^(bits-1) 
             for (int k = 0; k < 3; ++k) CHECK(std::abs(int(q[size_t(k)])) <= int(levels));
     }
 }
+
+TEST_CASE("position rounding: base + delta is the grid point nearest the target, within half a step") {
+    Asset a = quad();
+    const PositionGrid g = positionGrid(a, 8);  // coarse, so the roundings are visible
+    // A delta of 0.49 steps on a vertex whose base lies off the grid, rounding away in the same
+    // direction: delta rounding drops it (two roundings add up), position rounding does not.
+    for (size_t i = 0; i < 4; ++i) {
+        const double steps = (double(a.mesh.primitives[0].positions[i].x) - double(g.offset.x)) / double(g.scale);
+        const double r = steps - std::round(steps);
+        if (std::fabs(r) > 0.05) {
+            a.targets[0].positionDeltas[0][i].x = float((r > 0 ? 0.49 : -0.49) * double(g.scale));
+            break;
+        }
+    }
+    const QuantizationError delta = quantizationError(a, g, MorphRounding::Delta);
+    const QuantizationError pos = quantizationError(a, g, MorphRounding::Position);
+    CHECK(pos.maxBase == delta.maxBase);
+    CHECK(pos.maxMorphed <= pos.step / 2 + 1e-9);
+    CHECK(delta.maxMorphed <= delta.step + 1e-9);
+    CHECK(delta.maxMorphed > delta.step / 2);  // this fixture has a case where two roundings add up
+    const auto& base = a.mesh.primitives[0].positions;
+    const auto& d = a.targets[0].positionDeltas[0];
+    const auto qb = quantizePositions(base, g);
+    const auto qd = quantizeDeltas(base, d, g, MorphRounding::Position);
+    for (size_t i = 0; i < base.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            const double target = double(base[i][k]) + double(d[i][k]) - double(g.offset[k]);
+            CHECK(qb[i][size_t(k)] + qd[i][size_t(k)] == std::lround(target / double(g.scale)));
+            if (d[i][k] == 0.0f) CHECK(qd[i][size_t(k)] == 0);  // unmoved stays exactly zero
+        }
+}
+
+TEST_CASE("position error: the coarsest grid that keeps base and morphed positions within it") {
+    const Asset a = quad();
+    for (double e : {1e-3, 4e-3, 2e-2}) {
+        for (MorphRounding r : {MorphRounding::Delta, MorphRounding::Position}) {
+            auto g = positionGridForError(a, e, r);
+            REQUIRE(g.ok());
+            const double step = double(g.value().scale);
+            CHECK(step == Approx(r == MorphRounding::Position ? 2 * e : e).epsilon(1e-6));
+            CHECK(step <= (r == MorphRounding::Position ? 2 * e : e));
+            const QuantizationError q = quantizationError(a, g.value(), r);
+            CHECK(q.maxBase <= e);
+            CHECK(q.maxMorphed <= e);
+        }
+    }
+    // int16 reaches 32766 steps: the 2.5-unit half extent needs an error of at least ~3.8e-5.
+    auto fine = positionGridForError(a, 1e-5, MorphRounding::Position);
+    REQUIRE_FALSE(fine.ok());
+    CHECK(fine.error().message.find("finer than 16-bit storage") != std::string::npos);
+    CHECK(fine.error().advice.find("--position-error") != std::string::npos);
+    CHECK_FALSE(positionGridForError(a, 0, MorphRounding::Delta).ok());
+    BuildOptions options;
+    options.positionError = 4e-3;
+    auto chosen = positionGrid(a, options);
+    REQUIRE(chosen.ok());
+    CHECK(double(chosen.value().scale) == Approx(4e-3).epsilon(1e-6));  // delta rounding is the default
+}

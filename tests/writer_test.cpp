@@ -57,6 +57,30 @@ TEST_CASE("an all-zero target is a dense accessor with a bufferView, never a bar
     CHECK_FALSE(same.sparse.isSparse);
 }
 
+TEST_CASE("targets that leave a primitive alone share one zero accessor per attribute") {
+    Asset a = asset(SparseMode::Never);
+    Target second = a.targets[1];  // "same": all zero
+    second.name = "same2";
+    a.targets.push_back(second);
+    for (bool quantize : {false, true}) {
+        BuildOptions options;
+        options.sparse = SparseMode::Never;
+        options.quantize = quantize;
+        auto built = assembleModel(a, options);
+        REQUIRE(built.ok());
+        const auto& prim = built.value().meshes[0].primitives[0];
+        REQUIRE(prim.targets.size() == 3);
+        CHECK(prim.targets[1].at("POSITION") == prim.targets[2].at("POSITION"));
+        CHECK(prim.targets[1].at("NORMAL") == prim.targets[2].at("NORMAL"));
+        CHECK(prim.targets[1].at("POSITION") != prim.targets[1].at("NORMAL"));  // one per attribute
+        CHECK(prim.targets[0].at("POSITION") != prim.targets[1].at("POSITION"));  // "up" moves
+        const auto& zero = built.value().accessors[size_t(prim.targets[1].at("POSITION"))];
+        CHECK(zero.bufferView >= 0);
+        CHECK(zero.minValues == std::vector<double>{0, 0, 0});
+        CHECK(zero.maxValues == std::vector<double>{0, 0, 0});
+    }
+}
+
 TEST_CASE("sparse auto picks sparse only when smaller, bounds include the untouched zeros") {
     const auto m = model(asset(SparseMode::Auto));
     const auto& up = m.accessors[size_t(m.meshes[0].primitives[0].targets[0].at("POSITION"))];

@@ -75,7 +75,27 @@ std::vector<std::string> targetNames(const tinygltf::Mesh& mesh, size_t count) {
     return names;
 }
 
-InspectMesh inspectMesh(const tinygltf::Model& model, const tinygltf::Mesh& mesh) {
+// The scale of the first node that uses mesh `index` (1 when none): a quantized file keeps its
+// dequantisation there, so deltas read in grid steps become output units.
+glm::dvec3 nodeScaleOf(const tinygltf::Model& model, size_t index) {
+    for (const auto& node : model.nodes)
+        if (node.mesh == int(index) && node.scale.size() == 3) return {node.scale[0], node.scale[1], node.scale[2]};
+    return glm::dvec3(1.0);
+}
+
+std::optional<InspectQuantization> quantizationRecord(const tinygltf::Model& model) {
+    const auto& extras = model.asset.extras;
+    if (!extras.Has("morphkit") || !extras.Get("morphkit").Has("quantization")) return std::nullopt;
+    const auto& q = extras.Get("morphkit").Get("quantization");
+    auto number = [&q](const char* key) {
+        return q.Has(key) && q.Get(key).IsNumber() ? q.Get(key).GetNumberAsDouble() : -1.0;
+    };
+    InspectQuantization out{number("step"), number("maxBaseError"), number("maxMorphedError")};
+    if (out.step < 0 || out.maxBaseError < 0 || out.maxMorphedError < 0) return std::nullopt;
+    return out;
+}
+
+InspectMesh inspectMesh(const tinygltf::Model& model, const tinygltf::Mesh& mesh, const glm::dvec3& scale) {
     InspectMesh out;
     out.name = mesh.name;
     size_t targets = 0;
@@ -112,7 +132,7 @@ InspectMesh inspectMesh(const tinygltf::Model& model, const tinygltf::Mesh& mesh
             auto d = readAccessor(model, pos->second, comps);
             if (!d || comps != 3) continue;
             for (size_t i = 0; i + 2 < d.value().size(); i += 3) {
-                const double x = d.value()[i], y = d.value()[i + 1], z = d.value()[i + 2];
+                const double x = d.value()[i] * scale.x, y = d.value()[i + 1] * scale.y, z = d.value()[i + 2] * scale.z;
                 it.maxDisplacement = std::max(it.maxDisplacement, std::sqrt(x * x + y * y + z * z));
             }
         }
@@ -181,7 +201,8 @@ Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
     report.extensionsUsed = stored.extensionsUsed;
     std::error_code ec;
     report.fileBytes = size_t(std::filesystem::file_size(path, ec));
-    for (const auto& mesh : m.meshes) report.meshes.push_back(inspectMesh(m, mesh));
+    for (size_t i = 0; i < m.meshes.size(); ++i) report.meshes.push_back(inspectMesh(m, m.meshes[i], nodeScaleOf(m, i)));
+    report.quantization = quantizationRecord(m);
     for (const auto& anim : m.animations) report.animations.push_back(inspectAnimation(m, anim));
     report.bytesByCategory = bytesByCategory(m, stored.viewBytes);
     return report;

@@ -90,9 +90,10 @@ Result<PositionGrid> positionGridForError(const Asset& asset, double maxError, M
         char buf[160];
         std::snprintf(buf, sizeof buf, "--position-error %.3g is finer than 16-bit storage reaches on this mesh "
                       "(largest reach %.4g, output units)", maxError, r.half);
+        const double smallestStep = r.half / (kSnorm16 - 1);
         char hint[160];
         std::snprintf(hint, sizeof hint, "use --position-error %.3g or more, or --position-bits",
-                      r.half / (kSnorm16 - 1) / 2 * 1.0001);
+                      smallestStep * (maxError / wanted) * 1.0001);
         return Error{ErrorKind::Usage, "", 0, buf, hint};
     }
     g.scale = s;

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace morphkit::cli {
@@ -21,6 +22,10 @@ nlohmann::json toJson(const InspectReport& r) {
     j["generator"] = r.generator;
     j["extensionsUsed"] = r.extensionsUsed;
     j["bytes"] = r.bytesByCategory;
+    if (r.quantization)
+        j["quantization"] = {{"step", r.quantization->step},
+                             {"maxBaseError", r.quantization->maxBaseError},
+                             {"maxMorphedError", r.quantization->maxMorphedError}};
     j["meshes"] = nlohmann::json::array();
     for (const auto& m : r.meshes) {
         nlohmann::json jm{{"name", m.name}, {"primitives", nlohmann::json::array()}, {"targets", nlohmann::json::array()}};
@@ -43,6 +48,14 @@ nlohmann::json toJson(const InspectReport& r) {
 void printText(const InspectReport& r) {
     std::printf("%s: %zu bytes, generator '%s'\n", r.file.c_str(), r.fileBytes, r.generator.c_str());
     if (!r.extensionsUsed.empty()) std::printf("extensions: %s\n", join(r.extensionsUsed, ", ").c_str());
+    if (r.quantization)
+        std::printf("quantization: step %.3g; largest per-axis error against the float data, measured by morphkit "
+                    "build: %.3g (base), %.3g (morphed, weight 1)\n",
+                    r.quantization->step, r.quantization->maxBaseError, r.quantization->maxMorphedError);
+    else if (std::find(r.extensionsUsed.begin(), r.extensionsUsed.end(), "KHR_mesh_quantization") !=
+             r.extensionsUsed.end())
+        std::printf("quantization: KHR_mesh_quantization without morphkit's error record (another tool?): "
+                    "measure it against a float file with tools/bench/position_error.mjs\n");
     for (size_t i = 0; i < r.meshes.size(); ++i) {
         const auto& m = r.meshes[i];
         size_t v = 0, t = 0;

@@ -83,7 +83,9 @@ Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);
 // --- inspect.cpp -------------------------------------------------------------------------------
 struct InspectTarget {
     std::string name;
-    double maxDisplacement = 0;  // largest |POSITION delta| over the mesh's primitives, file units
+    // Largest |POSITION delta| over the mesh's primitives, with the scale of the node that uses the
+    // mesh applied: output units for quantized files (whose node scale is one grid step).
+    double maxDisplacement = 0;
     bool sparse = false;         // any of its POSITION accessors sparse
 };
 struct InspectPrimitive {
@@ -108,8 +110,15 @@ struct InspectAnimation {
     double fps = 0;           // from extras, 0 when absent
     size_t channels = 0;
 };
+// What `build --quantize` measured against the float data and recorded in asset.extras.morphkit.
+struct InspectQuantization {
+    double step = 0;             // one grid step, output units
+    double maxBaseError = 0;     // largest per-axis error of a base position
+    double maxMorphedError = 0;  // of base + one target at weight 1
+};
 struct InspectReport {
     std::string file;
+    std::optional<InspectQuantization> quantization;  // absent when the file has no record
     std::string generator;
     std::vector<std::string> extensionsUsed;
     std::vector<InspectMesh> meshes;
