@@ -251,6 +251,13 @@ int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool
     gm.pbrMetallicRoughness.metallicFactor = 0.0;  // OBJ has no metalness; glTF's default 1 looks black
     gm.pbrMetallicRoughness.roughnessFactor = 0.8;
     if (m.baseColor.a < 1.0f) gm.alphaMode = "BLEND";
+    if (!m.mergedFrom.empty()) {  // --merge-materials: nothing lost silently
+        tinygltf::Value::Array names;
+        for (const auto& n : m.mergedFrom) names.emplace_back(n);
+        tinygltf::Value::Object extras;
+        extras["mergedFrom"] = tinygltf::Value(names);
+        gm.extras = tinygltf::Value(extras);
+    }
     if (!m.textureBytes.empty() && hasTexcoords) {
         tinygltf::Image image;
         image.name = m.name;

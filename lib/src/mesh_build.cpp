@@ -75,6 +75,11 @@ Material loadMaterial(const ObjFile& obj, int id, Diagnostics& diag) {
     return m;
 }
 
+// What the glTF material would hold, the name aside (gltf_build.cpp writes colour and texture).
+bool sameWrittenValues(const Material& a, const Material& b) {
+    return a.baseColor == b.baseColor && a.textureMime == b.textureMime && a.textureBytes == b.textureBytes;
+}
+
 }  // namespace
 
 Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnostics& diag) {
@@ -98,20 +103,31 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
     // vertices are made from (position, normal) only, so UV-seam duplicates weld.
     std::vector<bool> dropUV;
     std::vector<std::unordered_map<CornerKey, uint32_t, CornerKeyHash>> withUV;  // to count the welded ones
+    std::map<int, std::unordered_map<CornerKey, uint32_t, CornerKeyHash>> ownKeys;  // per OBJ material
     std::vector<glm::vec3> poly;
     const size_t faces = obj.faceStart.size() - 1;
     for (size_t f = 0; f < faces; ++f) {
         const int matId = obj.faceMaterial[f];
         auto it = primitiveOf.find(matId);
         if (it == primitiveOf.end()) {
-            it = primitiveOf.emplace(matId, mesh.primitives.size()).first;
-            mesh.primitives.emplace_back();
-            mesh.primitives.back().material = int(mesh.materials.size());
-            mesh.materials.push_back(loadMaterial(obj, matId, diag));
-            vertexOf.emplace_back();
-            dropUV.push_back(options.dropUnusedTexcoords && hasTexcoords && mesh.materials.back().textureBytes.empty());
-            withUV.emplace_back();
+            Material m = loadMaterial(obj, matId, diag);
+            size_t into = mesh.primitives.size();
+            if (options.mergeMaterials)
+                for (size_t p = 0; p < mesh.materials.size(); ++p)
+                    if (sameWrittenValues(mesh.materials[p], m)) into = p;
+            it = primitiveOf.emplace(matId, into).first;
+            if (into < mesh.primitives.size()) {
+                mesh.materials[into].mergedFrom.push_back(m.name);
+            } else {
+                mesh.primitives.emplace_back();
+                mesh.primitives.back().material = int(mesh.materials.size());
+                mesh.materials.push_back(std::move(m));
+                vertexOf.emplace_back();
+                dropUV.push_back(options.dropUnusedTexcoords && hasTexcoords && mesh.materials.back().textureBytes.empty());
+                withUV.emplace_back();
+            }
         }
+        if (options.mergeMaterials) ownKeys[matId];  // counted below: vertices welded by merging
         const bool keepUV = hasTexcoords && !dropUV[it->second];
         Primitive& prim = mesh.primitives[it->second];
         auto& lookup = vertexOf[it->second];
@@ -125,6 +141,7 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                 const CornerKey key{oc.position, keepUV ? oc.texcoord : -1, fileNormals ? oc.normal : -1};
                 if (dropUV[it->second])
                     withUV[it->second].emplace(CornerKey{oc.position, oc.texcoord, fileNormals ? oc.normal : -1}, 0);
+                if (options.mergeMaterials) ownKeys[matId].emplace(key, 0);
                 auto [vit, added] = lookup.emplace(key, uint32_t(prim.objPosition.size()));
                 if (added) {
                     prim.objPosition.push_back(uint32_t(oc.position));
@@ -154,6 +171,22 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                                                       "): their material has no texture "
                                                       "(--drop-unused-texcoords); " + std::to_string(welded) +
                                                       " vertices that differed only by texture coordinate welded"});
+    }
+    if (options.mergeMaterials) {
+        size_t own = 0, merged = 0;
+        for (const auto& [id, keys] : ownKeys) own += keys.size();
+        for (const auto& prim : mesh.primitives) merged += prim.objPosition.size();
+        std::string what;
+        for (const auto& m : mesh.materials)
+            if (!m.mergedFrom.empty()) {
+                std::string from;
+                for (const auto& n : m.mergedFrom) from += (from.empty() ? "'" : ", '") + n + "'";
+                what += std::string(what.empty() ? "" : "; ") + from + " into '" + m.name + "'";
+            }
+        if (!what.empty())
+            diag.warnings.push_back({obj.path, 0, "materials with the same colour and texture merged (--merge-materials): " +
+                                                      what + "; their names are kept in material.extras.mergedFrom; " +
+                                                      std::to_string(own - merged) + " vertices they shared welded"});
     }
     if (options.normals == NormalsMode::Auto) {
         size_t fixed = 0;

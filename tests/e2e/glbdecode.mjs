@@ -173,9 +173,10 @@ export async function decodeWorld(file) {
 
 // Position error of `got` against the float reference `want` (both from decodeWorld), in world
 // units; writers reorder, merge and split vertices, so vertices are matched by position within
-// `radius`. Base error: distance to the nearest reference base position. Morphed error: against the
-// reference vertex that fits best overall (smallest max of base and morphed per-axis error), so two
-// distinct vertices closer than the quantisation step are not confused. Per-axis maxima (what
+// `radius`. Base error: distance to the nearest reference base position (per axis and in 3D, each
+// its own minimum). Morphed error: against the reference vertex that fits best overall (smallest
+// max of base and morphed per-axis error), so two distinct vertices closer than the quantisation
+// step are not confused. Per-axis maxima (what
 // docs/compression.md bounds) plus Euclidean max and RMS.
 export function positionError(got, want, radius = 1e-3) {
   const names = Object.keys(want.morphed).filter((k) => got.morphed[k]);
@@ -210,8 +211,9 @@ export function positionError(got, want, radius = 1e-3) {
         }
         const score = Math.max(bAx, mAx);
         if (!best || score < best.score) best = { j, score, mAx, mMax2, mSum2, bAx: best?.bAx, b2: best?.b2 };
-        if (!(best.b2 <= b2)) { best.b2 = b2; best.bAx = bAx; }  // the nearest base position so far
-        else best.bAx = Math.min(best.bAx, bAx);
+        // Base error: to the nearest reference base position, per axis and in 3D (each its own minimum).
+        best.bAx = Math.min(best.bAx ?? Infinity, bAx);
+        best.b2 = Math.min(best.b2 ?? Infinity, b2);
       }
     if (!best) { r.unmatched++; continue; }
     covered[best.j] = 1;

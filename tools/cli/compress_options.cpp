@@ -54,6 +54,11 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
                   "drop TEXCOORD_0 from primitives whose material has no texture and weld the vertices that then "
                   "coincide (a warning says what was dropped; gltfpack does this by default)")
         ->default_str(options.dropUnusedTexcoords ? "true" : "false");
+    cmd->add_flag("--merge-materials", options.mergeMaterials,
+                  "one primitive for all OBJ materials that would be written the same but for their name (colour, "
+                  "texture): fewer draw calls, shared vertices welded; the other names go to "
+                  "material.extras.mergedFrom and a warning lists the merges")
+        ->default_str(options.mergeMaterials ? "true" : "false");
 }
 
 void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,

@@ -98,6 +98,9 @@ struct Material {
     std::string texturePath;                        // file to embed, empty for none
     std::vector<uint8_t> textureBytes;              // the image file's bytes (PNG or JPEG)
     std::string textureMime;                        // "image/png" or "image/jpeg"
+    // --merge-materials: the names of the OBJ materials merged into this one (same written values),
+    // kept in the glTF material's extras.mergedFrom.
+    std::vector<std::string> mergedFrom;
 };
 
 struct Primitive {
@@ -177,6 +180,9 @@ struct BuildOptions {
     // Drop TEXCOORD_0 from primitives whose material has no texture, welding the vertices that then
     // coincide (same OBJ position and normal); a warning names what was dropped. gltfpack does this.
     bool dropUnusedTexcoords = false;
+    // One primitive for all OBJ materials whose glTF materials would be equal but for the name
+    // (fewer draw calls; vertices they share weld); the other names go to material.extras.mergedFrom.
+    bool mergeMaterials = false;
 };
 
 // What `build` puts in a glTF file.
