@@ -41,6 +41,25 @@ for (const sparse of ['never', 'auto'])
     for (const compress of ['none', 'meshopt']) MODES.push({ sparse, quantize, compress });
 const label = (m) => `${m.sparse}-${m.quantize ? 'q' : 'f'}-${m.compress}`;
 
+// three.js decodes the integer (BYTE/SHORT, non-normalized) positions and morph attributes to the
+// same world positions as the independent decoder, and its morph targets move something.
+async function assertThreeAgrees(file, got, eps, step, name) {
+  const three = await threePositions(file);
+  assert.equal(three.primitives.length, got.primitives.length);
+  let worst = 0, moved = 0;
+  three.primitives.forEach((p, i) => {
+    const q = got.primitives[i];
+    p.base.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - q.base[k])); });
+    assert.equal(p.morphed.length, q.morphed.length);
+    p.morphed.forEach((mp, t) => mp.forEach((x, k) => {
+      worst = Math.max(worst, Math.abs(x - q.morphed[t][k]));
+      moved = Math.max(moved, Math.abs(x - p.base[k]));
+    }));
+  });
+  assert.ok(worst <= eps, `${name}: three.js positions differ from the decoder by ${worst}`);
+  assert.ok(moved > step, `${name}: three.js morph targets do not move anything`);
+}
+
 async function matrix(inputArgs, expectTargets) {
   const dir = tempDir('morphkit-compress-');
   const outs = {};
@@ -69,22 +88,7 @@ async function matrix(inputArgs, expectTargets) {
     if (m.quantize) {
       assert.ok(r.worstBase > 0, `${label(m)}: quantized output should not be exact`);
       checkQuantizedStorage(got.json, label(m));
-      // three.js decodes the integer (BYTE/SHORT, non-normalized) positions and morph attributes to
-      // the same world positions as the independent decoder.
-      const three = await threePositions(file);
-      assert.equal(three.primitives.length, got.primitives.length);
-      let worst = 0, moved = 0;
-      three.primitives.forEach((p, i) => {
-        const q = got.primitives[i];
-        p.base.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - q.base[k])); });
-        assert.equal(p.morphed.length, q.morphed.length);
-        p.morphed.forEach((mp, t) => mp.forEach((x, k) => {
-          worst = Math.max(worst, Math.abs(x - q.morphed[t][k]));
-          moved = Math.max(moved, Math.abs(x - p.base[k]));
-        }));
-      });
-      assert.ok(worst <= eps, `${label(m)}: three.js positions differ from the decoder by ${worst}`);
-      assert.ok(moved > step, `${label(m)}: three.js morph targets do not move anything`);
+      await assertThreeAgrees(file, got, eps, step, label(m));
     }
   }
   for (const q of ['f', 'q'])
@@ -167,4 +171,115 @@ test('inspect counts compressed meshopt bytes, not decoded ones', { skip: headSk
   assert.deepEqual(b.meshes[0].targets.map((t) => t.name), a.meshes[0].targets.map((t) => t.name));
   // The decoded copy is read for displacements: close to the plain file's.
   b.meshes[0].targets.forEach((t, i) => assert.ok(Math.abs(t.maxDisplacement - a.meshes[0].targets[i].maxDisplacement) < 1e-3));
+});
+
+// --position-error E with either rounding: the grid step is E (delta) or 2E (position), every base
+// and morphed position decodes within E of the float build, the build prints and records the
+// measured error, and inspect reports that record.
+test('head sample --position-error: both roundings stay within the error, inspect reports it', { skip: headSkip }, async () => {
+  const dir = tempDir('morphkit-perr-');
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD];
+  const ref = path.join(dir, 'f.glb');
+  build(...args, '--sparse', 'never', '-o', ref);
+  const reference = await decodePositions(ref);
+  const E = 5e-5;
+  const sizes = {};
+  for (const rounding of ['delta', 'position']) {
+    const out = path.join(dir, `${rounding}.glb`);
+    const r = build(...args, '--quantize', '--compress', 'meshopt', '--position-error', String(E), '--morph-rounding', rounding,
+      '-o', out);
+    sizes[rounding] = statSync(out).size;
+    assertValid(out);
+    const got = await decodePositions(out);
+    const step = rounding === 'position' ? 2 * E : E;
+    assert.ok(got.scale <= step && got.scale > step * (1 - 1e-6), `${rounding}: step ${got.scale}, expected ${step}`);
+    const eps = 1e-7;
+    const c = comparePositions(got, reference, E + eps, E + eps);
+    assert.equal(c.unmatched, 0, `${rounding}: ${c.unmatched} vertices beyond ${E}`);
+    if (rounding === 'position') assert.ok(c.worstMorphed <= got.scale / 2 + eps, `morphed ${c.worstMorphed} beyond half a step`);
+    await assertThreeAgrees(out, got, 1e-6, got.scale, rounding);
+    const printed = r.stdout.match(/max position error (\S+) \(base\), (\S+) \(morphed/);
+    assert.ok(printed, r.stdout);
+    const info = JSON.parse(morphkit('inspect', out, '--json').stdout);
+    assert.ok(info.quantization, 'inspect reports the recorded error');
+    assert.ok(Math.abs(info.quantization.step - got.scale) <= got.scale * 1e-6);
+    assert.equal(info.quantization.maxBaseError.toPrecision(3), Number(printed[1]).toPrecision(3));
+    assert.equal(info.quantization.maxMorphedError.toPrecision(3), Number(printed[2]).toPrecision(3));
+    assert.ok(info.quantization.maxMorphedError <= E && info.quantization.maxBaseError <= E);
+    // The decoder's measure never exceeds what the build recorded.
+    assert.ok(c.worstBase <= info.quantization.maxBaseError + eps && c.worstMorphed <= info.quantization.maxMorphedError + eps,
+      `decoded ${c.worstBase} / ${c.worstMorphed} beyond the record`);
+    assert.match(morphkit('inspect', out).stdout, /quantization: step .* measured by morphkit build/);
+  }
+  // Position rounding needs no finer grid for the same error, so at one E it is the smaller file.
+  assert.ok(sizes.position < sizes.delta, JSON.stringify(sizes));
+  const bad = morphkit('build', ...args, '--quantize', '--position-error', '1e-9', '-o', path.join(dir, 'x.glb'));
+  assert.equal(bad.code, 2);
+  assert.match(bad.stderr, /finer than 16-bit storage.*\n.*hint: use --position-error \S+ or more/);
+  assert.ok(!existsSync(path.join(dir, 'x.glb')));
+  assert.match(morphkit('build', ...args, '--position-error', '1e-4', '-o', path.join(dir, 'y.glb')).stderr,
+    /warning: --position-error ignored: it only applies with --quantize/);
+  assert.equal(morphkit('build', ...args, '--quantize', '--position-error', '1e-4', '--position-bits', '12', '-o',
+    path.join(dir, 'z.glb')).code, 2);
+});
+
+test('ICT rig --merge-materials: one primitive per written material, names kept, positions within the bound',
+  { skip: flagSkip || ictSkip }, async () => {
+    const dir = tempDir('morphkit-merge-');
+    const neutral = path.join(ICT, 'generic_neutral_mesh.obj');
+    const ref = path.join(dir, 'f.glb'), out = path.join(dir, 'm.glb');
+    build(neutral, '--targets-dir', ICT, '--scale', '0.01', '-o', ref);
+    const r = build(neutral, '--targets-dir', ICT, '--scale', '0.01', '--quantize', '--compress', 'meshopt',
+      '--drop-unused-texcoords', '--merge-materials', '-o', out);
+    assert.match(r.stderr, /materials with the same colour and texture merged \(--merge-materials\): .* into 'M_Face'.*mergedFrom; \d+ vertices they shared welded/);
+    assertValid(out);
+    const json = (await decodePositions(out)).json;
+    const refJson = (await decodePositions(ref)).json;
+    const names = (j) => j.meshes[0].primitives.flatMap((p) => [j.materials[p.material].name,
+      ...(j.materials[p.material].extras?.mergedFrom || [])]);
+    assert.deepEqual(names(json).sort(), names(refJson).sort(), 'every OBJ material name is kept');
+    assert.ok(json.meshes[0].primitives.length < refJson.meshes[0].primitives.length);
+    // Merged materials were written the same: colour, metal/rough, alpha.
+    const written = (m) => JSON.stringify({ ...m, name: undefined, extras: undefined });
+    const byName = Object.fromEntries(refJson.materials.map((m) => [m.name, written(m)]));
+    for (const m of json.materials)
+      for (const n of m.extras?.mergedFrom || []) assert.equal(byName[n], written(m), `${n} merged into ${m.name}`);
+    assert.deepEqual(threeLoad(out).meshes[0].targetNames, threeLoad(ref).meshes[0].targetNames);
+    const got = await decodeWorld(out);
+    const e = positionError(got, await decodeWorld(ref));
+    assert.equal(e.unmatched, 0);
+    const step = (await decodePositions(out)).scale;
+    assert.ok(e.base.maxAxis <= step / 2 * (1 + 1e-6) && e.morphed.maxAxis <= step * (1 + 1e-6));
+  });
+
+// The benchmark's goal (docs/compression.md), asserted: with --position-error set to gltfpack's own
+// morphed error (lowered in 3% steps until every measure of ours is at most gltfpack's: base and
+// morphed, per axis, 3D and RMS), our --quantize --compress meshopt output, on equal terms (unused
+// UVs dropped, equal materials merged, as gltfpack does by default), is smaller than gltfpack -cc
+// applied to our float output.
+test('ICT rig: smaller than gltfpack -cc at no larger position error on every measure', { skip: flagSkip || ictSkip }, async () => {
+  const dir = tempDir('morphkit-goal-');
+  const neutral = path.join(ICT, 'generic_neutral_mesh.obj');
+  const ref = path.join(dir, 'f.glb'), gpOut = path.join(dir, 'gp.glb');
+  build(neutral, '--targets-dir', ICT, '--scale', '0.01', '-o', ref);
+  const gp = spawnSync('gltfpack', ['-cc', '-i', ref, '-o', gpOut]);
+  if (gp.error) return;  // gltfpack not installed: nothing to compare with
+  assert.equal(gp.status, 0, String(gp.stderr));
+  const want = await decodeWorld(ref);
+  const theirs = positionError(await decodeWorld(gpOut), want);
+  let E = theirs.morphed.maxAxis, ours, out;
+  for (let tries = 0; tries < 5; tries++, E *= 0.97) {
+    out = path.join(dir, `ours-${tries}.glb`);
+    build(neutral, '--targets-dir', ICT, '--scale', '0.01', '--quantize', '--compress', 'meshopt', '--drop-unused-texcoords',
+      '--merge-materials', '--position-error', E.toPrecision(3), '-o', out);
+    ours = positionError(await decodeWorld(out), want);
+    const worse = ['base', 'morphed'].some((k) => ['maxAxis', 'max', 'rms'].some((m) => ours[k][m] > theirs[k][m]));
+    if (!worse) break;
+  }
+  assert.equal(ours.unmatched, 0);
+  for (const k of ['base', 'morphed'])
+    for (const m of ['maxAxis', 'max', 'rms'])
+      assert.ok(ours[k][m] <= theirs[k][m], `${k} ${m}: ours ${ours[k][m]} > gltfpack's ${theirs[k][m]} (E ${E})`);
+  assertValid(out);
+  assert.ok(statSync(out).size < statSync(gpOut).size, `ours ${statSync(out).size} bytes >= gltfpack's ${statSync(gpOut).size}`);
 });

@@ -112,6 +112,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     args.options.normals = kNormalsModes.at(args.normals);
     args.options.sparse = kSparseModes.at(args.sparse);
     if (auto ok = checkOutputPath(args.output); !ok) return reportError(ok.error());
+    warnIgnoredQuantizeOptions(cmd, args.options);
     auto targets = collectTargets(cmd, args);
     if (!targets) return reportError(targets.error());
     args.animation.interpolation = *curveFromName(args.interpolation);  // CLI11 checked the name

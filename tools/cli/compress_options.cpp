@@ -61,6 +61,13 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
         ->default_str(options.mergeMaterials ? "true" : "false");
 }
 
+void warnIgnoredQuantizeOptions(const CLI::App& cmd, const BuildOptions& options) {
+    if (options.quantize) return;
+    for (const char* name : {"--position-bits", "--position-error", "--morph-rounding", "--normal-deltas"})
+        if (cmd.count(name) > 0)
+            std::fprintf(stderr, "morphkit: warning: %s ignored: it only applies with --quantize\n", name);
+}
+
 void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,
                      const std::string& neutral, const std::vector<TargetInput>& targets) {
     size_t in = 0, out = 0;

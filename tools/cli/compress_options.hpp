@@ -10,6 +10,9 @@ namespace morphkit::cli {
 // --quantize and --compress, bound to `options` (defaults from BuildOptions).
 void addCompressionOptions(CLI::App* cmd, BuildOptions& options);
 
+// A warning for each grid option given without --quantize (it would change nothing).
+void warnIgnoredQuantizeOptions(const CLI::App& cmd, const BuildOptions& options);
+
 // After a build: input bytes, output bytes by category, and (with --quantize) the largest position
 // error against the float data. Input bytes: the neutral and target OBJs and the embedded textures.
 void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,
