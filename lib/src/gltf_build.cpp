@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 
@@ -244,10 +246,22 @@ int addScalars(BufferWriter& w, const std::vector<float>& v, bool withBounds) {
     return w.addAccessor(std::move(acc));
 }
 
+// The shortest decimal that reads back as the same float: a .mtl's "Kd 0.6" is written as 0.6,
+// not as 0.6000000238418579 (the float widened to double).
+double shortestDecimal(float f) {
+    char buf[32];
+    for (int digits = 1; digits <= 9; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, double(f));
+        if (std::strtof(buf, nullptr) == f) break;
+    }
+    return std::strtod(buf, nullptr);
+}
+
 int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool hasTexcoords) {
     tinygltf::Material gm;
     gm.name = m.name;
-    gm.pbrMetallicRoughness.baseColorFactor = {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a};
+    gm.pbrMetallicRoughness.baseColorFactor = {shortestDecimal(m.baseColor.r), shortestDecimal(m.baseColor.g),
+                                                shortestDecimal(m.baseColor.b), shortestDecimal(m.baseColor.a)};
     gm.pbrMetallicRoughness.metallicFactor = 0.0;  // OBJ has no metalness; glTF's default 1 looks black
     gm.pbrMetallicRoughness.roughnessFactor = 0.8;
     if (m.baseColor.a < 1.0f) gm.alphaMode = "BLEND";

@@ -45,15 +45,21 @@ for sparse in never auto; do
     done
   done
 done
-# Opt-in: no TEXCOORD_0 where no material has a texture, UV-seam vertices welded (what gltfpack does
-# by default), so this row compares with gltfpack on equal terms.
-f="$OUT/auto-q-meshopt-dropuv.glb"
-t0=$(now)
-"$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale 0.01 --quantize --compress meshopt --drop-unused-texcoords \
-  "${EXTRA[@]}" -o "$f" >/dev/null 2>&1
-t1=$(now)
-read -r eb em < <(errors "$REF" "$f")
-row "sparse-auto quantize meshopt drop-uv" "$(stat -c %s "$f")" "$(printf '%.2f' "$(echo "$t1 - $t0" | bc)")" "$eb" "$em"
+# Opt-in: no TEXCOORD_0 where no material has a texture, UV-seam vertices welded, and equal materials
+# merged (both what gltfpack does by default), so these rows compare with gltfpack on equal terms.
+ours() {  # label, extra options...: one build of the compact mode, one row
+  local label=$1; shift
+  local f="$OUT/ours-$(echo "$label" | tr -c 'a-z0-9' '-').glb"
+  local t0 t1 eb em
+  t0=$(now)
+  "$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale 0.01 --quantize --compress meshopt "$@" "${EXTRA[@]}" \
+    -o "$f" >/dev/null 2>&1
+  t1=$(now)
+  read -r eb em < <(errors "$REF" "$f")
+  row "$label" "$(stat -c %s "$f")" "$(printf '%.2f' "$(echo "$t1 - $t0" | bc)")" "$eb" "$em"
+}
+ours "auto quantize meshopt drop-uv" --drop-unused-texcoords
+ours "  + merge-materials" --drop-unused-texcoords --merge-materials
 if command -v gltfpack >/dev/null; then
   for src in never-none auto-none; do
     t0=$(now)
@@ -63,6 +69,31 @@ if command -v gltfpack >/dev/null; then
     row "gltfpack -cc (ours: $src)" "$(stat -c %s "$OUT/gltfpack-$src.glb")" \
       "$(printf '%.2f' "$(echo "$t1 - $t0" | bc)")" "$eb" "$em"
   done
+  # At gltfpack's error: --position-error = its morphed per-axis error, lowered in 3% steps until no
+  # measure of ours (base and morphed; per axis, 3D, RMS) exceeds gltfpack's (as the e2e test does).
+  GP_JSON=$(node "$ERR" "$REF" "$OUT/gltfpack-never-none.glb" --json)
+  at_gltfpack_error() {  # label, options...
+    local label=$1; shift
+    local E f
+    E=$(echo "$GP_JSON" | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>console.log(JSON.parse(s).morphed.maxAxis))')
+    for _ in 1 2 3 4 5; do
+      E=$(node -e "console.log(Number($E).toPrecision(3))")
+      f="$OUT/at-gp-$(echo "$label" | tr -c 'a-z0-9' '-').glb"
+      "$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale 0.01 --quantize --compress meshopt --position-error "$E" \
+        "$@" "${EXTRA[@]}" -o "$f" >/dev/null 2>&1
+      node -e 'const [g,o]=process.argv.slice(1).map(JSON.parse);const bad=["base","morphed"].some(k=>["maxAxis","max","rms"].some(m=>o[k][m]>g[k][m]));process.exit(bad?1:0)' \
+        "$GP_JSON" "$(node "$ERR" "$REF" "$f" --json)" && break
+      E=$(node -e "console.log($E * 0.97)")
+    done
+    ours "$label (E $E)" --position-error "$E" "$@"
+  }
+  at_gltfpack_error "at gltfpack's error, drop-uv" --drop-unused-texcoords
+  at_gltfpack_error "  + merge-materials" --drop-unused-texcoords --merge-materials
+  # The largest error of either file (base or morphed) equal to gltfpack's largest, position rounding:
+  E=$(echo "$GP_JSON" | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);console.log(Math.max(r.base.maxAxis,r.morphed.maxAxis).toPrecision(3))})')
+  ours "max error = gltfpack's, position rounding, drop-uv, merge (E $E)" --drop-unused-texcoords --merge-materials \
+    --morph-rounding position --position-error "$E"
+  echo "3D and RMS errors: node tools/bench/position_error.mjs FLOAT.glb FILE.glb (see docs/compression.md)"
 else
   echo "gltfpack not installed (tools/packages.txt)" >&2
 fi
