@@ -1,19 +1,15 @@
-// An independent decoder for compact outputs: reads a .glb with its own parser (not morphkit's, not
-// three.js's loader), undoes EXT_meshopt_compression with meshoptimizer's reference JS decoder,
+// An independent decoder for compact outputs: reads a .glb with the test-side reader
+// (tools/viewer/glb.mjs: not morphkit's, not three.js's loader), undoes EXT_meshopt_compression with meshoptimizer's reference JS decoder,
 // normalized integers (KHR_mesh_quantization) and sparse substitution, then applies the node's
 // translation and scale. Returns, per primitive, base and morphed (weight 1) positions in world units.
-import { readFileSync } from 'node:fs';
+import { readGlb } from '../../tools/viewer/glb.mjs';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 
 const SIZES = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
 const COMPS = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4 };
 
 export async function readCompactGlb(file) {
-  const b = readFileSync(file);
-  const jsonLen = b.readUInt32LE(12);
-  const json = JSON.parse(b.subarray(20, 20 + jsonLen).toString('utf8'));
-  const binStart = 20 + jsonLen + 8;
-  const bin = b.subarray(binStart, binStart + b.readUInt32LE(20 + jsonLen));
+  const { json, bin } = readGlb(file);  // the plain container reader the viewer tests use too
   await MeshoptDecoder.ready;
   // Each view's decoded bytes.
   const views = json.bufferViews.map((v) => {
