@@ -8,7 +8,7 @@ import { statSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip } from './lib.mjs';
 import { spawnSync } from 'node:child_process';
-import { decodePositions, comparePositions, decodeWorld, positionError } from './glbdecode.mjs';
+import { decodePositions, comparePositions, decodeWorld, positionError, readCompactGlb, readAccessor } from './glbdecode.mjs';
 import { threePositions } from '../../tools/bench/three_positions.mjs';
 
 // Quantized storage (docs/compression.md): base POSITION non-normalized SHORT with exact integer
@@ -60,6 +60,25 @@ async function assertThreeAgrees(file, got, eps, step, name) {
   assert.ok(moved > step, `${name}: three.js morph targets do not move anything`);
 }
 
+// Each primitive's triangles as sorted keys of their stored corner positions (rotated to start at
+// the smallest, so winding counts and vertex order does not): meshopt's reorder and index codec
+// must give back the same triangles as the uncompressed file.
+async function trianglesByPosition(file) {
+  const glb = await readCompactGlb(file);
+  return glb.json.meshes[0].primitives.map((p) => {
+    const pos = readAccessor(glb, p.attributes.POSITION), idx = readAccessor(glb, p.indices);
+    const key = (i) => `${pos[3 * i]},${pos[3 * i + 1]},${pos[3 * i + 2]}`;
+    const tris = [];
+    for (let t = 0; t < idx.length; t += 3) {
+      const k = [key(idx[t]), key(idx[t + 1]), key(idx[t + 2])];
+      let r = 0;
+      for (let j = 1; j < 3; j++) if (k[j] < k[r]) r = j;
+      tris.push(`${k[r]}|${k[(r + 1) % 3]}|${k[(r + 2) % 3]}`);
+    }
+    return tris.sort();
+  });
+}
+
 async function matrix(inputArgs, expectTargets) {
   const dir = tempDir('morphkit-compress-');
   const outs = {};
@@ -91,6 +110,13 @@ async function matrix(inputArgs, expectTargets) {
       await assertThreeAgrees(file, got, eps, step, label(m));
     }
   }
+  for (const sparse of ['never', 'auto'])
+    for (const q of ['f', 'q']) {
+      const plain = await trianglesByPosition(outs[`${sparse}-${q}-none`]);
+      const packed = await trianglesByPosition(outs[`${sparse}-${q}-meshopt`]);
+      assert.equal(packed.length, plain.length);
+      packed.forEach((t, i) => assert.deepEqual(t, plain[i], `${sparse}-${q}-meshopt: primitive ${i} triangles differ`));
+    }
   for (const q of ['f', 'q'])
     for (const c of ['none', 'meshopt']) {
       const auto = statSync(outs[`auto-${q}-${c}`]).size, never = statSync(outs[`never-${q}-${c}`]).size;
