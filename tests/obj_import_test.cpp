@@ -82,6 +82,37 @@ TEST_CASE("materials: one primitive per material, Kd and d read, in order of fir
     CHECK(m.materials[size_t(m.primitives[1].material)].baseColor.r == Approx(0.8));
 }
 
+TEST_CASE("merging materials: materials written the same share a primitive, names kept, shared vertices weld") {
+    // "left" and "right" have the same colour (Ks differs, which glTF output does not carry);
+    // "red" differs. The left and right faces share the edge 2-3.
+    const std::string mtl = "newmtl left\nKd 0.5 0.5 0.5\nKs 1 1 1\nnewmtl red\nKd 1 0 0\n"
+                            "newmtl right\nKd 0.5 0.5 0.5\n";
+    const std::string text = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 2 0\n"
+                             "usemtl left\nf 1 2 3\nusemtl red\nf 3 4 5\nusemtl right\nf 2 4 3\n";
+    auto obj = parse(text, mtl);
+    const Mesh apart = fixtures::mesh(obj);
+    REQUIRE(apart.primitives.size() == 3);
+    BuildOptions options;
+    options.mergeMaterials = true;
+    Diagnostics diag;
+    auto merged = buildMesh(obj, options, diag);
+    REQUIRE(merged.ok());
+    const Mesh& m = merged.value();
+    REQUIRE(m.primitives.size() == 2);
+    CHECK(m.materials[0].name == "left");
+    CHECK(m.materials[0].mergedFrom == std::vector<std::string>{"right"});
+    CHECK(m.materials[1].name == "red");
+    CHECK(m.materials[1].mergedFrom.empty());
+    CHECK(m.primitives[0].indices.size() == 6);   // both faces
+    CHECK(m.primitives[0].positions.size() == 4); // 3 + 3 corners, the shared edge welded
+    REQUIRE(diag.warnings.size() == 1);
+    CHECK_THAT(diag.warnings[0].message, Catch::Contains("'right' into 'left'"));
+    CHECK_THAT(diag.warnings[0].message, Catch::Contains("2 vertices they shared welded"));
+    Diagnostics quiet;
+    REQUIRE(buildMesh(obj, BuildOptions{}, quiet).value().primitives.size() == 3);  // off by default
+    CHECK(quiet.warnings.empty());
+}
+
 TEST_CASE("a missing texture is a warning naming it, the material keeps its colour") {
     Diagnostics diag;
     auto obj = parseObjText("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n",
