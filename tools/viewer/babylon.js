@@ -1,6 +1,7 @@
 // Loads ?src=URL with Babylon.js and reports what it sees: morph target names per mesh and the
-// animation group names. window.babylonResult = { status: 'loaded'|'error', targetNames, meshes,
-// animationNames, error }.
+// animation group names, and per target the largest world-space displacement it makes (metres for a
+// file in metres, quantized or not: Babylon applies the node transform). window.babylonResult =
+// { status: 'loaded'|'error', targetNames, meshes, animationNames, displacements, error }.
 import { Engine } from '@babylonjs/core/Engines/engine.js';
 import { Scene } from '@babylonjs/core/scene.js';
 import { ArcRotateCamera } from '@babylonjs/core/Cameras/arcRotateCamera.js';
@@ -28,11 +29,23 @@ async function main() {
   const container = await LoadAssetContainerAsync(bytes, scene, { pluginExtension: ext });
   container.addAllToScene();
   const meshes = [];
+  const displacements = {};
   for (const m of scene.meshes) {
     const mtm = m.morphTargetManager;
     if (!mtm) continue;
     const names = [];
-    for (let i = 0; i < mtm.numTargets; i++) names.push(mtm.getTarget(i).name);
+    m.computeWorldMatrix(true);
+    const world = m.getWorldMatrix();
+    const base = m.getVerticesData('position');
+    const at = (arr, i) => Vector3.TransformCoordinates(new Vector3(arr[3 * i], arr[3 * i + 1], arr[3 * i + 2]), world);
+    for (let i = 0; i < mtm.numTargets; i++) {
+      const t = mtm.getTarget(i);
+      names.push(t.name);
+      const moved = t.getPositions();  // Babylon keeps absolute target positions (base + delta)
+      let d = displacements[t.name] ?? 0;
+      for (let v = 0; base && moved && v < base.length / 3; v++) d = Math.max(d, at(moved, v).subtract(at(base, v)).length());
+      displacements[t.name] = d;
+    }
     meshes.push({ name: m.name, targetNames: names });
   }
   const animationNames = scene.animationGroups.map((g) => g.name);
@@ -56,6 +69,7 @@ async function main() {
     targetNames: meshes[0]?.targetNames ?? [],
     meshes,
     animationNames,
+    displacements,
     engine: `Babylon.js ${Engine.Version}`,
   };
 }
