@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <map>
 
 namespace morphkit {
 namespace {
@@ -21,6 +22,7 @@ constexpr int kElementArrayBuffer = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
 // Appends views to buffer 0, each 4-byte aligned (the strictest alignment glTF asks of us).
 struct BufferWriter {
     tinygltf::Model& model;
+    std::map<std::vector<uint8_t>, int> textureOf;  // image bytes -> texture index, so each is embedded once
     int addView(const void* data, size_t bytes, int target) {
         auto& buf = model.buffers[0].data;
         buf.resize((buf.size() + 3) & ~size_t(3), 0);
@@ -273,6 +275,13 @@ int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool
         gm.extras = tinygltf::Value(extras);
     }
     if (!m.textureBytes.empty() && hasTexcoords) {
+        // Materials that use the same image file share one texture: the bytes are embedded once.
+        auto known = w.textureOf.find(m.textureBytes);
+        if (known != w.textureOf.end()) {
+            gm.pbrMetallicRoughness.baseColorTexture.index = known->second;
+            model.materials.push_back(std::move(gm));
+            return int(model.materials.size() - 1);
+        }
         tinygltf::Image image;
         image.name = m.name;
         image.mimeType = m.textureMime;
@@ -289,6 +298,7 @@ int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool
         tex.sampler = 0;
         model.textures.push_back(tex);
         gm.pbrMetallicRoughness.baseColorTexture.index = int(model.textures.size() - 1);
+        w.textureOf.emplace(m.textureBytes, int(model.textures.size() - 1));
     }
     model.materials.push_back(std::move(gm));
     return int(model.materials.size() - 1);
