@@ -451,7 +451,7 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     model.asset.version = "2.0";
     model.asset.generator = options.generator.empty() ? std::string("morphkit ") + kVersion : options.generator;
     model.buffers.resize(1);
-    BufferWriter w{model};
+    BufferWriter w{model, {}};
 
     tinygltf::Mesh mesh;
     bool latin1 = false;  // the name comes from a file name: keep the JSON valid whatever it is

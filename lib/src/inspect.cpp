@@ -83,18 +83,6 @@ glm::dvec3 nodeScaleOf(const tinygltf::Model& model, size_t index) {
     return glm::dvec3(1.0);
 }
 
-std::optional<InspectQuantization> quantizationRecord(const tinygltf::Model& model) {
-    const auto& extras = model.asset.extras;
-    if (!extras.Has("morphkit") || !extras.Get("morphkit").Has("quantization")) return std::nullopt;
-    const auto& q = extras.Get("morphkit").Get("quantization");
-    auto number = [&q](const char* key) {
-        return q.Has(key) && q.Get(key).IsNumber() ? q.Get(key).GetNumberAsDouble() : -1.0;
-    };
-    InspectQuantization out{number("step"), number("maxBaseError"), number("maxMorphedError")};
-    if (out.step < 0 || out.maxBaseError < 0 || out.maxMorphedError < 0) return std::nullopt;
-    return out;
-}
-
 InspectMesh inspectMesh(const tinygltf::Model& model, const tinygltf::Mesh& mesh, const glm::dvec3& scale) {
     InspectMesh out;
     out.name = mesh.name;
@@ -164,7 +152,18 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
 struct StoredJson {
     std::vector<size_t> viewBytes;
     std::vector<std::string> extensionsUsed;
+    std::optional<InspectQuantization> quantization;  // asset.extras.morphkit.quantization
 };
+
+// What `build --quantize` recorded (gltf_build.cpp); absent or malformed: none.
+std::optional<InspectQuantization> quantizationRecord(const nlohmann::json& doc) {
+    const auto q = doc.value("/asset/extras/morphkit/quantization"_json_pointer, nlohmann::json());
+    if (!q.is_object()) return std::nullopt;
+    auto number = [&q](const char* key) { return q.contains(key) && q[key].is_number() ? q[key].get<double>() : -1.0; };
+    InspectQuantization out{number("step"), number("maxBaseError"), number("maxMorphedError")};
+    if (out.step < 0 || out.maxBaseError < 0 || out.maxMorphedError < 0) return std::nullopt;
+    return out;
+}
 
 StoredJson storedJson(const std::vector<uint8_t>& bytes) {
     StoredJson out;
@@ -176,6 +175,7 @@ StoredJson storedJson(const std::vector<uint8_t>& bytes) {
         const bool packed = v.contains("extensions") && v["extensions"].contains("EXT_meshopt_compression");
         out.viewBytes.push_back((packed ? v["extensions"]["EXT_meshopt_compression"] : v).value("byteLength", size_t(0)));
     }
+    out.quantization = quantizationRecord(doc);
     return out;
 }
 
@@ -186,6 +186,10 @@ Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uin
     auto model = parseModel(glb, "", ignored);
     if (!model) return model.error();
     return bytesByCategory(model.value(), storedJson(glb).viewBytes);
+}
+
+std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes) {
+    return storedJson(fileBytes).quantization;
 }
 
 Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
@@ -202,7 +206,7 @@ Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
     std::error_code ec;
     report.fileBytes = size_t(std::filesystem::file_size(path, ec));
     for (size_t i = 0; i < m.meshes.size(); ++i) report.meshes.push_back(inspectMesh(m, m.meshes[i], nodeScaleOf(m, i)));
-    report.quantization = quantizationRecord(m);
+    report.quantization = stored.quantization;
     for (const auto& anim : m.animations) report.animations.push_back(inspectAnimation(m, anim));
     report.bytesByCategory = bytesByCategory(m, stored.viewBytes);
     return report;

@@ -133,7 +133,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     std::printf("morphkit: wrote %s: %zu vertices, %zu triangles, %zu primitives, %zu targets, %zu clips, %zu bytes\n",
                 args.output.c_str(), countVertices(a.mesh), countTriangles(a.mesh), a.mesh.primitives.size(),
                 a.targets.size(), a.clips.size(), bytes);
-    printSizeReport(args.options, a, files.value(), args.neutral, targets.value());
+    printSizeReport(a, files.value(), args.neutral, targets.value());
     return kOk;
 }
 

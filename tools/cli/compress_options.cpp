@@ -68,7 +68,7 @@ void warnIgnoredQuantizeOptions(const CLI::App& cmd, const BuildOptions& options
             std::fprintf(stderr, "morphkit: warning: %s ignored: it only applies with --quantize\n", name);
 }
 
-void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,
+void printSizeReport(const Asset& asset, const std::vector<EncodedFile>& files,
                      const std::string& neutral, const std::vector<TargetInput>& targets) {
     size_t in = 0, out = 0;
     std::error_code ec;
@@ -94,13 +94,13 @@ void printSizeReport(const BuildOptions& options, const Asset& asset, const std:
         }
     }
     std::printf("\n");
-    if (options.quantize) {
-        const auto grid = positionGrid(asset, options);
-        if (!grid) return;  // the build itself would have failed
-        const auto e = quantizationError(asset, grid.value(), options.morphRounding);
-        std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
-                    e.step, e.maxBase, e.maxMorphed);
-    }
+    // The error the build measured against the float data, as recorded in the file (one computation).
+    for (const auto& f : files)  // the .glb, or the .gltf's JSON (not its .bin)
+        if (const auto q = quantizationRecordOf(f.bytes)) {
+            std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
+                        q->step, q->maxBaseError, q->maxMorphedError);
+            break;
+        }
 }
 
 }  // namespace morphkit::cli

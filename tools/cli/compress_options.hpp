@@ -14,8 +14,8 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options);
 void warnIgnoredQuantizeOptions(const CLI::App& cmd, const BuildOptions& options);
 
 // After a build: input bytes, output bytes by category, and (with --quantize) the largest position
-// error against the float data. Input bytes: the neutral and target OBJs and the embedded textures.
-void printSizeReport(const BuildOptions& options, const Asset& asset, const std::vector<EncodedFile>& files,
+// error against the float data, as the build recorded it in the file. Input bytes: the neutral and target OBJs and the embedded textures.
+void printSizeReport(const Asset& asset, const std::vector<EncodedFile>& files,
                      const std::string& neutral, const std::vector<TargetInput>& targets);
 
 }  // namespace morphkit::cli

@@ -127,5 +127,7 @@ struct InspectReport {
     size_t fileBytes = 0;
 };
 Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag);
+// The quantization record of a .glb or .gltf (JSON) file's bytes, when it has one.
+std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes);
 
 }  // namespace morphkit
