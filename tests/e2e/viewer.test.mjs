@@ -344,33 +344,40 @@ test('Babylon.js loads the same file: same target names and animation names', { 
   assert.deepEqual(pageErrors, []);
 });
 
-// KHR_mesh_quantization in a second engine: integer positions, BYTE/SHORT deltas, the grid in the
-// node transform. Babylon's per-target world displacement must match the float build's (inspect)
-// within one grid step (delta rounding: a morphed position is within one step).
-test('Babylon.js plays the quantized file: same names, displacements within one step of the float build',
+// A second engine on the compact outputs: KHR_mesh_quantization (integer positions, BYTE/SHORT
+// deltas, the grid in the node transform), EXT_meshopt_compression and KHR_draco_mesh_compression,
+// with Babylon's decoders served from the pinned node_modules (tools/viewer/babylon.js). Babylon's
+// per-target world displacement must match the float build's (inspect): within one grid step when
+// quantized (delta rounding: a morphed position is within one step), float-exact for Draco (its
+// targets are the float deltas).
+test('Babylon.js plays quantized, meshopt and Draco files: same names, displacements match the float build',
   { skip: headSkip }, async () => {
-    const float = path.join(dir, 'bab-float.glb'), quant = path.join(dir, 'bab-quant.glb');
     const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD];
-    assert.equal(morphkit('build', ...args, '-o', float).code, 0);
-    assert.equal(morphkit('build', ...args, '--quantize', '-o', quant).code, 0);
-    const want = JSON.parse(morphkit('inspect', float, '--json').stdout).meshes[0].targets;
-    const info = JSON.parse(morphkit('inspect', quant, '--json').stdout);
-    const step = info.quantization.step;
+    const modes = { float: [], quantized: ['--quantize'], meshopt: ['--quantize', '--compress', 'meshopt'],
+                    draco: ['--compress', 'draco'] };
+    const files = {};
+    for (const [name, extra] of Object.entries(modes)) {
+      files[name] = path.join(dir, `bab-${name}.glb`);
+      assert.equal(morphkit('build', ...args, ...extra, '-o', files[name]).code, 0, name);
+    }
+    const want = JSON.parse(morphkit('inspect', files.float, '--json').stdout).meshes[0].targets;
+    const step = JSON.parse(morphkit('inspect', files.quantized, '--json').stdout).quantization.step;
     const results = {};
-    for (const [name, file] of [['float', float], ['quantized', quant]]) {
+    for (const [name, file] of Object.entries(files)) {
       await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(`/model/${path.basename(file)}`)}`);
       await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
       results[name] = await page.evaluate(() => window.babylonResult);
-      assert.equal(results[name].status, 'loaded', results[name].error);
-      assert.deepEqual(results[name].targetNames, want.map((t) => t.name));
+      assert.equal(results[name].status, 'loaded', `${name}: ${results[name].error}`);
+      assert.deepEqual(results[name].targetNames, want.map((t) => t.name), name);
     }
-    for (const t of want) {
-      const f = results.float.displacements[t.name], q = results.quantized.displacements[t.name];
-      assert.ok(Math.abs(f - t.maxDisplacement) <= 1e-6, `${t.name}: Babylon float ${f} vs inspect ${t.maxDisplacement}`);
-      assert.ok(Math.abs(q - t.maxDisplacement) <= 2 * step, `${t.name}: Babylon quantized ${q} vs float ${t.maxDisplacement} (step ${step})`);
-      assert.ok(q > 100 * step, `${t.name}: the quantized target hardly moves in Babylon (${q})`);
-    }
-    console.log(`# Babylon quantized vs float: ${want.map((t) => `${t.name} ${results.quantized.displacements[t.name].toExponential(4)}/${t.maxDisplacement.toExponential(4)}`).join(', ')}`);
+    for (const t of want)
+      for (const name of Object.keys(files)) {
+        const got = results[name].displacements[t.name];
+        const tol = name === 'quantized' || name === 'meshopt' ? 2 * step : 1e-6;
+        assert.ok(Math.abs(got - t.maxDisplacement) <= tol, `${name} ${t.name}: Babylon ${got} vs float ${t.maxDisplacement} (tolerance ${tol})`);
+        assert.ok(got > 100 * step, `${name} ${t.name}: the target hardly moves in Babylon (${got})`);
+      }
+    console.log(`# Babylon displacement, meshopt vs float: ${want.map((t) => `${t.name} ${results.meshopt.displacements[t.name].toExponential(4)}/${t.maxDisplacement.toExponential(4)}`).join(', ')}`);
     assert.deepEqual(pageErrors, []);
   });
 

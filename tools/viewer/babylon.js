@@ -9,6 +9,21 @@ import { HemisphericLight } from '@babylonjs/core/Lights/hemisphericLight.js';
 import { Vector3 } from '@babylonjs/core/Maths/math.vector.js';
 import { LoadAssetContainerAsync } from '@babylonjs/core/Loading/sceneLoader.js';
 import '@babylonjs/loaders/glTF/index.js'; // registers the glTF/GLB loader plugin
+import { MeshoptCompression } from '@babylonjs/core/Meshes/Compression/meshoptCompression.js';
+import { DracoDecoder } from '@babylonjs/core/Meshes/Compression/dracoDecoder.js';
+import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
+
+// Decoders from the pinned node_modules instead of Babylon's CDN (no network here, and the same
+// versions as the three.js viewer): meshoptimizer's reference decoder and Google's Draco glTF build,
+// both as vendored by three.js.
+window.MeshoptDecoder = MeshoptDecoder;
+MeshoptCompression.Configuration.decoder.url = new URL('meshopt_global.js', import.meta.url).href;
+const draco = new URL('/node_modules/three/examples/jsm/libs/draco/gltf/', location.href).href;
+DracoDecoder.DefaultConfiguration = {
+  wasmUrl: `${draco}draco_wasm_wrapper.js`,
+  wasmBinaryUrl: `${draco}draco_decoder.wasm`,
+  fallbackUrl: `${draco}draco_decoder.js`,
+};
 
 const out = document.getElementById('out');
 const canvas = document.getElementById('canvas');
@@ -19,7 +34,7 @@ async function main() {
   if (!src) throw new Error('no ?src=URL given');
   const engine = new Engine(canvas, true, { preserveDrawingBuffer: true });
   const scene = new Scene(engine);
-  const camera = new ArcRotateCamera('camera', -Math.PI / 2, Math.PI / 2, 1, Vector3.Zero(), scene);
+  const camera = new ArcRotateCamera('camera', Math.PI / 2, Math.PI / 2, 1, Vector3.Zero(), scene);
   camera.attachControl(canvas, true);
   new HemisphericLight('light', new Vector3(0, 1, 1), scene);
   const res = await fetch(src);
