@@ -121,3 +121,14 @@ TEST_CASE("position error: the coarsest grid that keeps base and morphed positio
     REQUIRE(chosen.ok());
     CHECK(double(chosen.value().scale) == Approx(4e-3).epsilon(1e-6));  // delta rounding is the default
 }
+
+TEST_CASE("position rounding: a target far outside the base bounds at the finest grid still lands on it") {
+    Asset a = quad();
+    // Vertex 4 sits at the +x extreme (x = 5); this target moves it 2.4 further out, so the target
+    // position is ~2h from the centre, past what int16 holds at the finest step.
+    a.targets[0].positionDeltas[0][4] = {2.4f, 0, 0};
+    auto g = positionGridForError(a, 2.5 / 32766 / 2 * 1.001, MorphRounding::Position);
+    REQUIRE(g.ok());
+    const QuantizationError e = quantizationError(a, g.value(), MorphRounding::Position);
+    CHECK(e.maxMorphed <= e.step / 2 + 1e-9);
+}

@@ -130,9 +130,11 @@ std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>&
                 out[i][size_t(k)] = gridSteps(double(d[i][k]), g.scale);
                 continue;
             }
+            // Unclamped: a target position may lie outside the base bounds (a jaw below the chin),
+            // up to 2h from the centre; only the difference has to fit (|delta| <= h, so it does).
             const double b = double(base[i][k]) - double(g.offset[k]);
-            const int q = int(gridSteps(b + double(d[i][k]), g.scale)) - int(gridSteps(b, g.scale));
-            out[i][size_t(k)] = int16_t(std::min(32767, std::max(-32767, q)));
+            const long q = std::lround((b + double(d[i][k])) / double(g.scale)) - std::lround(b / double(g.scale));
+            out[i][size_t(k)] = int16_t(std::min(32767L, std::max(-32767L, q)));
         }
     return out;
 }
