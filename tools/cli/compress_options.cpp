@@ -14,7 +14,7 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
         if (mode == options.compress) defaultMode = name;
     cmd->add_flag("--quantize", options.quantize,
                   "KHR_mesh_quantization: positions as 16-bit integers on a grid of --position-bits (node scale = "
-                  "one step; error <= half a step per axis, one step morphed), their deltas on the same grid as "
+                  "one step; error <= half a step per axis, morphed one step, or half with --morph-rounding position), their deltas on the same grid as "
                   "8-bit when they fit in +-127 steps (else 16-bit), normals and normal deltas as 8-bit, texcoords "
                   "in [0,1] as 16-bit");
     cmd->add_option("--position-bits", options.positionBits,
@@ -34,7 +34,8 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
                options.morphRounding = v == "position" ? MorphRounding::Position : MorphRounding::Delta;
            },
            "with --quantize: delta (each delta rounded to whole steps: morphed positions within one step, "
-           "smallest files) or position (the target position rounded: morphed within half a step, ~5% larger)")
+           "smallest files at a given step) or position (the target position rounded: morphed within half a step; "
+           "~5% larger at the same step, smaller at the same --position-error)")
         ->check(CLI::IsMember({"delta", "position"}))
         ->default_str(options.morphRounding == MorphRounding::Position ? "position" : "delta");
     cmd->add_option_function<std::string>(
