@@ -134,6 +134,13 @@ test('inspect reads files from other tools: a hand-made fixture and gltfpack out
   assert.match(pj.generator, /gltfpack/);
   assert.ok(pj.extensionsUsed.length > 0);  // gltfpack quantizes (and may compress)
   assert.deepEqual(pj.meshes.flatMap((m) => m.targets.map((t) => t.name)).slice(0, 6), EKMAN);
+  // No error record from another tool, and inspect says so; displacements come out in metres (the
+  // node scale that holds gltfpack's dequantisation is applied), close to our float file's.
+  assert.equal(pj.quantization, undefined);
+  assert.match(morphkit('inspect', packed).stdout, /KHR_mesh_quantization without morphkit's error record/);
+  const mine = JSON.parse(morphkit('inspect', ours, '--json').stdout).meshes[0].targets;
+  pj.meshes[0].targets.forEach((t, i) => assert.ok(Math.abs(t.maxDisplacement - mine[i].maxDisplacement) < 1e-4,
+    `${t.name}: gltfpack file ${t.maxDisplacement} m vs ours ${mine[i].maxDisplacement} m`));
 });
 
 test('the FACS rig: the twelve action units as targets, valid, loads in three.js', { skip: headSkip }, () => {
