@@ -259,6 +259,30 @@ double shortestDecimal(float f) {
     return std::strtod(buf, nullptr);
 }
 
+// The texture of a material's image. Materials that use the same image share one texture, so its
+// bytes are embedded once.
+int textureFor(tinygltf::Model& model, BufferWriter& w, const Material& m) {
+    if (auto known = w.textureOf.find(m.textureBytes); known != w.textureOf.end()) return known->second;
+    tinygltf::Image image;
+    image.name = m.name;
+    image.mimeType = m.textureMime;
+    image.bufferView = w.addView(m.textureBytes.data(), m.textureBytes.size(), 0);
+    model.images.push_back(std::move(image));
+    if (model.samplers.empty()) {
+        tinygltf::Sampler s;
+        s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+        s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+        model.samplers.push_back(s);
+    }
+    tinygltf::Texture tex;
+    tex.source = int(model.images.size() - 1);
+    tex.sampler = 0;
+    model.textures.push_back(tex);
+    const int index = int(model.textures.size() - 1);
+    w.textureOf.emplace(m.textureBytes, index);
+    return index;
+}
+
 int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool hasTexcoords) {
     tinygltf::Material gm;
     gm.name = m.name;
@@ -274,32 +298,7 @@ int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool
         extras["mergedFrom"] = tinygltf::Value(names);
         gm.extras = tinygltf::Value(extras);
     }
-    if (!m.textureBytes.empty() && hasTexcoords) {
-        // Materials that use the same image file share one texture: the bytes are embedded once.
-        auto known = w.textureOf.find(m.textureBytes);
-        if (known != w.textureOf.end()) {
-            gm.pbrMetallicRoughness.baseColorTexture.index = known->second;
-            model.materials.push_back(std::move(gm));
-            return int(model.materials.size() - 1);
-        }
-        tinygltf::Image image;
-        image.name = m.name;
-        image.mimeType = m.textureMime;
-        image.bufferView = w.addView(m.textureBytes.data(), m.textureBytes.size(), 0);
-        model.images.push_back(std::move(image));
-        if (model.samplers.empty()) {
-            tinygltf::Sampler s;
-            s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-            s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
-            model.samplers.push_back(s);
-        }
-        tinygltf::Texture tex;
-        tex.source = int(model.images.size() - 1);
-        tex.sampler = 0;
-        model.textures.push_back(tex);
-        gm.pbrMetallicRoughness.baseColorTexture.index = int(model.textures.size() - 1);
-        w.textureOf.emplace(m.textureBytes, int(model.textures.size() - 1));
-    }
+    if (!m.textureBytes.empty() && hasTexcoords) gm.pbrMetallicRoughness.baseColorTexture.index = textureFor(model, w, m);
     model.materials.push_back(std::move(gm));
     return int(model.materials.size() - 1);
 }

@@ -80,6 +80,24 @@ bool sameWrittenValues(const Material& a, const Material& b) {
     return a.baseColor == b.baseColor && a.textureMime == b.textureMime && a.textureBytes == b.textureBytes;
 }
 
+// --merge-materials: one warning naming every merge and the vertices it welded (`own` = the vertex
+// count the OBJ materials would have had as separate primitives).
+void warnMerged(const Mesh& mesh, size_t own, const std::string& path, Diagnostics& diag) {
+    size_t merged = 0;
+    for (const auto& prim : mesh.primitives) merged += prim.objPosition.size();
+    std::string what;
+    for (const auto& m : mesh.materials) {
+        if (m.mergedFrom.empty()) continue;
+        std::string from;
+        for (const auto& n : m.mergedFrom) from += (from.empty() ? "'" : ", '") + n + "'";
+        what += std::string(what.empty() ? "" : "; ") + from + " into '" + m.name + "'";
+    }
+    if (!what.empty())
+        diag.warnings.push_back({path, 0, "materials with the same colour and texture merged (--merge-materials): " +
+                                              what + "; their names are kept in material.extras.mergedFrom; " +
+                                              std::to_string(own - merged) + " vertices they shared welded"});
+}
+
 }  // namespace
 
 Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnostics& diag) {
@@ -113,7 +131,7 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
             Material m = loadMaterial(obj, matId, diag);
             size_t into = mesh.primitives.size();
             if (options.mergeMaterials)
-                for (size_t p = 0; p < mesh.materials.size(); ++p)
+                for (size_t p = 0; p < mesh.materials.size() && into == mesh.primitives.size(); ++p)
                     if (sameWrittenValues(mesh.materials[p], m)) into = p;
             it = primitiveOf.emplace(matId, into).first;
             if (into < mesh.primitives.size()) {
@@ -127,7 +145,6 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                 withUV.emplace_back();
             }
         }
-        if (options.mergeMaterials) ownKeys[matId];  // counted below: vertices welded by merging
         const bool keepUV = hasTexcoords && !dropUV[it->second];
         Primitive& prim = mesh.primitives[it->second];
         auto& lookup = vertexOf[it->second];
@@ -173,20 +190,9 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                                                       " vertices that differed only by texture coordinate welded"});
     }
     if (options.mergeMaterials) {
-        size_t own = 0, merged = 0;
+        size_t own = 0;  // vertices the OBJ materials would have had apart
         for (const auto& [id, keys] : ownKeys) own += keys.size();
-        for (const auto& prim : mesh.primitives) merged += prim.objPosition.size();
-        std::string what;
-        for (const auto& m : mesh.materials)
-            if (!m.mergedFrom.empty()) {
-                std::string from;
-                for (const auto& n : m.mergedFrom) from += (from.empty() ? "'" : ", '") + n + "'";
-                what += std::string(what.empty() ? "" : "; ") + from + " into '" + m.name + "'";
-            }
-        if (!what.empty())
-            diag.warnings.push_back({obj.path, 0, "materials with the same colour and texture merged (--merge-materials): " +
-                                                      what + "; their names are kept in material.extras.mergedFrom; " +
-                                                      std::to_string(own - merged) + " vertices they shared welded"});
+        warnMerged(mesh, own, obj.path, diag);
     }
     if (options.normals == NormalsMode::Auto) {
         size_t fixed = 0;
