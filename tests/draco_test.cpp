@@ -1,7 +1,7 @@
 // --compress draco (lib/src/draco_encode.cpp): decoded with Debian's Draco decoder directly (not
 // through morphkit), the points come back in our vertex order, within the quantisation bound, and the
 // indices are identical; the glTF side follows KHR_draco_mesh_compression.
-#include "gltf_model.hpp"
+#include "gltf/gltf_model.hpp"
 #include "morphkit/morphkit.hpp"
 
 #include <catch2/catch.hpp>

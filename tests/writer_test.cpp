@@ -1,6 +1,6 @@
 // glTF assembly, serialisation and the atomic file write.
 #include "fixtures.hpp"
-#include "gltf_model.hpp"
+#include "gltf/gltf_model.hpp"
 
 #include <filesystem>
 #include <fstream>

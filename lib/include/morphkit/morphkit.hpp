@@ -74,6 +74,15 @@ struct EncodedFile {
 Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
                                              const std::string& outputPath);
 
+// --- io/input.cpp ------------------------------------------------------------------------------
+// Every input file is read through this: it must be a regular file (a FIFO, device or folder is an
+// input error before any byte is read) of at most `maxBytes` bytes.
+Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
+Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
+// JSON text nested deeper than `maxDepth` arrays/objects is an input error naming `file` and the
+// line (checked before any JSON parser sees it: nlohmann recurses and would overflow the stack).
+Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file);
+
 // --- file_io.cpp -------------------------------------------------------------------------------
 // Each file goes to a temporary file in its folder, then is renamed over the target: a failure
 // leaves no partial file and the old outputs untouched.

@@ -61,6 +61,20 @@ private:
 struct Unit {};  // the value of a Result that carries nothing but success
 
 // ---------------------------------------------------------------------------------------------
+// Limits on untrusted input (docs/limits.md): every reader takes these, every one has an option
+// that raises it. One source of truth for the defaults; the CLI's --help prints them from here.
+
+struct Limits {
+    uint64_t maxInputBytes = uint64_t(4) << 30;  // bytes per input file (OBJ, glTF, .bin, timeline)
+    uint64_t maxSideFileBytes = uint64_t(256) << 20;  // bytes per .mtl or texture image
+    int maxJsonDepth = 64;                       // nesting of arrays/objects in any JSON input
+    double maxCoordinate = 1e30;                 // |x| above this (or non-finite) is an input error
+    uint64_t maxFrames = 1000000;                // frames `sample` prints or `--bake` writes per clip
+    uint64_t maxKeys = 10000000;                 // keys in one clip (timeline or glTF sampler)
+    bool allowOutsidePaths = false;              // mtllib, map_Kd, glTF URIs may leave the input's folder
+};
+
+// ---------------------------------------------------------------------------------------------
 // OBJ import
 
 struct ObjCorner {
@@ -183,6 +197,7 @@ struct BuildOptions {
     // One primitive for all OBJ materials whose glTF materials would be equal but for the name
     // (fewer draw calls; vertices they share weld); the other names go to material.extras.mergedFrom.
     bool mergeMaterials = false;
+    Limits limits;                        // on every file this build reads (docs/limits.md)
 };
 
 // What `build` puts in a glTF file.

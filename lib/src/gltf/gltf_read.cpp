@@ -1,6 +1,6 @@
 // Reading any glTF 2.0 file (ours or another tool's) for inspect and sample.
-#include "gltf_model.hpp"
-#include "glb.hpp"
+#include "gltf/gltf_model.hpp"
+#include "gltf/glb.hpp"
 #include "morphkit/compress.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 // `sample`: evaluates the morph-weight animations of any glTF 2.0 file frame by frame, written from
 // the specification (Animations; Appendix C) and reading only the file: no timeline or Clip code,
 // so a round trip through it checks the exporter rather than repeating it.
-#include "gltf_model.hpp"
+#include "gltf/gltf_model.hpp"
 
 #include <algorithm>
 #include <cmath>

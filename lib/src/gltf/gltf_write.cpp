@@ -1,7 +1,7 @@
 // Stage 5: model -> bytes in memory. GLB is the one serialisation path; a .gltf is the GLB's JSON
 // chunk with buffers[0] pointing at a .bin that holds the BIN chunk, so both forms carry the same data.
-#include "gltf_model.hpp"
-#include "glb.hpp"
+#include "gltf/gltf_model.hpp"
+#include "gltf/glb.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-#include "glb.hpp"
+#include "gltf/glb.hpp"
 
 #include <cstring>
 

@@ -1,5 +1,5 @@
 // `inspect`: what a glTF file holds, for any valid glTF 2.0 file.
-#include "gltf_model.hpp"
+#include "gltf/gltf_model.hpp"
 
 #include <nlohmann/json.hpp>
 

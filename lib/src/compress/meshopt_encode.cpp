@@ -3,7 +3,7 @@
 // has no data ("fallback": the extension is required). Working on the GLB's JSON keeps the rest of
 // the pipeline unaware of compression. The decoder is here too, for `inspect`.
 #include "morphkit/compress.hpp"
-#include "glb.hpp"
+#include "gltf/glb.hpp"
 
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>

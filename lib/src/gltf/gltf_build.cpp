@@ -1,6 +1,6 @@
 // Stage 4: Asset -> glTF model. One buffer; one bufferView per accessor; one node and one mesh
 // whose primitives (one per material) all carry every target, as the spec requires.
-#include "gltf_model.hpp"
+#include "gltf/gltf_model.hpp"
 
 #include <glm/geometric.hpp>
 

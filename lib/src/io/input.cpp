@@ -1,0 +1,107 @@
+// Reading untrusted input files: regular files only, bounded size, JSON nesting bounded before parsing.
+#include "morphkit/morphkit.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace morphkit {
+namespace {
+
+Error inputError(const std::string& path, int line, std::string message, std::string advice) {
+    return Error{ErrorKind::Input, path, line, std::move(message), std::move(advice)};
+}
+
+std::string kindOf(mode_t mode) {
+    if (S_ISDIR(mode)) return "a folder";
+    if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+    if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "not a regular file";
+}
+
+// Opens `path` and checks it is a regular file of at most maxBytes; returns the fd and its size.
+// O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused by fstat right after.
+Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t maxBytes) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0)
+        return inputError(path, 0, "cannot open file: " + std::string(std::strerror(errno)), "check the path");
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        const std::string what = ::fstat(fd, &st) == 0 ? kindOf(st.st_mode) : "not readable";
+        ::close(fd);
+        return inputError(path, 0, "is " + what + ", not a regular file", "pass the file itself");
+    }
+    if (uint64_t(st.st_size) > maxBytes) {
+        ::close(fd);
+        return inputError(path, 0,
+                          "is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
+                              std::to_string(maxBytes),
+                          "raise the limit with --max-input-bytes if the file is genuine (docs/limits.md)");
+    }
+    return std::make_pair(fd, uint64_t(st.st_size));
+}
+
+template <class Buffer>
+Result<Buffer> readAll(const std::string& path, uint64_t maxBytes) {
+    auto opened = openRegular(path, maxBytes);
+    if (!opened) return opened.error();
+    const auto [fd, size] = opened.value();
+    Buffer out;
+    out.resize(size_t(size));
+    size_t done = 0;
+    while (done < out.size()) {
+        const ssize_t n = ::read(fd, &out[done], out.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int e = errno;
+            ::close(fd);
+            return inputError(path, 0, "cannot read file: " + std::string(std::strerror(e)), "check the file");
+        }
+        if (n == 0) break;  // shrank while we read: keep what is there
+        done += size_t(n);
+    }
+    ::close(fd);
+    out.resize(done);
+    return out;
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes) {
+    return readAll<std::vector<uint8_t>>(path, maxBytes);
+}
+
+Result<std::string> readInputText(const std::string& path, uint64_t maxBytes) {
+    return readAll<std::string>(path, maxBytes);
+}
+
+Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file) {
+    int depth = 0, line = 1;
+    bool inString = false;
+    for (size_t i = 0; i < size; ++i) {
+        const char c = text[i];
+        if (c == '\n') ++line;
+        if (inString) {
+            if (c == '\\') ++i;  // the escaped character cannot end the string
+            else if (c == '"') inString = false;
+            continue;
+        }
+        if (c == '"') inString = true;
+        else if (c == '[' || c == '{') {
+            if (++depth > maxDepth)
+                return inputError(file, line,
+                                  "JSON nested deeper than " + std::to_string(maxDepth) + " arrays/objects",
+                                  "no glTF or timeline file needs this; raise --max-json-depth if yours is "
+                                  "genuine (docs/limits.md)");
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return Unit{};
+}
+
+}  // namespace morphkit
