@@ -82,6 +82,12 @@ Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
 // JSON text nested deeper than `maxDepth` arrays/objects is an input error naming `file` and the
 // line (checked before any JSON parser sees it: nlohmann recurses and would overflow the stack).
 Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file);
+// Path policy for files an input names (mtllib, map_Kd, glTF buffer and image URIs): `ref`
+// resolved against `baseDir`, symlinks followed, must lie inside the folder tree `root` (usually the
+// input file's own folder) unless `allowOutside`. Returns the resolved path; the error names `from`
+// (the file that names `ref`).
+Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir, const std::string& root,
+                                  bool allowOutside, const std::string& from);
 
 // --- file_io.cpp -------------------------------------------------------------------------------
 // Each file goes to a temporary file in its folder, then is renamed over the target: a failure

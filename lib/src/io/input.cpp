@@ -3,10 +3,13 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+namespace fs = std::filesystem;
 
 namespace morphkit {
 namespace {
@@ -102,6 +105,29 @@ Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const s
         }
     }
     return Unit{};
+}
+
+Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir, const std::string& root,
+                                  bool allowOutside, const std::string& from) {
+    std::error_code ec;
+    const fs::path joined = fs::path(baseDir.empty() ? "." : baseDir) / ref;
+    // weakly_canonical resolves every symlink of the part that exists: a link inside the folder that
+    // points outside it is outside.
+    const fs::path real = fs::weakly_canonical(joined, ec);
+    if (ec) return inputError(from, 0, "cannot resolve '" + ref + "': " + ec.message(), "check the path");
+    if (allowOutside) return real.string();
+    const fs::path top = fs::weakly_canonical(fs::path(root.empty() ? "." : root), ec);
+    if (ec) return inputError(from, 0, "cannot resolve the folder " + root + ": " + ec.message(), "check the path");
+    auto t = top.begin();
+    auto r = real.begin();
+    for (; t != top.end() && !t->empty(); ++t, ++r)
+        if (r == real.end() || *r != *t)
+            return inputError(from, 0,
+                              "'" + ref + "' resolves to " + real.string() + ", outside the input's folder " +
+                                  top.string(),
+                              "move the file next to the input, or pass --allow-outside-paths if you trust "
+                              "it (docs/limits.md)");
+    return real.string();
 }
 
 }  // namespace morphkit
