@@ -22,9 +22,7 @@ const pageErrors = [];
 
 before(async () => {
   if (headSkip) return;
-  const index = path.join(dir, 'index.txt'); // everything in `dir` is served under /model/
-  writeFileSync(index, 'morphkit draco test files\n');
-  srv = await startServer({ file: index, port: 0 });
+  srv = await startServer({ port: 0 });  // each file is added by srv.addModel (the server serves only those)
   browser = await launch({ width: 640, height: 480 });
   page = browser.page;
   page.on('pageerror', (e) => pageErrors.push(String(e?.stack ?? e)));
@@ -59,7 +57,7 @@ async function decodeInBrowser(file) {
       return { base: read(g.attributes.position), deltas: (g.morphAttributes.position ?? []).map(read),
                relative: g.morphTargetsRelative, index: g.index ? Array.from(g.index.array) : null };
     });
-  }, `/model/${path.basename(file)}`);
+  }, srv.addModel(file));
 }
 
 function extent(base) {

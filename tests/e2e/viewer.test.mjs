@@ -68,9 +68,8 @@ before(async () => {
     b.write('{"asset": {"version": "2.0"', 20, 'utf8'); // clobbers the start of the JSON chunk
     writeFileSync(files.badjson, b);
   }
-  files.index = path.join(dir, 'index.txt'); // the server needs one file; everything in `dir` is served
-  writeFileSync(files.index, 'morphkit viewer test files\n');
-  srv = await startServer({ file: files.index, port: 0 });
+  // The server serves only the files it is given: model(name) adds each one (srv.addModel).
+  srv = await startServer({ port: 0 });
   browser = await launch({ width: 1100, height: 800 });
   page = browser.page;
   page.on('pageerror', (e) => pageErrors.push(String(e?.stack ?? e)));
@@ -82,7 +81,7 @@ after(async () => {
   rmSync(dir, { recursive: true, force: true });
 });
 
-const model = (name) => `/model/${path.basename(files[name])}`;
+const model = (name) => srv.addModel(files[name]);  // -> '/model/NAME'
 
 // Opens the viewer (fresh page state) and, with `src`, waits for that load.
 async function openViewer(src) {
@@ -364,7 +363,7 @@ test('Babylon.js plays quantized, meshopt and Draco files: same names, displacem
     const step = JSON.parse(morphkit('inspect', files.quantized, '--json').stdout).quantization.step;
     const results = {};
     for (const [name, file] of Object.entries(files)) {
-      await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(`/model/${path.basename(file)}`)}`);
+      await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
       await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
       results[name] = await page.evaluate(() => window.babylonResult);
       assert.equal(results[name].status, 'loaded', `${name}: ${results[name].error}`);
@@ -400,7 +399,9 @@ async function checkServerCommand(cmd, args, file) {
     assert.ok(bytes.equals(readFileSync(file)), 'served model differs from the file');
     assert.equal((await fetch(new URL('/node_modules/three/build/three.module.js', url))).status, 200);
     assert.equal((await fetch(new URL('/package.json', url))).status, 404, 'serves only the viewer, engines and model');
-    assert.equal((await fetch(new URL('/model/..%2F..%2Fetc%2Fpasswd', url))).status, 403);
+    const passwd = await fetch(new URL('/model/..%2F..%2Fetc%2Fpasswd', url));
+    assert.equal(passwd.status, 404, 'only the allow-list is served (tests/e2e/viewer_server.test.mjs has the rest)');
+    assert.doesNotMatch(await passwd.text(), /root:/);
     return url;
   } finally {
     clearTimeout(killer);

@@ -292,7 +292,7 @@ test('sideFileNames: relative, percent-decoded, normalised; data:, schemes, abso
 
 test('the viewer\'s own assets are served (200, the same bytes); the rest of node_modules is not', async () => {
   const srv = servers.glb;
-  const assets = viewerAssets();
+  const assets = await viewerAssets();
   const must = ['/tools/viewer/index.html', '/tools/viewer/babylon.html', '/tools/viewer/viewer.js', '/tools/viewer/viewer.css',
                 '/tools/viewer/babylon.js', '/tools/viewer/meshopt_global.js', '/node_modules/three/build/three.module.js',
                 '/node_modules/three/examples/jsm/loaders/GLTFLoader.js', '/node_modules/three/examples/jsm/loaders/DRACOLoader.js',
@@ -310,7 +310,7 @@ test('the viewer\'s own assets are served (200, the same bytes); the rest of nod
   assert.match((await get(srv, '/tools/viewer/viewer.js')).headers['content-type'], /^text\/javascript/);
   assert.equal((await get(srv, '/node_modules/three/examples/jsm/libs/draco/draco_decoder.wasm')).headers['content-type'], 'application/wasm');
   // An explicit list: only files of the viewer and the three engines, only code, CSS, HTML and wasm.
-  for (const [url, file] of assets) {
+  for (const [url, { file }] of assets) {
     assert.match(url, /^\/(tools\/viewer|node_modules\/(three|@babylonjs\/core|@babylonjs\/loaders))\/[^]*\.(html|m?js|css|wasm)$/, url);
     assert.ok(!/\/(serve|render|browser|glb)\.mjs$/.test(url), `${url}: a server-side script is served`);
     assert.equal(path.join(ROOT, url), file);

@@ -16,7 +16,7 @@
 // As a module: startServer({ file, port, log }) -> { server, url, port, viewerUrl, addModel(file),
 // close() } (used by the tests and render.mjs).
 import http from 'node:http';
-import fs, { statSync, existsSync, readFileSync, realpathSync } from 'node:fs';
+import fs, { statSync, existsSync, realpathSync } from 'node:fs';
 import path from 'node:path';
 import { spawn } from 'node:child_process';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -66,46 +66,56 @@ function resolveSpecifier(spec, fromFile, imports) {
   return url && url.startsWith('/') ? path.join(ROOT, url) : null;
 }
 
-function allowedAsset(file) {
-  let real;
-  try { real = realpathSync(file); } catch { return null; }
-  const ok = ASSET_DIRS.some((d) => real.startsWith(path.join(ROOT, d) + path.sep)) && ASSET_EXTS.has(path.extname(real))
-    && statSync(real).isFile();
-  return ok ? real : null;
+const inside = (dir, p) => p.startsWith(dir + path.sep);
+
+// The mount folder (a realpath) holding `file`, if it is an asset-like regular file inside one.
+async function assetDir(file, dirs) {
+  try {
+    const real = await fs.promises.realpath(file);
+    const dir = dirs.find((d) => inside(d, real));
+    return dir && ASSET_EXTS.has(path.extname(real)) && (await fs.promises.stat(real)).isFile() ? dir : null;
+  } catch {
+    return null;
+  }
 }
 
-let assetCache = null;
+// URL path ('/tools/viewer/viewer.js') -> { file, dir }: the pages, what they load, and what that
+// imports, transitively. Files are read in parallel (about 1,100, mostly Babylon.js modules), once
+// per process, while the server starts listening.
+let assetList = null;
 export function viewerAssets() {
-  if (assetCache) return assetCache;
-  const assets = new Map();  // '/tools/viewer/viewer.js' -> absolute path
-  const add = (file) => {
-    const rel = path.relative(ROOT, file).split(path.sep).join('/');
-    if (assets.has('/' + rel) || !allowedAsset(file)) return false;
-    assets.set('/' + rel, file);
-    return true;
-  };
-  const walk = (file, imports) => {
-    if (!add(file) || !/\.m?js$/.test(file)) return;
-    const text = readFileSync(file, 'utf8');
-    for (const m of text.matchAll(SPECIFIER)) {
-      const dep = resolveSpecifier(m[2], file, imports);
-      if (dep) walk(dep, imports);
-    }
-    // Loaded by URL beside the module (babylon.js: meshopt_global.js).
-    for (const m of text.matchAll(/new URL\(\s*(['"])(\.{0,2}\/?[\w./-]+)\1\s*,\s*import\.meta\.url\s*\)/g))
-      add(path.resolve(path.dirname(file), m[2]));
-  };
-  for (const page of PAGES) {
-    const file = path.join(VIEWER, page);
-    const html = readFileSync(file, 'utf8');
-    const imports = importMapOf(html);
-    add(file);
-    for (const m of html.matchAll(/<(?:script|link)\b[^>]*\b(?:src|href)="([^"#?:]+)"/g))
-      walk(m[1].startsWith('/') ? path.join(ROOT, m[1]) : path.join(VIEWER, m[1]), imports);
-  }
-  for (const f of FETCHED) add(path.join(ROOT, f));
-  assetCache = assets;
-  return assets;
+  assetList ??= (async () => {
+    const dirs = ASSET_DIRS.map((d) => { try { return realpathSync(path.join(ROOT, d)); } catch { return null; } }).filter(Boolean);
+    const assets = new Map();
+    const add = async (file) => {
+      const url = '/' + path.relative(ROOT, file).split(path.sep).join('/');
+      if (assets.has(url)) return false;
+      assets.set(url, null);  // claimed: a module imported twice is read once
+      const dir = await assetDir(file, dirs);
+      if (dir) assets.set(url, { file, dir }); else assets.delete(url);
+      return !!dir;
+    };
+    const walk = async (file, imports) => {
+      if (!(await add(file)) || !/\.m?js$/.test(file)) return;
+      const text = await fs.promises.readFile(file, 'utf8');
+      const deps = [...text.matchAll(SPECIFIER)].map((m) => resolveSpecifier(m[2], file, imports)).filter(Boolean);
+      // Loaded by URL beside the module (babylon.js: meshopt_global.js).
+      const byUrl = [...text.matchAll(/new URL\(\s*(['"])(\.{0,2}\/?[\w./-]+)\1\s*,\s*import\.meta\.url\s*\)/g)]
+        .map((m) => path.resolve(path.dirname(file), m[2]));
+      await Promise.all([...deps.map((d) => walk(d, imports)), ...byUrl.map(add)]);
+    };
+    await Promise.all(PAGES.map(async (page) => {
+      const file = path.join(VIEWER, page);
+      const html = await fs.promises.readFile(file, 'utf8');
+      const imports = importMapOf(html);
+      await add(file);
+      await Promise.all([...html.matchAll(/<(?:script|link)\b[^>]*\b(?:src|href)="([^"#?:]+)"/g)]
+        .map((m) => walk(m[1].startsWith('/') ? path.join(ROOT, m[1]) : path.join(VIEWER, m[1]), imports)));
+    }));
+    await Promise.all(FETCHED.map((f) => add(path.join(ROOT, f))));
+    return assets;
+  })();
+  return assetList;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -116,8 +126,6 @@ const { O_RDONLY, O_NONBLOCK, O_NOFOLLOW } = fs.constants;
 // Why a path is refused, or null. `st` is an lstat/stat/fstat result.
 const notRegular = (st) => (st.isFile() ? null : st.isDirectory() ? 'a directory' : st.isFIFO() ? 'a FIFO'
   : st.isCharacterDevice() || st.isBlockDevice() ? 'a device' : st.isSocket() ? 'a socket' : 'not a regular file');
-
-function inside(dir, p) { return p.startsWith(dir + path.sep); }
 
 // Opens `file` for reading if it is a regular file: stat first (a FIFO or device is never opened),
 // then O_NONBLOCK (a FIFO swapped in after the stat cannot block the open) and fstat on the handle.
@@ -212,7 +220,7 @@ const quote = (s) => JSON.stringify(s);
 // maxGltfJsonBytes (tests lower it). The host is always 127.0.0.1.
 export async function startServer({ file = null, port = 0, log = (m) => console.error(`morphkit view: ${m}`),
                                     maxGltfJsonBytes = MAX_GLTF_JSON_BYTES } = {}) {
-  const assets = viewerAssets();
+  const assets = viewerAssets();  // a promise, awaited with the listen below
   const models = new Map();  // NAME (as under /model/) -> { file, dir (realpath), gltf, cache }
   const addModel = (f) => {
     const abs = path.resolve(f);
@@ -280,10 +288,10 @@ export async function startServer({ file = null, port = 0, log = (m) => console.
     if (['/', '/index.html', '/tools/viewer', '/tools/viewer/'].includes(pathname))
       return send(res, 302, '', { location: `/tools/viewer/index.html${first ? `?src=${encodeURIComponent(first)}` : ''}` });
     if (pathname === '/favicon.ico') return send(res, 204, '');
-    const asset = assets.get(pathname);
+    const asset = (await assets).get(pathname);
     if (asset) {
-      const opened = await openRegular(asset);
-      return opened.fh ? sendOpened(req, res, opened, asset) : send(res, 404, 'not found\n');
+      const opened = await openRegular(asset.file, asset.dir);
+      return opened.fh ? sendOpened(req, res, opened, asset.file) : send(res, 404, 'not found\n');
     }
     if (pathname.startsWith('/model/')) return serveModelPath(req, res, pathname.slice('/model/'.length));
     return send(res, 404, 'not found\n');
@@ -293,7 +301,7 @@ export async function startServer({ file = null, port = 0, log = (m) => console.
   const server = http.createServer({ requireHostHeader: false }, (req, res) => {
     handle(req, res).catch((e) => { log(`internal error on ${quote(req.url)}: ${e.stack ?? e}`); if (!res.headersSent) send(res, 500, 'internal error\n'); else res.destroy(); });
   });
-  return new Promise((resolve, reject) => {
+  const listening = new Promise((resolve, reject) => {
     server.once('error', reject);
     server.listen(port, '127.0.0.1', () => {
       server.off('error', reject);
@@ -307,6 +315,9 @@ export async function startServer({ file = null, port = 0, log = (m) => console.
       });
     });
   });
+  // Ready (the URL printed) only once the asset list is known too.
+  const [srv] = await Promise.all([listening, assets]);
+  return srv;
 }
 
 function usage(msg) {
