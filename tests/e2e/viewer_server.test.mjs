@@ -8,9 +8,9 @@ import assert from 'node:assert/strict';
 import http from 'node:http';
 import net from 'node:net';
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, writeFileSync, readFileSync, symlinkSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, writeFileSync, readFileSync, symlinkSync, rmSync } from 'node:fs';
 import path from 'node:path';
-import { ROOT, tempDir } from './lib.mjs';
+import { ROOT, BIN, tempDir } from './lib.mjs';
 import { startServer, sideFileNames, viewerAssets } from '../../tools/viewer/serve.mjs';
 
 // Bytes that must never appear in an answer.
@@ -324,5 +324,14 @@ test('serve.mjs refuses a FIFO or a directory as FILE (exit 3) before listening'
                         { encoding: 'utf8', timeout: 10000 });
     assert.equal(r.status, 3, `${f}: exit ${r.status}\n${r.stdout}${r.stderr}`);
     assert.match(r.stderr, /not a file/);
+  }
+});
+
+test('morphkit view refuses a FIFO or a directory as FILE (exit 3), a missing file too', { skip: existsSync(BIN) ? false : `no ${BIN}` }, () => {
+  for (const [f, why] of [[path.join(dir, 'fifo'), /not a regular file/], [dir, /not a regular file/], [path.join(dir, 'nope.glb'), /no such file/]]) {
+    const r = spawnSync(BIN, ['view', f, '--port', '0', '--no-open'], { encoding: 'utf8', timeout: 10000 });
+    assert.equal(r.status, 3, `${f}: exit ${r.status}\n${r.stdout}${r.stderr}`);
+    assert.match(r.stderr, why);
+    assert.match(r.stderr, /morphkit: hint: /);
   }
 });

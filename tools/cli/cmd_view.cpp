@@ -50,7 +50,11 @@ void addViewCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag("--no-open", *noOpen, "Only print the URL; do not run xdg-open");
     cmd->callback([file, port, noOpen, &exitCode] {
         if (!file->empty() && !isFile(*file)) {
-            std::fprintf(stderr, "morphkit: error: %s: no such file\n", file->c_str());
+            // A FIFO or device would stall the server's reads; a folder is never served whole.
+            struct stat st {};
+            const bool exists = ::stat(file->c_str(), &st) == 0;
+            std::fprintf(stderr, "morphkit: error: %s: %s\nmorphkit: hint: give a .glb or .gltf file\n", file->c_str(),
+                         exists ? "not a regular file" : "no such file");
             exitCode = kInput;
             return;
         }

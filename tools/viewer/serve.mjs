@@ -13,8 +13,8 @@
 // Every other path is 404 (no directory listings); a Host header other than 127.0.0.1:PORT or
 // localhost:PORT is 403, so a DNS-rebinding page cannot read through it. Prints the URL and, unless
 // --no-open, tries xdg-open. `morphkit view` runs this script. Ctrl-C stops it.
-// As a module: startServer({ file, port, log }) -> { server, url, port, viewerUrl, addModel(file),
-// close() } (used by the tests and render.mjs).
+// As a module: startServer({ file, port, log, maxGltfJsonBytes }) -> { server, url, port, viewerUrl,
+// addModel(file) (serve one more file under /model/; the tests show several), close() }.
 import http from 'node:http';
 import fs, { statSync, existsSync, realpathSync } from 'node:fs';
 import path from 'node:path';
@@ -48,7 +48,7 @@ const ASSET_EXTS = new Set(['.html', '.js', '.mjs', '.css', '.wasm']);
 const FETCHED = ['', 'gltf/'].flatMap((d) => ['draco_decoder.js', 'draco_decoder.wasm', 'draco_wasm_wrapper.js']
   .map((f) => `node_modules/three/examples/jsm/libs/draco/${d}${f}`));
 // import / export ... from / import(...) with a string literal. Over-matching (a specifier-like
-// string in a comment) only adds a file of the same pinned package, and only if it exists.
+// string in a comment) can only add an existing code file inside ASSET_DIRS.
 const SPECIFIER = /(?:\bimport\s*(?:[\w*{}\s,$]+?\s*from\s*)?|\bexport\s*(?:\*(?:\s+as\s+[\w$]+)?|\{[^}]*\})\s*from\s*|\bimport\s*\(\s*)(['"])([^'"\n]+)\1/g;
 
 function importMapOf(html) {
