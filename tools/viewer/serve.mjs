@@ -210,7 +210,7 @@ function sendOpened(req, res, { fh, size }, file) {
     'content-length': size, 'cache-control': 'no-store',
     'x-content-type-options': 'nosniff', 'cross-origin-resource-policy': 'same-origin',
   });
-  if (req.method === 'HEAD' || size === 0) { res.end(); fh.close(); return; }
+  if (req.method === 'HEAD' || size === 0) { res.end(); fh.close().catch(() => {}); return; }
   fh.createReadStream({ start: 0, end: size - 1 }).on('error', () => res.destroy()).pipe(res);
 }
 
