@@ -10,7 +10,7 @@ import net from 'node:net';
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync, readFileSync, symlinkSync, rmSync } from 'node:fs';
 import path from 'node:path';
-import { ROOT, BIN, tempDir } from './lib.mjs';
+import { ROOT, BIN, HEAD, build, tempDir } from './lib.mjs';
 import { startServer, sideFileNames, viewerAssets } from '../../tools/viewer/serve.mjs';
 
 // Bytes that must never appear in an answer.
@@ -333,5 +333,36 @@ test('morphkit view refuses a FIFO or a directory as FILE (exit 3), a missing fi
     assert.equal(r.status, 3, `${f}: exit ${r.status}\n${r.stdout}${r.stderr}`);
     assert.match(r.stderr, why);
     assert.match(r.stderr, /morphkit: hint: /);
+  }
+});
+
+// A .gltf as morphkit writes it (`-o "my head.gltf"`: the buffer's uri is "my head.bin", with a
+// space), requested the way a browser resolves the uri against the model's URL.
+const buildSkip = existsSync(BIN) && existsSync(path.join(HEAD, 'neutral.obj')) ? false : 'needs the CLI and samples/head';
+test('a .gltf written by morphkit build: every uri, resolved as a browser does, is served', { skip: buildSkip }, async () => {
+  const d = path.join(base, 'built');
+  mkdirSync(d);
+  const f = path.join(d, 'my head.gltf');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '-o', f);
+  writeFileSync(path.join(d, '.env'), 'SECRET_ENV_TOKEN=1\n');
+  const srv = await startServer({ file: f, port: 0, log });
+  try {
+    const src = new URL(srv.viewerUrl).searchParams.get('src');
+    assert.equal(src, '/model/my%20head.gltf');
+    const modelUrl = new URL(src, srv.url);
+    const r = await get(srv, modelUrl.pathname);
+    assert.equal(r.status, 200);
+    const json = JSON.parse(r.body.toString('utf8'));
+    const uris = [...(json.buffers ?? []), ...(json.images ?? [])].map((x) => x.uri).filter((u) => u && !u.startsWith('data:'));
+    assert.ok(uris.length >= 1, 'a .gltf with external buffers');
+    for (const uri of uris) {
+      const u = new URL(uri, modelUrl);
+      const side = await get(srv, u.pathname);
+      assert.equal(side.status, 200, `${uri} -> ${u.pathname}: ${side.status}`);
+      assert.ok(side.body.equals(readFileSync(path.join(d, decodeURIComponent(uri)))), `${uri}: bytes differ`);
+    }
+    assertRefused(await get(srv, '/model/.env'), 'beside a built .gltf: .env');
+  } finally {
+    await srv.close();
   }
 });
