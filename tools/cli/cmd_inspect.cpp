@@ -99,7 +99,8 @@ void addInspectCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag("--json", *json, "Print JSON instead of text");
     cmd->callback([file, json, &exitCode]() {
         Diagnostics diag;
-        auto report = inspectFile(*file, diag);
+        const Limits limits;  // defaults (docs/limits.md); the --max-* options pass theirs here
+        auto report = inspectFile(*file, diag, limits);
         reportWarnings(diag);
         if (!report) {
             exitCode = reportError(report.error());

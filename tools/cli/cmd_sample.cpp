@@ -72,7 +72,8 @@ void addSampleCommand(CLI::App& app, int& exitCode) {
         ->capture_default_str();
     cmd->callback([args, &exitCode]() {
         Diagnostics diag;
-        auto report = sampleFile(args->file, args->options, diag);
+        const Limits limits;  // defaults (docs/limits.md); the --max-* options pass theirs here
+        auto report = sampleFile(args->file, args->options, diag, limits);
         reportWarnings(diag);
         if (!report) {
             exitCode = reportError(report.error());

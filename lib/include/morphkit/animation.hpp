@@ -122,6 +122,7 @@ enum class SamplerMode { Step, Linear, CubicSpline };
 // in-tangents, values, out-tangents per key).
 double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output, SamplerMode mode,
                        size_t n, size_t i, double t);
-Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag);
+Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
+                                const Limits& limits = Limits{});
 
 }  // namespace morphkit

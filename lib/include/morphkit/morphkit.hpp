@@ -141,7 +141,7 @@ struct InspectReport {
     std::map<std::string, size_t> bytesByCategory;  // geometry, targets, animation, images, other
     size_t fileBytes = 0;
 };
-Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag);
+Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, const Limits& limits = Limits{});
 // The quantization record of a .glb or .gltf (JSON) file's bytes, when it has one.
 std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes);
 

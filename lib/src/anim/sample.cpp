@@ -142,10 +142,11 @@ double evaluateSampler(const std::vector<float>& input, const std::vector<float>
     return (2 * s3 - 3 * s2 + 1) * v(k) + td * (s3 - 2 * s2 + s) * b + (-2 * s3 + 3 * s2) * v(k + 1) + td * (s3 - s2) * a;
 }
 
-Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag) {
+Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
+                                const Limits& limits) {
     if (options.fps < 0 || !std::isfinite(options.fps))
         return Error{ErrorKind::Usage, "", 0, "--fps must be a positive number", ""};
-    auto model = loadModel(path, diag);
+    auto model = loadModel(path, diag, limits);
     if (!model) return model.error();
     SampleReport report;
     report.file = path;

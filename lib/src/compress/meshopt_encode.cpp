@@ -4,6 +4,8 @@
 // the pipeline unaware of compression. The decoder is here too, for `inspect`.
 #include "morphkit/compress.hpp"
 #include "gltf/glb.hpp"
+#include "gltf/gltf_check.hpp"
+#include "compress/meshopt_decode.hpp"
 
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
@@ -296,43 +298,66 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
     return writeGlb(doc, std::move(out));
 }
 
+Result<Unit> meshoptDecodeView(uint8_t* out, uint64_t count, uint64_t stride, const std::string& mode,
+                               const std::string& filter, const uint8_t* src, size_t srcBytes) {
+    // Only ever called on a view gltf_check.cpp accepted: meshoptimizer asserts (aborts) on a stride
+    // its codec or filter cannot take, so those are refused there, before we get here.
+    const size_t n = size_t(count), s = size_t(stride);
+    int rc = -1;
+    if (mode == "ATTRIBUTES") {
+        rc = meshopt_decodeVertexBuffer(out, n, s, src, srcBytes);
+        if (rc == 0 && filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out, n, s);
+        if (rc == 0 && filter == "QUATERNION") meshopt_decodeFilterQuat(out, n, s);
+        if (rc == 0 && filter == "EXPONENTIAL") meshopt_decodeFilterExp(out, n, s);
+    } else if (mode == "TRIANGLES") {
+        rc = meshopt_decodeIndexBuffer(out, n, s, src, srcBytes);
+    } else if (mode == "INDICES") {
+        rc = meshopt_decodeIndexSequence(out, n, s, src, srcBytes);
+    }
+    if (rc != 0)
+        return Error{ErrorKind::Input, "", 0, "the compressed data does not decode (meshoptimizer error " +
+                                                  std::to_string(rc) + ")", ""};
+    return Unit{};
+}
+
 // The inverse: a GLB whose meshopt views are decoded into buffer 0, extension removed, so that a
-// plain glTF reader (tinygltf) can read it. Filters are undone as the extension specifies.
+// plain glTF reader (tinygltf) can read it. Filters are undone as the extension specifies. Every
+// member is checked first (gltf_check.cpp), so any bytes are safe here.
 Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glbBytes) {
     auto parsed = parseGlb(glbBytes);
     if (!parsed) return parsed.error();
     json& doc = parsed.value().doc;
     const std::vector<uint8_t>& bin = parsed.value().bin;
+    auto specs = checkTopLevel(doc, "");
+    if (!specs) return specs.error();
+    std::vector<uint64_t> present;
+    for (size_t b = 0; b < specs.value().size(); ++b) {
+        const BufferSpec& spec = specs.value()[b];
+        if (!spec.fallback && (b != 0 || spec.hasUri))
+            return pointerError("", "/buffers/" + std::to_string(b), "only buffer 0 (the BIN chunk) can hold data here");
+        present.push_back(spec.fallback ? 0 : bin.size());
+        if (!spec.fallback && bin.size() < spec.byteLength)
+            return pointerError("", "/buffers/0", "the BIN chunk is shorter than its byteLength");
+    }
+    if (auto ok = checkDocument(doc, specs.value(), present, ""); !ok) return ok.error();
     if (!doc.contains("bufferViews")) return glbBytes;
     std::vector<uint8_t> out;
     size_t v = 0;
     for (json& view : doc["bufferViews"]) {
-        const Error bad{ErrorKind::Input, "", 0, "bufferView " + std::to_string(v++) + ": cannot decode", ""};
+        const std::string ptr = "/bufferViews/" + std::to_string(v++);
         const bool compressed = view.contains("extensions") && view["extensions"].contains(kExt);
         const json& src = compressed ? view["extensions"][kExt] : view;
-        if (src.value("buffer", 0) != 0) return bad;
-        const size_t offset = src.value("byteOffset", size_t(0)), length = src.value("byteLength", size_t(0));
-        if (offset + length > bin.size()) return bad;
+        const size_t offset = src.value("byteOffset", size_t(0)), length = src["byteLength"].get<size_t>();
         align4(out);
         const size_t at = out.size();
         if (!compressed) {
             out.insert(out.end(), bin.begin() + long(offset), bin.begin() + long(offset + length));
         } else {
-            const size_t stride = src["byteStride"], count = src["count"];
-            const std::string mode = src.value("mode", "ATTRIBUTES"), filter = src.value("filter", "NONE");
-            out.resize(at + stride * count);
-            int rc = -1;
-            if (mode == "ATTRIBUTES") {
-                rc = meshopt_decodeVertexBuffer(out.data() + at, count, stride, bin.data() + offset, length);
-                if (rc == 0 && filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out.data() + at, count, stride);
-                if (rc == 0 && filter == "QUATERNION") meshopt_decodeFilterQuat(out.data() + at, count, stride);
-                if (rc == 0 && filter == "EXPONENTIAL") meshopt_decodeFilterExp(out.data() + at, count, stride);
-            } else if (mode == "TRIANGLES") {
-                rc = meshopt_decodeIndexBuffer(out.data() + at, count, stride, bin.data() + offset, length);
-            } else if (mode == "INDICES") {
-                rc = meshopt_decodeIndexSequence(out.data() + at, count, stride, bin.data() + offset, length);
-            }
-            if (rc != 0) return bad;
+            const uint64_t stride = src["byteStride"].get<uint64_t>(), count = src["count"].get<uint64_t>();
+            out.resize(at + size_t(stride * count));  // checked: equals the view's byteLength
+            auto rc = meshoptDecodeView(out.data() + at, count, stride, src["mode"].get<std::string>(),
+                                        src.value("filter", "NONE"), bin.data() + offset, length);
+            if (!rc) return pointerError("", ptr, rc.error().message);
             view.erase("extensions");
         }
         view["buffer"] = 0;

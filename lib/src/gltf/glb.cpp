@@ -22,25 +22,41 @@ void putU32(std::vector<uint8_t>& b, uint32_t v) {
 
 }  // namespace
 
-Result<GlbFile> parseGlb(const std::vector<uint8_t>& glb) {
-    const Error bad{ErrorKind::Input, "", 0, "not a GLB file", ""};
-    if (glb.size() < 20 || readU32(glb, 0) != kMagic) return bad;
-    GlbFile out;
+Result<GlbChunks> splitGlb(const std::vector<uint8_t>& glb) {
+    auto bad = [](const std::string& what) {
+        return Error{ErrorKind::Input, "", 0, "not a readable GLB file: " + what, ""};
+    };
+    if (glb.size() < 20 || readU32(glb, 0) != kMagic) return bad("no 20-byte GLB header");
+    if (readU32(glb, 4) != 2) return bad("version " + std::to_string(readU32(glb, 4)) + ", not 2");
+    GlbChunks out;
+    bool haveJson = false, haveBin = false;
     size_t at = 12;
-    bool haveJson = false;
     while (at + 8 <= glb.size()) {
-        const uint32_t len = readU32(glb, at), type = readU32(glb, at + 4);
-        if (at + 8 + len > glb.size()) return bad;
-        const auto* data = glb.data() + at + 8;
-        if (type == kJsonChunk) {
-            out.doc = nlohmann::json::parse(data, data + len, nullptr, false);
-            haveJson = !out.doc.is_discarded();
-        } else if (type == kBinChunk) {
-            out.bin.assign(data, data + len);
+        const uint64_t len = readU32(glb, at), type = readU32(glb, at + 4);
+        if (len > glb.size() - at - 8)  // no overflow: at + 8 <= size
+            return bad("the chunk at byte " + std::to_string(at) + " claims " + std::to_string(len) +
+                       " bytes, only " + std::to_string(glb.size() - at - 8) + " follow");
+        if (at == 12 && type != kJsonChunk) return bad("the first chunk is not JSON");
+        if (type == kJsonChunk && !haveJson) {
+            out.json.assign(reinterpret_cast<const char*>(glb.data() + at + 8), size_t(len));
+            haveJson = true;
+        } else if (type == kBinChunk && !haveBin) {
+            out.bin.assign(glb.begin() + long(at + 8), glb.begin() + long(at + 8 + len));
+            haveBin = true;
         }
-        at += 8 + len;
+        at += 8 + size_t(len);
     }
-    if (!haveJson) return bad;
+    if (!haveJson) return bad("no JSON chunk");
+    return out;
+}
+
+Result<GlbFile> parseGlb(const std::vector<uint8_t>& glb) {
+    auto chunks = splitGlb(glb);
+    if (!chunks) return Error{ErrorKind::Input, "", 0, "not a GLB file", ""};
+    GlbFile out;
+    out.doc = nlohmann::json::parse(chunks.value().json, nullptr, false);
+    if (out.doc.is_discarded()) return Error{ErrorKind::Input, "", 0, "not a GLB file", ""};
+    out.bin = std::move(chunks.value().bin);
     return out;
 }
 

@@ -13,6 +13,12 @@ struct GlbFile {
     std::vector<uint8_t> bin;   // the BIN chunk (padding included), empty when absent
 };
 
+// The JSON chunk's text (unparsed) and the BIN chunk of a GLB, every length checked.
+struct GlbChunks {
+    std::string json;
+    std::vector<uint8_t> bin;
+};
+Result<GlbChunks> splitGlb(const std::vector<uint8_t>& bytes);
 Result<GlbFile> parseGlb(const std::vector<uint8_t>& bytes);
 // JSON padded with spaces, BIN with zeros, both to 4 bytes; no BIN chunk when `bin` is empty.
 std::vector<uint8_t> writeGlb(const nlohmann::json& doc, std::vector<uint8_t> bin);

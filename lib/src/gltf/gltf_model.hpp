@@ -15,12 +15,16 @@ Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model);
 
 // gltf_read.cpp: any .glb / .gltf -> model, external buffers and images resolved next to it.
 // Meshopt-compressed files (.glb or .gltf) are decoded first. `parseModel` does the same from bytes.
-Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag);
+// Every member is checked before data is read or decoded (gltf_check.cpp, docs/gltf-reading.md);
+// buffer URIs follow the folder policy of `limits`; tinygltf itself never opens a file.
+Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits = Limits{});
 // The JSON text of a .gltf, or the JSON chunk of a .glb (empty when it has none).
 std::string gltfJsonText(const std::vector<uint8_t>& bytes);
-Result<tinygltf::Model> parseModel(std::vector<uint8_t> bytes, const std::string& path, Diagnostics& diag);
+// Safe for any bytes. `path` names the file in errors and is where relative URIs are resolved.
+Result<tinygltf::Model> parseModel(std::vector<uint8_t> bytes, const std::string& path, Diagnostics& diag,
+                                   const Limits& limits = Limits{});
 // An accessor's elements as floats (normalized integers mapped per the spec, sparse applied),
-// `components` per element. Errors name the accessor.
+// `components` per element. Errors name the accessor. Safe on any model: bounds are checked first.
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int accessor, int& components);
 
 }  // namespace morphkit

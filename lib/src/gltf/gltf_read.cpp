@@ -1,17 +1,23 @@
 // Reading any glTF 2.0 file (ours or another tool's) for inspect and sample.
 #include "gltf/gltf_model.hpp"
 #include "gltf/glb.hpp"
-#include "morphkit/compress.hpp"
+#include "gltf/gltf_check.hpp"
+#include "compress/draco_decode.hpp"
+#include "compress/meshopt_decode.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 namespace fs = std::filesystem;
 
 namespace morphkit {
 namespace {
+
+using uchar = unsigned char;
 
 // Images are not decoded: inspect and sample only need their byte sizes.
 bool keepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
@@ -57,64 +63,287 @@ bool readView(const tinygltf::Model& model, int viewIndex, size_t offset, size_t
     return true;
 }
 
-bool usesMeshopt(const std::string& json) { return json.find("\"EXT_meshopt_compression\"") != std::string::npos; }
-
 }  // namespace
 
 std::string gltfJsonText(const std::vector<uint8_t>& b) {
     if (b.size() < 4 || std::memcmp(b.data(), "glTF", 4) != 0) return std::string(b.begin(), b.end());
-    if (b.size() < 20) return {};
-    uint32_t len;
-    std::memcpy(&len, b.data() + 12, 4);
-    if (20 + size_t(len) > b.size()) return {};
-    return std::string(reinterpret_cast<const char*>(b.data() + 20), len);
+    auto chunks = splitGlb(b);
+    return chunks ? chunks.value().json : std::string();
 }
 
 namespace {
 
-// A .gltf whose buffer 0 is a file beside it, as a GLB in memory (JSON with that uri removed,
-// the file as BIN chunk), so a meshopt .gltf can go through the same decoder as a .glb.
-Result<std::vector<uint8_t>> gltfAsGlb(const std::vector<uint8_t>& text, const std::string& path) {
-    auto doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
-    if (doc.is_discarded() || !doc.contains("buffers") || doc["buffers"].empty() ||
-        !doc["buffers"][0].contains("uri") || !doc["buffers"][0]["uri"].is_string())
-        return Error{ErrorKind::Input, path, 0, "a meshopt-compressed .gltf needs its buffer 0 in a file beside it",
-                     "check the file with the Khronos glTF-Validator"};
-    const std::string uri = doc["buffers"][0]["uri"].get<std::string>();
-    auto bin = readBinaryFile((fs::path(path).parent_path() / uri).string());
-    if (!bin) return bin.error();
-    doc["buffers"][0].erase("uri");
-    return writeGlb(doc, std::move(bin.value()));
+using json = nlohmann::json;
+
+// Percent-decoding of a URI reference (glTF 2.0: URIs are RFC 3986, so "%20" is a space).
+std::optional<std::string> percentDecode(const std::string& uri) {
+    std::string out;
+    for (size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] != '%') {
+            out += uri[i];
+            continue;
+        }
+        if (i + 2 >= uri.size() || !std::isxdigit(uchar(uri[i + 1])) || !std::isxdigit(uchar(uri[i + 2])))
+            return std::nullopt;
+        out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+    }
+    if (out.find('\0') != std::string::npos) return std::nullopt;
+    return out;
 }
 
-}  // namespace
-
-Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& path, Diagnostics& diag) {
-    // tinygltf cannot read meshopt's data-less fallback buffer: decode the views first.
-    const bool glb = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
-    if (usesMeshopt(gltfJsonText(b))) {
-        if (!glb) {
-            auto packed = gltfAsGlb(b, path);
-            if (!packed) return packed.error();
-            b = std::move(packed.value());
+std::optional<std::vector<uint8_t>> base64Decode(const std::string& s, size_t from) {
+    auto value = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        if (c == '+' || c == '-') return 62;
+        if (c == '/' || c == '_') return 63;
+        return -1;
+    };
+    std::vector<uint8_t> out;
+    out.reserve((s.size() - from) / 4 * 3);
+    uint32_t acc = 0;
+    int bits = 0;
+    size_t i = from;
+    for (; i < s.size() && s[i] != '='; ++i) {
+        const int v = value(s[i]);
+        if (v < 0) return std::nullopt;
+        acc = (acc << 6) | uint32_t(v);
+        bits += 6;
+        if (bits >= 8) {
+            bits -= 8;
+            out.push_back(uint8_t(acc >> bits));
         }
-        auto plain = meshoptDecompressGlb(b);
-        if (!plain) return Error{ErrorKind::Input, path, 0, plain.error().message,
-                                 "check the file with the Khronos glTF-Validator"};
-        b = std::move(plain.value());
     }
+    for (; i < s.size(); ++i)
+        if (s[i] != '=') return std::nullopt;
+    return out;
+}
+
+bool isDataUri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
+
+// "http:", "file:" and other schemes: glTF allows them, we read only data: and relative paths.
+bool hasScheme(const std::string& uri) {
+    const size_t colon = uri.find(':');
+    if (colon == std::string::npos || colon == 0) return false;
+    for (size_t i = 0; i < colon; ++i)
+        if (!std::isalnum(uchar(uri[i])) && uri[i] != '+' && uri[i] != '-' && uri[i] != '.') return false;
+    return true;
+}
+
+std::string fileDirOf(const std::string& path) {
+    const std::string dir = fs::path(path).parent_path().string();
+    return dir.empty() ? "." : dir;
+}
+
+// A non-data URI named at `ptr`, percent-decoded and resolved under the folder policy.
+Result<std::string> resolveUri(const std::string& uri, const std::string& ptr, const std::string& path,
+                               const Limits& limits) {
+    if (hasScheme(uri)) return pointerError(path, ptr, "'" + uri + "': only data: URIs and relative paths are read");
+    const auto decoded = percentDecode(uri);
+    if (!decoded || decoded->empty()) return pointerError(path, ptr, "'" + uri + "' is not a valid URI");
+    auto resolved = resolveInside(*decoded, fileDirOf(path), fileDirOf(path), limits.allowOutsidePaths, path);
+    if (!resolved) return pointerError(path, ptr, resolved.error().message);
+    return resolved;
+}
+
+// Each buffer's bytes: the GLB BIN chunk, a data: URI, or a file beside the glTF (folder policy,
+// regular files only, size bounded). A meshopt fallback buffer holds none.
+Result<std::vector<std::vector<uint8_t>>> loadBuffers(const std::vector<BufferSpec>& specs, std::vector<uint8_t> bin,
+                                                      bool glb, const std::string& path, const Limits& limits) {
+    std::vector<std::vector<uint8_t>> out;
+    for (size_t i = 0; i < specs.size(); ++i) {
+        const BufferSpec& spec = specs[i];
+        const std::string ptr = "/buffers/" + std::to_string(i);
+        std::vector<uint8_t> data;
+        if (spec.hasUri && isDataUri(spec.uri)) {
+            const size_t comma = spec.uri.find(',');
+            if (comma == std::string::npos || spec.uri.compare(comma - 7, 7, ";base64") != 0)
+                return pointerError(path, ptr + "/uri", "only base64 data: URIs are supported");
+            auto decoded = base64Decode(spec.uri, comma + 1);
+            if (!decoded) return pointerError(path, ptr + "/uri", "the data: URI is not valid base64");
+            data = std::move(*decoded);
+        } else if (spec.hasUri) {
+            auto file = resolveUri(spec.uri, ptr + "/uri", path, limits);
+            if (!file) return file.error();
+            auto bytes = readInputFile(file.value(), limits.maxInputBytes);
+            if (!bytes) return pointerError(path, ptr + "/uri", file.value() + " " + bytes.error().message);
+            data = std::move(bytes.value());
+        } else if (glb && i == 0) {
+            data = std::move(bin);
+        } else if (!spec.fallback) {
+            return pointerError(path, ptr, glb ? "has no uri and is not the GLB's first buffer"
+                                               : "has no uri (a .gltf keeps its buffers in files or data: URIs)");
+        }
+        if (!spec.fallback && data.size() < spec.byteLength)
+            return pointerError(path, ptr, "holds " + std::to_string(data.size()) + " bytes, its byteLength says " +
+                                               std::to_string(spec.byteLength));
+        out.push_back(std::move(data));
+    }
+    return out;
+}
+
+void align4(std::vector<uint8_t>& b) { b.resize((b.size() + 3) & ~size_t(3), 0); }
+
+// Appends `bytes` to the single buffer as a new bufferView; returns its index.
+size_t appendView(json& doc, std::vector<uint8_t>& bin, const std::vector<uint8_t>& bytes) {
+    align4(bin);
+    doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes.size()}});
+    bin.insert(bin.end(), bytes.begin(), bytes.end());
+    return doc["bufferViews"].size() - 1;
+}
+
+// Every buffer into one (4-byte aligned, views re-based), every meshopt view decoded into it; what
+// tinygltf then reads is a plain single-buffer GLB. `budget`: bytes decoding may add in all.
+Result<std::vector<uint8_t>> joinBuffers(json& doc, const std::vector<std::vector<uint8_t>>& buffers,
+                                         uint64_t& budget, const std::string& path) {
+    std::vector<uint8_t> bin;
+    std::vector<uint64_t> base;
+    for (const auto& b : buffers) {
+        align4(bin);
+        base.push_back(bin.size());
+        bin.insert(bin.end(), b.begin(), b.end());
+    }
+    if (!doc.contains("bufferViews")) return bin;
+    for (size_t v = 0; v < doc["bufferViews"].size(); ++v) {
+        json& view = doc["bufferViews"][v];
+        const std::string ptr = "/bufferViews/" + std::to_string(v) + "/extensions/EXT_meshopt_compression";
+        const bool compressed = view.contains("extensions") && view["extensions"].contains("EXT_meshopt_compression");
+        if (!compressed) {
+            view["byteOffset"] = base[view["buffer"].get<size_t>()] + view.value("byteOffset", uint64_t(0));
+            view["buffer"] = 0;
+            continue;
+        }
+        const json& ext = view["extensions"]["EXT_meshopt_compression"];  // checked: gltf_check.cpp
+        const uint64_t count = ext["count"].get<uint64_t>(), stride = ext["byteStride"].get<uint64_t>();
+        const uint64_t bytes = count * stride;  // checked: no overflow, equals the view's byteLength
+        if (bytes > budget)
+            return pointerError(path, ptr, "decodes to " + std::to_string(bytes) + " bytes, more than the " +
+                                               std::to_string(budget) + " still allowed (docs/gltf-reading.md)");
+        budget -= bytes;
+        const size_t src = size_t(base[ext["buffer"].get<size_t>()] + ext.value("byteOffset", uint64_t(0)));
+        std::vector<uint8_t> out(static_cast<size_t>(bytes));
+        auto rc = meshoptDecodeView(out.data(), count, stride, ext["mode"].get<std::string>(),
+                                    ext.value("filter", "NONE"), bin.data() + src, ext["byteLength"].get<size_t>());
+        if (!rc) return pointerError(path, ptr, rc.error().message);
+        align4(bin);
+        view["buffer"] = 0;
+        view["byteOffset"] = bin.size();
+        bin.insert(bin.end(), out.begin(), out.end());
+        view["extensions"].erase("EXT_meshopt_compression");
+        if (view["extensions"].empty()) view.erase("extensions");
+    }
+    return bin;
+}
+
+int componentsOfType(const std::string& type) {
+    return type == "SCALAR" ? 1 : type == "VEC2" ? 2 : type == "VEC3" ? 3 : type == "VEC4" || type == "MAT2" ? 4
+           : type == "MAT3" ? 9 : 16;
+}
+
+// One KHR_draco_mesh_compression primitive decoded into new views of the single buffer, its
+// accessors pointed at them. The extension object stays (inspect lists it); tinygltf's own Draco
+// path is compiled out (tinygltf_impl.cpp).
+Result<Unit> decodeDraco(json& doc, const json& prim, const std::string& ptr, std::vector<uint8_t>& bin,
+                         uint64_t& budget, const std::string& path) {
+    const json& ext = prim["extensions"]["KHR_draco_mesh_compression"];  // checked: gltf_check.cpp
+    const json& view = doc["bufferViews"][ext["bufferView"].get<size_t>()];
+    json& accessors = doc["accessors"];
+    std::vector<DracoAttributeRequest> requests;
+    std::vector<size_t> targets;
+    for (auto it = ext["attributes"].begin(); it != ext["attributes"].end(); ++it) {
+        const size_t a = prim["attributes"][it.key()].get<size_t>();
+        requests.push_back({it.value().get<uint32_t>(), accessors[a]["componentType"].get<int>(),
+                            componentsOfType(accessors[a]["type"].get<std::string>())});
+        targets.push_back(a);
+    }
+    int indexBytes = 0;
+    const size_t indices = prim.value("indices", size_t(-1));
+    if (indices != size_t(-1)) {
+        const int ct = accessors[indices]["componentType"].get<int>();
+        indexBytes = ct == 5121 ? 1 : ct == 5123 ? 2 : ct == 5125 ? 4 : 0;
+        if (indexBytes == 0 || accessors[indices]["type"] != "SCALAR")
+            return pointerError(path, "/accessors/" + std::to_string(indices), "Draco indices must be unsigned SCALAR");
+    }
+    const size_t start = view["byteOffset"].get<size_t>(), length = view["byteLength"].get<size_t>();
+    auto decoded = dracoDecode(bin.data() + start, length, indexBytes, requests, budget);
+    if (!decoded) return pointerError(path, ptr, decoded.error().message);
+    const DracoDecoded& d = decoded.value();
+    for (size_t r = 0; r < targets.size(); ++r)
+        if (accessors[targets[r]]["count"].get<uint64_t>() != d.points)
+            return pointerError(path, ptr, "decodes to " + std::to_string(d.points) + " points, but accessor " +
+                                               std::to_string(targets[r]) + " has count " +
+                                               accessors[targets[r]]["count"].dump());
+    if (indexBytes && accessors[indices]["count"].get<uint64_t>() != d.faces * 3)
+        return pointerError(path, ptr, "decodes to " + std::to_string(d.faces * 3) + " indices, but accessor " +
+                                           std::to_string(indices) + " has count " + accessors[indices]["count"].dump());
+    uint64_t used = d.indices.size();
+    for (const auto& a : d.attributes) used += a.size();
+    budget -= std::min(budget, used);
+    auto point = [&](size_t accessor, const std::vector<uint8_t>& bytes) {
+        accessors[accessor]["bufferView"] = appendView(doc, bin, bytes);
+        accessors[accessor]["byteOffset"] = 0;
+    };
+    if (indexBytes) point(indices, d.indices);
+    for (size_t r = 0; r < targets.size(); ++r) point(targets[r], d.attributes[r]);
+    return Unit{};
+}
+
+Result<Unit> decodeAllDraco(json& doc, std::vector<uint8_t>& bin, uint64_t& budget, const std::string& path) {
+    if (!doc.contains("meshes")) return Unit{};
+    const json meshes = doc["meshes"];  // a copy: decodeDraco appends to doc's views and accessors
+    for (size_t m = 0; m < meshes.size(); ++m) {
+        const json& prims = meshes[m]["primitives"];
+        for (size_t p = 0; p < prims.size(); ++p)
+            if (prims[p].contains("extensions") && prims[p]["extensions"].contains("KHR_draco_mesh_compression"))
+                if (auto r = decodeDraco(doc, prims[p],
+                                         "/meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p) +
+                                             "/extensions/KHR_draco_mesh_compression",
+                                         bin, budget, path);
+                    !r)
+                    return r.error();
+    }
+    return Unit{};
+}
+
+// Images are never decoded nor read; an external one must still resolve inside the folder (the
+// same policy as buffers), and one that is missing is a warning.
+Result<Unit> checkImageUris(const json& doc, const std::string& path, const Limits& limits, Diagnostics& diag) {
+    if (!doc.contains("images")) return Unit{};
+    for (size_t i = 0; i < doc["images"].size(); ++i) {
+        const std::string uri = doc["images"][i].value("uri", "");
+        if (uri.empty() || isDataUri(uri)) continue;
+        auto file = resolveUri(uri, "/images/" + std::to_string(i) + "/uri", path, limits);
+        if (!file) return file.error();
+        std::error_code ec;
+        if (!fs::is_regular_file(file.value(), ec))
+            diag.warnings.push_back({path, 0, "image " + std::to_string(i) + " ('" + uri + "') is not a file here"});
+    }
+    return Unit{};
+}
+
+// tinygltf never touches the file system: every buffer is in memory by the time it parses, and
+// external images are compiled out (TINYGLTF_NO_EXTERNAL_IMAGE). These callbacks make sure of it.
+bool noFileExists(const std::string&, void*) { return false; }
+std::string noExpand(const std::string& p, void*) { return p; }
+bool noRead(std::vector<unsigned char>*, std::string* err, const std::string&, void*) {
+    if (err) *err = "morphkit reads a glTF file's external files itself";
+    return false;
+}
+bool noWrite(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+
+Result<tinygltf::Model> loadWithTinygltf(const std::vector<uint8_t>& glb, const std::string& path, Diagnostics& diag) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keepImageUndecoded, nullptr);
+    loader.SetFsCallbacks(tinygltf::FsCallbacks{noFileExists, noExpand, noRead, noWrite, nullptr});
     tinygltf::Model model;
     std::string err, warn;
-    const std::string baseDir = fs::path(path).parent_path().string();
-    bool ok;
-    if (b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0)
-        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, b.data(), unsigned(b.size()), baseDir);
-    else
-        ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(b.data()),
-                                        unsigned(b.size()), baseDir);
-    if (!warn.empty()) diag.warnings.push_back({path, 0, warn});
+    const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, glb.data(), unsigned(glb.size()), "");
+    if (!warn.empty()) {
+        while (!warn.empty() && warn.back() == '\n') warn.pop_back();
+        diag.warnings.push_back({path, 0, warn});
+    }
     if (!ok) {
         while (!err.empty() && err.back() == '\n') err.pop_back();
         return Error{ErrorKind::Input, path, 0, "not a readable glTF 2.0 file: " + err,
@@ -123,14 +352,89 @@ Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& pa
     return model;
 }
 
-Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag) {
-    auto bytes = readBinaryFile(path);
+uint64_t bufferBytes(const tinygltf::Model& model) {
+    uint64_t total = 0;
+    for (const auto& b : model.buffers) total += b.data.size();
+    return total;
+}
+
+Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
+                                     const Limits& limits) {
+    const bool glb = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
+    std::string text;
+    std::vector<uint8_t> bin;
+    if (glb) {
+        auto chunks = splitGlb(b);
+        if (!chunks) return Error{ErrorKind::Input, path, 0, chunks.error().message, "the file is damaged or truncated"};
+        text = std::move(chunks.value().json);
+        bin = std::move(chunks.value().bin);
+    } else {
+        text.assign(b.begin(), b.end());
+    }
+    if (auto depth = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !depth) return depth.error();
+    json doc = json::parse(text, nullptr, false);
+    if (doc.is_discarded())
+        return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse",
+                     "pass a .glb or .gltf file"};
+    auto specs = checkTopLevel(doc, path);
+    if (!specs) return specs.error();
+    auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits);
+    if (!buffers) return buffers.error();
+    std::vector<uint64_t> present;
+    uint64_t presentTotal = b.size();
+    for (const auto& d : buffers.value()) present.push_back(d.size()), presentTotal += d.size();
+    if (auto ok = checkDocument(doc, specs.value(), present, path); !ok) return ok.error();
+    if (auto ok = checkImageUris(doc, path, limits, diag); !ok) return ok.error();
+    // Decoders may expand data: at most kMaxExpansion times the bytes the file brings (meshopt's
+    // codecs cannot beat about 64:1), and never beyond the input size limit.
+    constexpr uint64_t kMaxExpansion = 128, kSlack = uint64_t(1) << 20;
+    uint64_t budget = std::min<uint64_t>(limits.maxInputBytes, presentTotal * kMaxExpansion + kSlack);
+    auto joined = joinBuffers(doc, buffers.value(), budget, path);
+    if (!joined) return joined.error();
+    buffers.value().clear();
+    if (auto ok = decodeAllDraco(doc, joined.value(), budget, path); !ok) return ok.error();
+    doc.erase("buffers");
+    if (!joined.value().empty()) doc["buffers"] = json::array({json{{"byteLength", joined.value().size()}}});
+    for (const char* list : {"extensionsUsed", "extensionsRequired"})
+        if (doc.contains(list)) {
+            json kept = json::array();
+            for (const auto& e : doc[list])
+                if (e != "EXT_meshopt_compression") kept.push_back(e);
+            doc[list] = kept;
+        }
+    auto model = loadWithTinygltf(writeGlb(doc, std::move(joined.value())), path, diag);
+    if (!model) return model.error();
+    const uint64_t maxZero = bufferBytes(model.value());
+    for (size_t a = 0; a < model.value().accessors.size(); ++a)
+        if (auto ok = checkModelAccessor(model.value(), a, maxZero, path); !ok) return ok.error();
+    return model;
+}
+
+}  // namespace
+
+Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& path, Diagnostics& diag,
+                                   const Limits& limits) {
+    try {
+        return parseChecked(b, path, diag, limits);
+    } catch (const nlohmann::json::exception& e) {
+        // Every member is type-checked first; this is a backstop so that a missed one is still an
+        // input error rather than an internal one.
+        return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
+                     "check the file with the Khronos glTF-Validator"};
+    }
+}
+
+Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits) {
+    auto bytes = readInputFile(path, limits.maxInputBytes);
     if (!bytes) return bytes.error();
-    return parseModel(std::move(bytes.value()), path, diag);
+    return parseModel(std::move(bytes.value()), path, diag, limits);
 }
 
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int index, int& components) {
     if (index < 0 || size_t(index) >= model.accessors.size()) return accessorError(index, "does not exist");
+    // The bounds first, on any model (parseModel checked its own already; this costs one pass over
+    // the sparse indices): every size below is then known to fit in the bytes that exist.
+    if (auto ok = checkModelAccessor(model, size_t(index), bufferBytes(model), ""); !ok) return ok.error();
     const auto& acc = model.accessors[size_t(index)];
     components = tinygltf::GetNumComponentsInType(uint32_t(acc.type));
     if (components <= 0 || tinygltf::GetComponentSizeInBytes(uint32_t(acc.componentType)) <= 0)

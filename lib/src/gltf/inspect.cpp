@@ -165,7 +165,9 @@ std::optional<InspectQuantization> quantizationRecord(const nlohmann::json& doc)
     return out;
 }
 
-StoredJson storedJson(const std::vector<uint8_t>& bytes) {
+// Called after parseModel accepted the same bytes, so every member read here has its type checked;
+// the catch is a backstop that keeps a missed case an empty record rather than an internal error.
+StoredJson storedJson(const std::vector<uint8_t>& bytes) try {
     StoredJson out;
     const auto doc = nlohmann::json::parse(gltfJsonText(bytes), nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return out;
@@ -177,6 +179,8 @@ StoredJson storedJson(const std::vector<uint8_t>& bytes) {
     }
     out.quantization = quantizationRecord(doc);
     return out;
+} catch (const nlohmann::json::exception&) {
+    return StoredJson{};
 }
 
 }  // namespace
@@ -192,10 +196,10 @@ std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_
     return storedJson(fileBytes).quantization;
 }
 
-Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
-    auto bytes = readBinaryFile(path);
+Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, const Limits& limits) {
+    auto bytes = readInputFile(path, limits.maxInputBytes);
     if (!bytes) return bytes.error();
-    auto model = parseModel(bytes.value(), path, diag);
+    auto model = parseModel(bytes.value(), path, diag, limits);
     if (!model) return model.error();
     const tinygltf::Model& m = model.value();
     const StoredJson stored = storedJson(bytes.value());
@@ -203,8 +207,7 @@ Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag) {
     report.file = path;
     report.generator = m.asset.generator;
     report.extensionsUsed = stored.extensionsUsed;
-    std::error_code ec;
-    report.fileBytes = size_t(std::filesystem::file_size(path, ec));
+    report.fileBytes = bytes.value().size();
     for (size_t i = 0; i < m.meshes.size(); ++i) report.meshes.push_back(inspectMesh(m, m.meshes[i], nodeScaleOf(m, i)));
     report.quantization = stored.quantization;
     for (const auto& anim : m.animations) report.animations.push_back(inspectAnimation(m, anim));

@@ -1,0 +1,41 @@
+// Internal: the checks every glTF file passes before any of its data is touched (gltf_check.cpp).
+// Errors are Input errors naming the file and the JSON pointer of the bad member
+// (`/accessors/7/sparse/count: ...`); docs/gltf-reading.md lists what is checked.
+#pragma once
+
+#include "gltf/gltf_model.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace morphkit {
+
+// One entry of the file's `buffers` array, as declared.
+struct BufferSpec {
+    uint64_t byteLength = 0;
+    std::string uri;        // empty: the GLB BIN chunk, or none
+    bool hasUri = false;
+    bool fallback = false;  // EXT_meshopt_compression fallback buffer: holds no data
+};
+
+// An Input error about the member at `pointer` of `file`.
+Error pointerError(const std::string& file, const std::string& pointer, const std::string& what);
+
+// The top level is an object and its arrays are arrays of objects; `buffers` entries well formed.
+Result<std::vector<BufferSpec>> checkTopLevel(const nlohmann::json& doc, const std::string& file);
+
+// bufferViews, their EXT_meshopt_compression objects, accessors (with sparse parts), images,
+// meshes (attribute, target and KHR_draco_mesh_compression references) and animations, against
+// `present[b]`: the bytes buffer b really holds (0 for a meshopt fallback buffer).
+Result<Unit> checkDocument(const nlohmann::json& doc, const std::vector<BufferSpec>& buffers,
+                           const std::vector<uint64_t>& present, const std::string& file);
+
+// The same bounds for a loaded model's accessor (what readAccessor relies on): views within their
+// buffers' real bytes, sparse parts within their views, sparse indices < count, an accessor without
+// a bufferView no larger than `maxZeroBytes`. Overflow-safe; never allocates.
+Result<Unit> checkModelAccessor(const tinygltf::Model& model, size_t accessor, uint64_t maxZeroBytes,
+                                const std::string& file);
+
+// Overflow-checked a * b + c; false when it does not fit in 64 bits.
+bool mulAdd(uint64_t a, uint64_t b, uint64_t c, uint64_t& out);
+
+}  // namespace morphkit
