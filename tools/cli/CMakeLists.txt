@@ -4,6 +4,7 @@ add_executable(morphkit_cli
   report.cpp
   cmd_build.cpp
   compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)
+  limit_options.cpp     # --max-* and --allow-outside-paths (docs/limits.md)
   cmd_inspect.cpp
   cmd_sample.cpp        # the spec evaluator of weight animations (docs/timeline.md)
   cmd_view.cpp)         # runs tools/viewer/serve.mjs from the source tree (env MORPHKIT_VIEWER overrides)

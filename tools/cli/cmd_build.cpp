@@ -1,6 +1,7 @@
 // `morphkit build`: neutral + targets -> .glb / .gltf.
 #include "cli.hpp"
 #include "compress_options.hpp"
+#include "limit_options.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -99,13 +100,29 @@ Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<Tar
     }
     Timeline timeline;
     if (!args.timeline.empty()) {
-        auto loaded = loadTimeline(args.timeline, namesOf(targets));
+        auto loaded = loadTimeline(args.timeline, namesOf(targets), args.options.limits);
         if (!loaded) return loaded.error();
         timeline = std::move(loaded.value());
     } else {
         timeline = seedTimeline(namesOf(targets), args.animation);
     }
-    return exportClips(timeline, args.animation);
+    return exportClips(timeline, args.animation, args.options.limits);
+}
+
+// Every file the build reads that the command line names (the .mtl files and textures are known
+// after the import: Mesh::sourceFiles).
+std::vector<std::string> namedInputs(const BuildArgs& args, const std::vector<TargetInput>& targets) {
+    std::vector<std::string> inputs{args.neutral, args.timeline};
+    for (const auto& t : targets) inputs.push_back(t.path);
+    return inputs;
+}
+
+// The files `-o` will write: the output, and for .gltf the .bin beside it (gltf_write.cpp's name).
+std::vector<std::string> plannedOutputs(const std::string& output) {
+    std::string ext = fs::path(output).extension().string();
+    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".gltf") return {output};
+    return {output, fs::path(output).replace_extension(".bin").string()};
 }
 
 int runBuild(const CLI::App& cmd, BuildArgs& args) {
@@ -115,6 +132,9 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     warnIgnoredQuantizeOptions(cmd, args.options);
     auto targets = collectTargets(cmd, args);
     if (!targets) return reportError(targets.error());
+    // No input is ever overwritten: refused before any work (docs/limits.md).
+    if (auto ok = checkOutputsNotInputs(plannedOutputs(args.output), namedInputs(args, targets.value())); !ok)
+        return reportError(ok.error());
     args.animation.interpolation = *curveFromName(args.interpolation);  // CLI11 checked the name
     auto clips = planClips(args, targets.value());
     if (!clips) return reportError(clips.error());
@@ -126,6 +146,12 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     asset.value().mesh.name = args.name.empty() ? fs::path(args.output).stem().string() : args.name;
     auto files = encodeAsset(asset.value(), args.options, args.output);
     if (!files) return reportError(files.error());
+    {  // the .mtl files and textures, known now; and the exact names the encoder chose
+        std::vector<std::string> outputs, inputs = namedInputs(args, targets.value());
+        for (const auto& f : files.value()) outputs.push_back(f.path);
+        inputs.insert(inputs.end(), asset.value().mesh.sourceFiles.begin(), asset.value().mesh.sourceFiles.end());
+        if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
+    }
     if (auto ok = writeFilesAtomically(files.value()); !ok) return reportError(ok.error());
     size_t bytes = 0;
     for (const auto& f : files.value()) bytes += f.bytes.size();
@@ -199,6 +225,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
         ->capture_default_str();
     addCompressionOptions(cmd, args->options);
     addAnimationOptions(*cmd, *args);
+    addLimitOptions(cmd, args->options.limits, kAllLimits);
     cmd->callback([cmd, args, &exitCode]() { exitCode = runBuild(*cmd, *args); });
 }
 

@@ -1,5 +1,6 @@
 // `morphkit inspect`: what a glTF file holds, as text or JSON.
 #include "cli.hpp"
+#include "limit_options.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -94,12 +95,14 @@ void printText(const InspectReport& r) {
 void addInspectCommand(CLI::App& app, int& exitCode) {
     auto file = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
+    auto limits = std::make_shared<Limits>();
     CLI::App* cmd = app.add_subcommand("inspect", "Describe a glTF file: meshes, targets, animations, sizes");
     cmd->add_option("file", *file, "A .glb or .gltf file (from any tool)")->required();
     cmd->add_flag("--json", *json, "Print JSON instead of text");
-    cmd->callback([file, json, &exitCode]() {
+    addLimitOptions(cmd, *limits, kMaxInputBytes | kMaxJsonDepth | kAllowOutsidePaths);
+    cmd->callback([file, json, limits, &exitCode]() {
         Diagnostics diag;
-        auto report = inspectFile(*file, diag);
+        auto report = inspectFile(*file, diag);  // LIMITS: pass *limits here once inspectFile takes them (gltf work)
         reportWarnings(diag);
         if (!report) {
             exitCode = reportError(report.error());

@@ -1,5 +1,6 @@
 // `morphkit sample`: the morph weights every frame of a glTF file's animations, as CSV or JSON.
 #include "cli.hpp"
+#include "limit_options.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +13,7 @@ struct SampleArgs {
     std::string file;
     std::string format = "csv";
     SampleOptions options;
+    Limits limits;
 };
 
 // %.9g: enough digits to tell float weights apart, and the same text every run.
@@ -70,9 +72,10 @@ void addSampleCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--format", args->format, "csv (header row clip,frame,time,<targets>) or json")
         ->check(CLI::IsMember({"csv", "json"}))
         ->capture_default_str();
+    addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxJsonDepth | kMaxFrames | kMaxKeys | kAllowOutsidePaths);
     cmd->callback([args, &exitCode]() {
         Diagnostics diag;
-        auto report = sampleFile(args->file, args->options, diag);
+        auto report = sampleFile(args->file, args->options, diag, args->limits);
         reportWarnings(diag);
         if (!report) {
             exitCode = reportError(report.error());

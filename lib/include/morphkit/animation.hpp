@@ -57,12 +57,15 @@ struct Timeline {
 // The JSON Schema (schema/timeline.schema.json, embedded at build time).
 const char* timelineSchemaText();
 // Parses, checks against the schema, then semantically against `targetNames`. `path` names the
-// file in errors; errors carry the JSON pointer and the offending value.
+// file in errors; errors carry the JSON pointer and the offending value. `limits`: JSON depth
+// (checked before parsing), keys per clip (docs/limits.md).
 Result<Timeline> parseTimeline(const std::string& text, const std::string& path,
-                               const std::vector<std::string>& targetNames);
-Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames);
+                               const std::vector<std::string>& targetNames, const Limits& limits = Limits{});
+// Reads through readInputText (a regular file of at most limits.maxSideFileBytes), then parses.
+Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames,
+                              const Limits& limits = Limits{});
 // Schema check only (no target names needed): for tools and tests that vet timeline files.
-Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path);
+Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path, const Limits& limits = Limits{});
 
 // ---------------------------------------------------------------------------------------------
 // Curves (curves.cpp)
@@ -78,8 +81,10 @@ std::vector<double> evaluateClip(const TimelineClip& clip, double seconds);
 std::vector<std::vector<double>> sampleClip(const TimelineClip& clip, const std::vector<double>& times);
 // A glTF-ready clip: STEP, LINEAR or CUBICSPLINE with per-second tangents.
 Clip exportClip(const TimelineClip& clip);
-// Checks the options, then exports every clip (baked when options.bakeFps > 0).
-Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options);
+// Checks the options, then exports every clip (baked when options.bakeFps > 0; a clip that would
+// take more than limits.maxFrames samples is a usage error naming it, before any is taken).
+Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options,
+                                      const Limits& limits = Limits{});
 Result<Unit> checkAnimationOptions(const AnimationOptions& options);
 // Seconds as a glTF float key time, rounded toward zero so that a player evaluating at exactly
 // frame / fps (in double) is at or after the key, never just before it (matters for STEP).
@@ -92,6 +97,10 @@ float keyTime(double seconds);
 // those that linear interpolation of the kept keys reproduces within `tolerance` (weight) at every
 // sampled instant. Step clips stay STEP: they are already plain keys, and a ramp could only approximate a jump.
 Clip bakeClip(const TimelineClip& clip, double fps, double tolerance);
+// The number of grid instants bakeClip samples `clip` at (computed in double, so 1e9 fps or a
+// 10^12 s clip is just a large number); checked against limits.maxFrames before baking.
+double bakeSampleCount(const TimelineClip& clip, double fps);
+Result<Unit> checkBakeFrames(const TimelineClip& clip, double fps, const Limits& limits);
 
 // ---------------------------------------------------------------------------------------------
 // Sampling any glTF file per the spec (sample.cpp); independent of the timeline code above.
@@ -122,6 +131,9 @@ enum class SamplerMode { Step, Linear, CubicSpline };
 // in-tangents, values, out-tangents per key).
 double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output, SamplerMode mode,
                        size_t n, size_t i, double t);
-Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag);
+// Frames are counted in double before any is evaluated: more than limits.maxFrames (or a sampler
+// with more than limits.maxKeys keys) is an error naming the clip.
+Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
+                                const Limits& limits = Limits{});
 
 }  // namespace morphkit

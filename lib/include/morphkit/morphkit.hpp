@@ -92,7 +92,12 @@ Result<std::string> resolveInside(const std::string& ref, const std::string& bas
 // --- file_io.cpp -------------------------------------------------------------------------------
 // Each file goes to a temporary file in its folder, then is renamed over the target: a failure
 // leaves no partial file and the old outputs untouched.
+// The unnamed file (O_TMPFILE) is given a name only to be renamed: a kill leaves nothing
+// (docs/limits.md); where O_TMPFILE is missing, stale `.NAME.XXXXXX` of ours are cleaned up.
 Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files);
+// An output that is one of the inputs (same device and inode: any spelling, symlink or hard link)
+// is a usage error naming both. Outputs that do not exist yet pass.
+Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);
 
 // --- inspect.cpp -------------------------------------------------------------------------------

@@ -65,11 +65,15 @@ struct Unit {};  // the value of a Result that carries nothing but success
 // that raises it. One source of truth for the defaults; the CLI's --help prints them from here.
 
 struct Limits {
-    uint64_t maxInputBytes = uint64_t(4) << 30;  // bytes per input file (OBJ, glTF, .bin, timeline)
-    uint64_t maxSideFileBytes = uint64_t(256) << 20;  // bytes per .mtl or texture image
+    uint64_t maxInputBytes = uint64_t(4) << 30;  // bytes per mesh or glTF input (OBJ, .glb, .gltf, .bin)
+    // Bytes per side file: .mtl, texture image, timeline. Lower than maxInputBytes because a JSON
+    // DOM takes about 10x its text in memory.
+    uint64_t maxSideFileBytes = uint64_t(256) << 20;
     int maxJsonDepth = 64;                       // nesting of arrays/objects in any JSON input
     double maxCoordinate = 1e30;                 // |x| above this (or non-finite) is an input error
-    uint64_t maxFrames = 1000000;                // frames `sample` prints or `--bake` writes per clip
+    // Frames `sample` prints or `--bake` samples per clip: 100,000 is 55 min at 30 fps; sample keeps
+    // frames x weights doubles in memory (100,000 x 52 ARKit targets: 42 MB).
+    uint64_t maxFrames = 100000;
     uint64_t maxKeys = 10000000;                 // keys in one clip (timeline or glTF sampler)
     bool allowOutsidePaths = false;              // mtllib, map_Kd, glTF URIs may leave the input's folder
 };
@@ -101,6 +105,7 @@ struct ObjFile {
     std::vector<int> faceMaterial;       // per face: index into `materials`, -1 for none
     std::vector<int> faceLine;           // per face: 1-based line of its `f` record
     std::vector<ObjMaterial> materials;  // from the mtllib files
+    std::vector<std::string> materialLibraries;  // the .mtl files read, resolved paths (input-as-output check)
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -134,6 +139,9 @@ struct Mesh {
     NormalSource normalSource = NormalSource::None;
     std::vector<Primitive> primitives;   // never empty once imported
     std::vector<Material> materials;
+    // The side files the mesh came from: the neutral's .mtl files and every embedded texture, resolved
+    // paths. `build` refuses an output that is one of them (docs/limits.md).
+    std::vector<std::string> sourceFiles;
 };
 
 // A morph target: deltas over every vertex of every primitive of the Mesh.

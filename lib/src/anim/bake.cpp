@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace morphkit {
 namespace {
@@ -47,6 +48,29 @@ std::vector<size_t> keptSamples(const std::vector<double>& times, const std::vec
 }
 
 }  // namespace
+
+double bakeSampleCount(const TimelineClip& clip, double fps) {
+    if (clip.keys.size() < 2) return double(clip.keys.size());
+    // Grid instants between the first and last key, plus the authored keys (an upper bound).
+    const double grid = std::ceil(clip.keys.back().time * fps) - std::floor(clip.keys.front().time * fps);
+    return grid + double(clip.keys.size());
+}
+
+Result<Unit> checkBakeFrames(const TimelineClip& clip, double fps, const Limits& limits) {
+    if (clip.curve == Curve::Step) return Unit{};  // step clips are exported as they are
+    const double count = bakeSampleCount(clip, fps);
+    if (count <= double(limits.maxFrames)) return Unit{};  // false for NaN too
+    auto g = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.4g", v);
+        return std::string(buf);
+    };
+    const std::string message = "--bake " + g(fps) + ": clip '" + clip.name + "' (" +
+                                g(clip.keys.back().time - clip.keys.front().time) + " s) would take " + g(count) +
+                                " samples, more than the limit of " + std::to_string(limits.maxFrames);
+    return Error{ErrorKind::Usage, "", 0, message,
+                 "bake at a lower rate (30 is plenty for most engines), or raise --max-frames (docs/limits.md)"};
+}
 
 Clip bakeClip(const TimelineClip& clip, double fps, double tolerance) {
     if (clip.curve == Curve::Step || clip.keys.size() < 2) return exportClip(clip);

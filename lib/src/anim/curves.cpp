@@ -161,8 +161,12 @@ Result<Unit> checkAnimationOptions(const AnimationOptions& options) {
     return Unit{};
 }
 
-Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options) {
+Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options,
+                                      const Limits& limits) {
     if (auto ok = checkAnimationOptions(options); !ok) return ok.error();
+    if (options.bakeFps > 0)
+        for (const auto& clip : timeline.clips)
+            if (auto ok = checkBakeFrames(clip, options.bakeFps, limits); !ok) return ok.error();
     std::vector<Clip> clips;
     for (const auto& clip : timeline.clips)
         clips.push_back(options.bakeFps > 0 ? bakeClip(clip, options.bakeFps, options.bakeTolerance) : exportClip(clip));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace morphkit {
 namespace {
@@ -87,14 +88,33 @@ double fpsOf(const tinygltf::Animation& anim, double requested) {
     return 24.0;
 }
 
+// Frames k = 0..round(duration * fps), counted in double before any is evaluated: --fps 1e9 or a
+// clip lasting 10^12 s is refused, not looped over.
+Result<Unit> checkFrameCount(const SampledClip& clip, bool fpsGiven, const Limits& limits, const std::string& path) {
+    const double frames = std::floor(clip.duration * clip.fps + 0.5) + 1;
+    if (frames <= double(limits.maxFrames)) return Unit{};  // false for NaN too
+    char what[200];
+    std::snprintf(what, sizeof what, " (%.4g s at %.4g fps) would take %.4g frames, more than the limit of %llu",
+                  clip.duration, clip.fps, frames, static_cast<unsigned long long>(limits.maxFrames));
+    // An --fps the user chose is a usage problem; the file's own duration and fps are the input's.
+    return Error{fpsGiven ? ErrorKind::Usage : ErrorKind::Input, path, 0, "animation '" + clip.name + "'" + what,
+                 "sample at a lower --fps, pick one clip with --clip, or raise --max-frames (docs/limits.md)"};
+}
+
 Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model, const tinygltf::Animation& anim,
-                                                   const SampleOptions& options, const std::string& path) {
+                                                   const SampleOptions& options, const std::string& path,
+                                                   const Limits& limits) {
     std::vector<WeightTrack> tracks;
     std::vector<std::string> nodeNames;
     for (const auto& ch : anim.channels) {
         if (ch.target_path != "weights") continue;
         auto track = readTrack(model, anim, ch, path);
         if (!track) return track.error();
+        if (track.value().input.size() > limits.maxKeys)
+            return Error{ErrorKind::Input, path, 0,
+                         "animation '" + anim.name + "': a sampler has " + std::to_string(track.value().input.size()) +
+                             " keys, more than the limit of " + std::to_string(limits.maxKeys),
+                         "raise the limit with --max-keys if the file is genuine (docs/limits.md)"};
         tracks.push_back(std::move(track.value()));
         const auto& node = model.nodes[size_t(ch.target_node)];
         nodeNames.push_back(node.name.empty() ? "node" + std::to_string(ch.target_node) : node.name);
@@ -106,6 +126,7 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
     clip.duration = durationOf(model, anim);
     for (size_t c = 0; c < tracks.size(); ++c)
         for (const auto& name : tracks[c].names) clip.columns.push_back(tracks.size() == 1 ? name : nodeNames[c] + "." + name);
+    if (auto ok = checkFrameCount(clip, options.fps > 0, limits, path); !ok) return ok.error();
     const long last = std::lround(clip.duration * clip.fps);
     for (long k = 0; k <= last; ++k) {
         const double t = double(k) / clip.fps;
@@ -142,10 +163,11 @@ double evaluateSampler(const std::vector<float>& input, const std::vector<float>
     return (2 * s3 - 3 * s2 + 1) * v(k) + td * (s3 - 2 * s2 + s) * b + (-2 * s3 + 3 * s2) * v(k + 1) + td * (s3 - s2) * a;
 }
 
-Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag) {
+Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
+                                const Limits& limits) {
     if (options.fps < 0 || !std::isfinite(options.fps))
         return Error{ErrorKind::Usage, "", 0, "--fps must be a positive number", ""};
-    auto model = loadModel(path, diag);
+    auto model = loadModel(path, diag);  // LIMITS: pass `limits` here once loadModel takes them (gltf work)
     if (!model) return model.error();
     SampleReport report;
     report.file = path;
@@ -153,7 +175,7 @@ Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& op
     for (const auto& anim : model.value().animations) {
         names.push_back(anim.name);
         if (!options.clip.empty() && anim.name != options.clip) continue;
-        auto clip = sampleAnimation(model.value(), anim, options, path);
+        auto clip = sampleAnimation(model.value(), anim, options, path, limits);
         if (!clip) return clip.error();
         if (clip.value()) report.clips.push_back(std::move(*clip.value()));
         else diag.warnings.push_back({path, 0, "animation '" + anim.name + "' has no weights channel; skipped"});

@@ -12,7 +12,10 @@
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
 
+#include <cfloat>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <set>
@@ -63,7 +66,42 @@ std::pair<int, int> lineColumn(const std::string& text, size_t byte) {
     return {line, column};
 }
 
-Result<json> parseJson(const std::string& text, const std::string& path) {
+// The first number outside strings that does not fit a double (1e400), as (line, column, text);
+// line 0 when there is none. nlohmann refuses such a number without saying where it is.
+struct NumberAt {
+    int line = 0, column = 0;
+    std::string text;
+};
+NumberAt firstOverflowingNumber(const std::string& text) {
+    int line = 1, column = 1;
+    bool inString = false;
+    for (size_t i = 0; i < text.size(); ++i, ++column) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++line, column = 0;
+            continue;
+        }
+        if (inString) {
+            if (c == '\\') ++i, ++column;
+            else if (c == '"') inString = false;
+            continue;
+        }
+        if (c == '"') inString = true;
+        if (c != '-' && !(c >= '0' && c <= '9')) continue;
+        size_t end = i;
+        auto numeric = [](char x) { return (x >= '0' && x <= '9') || x == '+' || x == '-' || x == '.' || x == 'e' || x == 'E'; };
+        while (end < text.size() && numeric(text[end])) ++end;
+        const std::string number = text.substr(i, end - i);
+        if (!std::isfinite(std::strtod(number.c_str(), nullptr))) return {line, column, number};
+        column += int(end - i) - 1;
+        i = end - 1;
+    }
+    return {};
+}
+
+Result<json> parseJson(const std::string& text, const std::string& path, const Limits& limits) {
+    // nlohmann recurses per nesting level: bound the depth before it sees the text.
+    if (auto ok = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !ok) return ok.error();
     try {
         return json::parse(text);
     } catch (const json::parse_error& e) {
@@ -72,6 +110,14 @@ Result<json> parseJson(const std::string& text, const std::string& path) {
         if (const size_t at = what.find(": syntax error"); at != std::string::npos) what = what.substr(at + 2);
         return Error{ErrorKind::Input, path, line, "column " + std::to_string(column) + ": not valid JSON: " + what,
                      "fix the JSON syntax; " + std::string(kSeeDocs)};
+    } catch (const json::exception& e) {  // out_of_range.406: a number beyond a double
+        const NumberAt at = firstOverflowingNumber(text);
+        if (at.line == 0)
+            return Error{ErrorKind::Input, path, 0, std::string("not valid JSON: ") + e.what(), kSeeDocs};
+        return Error{ErrorKind::Input, path, at.line,
+                     "column " + std::to_string(at.column) + ": the number " + at.text +
+                         " is too large for a double (largest: about 1.8e308)",
+                     "write a number in range; key times, frames and weights are stored as floats in glTF"};
     }
 }
 
@@ -129,6 +175,7 @@ Result<Unit> validateAgainstSchema(const json& doc, const std::string& path) {
 struct Resolver {
     const std::string& path;
     const std::vector<std::string>& names;
+    const Limits& limits;
     std::map<std::string, size_t> index;  // target name -> position
 
     std::string targetList() const {
@@ -157,6 +204,9 @@ struct Resolver {
             auto t = target(name, child(pointer, name), weight);
             if (!t) return t.error();
             w[t.value()] = weight.get<double>();
+            if (!(std::abs(w[t.value()]) <= FLT_MAX))  // glTF stores weights and tangents as float
+                return problem(path, child(pointer, name), weight, "too large for a float weight",
+                               "weights are usually within [0, 1]");
         }
         return w;
     }
@@ -202,6 +252,14 @@ Result<TimelineKey> keyOf(const Resolver& r, const json& key, const std::string&
     return out;
 }
 
+Result<Unit> checkKeyCount(const Resolver& r, size_t keys, const std::string& pointer, const std::string& clip) {
+    if (keys <= r.limits.maxKeys) return Unit{};
+    return Error{ErrorKind::Input, r.path, 0,
+                 pointer + ": clip '" + clip + "' has " + std::to_string(keys) + " keys, more than the limit of " +
+                     std::to_string(r.limits.maxKeys),
+                 "split the clip, or raise the limit with --max-keys if it is genuine (docs/limits.md)"};
+}
+
 Result<TimelineClip> keysClip(const Resolver& r, const json& clipJson, const std::string& pointer, TimelineClip clip) {
     for (const char* name : {"from", "start"})
         if (member(clipJson, name))
@@ -209,6 +267,7 @@ Result<TimelineClip> keysClip(const Resolver& r, const json& clipJson, const std
                            "\" applies to \"sequence\" clips only", "give the first key the starting pose instead");
     const json& keys = clipJson["keys"];
     const std::string keysPointer = child(pointer, "keys");
+    if (auto ok = checkKeyCount(r, keys.size(), keysPointer, clip.name); !ok) return ok.error();
     for (size_t k = 0; k < keys.size(); ++k) {
         auto key = keyOf(r, keys[k], child(keysPointer, k), clip.curve, clip.fps);
         if (!key) return key.error();
@@ -237,6 +296,8 @@ Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const
     double frame = clipJson.value("start", 0.0);
     clip.keys.push_back(poseKey(frame, clip.fps, from.value(), clip.curve));
     const json& steps = clipJson["sequence"];
+    // Each step makes one key (two with a hold): refuse before making them when even one each is too many.
+    if (auto ok = checkKeyCount(r, 1 + steps.size(), child(pointer, "sequence"), clip.name); !ok) return ok.error();
     for (size_t s = 0; s < steps.size(); ++s) {
         const std::string stepPointer = child(child(pointer, "sequence"), s);
         auto to = r.pose(&steps[s]["to"], child(stepPointer, "to"));
@@ -249,6 +310,7 @@ Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const
             clip.keys.push_back(poseKey(frame, clip.fps, to.value(), clip.curve));
         }
     }
+    if (auto ok = checkKeyCount(r, clip.keys.size(), child(pointer, "sequence"), clip.name); !ok) return ok.error();
     // Frames and holds are > 0 by the schema; only float rounding of huge frame numbers can collide.
     if (firstNotIncreasing(clip))
         return problem(r.path, child(pointer, "sequence"), clipJson["sequence"],
@@ -256,8 +318,9 @@ Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const
     return clip;
 }
 
-Result<Timeline> resolve(const json& doc, const std::string& path, const std::vector<std::string>& targetNames) {
-    Resolver r{path, targetNames, {}};
+Result<Timeline> resolve(const json& doc, const std::string& path, const std::vector<std::string>& targetNames,
+                         const Limits& limits) {
+    Resolver r{path, targetNames, limits, {}};
     for (size_t i = 0; i < targetNames.size(); ++i) r.index[targetNames[i]] = i;
     Timeline timeline;
     timeline.fps = doc.value("fps", Timeline{}.fps);
@@ -285,24 +348,26 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
 
 const char* timelineSchemaText() { return kTimelineSchema; }
 
-Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path) {
-    auto doc = parseJson(text, path);
+Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path, const Limits& limits) {
+    auto doc = parseJson(text, path, limits);
     if (!doc) return doc.error();
     return validateAgainstSchema(doc.value(), path);
 }
 
 Result<Timeline> parseTimeline(const std::string& text, const std::string& path,
-                               const std::vector<std::string>& targetNames) {
-    auto doc = parseJson(text, path);
+                               const std::vector<std::string>& targetNames, const Limits& limits) {
+    auto doc = parseJson(text, path, limits);
     if (!doc) return doc.error();
     if (auto ok = validateAgainstSchema(doc.value(), path); !ok) return ok.error();
-    return resolve(doc.value(), path, targetNames);
+    return resolve(doc.value(), path, targetNames, limits);
 }
 
-Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames) {
-    auto text = readTextFile(path);
+Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames,
+                              const Limits& limits) {
+    // A regular file of bounded size: /dev/zero or a FIFO is refused before any byte is read.
+    auto text = readInputText(path, limits.maxSideFileBytes);
     if (!text) return text.error();
-    return parseTimeline(text.value(), path, targetNames);
+    return parseTimeline(text.value(), path, targetNames, limits);
 }
 
 }  // namespace morphkit

@@ -43,7 +43,8 @@ Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t m
         return inputError(path, 0,
                           "is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
                               std::to_string(maxBytes),
-                          "raise the limit with --max-input-bytes if the file is genuine (docs/limits.md)");
+                          "if the file is genuine, raise the limit with --max-input-bytes (meshes, glTF) or "
+                          "--max-side-file-bytes (.mtl, textures, timelines); see docs/limits.md");
     }
     return std::make_pair(fd, uint64_t(st.st_size));
 }

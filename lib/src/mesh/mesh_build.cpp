@@ -5,9 +5,9 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <unordered_map>
 
@@ -36,7 +36,8 @@ bool allCornersHave(const ObjFile& obj, int ObjCorner::*field, size_t count) {
     return true;
 }
 
-std::string mimeFor(const std::string& path) {
+// The MIME type a file name claims, empty when it claims neither PNG nor JPEG.
+std::string mimeOfName(const std::string& path) {
     std::string ext = fs::path(path).extension().string();
     for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
     if (ext == ".png") return "image/png";
@@ -44,7 +45,43 @@ std::string mimeFor(const std::string& path) {
     return {};
 }
 
-Material loadMaterial(const ObjFile& obj, int id, Diagnostics& diag) {
+// The MIME type the bytes are (PNG: 89 'PNG' CR LF 1A LF; JPEG: FF D8 FF), empty for anything else.
+std::string mimeOfBytes(const std::vector<uint8_t>& b) {
+    static const uint8_t png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (b.size() >= 8 && std::equal(png, png + 8, b.begin())) return "image/png";
+    if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+    return {};
+}
+
+// map_Kd -> bytes to embed, or a warning and nothing. Untrusted: the path must stay inside the
+// neutral's folder tree (symlinks resolved) unless --allow-outside-paths, the file must be regular
+// and at most limits.maxSideFileBytes, and its bytes must be PNG or JPEG: a "skin.png" that is a
+// link to /etc/shadow, a folder, a FIFO or a text file embeds nothing.
+void loadTexture(const ObjFile& obj, const ObjMaterial& src, const Limits& limits, Material& m, Diagnostics& diag) {
+    const std::string what = "texture '" + src.textureName + "' of material '" + m.name + "' not embedded: ";
+    auto skip = [&](const std::string& why) {
+        diag.warnings.push_back({obj.path, 0, what + why + "; the material has no texture"});
+    };
+    const std::string root = fs::path(obj.path).parent_path().string();
+    auto real = resolveInside(src.texturePath, "", root, limits.allowOutsidePaths, obj.path);
+    if (!real) return skip(real.error().message + " (pass --allow-outside-paths if you trust it)");
+    auto bytes = readInputFile(real.value(), limits.maxSideFileBytes);
+    if (!bytes) return skip(real.value() + " " + bytes.error().message);
+    const std::string mime = mimeOfBytes(bytes.value());
+    if (mime.empty())
+        return skip(real.value() + " is not a PNG or JPEG image (glTF embeds only those; its first bytes are "
+                                   "neither signature)");
+    const std::string named = mimeOfName(src.texturePath);
+    if (named != mime)
+        diag.warnings.push_back({obj.path, 0, "texture '" + src.textureName + "' of material '" + m.name +
+                                                  "' is " + (mime == "image/png" ? "a PNG" : "a JPEG") +
+                                                  " image whatever its name says; embedded as " + mime});
+    m.texturePath = real.value();
+    m.textureMime = mime;
+    m.textureBytes = std::move(bytes.value());
+}
+
+Material loadMaterial(const ObjFile& obj, int id, const Limits& limits, Diagnostics& diag) {
     Material m;
     if (id < 0 || size_t(id) >= obj.materials.size()) {
         m.name = "default";
@@ -57,22 +94,32 @@ Material loadMaterial(const ObjFile& obj, int id, Diagnostics& diag) {
         diag.warnings.push_back({obj.path, 0, "material name '" + m.name +
                                                   "' was not UTF-8; it was read as Latin-1"});
     m.baseColor = glm::clamp(src.baseColor, glm::vec4(0.0f), glm::vec4(1.0f));
-    if (src.texturePath.empty()) return m;
-    const std::string mime = mimeFor(src.texturePath);
-    std::ifstream in(src.texturePath, std::ios::binary);
-    if (mime.empty()) {
-        diag.warnings.push_back({obj.path, 0, "texture '" + src.textureName + "' of material '" + m.name +
-                                                  "' ignored: only PNG and JPEG can be embedded in glTF"});
-    } else if (!in) {
-        diag.warnings.push_back({obj.path, 0, "texture '" + src.textureName + "' of material '" + m.name +
-                                                  "' not found at " + src.texturePath +
-                                                  "; the material has no texture"});
-    } else {
-        m.texturePath = src.texturePath;
-        m.textureMime = mime;
-        m.textureBytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
+    if (!src.texturePath.empty()) loadTexture(obj, src, limits, m, diag);
     return m;
+}
+
+// Every neutral position times --scale must be finite: a scale that overflows float (--scale 1e30
+// on coordinates of 1e9) is the caller's mistake, named with the vertex (1-based, as OBJ counts).
+std::string g(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+// Every neutral position times --scale must be finite: a scale that overflows float (--scale 1e30
+// on coordinates of 1e9) is the caller's mistake, named with the vertex (1-based, as OBJ counts).
+Result<Unit> checkScaledPositions(const ObjFile& obj, float scale) {
+    for (size_t i = 0; i < obj.positions.size(); ++i) {
+        const glm::vec3 p = obj.positions[i];
+        const glm::vec3 q = p * scale;
+        if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) continue;
+        const std::string v = "vertex " + std::to_string(i + 1) + " (" + g(p.x) + " " + g(p.y) + " " + g(p.z) + ")";
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            return Error{ErrorKind::Input, obj.path, 0, v + " is not a finite number", "fix the coordinate"};
+        return Error{ErrorKind::Usage, obj.path, 0, "--scale " + g(scale) + " makes " + v + " too large for a float",
+                     "check --scale: 0.01 turns centimetres into metres"};
+    }
+    return Unit{};
 }
 
 // What the glTF material would hold, the name aside (gltf_build.cpp writes colour and texture).
@@ -101,6 +148,7 @@ void warnMerged(const Mesh& mesh, size_t own, const std::string& path, Diagnosti
 }  // namespace
 
 Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnostics& diag) {
+    if (auto ok = checkScaledPositions(obj, options.scale); !ok) return ok.error();
     const bool hasTexcoords = allCornersHave(obj, &ObjCorner::texcoord, obj.texcoords.size());
     const bool fileNormals = options.normals == NormalsMode::Auto &&
                              allCornersHave(obj, &ObjCorner::normal, obj.normals.size());
@@ -114,6 +162,7 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
 
     Mesh mesh;
     mesh.name = fs::path(obj.path).stem().string();
+    mesh.sourceFiles = obj.materialLibraries;
     // Primitives in the order their material is first used in the file.
     std::map<int, size_t> primitiveOf;
     std::vector<std::unordered_map<CornerKey, uint32_t, CornerKeyHash>> vertexOf;
@@ -128,7 +177,8 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
         const int matId = obj.faceMaterial[f];
         auto it = primitiveOf.find(matId);
         if (it == primitiveOf.end()) {
-            Material m = loadMaterial(obj, matId, diag);
+            Material m = loadMaterial(obj, matId, options.limits, diag);
+            if (!m.texturePath.empty()) mesh.sourceFiles.push_back(m.texturePath);  // merged or not
             size_t into = mesh.primitives.size();
             if (options.mergeMaterials)
                 for (size_t p = 0; p < mesh.materials.size() && into == mesh.primitives.size(); ++p)

@@ -1,0 +1,344 @@
+// Limits on untrusted input (docs/limits.md): regular files only, JSON depth and number range in
+// timelines, frame and key counts, --scale overflow, the texture policy, outputs that are inputs, and
+// the temporary file that a kill cannot leave behind.
+#include "io/file_io.hpp"
+#include "morphkit/morphkit.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+using namespace morphkit;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kTargets{"smile"};
+
+fs::path freshDir(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("morphkit-limits-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+void writeFile(const fs::path& p, const std::string& bytes) {
+    std::ofstream(p, std::ios::binary) << bytes;
+}
+
+std::string readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+size_t entries(const fs::path& dir) {
+    return size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+const std::string kPng = std::string("\x89PNG\r\n\x1a\n", 8) + "rest-of-a-png";
+const std::string kJpeg = std::string("\xFF\xD8\xFF\xE0", 4) + "rest-of-a-jpeg";
+
+}  // namespace
+
+TEST_CASE("inputs must be regular files: a folder, a FIFO and a device are refused before any read", "[limits]") {
+    const fs::path dir = freshDir("regular");
+    const fs::path fifo = dir / "pipe.obj";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    for (const auto& [path, kind] : std::vector<std::pair<std::string, std::string>>{
+             {dir.string(), "a folder"}, {fifo.string(), "a FIFO"}, {"/dev/zero", "a device"}}) {
+        auto r = readInputFile(path, Limits{}.maxInputBytes);  // returns at once: no blocking open, no read
+        REQUIRE_FALSE(r.ok());
+        CHECK(r.error().kind == ErrorKind::Input);
+        CHECK(r.error().file == path);
+        CHECK_THAT(r.error().message, Catch::Contains(kind));
+    }
+    writeFile(dir / "big.json", std::string(100, ' '));
+    auto big = readInputText((dir / "big.json").string(), 99);
+    REQUIRE_FALSE(big.ok());
+    CHECK_THAT(big.error().message, Catch::Contains("more than the limit of 99"));
+    CHECK(readInputText((dir / "big.json").string(), 100).value().size() == 100);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("a timeline is read as a regular file: a FIFO or /dev/zero is an input error, not a hang", "[limits]") {
+    const fs::path dir = freshDir("timeline-fifo");
+    const fs::path fifo = dir / "t.json";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    for (const std::string& path : {fifo.string(), std::string("/dev/zero")}) {
+        auto t = loadTimeline(path, kTargets);
+        REQUIRE_FALSE(t.ok());
+        CHECK(t.error().file == path);
+        CHECK_THAT(t.error().message, Catch::Contains("not a regular file"));
+    }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("a timeline nested 10^5 deep is refused before parsing, with its line", "[limits]") {
+    const std::string deep = "{\"clips\":\n" + std::string(100000, '[') + std::string(100000, ']') + "}";
+    auto t = parseTimeline(deep, "deep.json", kTargets);
+    REQUIRE_FALSE(t.ok());
+    CHECK(t.error().kind == ErrorKind::Input);
+    CHECK(t.error().file == "deep.json");
+    CHECK(t.error().line == 2);
+    CHECK_THAT(t.error().message, Catch::Contains("deeper than 64"));
+    Limits raised;
+    raised.maxJsonDepth = 100;
+    const std::string ok = "{\"clips\": " + std::string(70, '[') + std::string(70, ']') + "}";
+    auto schema = parseTimeline(ok, "ok.json", kTargets, raised);  // past the depth check: the schema refuses it
+    REQUIRE_FALSE(schema.ok());
+    CHECK_THAT(schema.error().message, Catch::Contains("schema"));
+}
+
+TEST_CASE("1e400 in a timeline is an input error naming its line and column", "[limits]") {
+    const std::string text = "{\"clips\": [{\"name\": \"a\", \"interpolation\": \"linear\", \"keys\": [\n"
+                             "  {\"frame\": 0, \"weights\": {}},\n"
+                             "  {\"frame\": 1e400, \"weights\": {\"smile\": 1}}]}]}";
+    auto t = parseTimeline(text, "huge.json", kTargets);
+    REQUIRE_FALSE(t.ok());
+    CHECK(t.error().kind == ErrorKind::Input);
+    CHECK(t.error().line == 3);
+    CHECK_THAT(t.error().message, Catch::Contains("column 13") && Catch::Contains("1e400"));
+    // Strings holding such text are not numbers.
+    auto s = parseTimeline("{\"clips\": [{\"name\": \"1e400\", \"interpolation\": \"x\"}], \"fps\": 1e999}", "s.json",
+                           kTargets);
+    REQUIRE_FALSE(s.ok());
+    CHECK(s.error().line == 1);
+    CHECK_THAT(s.error().message, Catch::Contains("column 61") && Catch::Contains("1e999"));
+}
+
+TEST_CASE("a weight beyond float range is refused with its pointer", "[limits]") {
+    auto t = parseTimeline("{\"clips\": [{\"name\": \"a\", \"interpolation\": \"linear\", \"keys\": ["
+                           "{\"frame\": 0, \"weights\": {}}, {\"frame\": 1, \"weights\": {\"smile\": 1e300}}]}]}",
+                           "w.json", kTargets);
+    REQUIRE_FALSE(t.ok());
+    CHECK_THAT(t.error().message, Catch::Contains("/clips/0/keys/1/weights/smile"));
+}
+
+TEST_CASE("keys per clip are bounded by limits.maxKeys, for keys and sequences", "[limits]") {
+    Limits few;
+    few.maxKeys = 2;
+    const std::string keys = "{\"clips\": [{\"name\": \"many\", \"interpolation\": \"linear\", \"keys\": ["
+                             "{\"frame\": 0, \"weights\": {}}, {\"frame\": 1, \"weights\": {}}, "
+                             "{\"frame\": 2, \"weights\": {}}]}]}";
+    REQUIRE(parseTimeline(keys, "k.json", kTargets).ok());
+    auto t = parseTimeline(keys, "k.json", kTargets, few);
+    REQUIRE_FALSE(t.ok());
+    CHECK_THAT(t.error().message, Catch::Contains("'many' has 3 keys") && Catch::Contains("/clips/0/keys"));
+    CHECK_THAT(t.error().advice, Catch::Contains("--max-keys"));
+    const std::string seq = "{\"clips\": [{\"name\": \"seq\", \"interpolation\": \"linear\", \"sequence\": ["
+                            "{\"to\": \"smile\", \"frames\": 2, \"hold\": 3}]}]}";
+    auto s = parseTimeline(seq, "s.json", kTargets, few);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.error().message, Catch::Contains("'seq' has 3 keys"));
+}
+
+TEST_CASE("--bake 1e9 or a clip lasting 10^12 s is refused before sampling, naming the clip", "[limits]") {
+    Timeline timeline;
+    TimelineClip clip{"long", Curve::Hermite, 24, {}};
+    clip.keys.push_back({0, 0, {0.0}, {}, {}});
+    clip.keys.push_back({1, 24, {1.0}, {}, {}});
+    timeline.clips.push_back(clip);
+    AnimationOptions options;
+    options.bakeFps = 1e9;
+    auto r = exportClips(timeline, options);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().kind == ErrorKind::Usage);
+    CHECK_THAT(r.error().message, Catch::Contains("'long'") && Catch::Contains("100000"));
+    CHECK_THAT(r.error().advice, Catch::Contains("--max-frames"));
+    options.bakeFps = 30;
+    REQUIRE(exportClips(timeline, options).ok());
+    timeline.clips[0].keys[1].time = 1e12;
+    REQUIRE_FALSE(exportClips(timeline, options).ok());
+    CHECK(bakeSampleCount(timeline.clips[0], 30) == Approx(3e13));
+}
+
+TEST_CASE("--scale that overflows a float is a usage error naming the vertex", "[limits]") {
+    Diagnostics diag;
+    auto obj = parseObjText("v 0 0 0\nv 1e9 0 0\nv 0 1 0\nf 1 2 3\n", "", "big.obj", ".", diag);
+    REQUIRE(obj.ok());
+    BuildOptions options;
+    options.scale = 1e30f;
+    auto m = buildMesh(obj.value(), options, diag);
+    REQUIRE_FALSE(m.ok());
+    CHECK(m.error().kind == ErrorKind::Usage);
+    CHECK(m.error().file == "big.obj");
+    CHECK_THAT(m.error().message, Catch::Contains("vertex 2"));
+    options.scale = 0.01f;
+    CHECK(buildMesh(obj.value(), options, diag).ok());
+}
+
+namespace {
+
+// A one-triangle OBJ in `dir` whose material `m` has `map_Kd ref`, built into a Mesh.
+Mesh texturedMesh(const fs::path& dir, const std::string& ref, Diagnostics& diag, bool allowOutside = false) {
+    const std::string obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n";
+    auto parsed = parseObjText(obj, "newmtl m\nKd 1 0 0\nmap_Kd " + ref + "\n", (dir / "t.obj").string(),
+                               dir.string(), diag);
+    REQUIRE(parsed.ok());
+    BuildOptions options;
+    options.limits.allowOutsidePaths = allowOutside;
+    auto m = buildMesh(parsed.value(), options, diag);
+    REQUIRE(m.ok());
+    return m.value();
+}
+
+}  // namespace
+
+TEST_CASE("textures: only PNG or JPEG bytes are embedded, typed by their signature", "[limits]") {
+    const fs::path dir = freshDir("texture");
+    writeFile(dir / "skin.png", kPng);
+    writeFile(dir / "photo.jpg", kJpeg);
+    writeFile(dir / "notes.png", "SECRET-MARKER not an image");
+    writeFile(dir / "really-png.jpg", kPng);
+    fs::create_directory(dir / "folder.png");
+    REQUIRE(::mkfifo((dir / "pipe.png").c_str(), 0600) == 0);
+    {
+        Diagnostics diag;
+        const Mesh m = texturedMesh(dir, "skin.png", diag);
+        CHECK(m.materials[0].textureMime == "image/png");
+        CHECK(std::string(m.materials[0].textureBytes.begin(), m.materials[0].textureBytes.end()) == kPng);
+        CHECK(diag.warnings.empty());
+        CHECK(m.sourceFiles == std::vector<std::string>{fs::canonical(dir / "skin.png").string()});
+    }
+    {
+        Diagnostics diag;
+        CHECK(texturedMesh(dir, "photo.jpg", diag).materials[0].textureMime == "image/jpeg");
+        CHECK(diag.warnings.empty());
+    }
+    {
+        Diagnostics diag;
+        const Mesh m = texturedMesh(dir, "really-png.jpg", diag);
+        CHECK(m.materials[0].textureMime == "image/png");  // the bytes decide
+        REQUIRE(diag.warnings.size() == 1);
+        CHECK_THAT(diag.warnings[0].message, Catch::Contains("a PNG image whatever its name says"));
+    }
+    for (const char* bad : {"notes.png", "folder.png", "pipe.png", "missing.png"}) {
+        Diagnostics diag;
+        const Mesh m = texturedMesh(dir, bad, diag);
+        INFO(bad);
+        CHECK(m.materials[0].textureBytes.empty());
+        CHECK(m.materials[0].textureMime.empty());
+        CHECK(m.sourceFiles.empty());
+        REQUIRE(diag.warnings.size() == 1);
+        CHECK_THAT(diag.warnings[0].message, Catch::Contains(bad) && Catch::Contains("not embedded"));
+    }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("textures outside the input's folder tree are refused unless allowed; symlinks are resolved first",
+          "[limits]") {
+    const fs::path outside = freshDir("texture-outside");
+    const fs::path dir = outside / "rig";
+    fs::create_directory(dir);
+    writeFile(outside / "shared.png", kPng);
+    fs::create_symlink(outside / "shared.png", dir / "link.png");
+    for (const std::string& ref : {std::string("../shared.png"), (outside / "shared.png").string(), std::string("link.png")}) {
+        Diagnostics diag;
+        INFO(ref);
+        const Mesh m = texturedMesh(dir, ref, diag);
+        CHECK(m.materials[0].textureBytes.empty());
+        REQUIRE(diag.warnings.size() == 1);
+        CHECK_THAT(diag.warnings[0].message, Catch::Contains("outside the input's folder") &&
+                                                 Catch::Contains("--allow-outside-paths"));
+        Diagnostics allowed;
+        CHECK(texturedMesh(dir, ref, allowed, true).materials[0].textureMime == "image/png");
+        CHECK(allowed.warnings.empty());
+    }
+    fs::remove_all(outside);
+}
+
+TEST_CASE("an output that is an input is refused: same path, another spelling, symlink, hard link", "[limits]") {
+    const fs::path dir = freshDir("same");
+    writeFile(dir / "in.obj", "v 0 0 0\n");
+    fs::create_symlink(dir / "in.obj", dir / "link.glb");
+    fs::create_hard_link(dir / "in.obj", dir / "hard.glb");
+    const std::vector<std::string> inputs{"", (dir / "in.obj").string()};
+    for (const fs::path& out : {dir / "in.obj", dir / "." / "in.obj", dir / "link.glb", dir / "hard.glb"}) {
+        auto r = checkOutputsNotInputs({out.string()}, inputs);
+        INFO(out);
+        REQUIRE_FALSE(r.ok());
+        CHECK(r.error().kind == ErrorKind::Usage);
+        CHECK(r.error().file == out.string());
+        CHECK_THAT(r.error().message, Catch::Contains((dir / "in.obj").string()));
+    }
+    writeFile(dir / "other.glb", "x");
+    CHECK(checkOutputsNotInputs({(dir / "other.glb").string(), (dir / "new.glb").string()}, inputs).ok());
+    fs::remove_all(dir);
+}
+
+TEST_CASE("the temporary output file has no name while it is written (O_TMPFILE)", "[limits]") {
+    const fs::path dir = freshDir("tmpfile");
+    const std::string target = (dir / "out.glb").string();
+    auto t = io::createTemp(target, io::TempMode::Auto);
+    REQUIRE(t.ok());
+    io::TempFile temp = t.value();
+    CHECK(temp.name.empty());  // the unnamed path is taken on this file system
+    REQUIRE(io::fillTemp(temp, std::vector<uint8_t>(1 << 20, 7)).ok());
+    CHECK(entries(dir) == 0);  // a kill now would leave nothing: there is no name to leave
+    REQUIRE(io::commitTemp(temp).ok());
+    CHECK(entries(dir) == 1);
+    CHECK(fs::file_size(target) == size_t(1) << 20);
+    CHECK((fs::status(target).permissions() & fs::perms::all) == (fs::perms(0644)));
+
+    // Discarded before commit: nothing appears and the old output is untouched.
+    auto again = io::createTemp(target, io::TempMode::Auto);
+    REQUIRE(again.ok());
+    io::TempFile second = again.value();
+    REQUIRE(io::fillTemp(second, std::vector<uint8_t>(10, 1)).ok());
+    io::discardTemp(second);
+    CHECK(entries(dir) == 1);
+    CHECK(fs::file_size(target) == size_t(1) << 20);
+
+    // The whole writer: a .gltf's two files, nothing else left in the folder.
+    REQUIRE(writeFilesAtomically({{(dir / "a.bin").string(), {1, 2, 3}}, {(dir / "a.gltf").string(), {4}}}).ok());
+    CHECK(entries(dir) == 3);
+    CHECK(readFile(dir / "a.bin") == "\x01\x02\x03");
+    fs::remove_all(dir);
+}
+
+TEST_CASE("the named fallback: a killed run's temporary is removed by the next write to the folder", "[limits]") {
+    CHECK(io::isOurTempName(".head.glb.a1B2c3"));
+    CHECK(io::isOurTempName(".x.gltf.ZZZZZZ"));
+    CHECK(io::isOurTempName(".x.bin.000000"));
+    CHECK_FALSE(io::isOurTempName(".x.obj.a1B2c3"));
+    CHECK_FALSE(io::isOurTempName("head.glb.a1B2c3"));
+    CHECK_FALSE(io::isOurTempName(".head.glb.a1B2c"));
+    CHECK_FALSE(io::isOurTempName(".head.glb.a1-2c3"));
+
+    const fs::path dir = freshDir("stale");
+    const std::string target = (dir / "out.glb").string();
+    auto t = io::createTemp(target, io::TempMode::Named);
+    REQUIRE(t.ok());
+    io::TempFile killed = t.value();
+    CHECK_FALSE(killed.name.empty());
+    CHECK(fs::exists(killed.name));
+    REQUIRE(io::fillTemp(killed, {1, 2, 3}).ok());
+    ::close(killed.fd);  // as if the process died here: the named file stays
+    // Age it past the stale threshold; a young temporary (a live write) and other files stay.
+    const struct timespec old[2] = {{std::time(nullptr) - 3600, 0}, {std::time(nullptr) - 3600, 0}};
+    REQUIRE(::utimensat(AT_FDCWD, killed.name.c_str(), old, 0) == 0);
+    writeFile(dir / ".other.gltf.Young1", "live");
+    writeFile(dir / ".notes.txt.OLD123", "not ours");
+    REQUIRE(::utimensat(AT_FDCWD, (dir / ".notes.txt.OLD123").c_str(), old, 0) == 0);
+
+    REQUIRE(writeFilesAtomically({{target, {9}}}).ok());
+    CHECK_FALSE(fs::exists(killed.name));
+    CHECK(fs::exists(dir / ".other.gltf.Young1"));
+    CHECK(fs::exists(dir / ".notes.txt.OLD123"));
+    CHECK(readFile(target) == "\x09");
+    CHECK(entries(dir) == 3);
+
+    // A named temporary that is discarded leaves nothing.
+    auto n = io::createTemp((dir / "b.glb").string(), io::TempMode::Named);
+    REQUIRE(n.ok());
+    io::TempFile named = n.value();
+    const std::string name = named.name;
+    io::discardTemp(named);
+    CHECK_FALSE(fs::exists(name));
+    fs::remove_all(dir);
+}
