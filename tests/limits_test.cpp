@@ -277,7 +277,15 @@ TEST_CASE("the temporary output file has no name while it is written (O_TMPFILE)
     auto t = io::createTemp(target, io::TempMode::Auto);
     REQUIRE(t.ok());
     io::TempFile temp = t.value();
-    CHECK(temp.name.empty());  // the unnamed path is taken on this file system
+    // The unnamed path is taken wherever the file system has O_TMPFILE (ext4, tmpfs, xfs, btrfs).
+    const int probe = ::open(dir.c_str(), O_TMPFILE | O_WRONLY, 0600);
+    if (probe < 0) {
+        WARN("no O_TMPFILE on " << dir << ": only the named fallback is tested");
+        io::discardTemp(temp);
+        return;
+    }
+    ::close(probe);
+    CHECK(temp.name.empty());
     REQUIRE(io::fillTemp(temp, std::vector<uint8_t>(1 << 20, 7)).ok());
     CHECK(entries(dir) == 0);  // a kill now would leave nothing: there is no name to leave
     REQUIRE(io::commitTemp(temp).ok());
