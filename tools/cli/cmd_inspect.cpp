@@ -1,5 +1,6 @@
 // `morphkit inspect`: what a glTF file holds, as text or JSON.
 #include "cli.hpp"
+#include "limit_options.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -94,13 +95,14 @@ void printText(const InspectReport& r) {
 void addInspectCommand(CLI::App& app, int& exitCode) {
     auto file = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
+    auto limits = std::make_shared<Limits>();
     CLI::App* cmd = app.add_subcommand("inspect", "Describe a glTF file: meshes, targets, animations, sizes");
     cmd->add_option("file", *file, "A .glb or .gltf file (from any tool)")->required();
     cmd->add_flag("--json", *json, "Print JSON instead of text");
-    cmd->callback([file, json, &exitCode]() {
+    addLimitOptions(cmd, *limits, kMaxInputBytes | kMaxJsonDepth | kAllowOutsidePaths);
+    cmd->callback([file, json, limits, &exitCode]() {
         Diagnostics diag;
-        const Limits limits;  // defaults (docs/limits.md); the --max-* options pass theirs here
-        auto report = inspectFile(*file, diag, limits);
+        auto report = inspectFile(*file, diag, *limits);
         reportWarnings(diag);
         if (!report) {
             exitCode = reportError(report.error());
