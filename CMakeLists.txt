@@ -11,6 +11,22 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
+# Sanitizer and fuzz builds (docs/testing.md; tools/test.sh builds build-asan, tools/fuzz.sh builds build-fuzz).
+# Every target, the library included, gets the same flags; any report is fatal (no recovery).
+option(MORPHKIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer, reports fatal" OFF)
+option(MORPHKIT_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies MORPHKIT_SANITIZE)" OFF)
+if(MORPHKIT_SANITIZE OR MORPHKIT_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MORPHKIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MORPHKIT_FUZZ needs clang++ (libFuzzer): cmake -DCMAKE_CXX_COMPILER=clang++ ...")
+  endif()
+  # Coverage instrumentation for the library; the fuzz executables link libFuzzer (-fsanitize=fuzzer).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Package names live in tools/packages.txt; the CMake names here are the ones that work on Debian 12.
 find_package(glm CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)  # no version: Debian's reads "2rc10"
@@ -33,4 +49,7 @@ add_subdirectory(lib)
 add_subdirectory(tools)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(MORPHKIT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
