@@ -23,3 +23,16 @@ foreach(file ${E2E_TESTS})
 endforeach()
 add_test(NAME js_tools COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tools/js/selftest.test.mjs
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The hostile-input catalogue (tests/hostile, docs/testing.md) against this build's CLI: every
+# case under 20 s and the memory bound (1 GB; 3 GB under ASan, whose shadow memory counts in RSS).
+if(MORPHKIT_SANITIZE OR MORPHKIT_FUZZ)
+  set(MORPHKIT_HOSTILE_RSS_MB 3072)
+else()
+  set(MORPHKIT_HOSTILE_RSS_MB 1024)
+endif()
+add_test(NAME hostile COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile.test.mjs
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(hostile PROPERTIES
+  ENVIRONMENT "MORPHKIT_BIN=$<TARGET_FILE:morphkit_cli>;MORPHKIT_HOSTILE_RSS_MB=${MORPHKIT_HOSTILE_RSS_MB}"
+  TIMEOUT 3000)

@@ -1,0 +1,413 @@
+// The hostile-input catalogue (issue 10, docs/testing.md): every class of input that once crashed,
+// hung, exhausted memory, exited 1 or was silently accepted, with the outcome it must have now.
+// Large inputs are generated into the case's temporary folder and deleted after the case.
+//
+// A case: { name, why, setup(ctx) -> { args, out?, protect?, absent?, cleanup? }, expect, heavy? }
+//   args     the CLI arguments (verb first)
+//   out      the output path of a `build` (checked: never appears on failure; an existing one untouched)
+//   protect  input files that must be byte-identical afterwards
+//   absent   byte strings (Buffer) that must not occur in the output (secrets, non-images)
+//   expect   { code: N or [N...], error: RegExp (stderr when it fails), warn: RegExp (stderr when it
+//            succeeds) }. Rejected cases must match /^morphkit: error: / and `error`, which names the
+//            file and the element or line. code 0 cases must write a valid glTF file.
+//   heavy    the input is large: run once (with an existing output) instead of twice
+import { statSync, writeFileSync, mkdirSync, symlinkSync, openSync, writeSync, closeSync, readFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import path from 'node:path';
+import { readGlb, writeGlb, big } from './glb.mjs';
+
+// Two quads with texture coordinates and normals (the OBJ fixture most cases start from).
+export const QUADS =
+  'mtllib neutral.mtl\n' +
+  'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n' +
+  'vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n' +
+  'vn 0 0 1\n' +
+  'usemtl skin\n' +
+  'f 1/1/1 2/2/1 3/3/1 4/4/1\nf 2/1/1 5/2/1 6/3/1 3/4/1\n';
+export const GOOD = QUADS.replace('v 2 1 0', 'v 2 1 0.5');
+export const MTL = 'newmtl skin\nKd 0.8 0.6 0.5\n';
+export const TIMELINE = JSON.stringify({
+  fps: 24,
+  clips: [{ name: 'c', interpolation: 'linear', keys: [{ frame: 0, weights: {} }, { frame: 12, weights: { good: 1 } }] }],
+});
+// 8 bytes every PNG starts with.
+const PNG_SIGNATURE = Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
+
+// A FIFO nobody writes to: a reader that opens it blocking waits forever.
+function fifo(p) {
+  execFileSync('mkfifo', [p]);
+  return p;
+}
+
+// Writes `bytes` (a string) repeated until the file has `size` bytes, in large chunks.
+function writeRepeated(p, unit, size, head = '') {
+  const fd = openSync(p, 'w');
+  writeSync(fd, head);
+  const chunk = Buffer.from(unit.repeat(Math.max(1, Math.floor((1 << 20) / unit.length))));
+  let done = head.length;
+  while (done < size) {
+    writeSync(fd, chunk);
+    done += chunk.length;
+  }
+  closeSync(fd);
+}
+
+// A fresh folder with the standard fixtures: neutral.obj (+ neutral.mtl), good.obj, tl.json.
+function rig(ctx, { neutral = QUADS, mtl = MTL } = {}) {
+  const f = (name, text) => ctx.file(name, text);
+  return {
+    neutral: f('neutral.obj', neutral),
+    mtl: mtl === null ? path.join(ctx.dir, 'neutral.mtl') : f('neutral.mtl', mtl),  // null: the case made it
+    good: f('good.obj', GOOD),
+    timeline: f('tl.json', TIMELINE),
+    out: path.join(ctx.dir, 'out.glb'),
+  };
+}
+
+// A build case: `extra(ctx, r)` returns the arguments after the neutral.
+function buildCase(name, why, expect, extra, opts = {}) {
+  return {
+    name, why, expect, heavy: opts.heavy,
+    setup(ctx) {
+      const r = rig(ctx, opts.rig ? opts.rig(ctx) : {});
+      const more = extra(ctx, r) || {};
+      const neutral = more.neutral || r.neutral;
+      return {
+        args: ['build', neutral, ...(more.args || []), '-o', more.out || r.out],
+        out: more.out || r.out,
+        protect: [r.neutral, r.good, r.timeline, r.mtl, ...(more.protect || [])],
+        absent: more.absent || [],
+        cleanup: more.cleanup,
+      };
+    },
+  };
+}
+
+// glTF files: the CLI's own outputs (float, sparse, meshopt, draco) changed in one place.
+function gltfCase(name, why, base, mutate, expect, verbs = ['inspect', 'sample']) {
+  return verbs.map((verb) => ({
+    name: `${verb}: ${name}`, why, expect,
+    setup(ctx) {
+      const { json, bin } = readGlb(ctx.base(base));
+      const file = path.join(ctx.dir, `${name.replace(/[^a-z0-9]+/gi, '_')}.glb`);
+      const changed = mutate(json, bin) || bin;
+      writeGlb(file, json, changed);
+      return { args: verb === 'sample' ? ['sample', file, '--fps', '4'] : ['inspect', file], protect: [file] };
+    },
+  }));
+}
+
+const ptr = (p) => p.replace(/[/]/g, '\\/');
+// The message must name the file (its base name) and the JSON pointer of the faulty element.
+const namesPointer = (stem, pointer) => new RegExp(`${stem}[^\\n]*${ptr(pointer)}|${ptr(pointer)}[^\\n]*${stem}`);
+const INPUT = (re) => ({ code: 3, error: re });
+
+// Draco's or meshopt's view of the first POSITION accessor, whatever index it has.
+const firstMeshoptView = (json) => json.bufferViews.findIndex((v) => v.extensions?.EXT_meshopt_compression?.mode === 'ATTRIBUTES');
+
+export function cases() {
+  const list = [];
+  const add = (...c) => list.push(...c.flat());
+
+  // ---------------------------------------------------------------------------------------------
+  // Memory-safety faults in the glTF reader (ASan), aborts, and internal errors on counts.
+  add(gltfCase('sparse count wraps', 'heap overflow write from a sparse count whose size wraps', 'sparse',
+    (j) => { const a = j.accessors.findIndex((x) => x.sparse); j.accessors[a].sparse.count = big(6148914691236517206n); },
+    INPUT(/sparse_count_wraps[^\n]*\/accessors\/\d+\/sparse/)));
+  add(gltfCase('accessor count wraps', 'heap overflow from count x element size wrapping', 'float',
+    (j) => { j.accessors[1].count = big(6148914691236517206n); },
+    INPUT(namesPointer('accessor_count_wraps', '/accessors/1'))));
+  for (const [label, n] of [['2^32', 2n ** 32n], ['2^40', 2n ** 40n], ['2^62', 2n ** 62n]])
+    add(gltfCase(`accessor count ${label}`, 'std::bad_alloc (exit 1) for counts of 2^32..2^62', 'float',
+      (j) => { j.accessors[1].count = big(n); },
+      INPUT(namesPointer(`accessor_count_2_${label.slice(2)}`, '/accessors/1'))));
+  add(gltfCase('sparse count 2^40 without bufferView', 'cannot create vector on a huge sparse count', 'sparse',
+    (j) => { const a = j.accessors.findIndex((x) => x.sparse); j.accessors[a].count = big(2n ** 40n); j.accessors[a].sparse.count = big(2n ** 40n); },
+    INPUT(/sparse_count_2_40_without_bufferView[^\n]*\/accessors\/\d+/)));
+  add(gltfCase('sparse target without bufferView, indices past count', 'heap corruption (malloc_consolidate) on a sparse target accessor without a bufferView', 'sparse',
+    (j, bin) => {
+      const a = j.accessors.findIndex((x) => x.sparse);
+      j.accessors[a].sparse.count = j.accessors[a].count + 7;  // more sparse elements than the accessor has
+    },
+    INPUT(/sparse_target_without_bufferView_indices_past_count[^\n]*\/accessors\/\d+\/sparse/)));
+  add(gltfCase('sparse index beyond count', 'sparse index outside the accessor', 'sparse',
+    (j, bin) => {
+      const a = j.accessors.findIndex((x) => x.sparse);
+      const view = j.bufferViews[j.accessors[a].sparse.indices.bufferView];
+      const b = Buffer.from(bin);
+      b.writeUInt16LE(60000, (view.byteOffset || 0) + (j.accessors[a].sparse.indices.byteOffset || 0));
+      return b;
+    },
+    INPUT(/sparse_index_beyond_count[^\n]*\/accessors\/\d+\/sparse/)));
+  add(gltfCase('meshopt view offset wraps', 'out-of-bounds read from a meshopt view whose offset wraps', 'meshopt',
+    (j) => { j.bufferViews[firstMeshoptView(j)].extensions.EXT_meshopt_compression.byteOffset = big(18446744073709551600n); },
+    INPUT(/meshopt_view_offset_wraps[^\n]*\/bufferViews\/\d+/)));
+  for (const stride of [0, 3])
+    add(gltfCase(`meshopt byteStride ${stride}`, "meshoptimizer's assertion (SIGABRT) on byteStride 0 or 3", 'meshopt',
+      (j) => { j.bufferViews[firstMeshoptView(j)].extensions.EXT_meshopt_compression.byteStride = stride; },
+      INPUT(new RegExp(`meshopt_byteStride_${stride}[^\\n]*\\/bufferViews\\/\\d+`))));
+  add(gltfCase('meshopt count 2^40', 'decoded size computed from an unchecked count', 'meshopt',
+    (j) => { j.bufferViews[firstMeshoptView(j)].extensions.EXT_meshopt_compression.count = big(2n ** 40n); },
+    INPUT(/meshopt_count_2_40[^\n]*\/bufferViews\/\d+/)));
+  add(gltfCase('draco bad bufferView', 'null dereference on a Draco extension with a bad bufferView', 'draco',
+    (j) => { j.meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.bufferView = 999; },
+    INPUT(/draco_bad_bufferView[^\n]*\/meshes\/0\/primitives\/0\/extensions\/KHR_draco_mesh_compression/)));
+  add(gltfCase('draco bad attribute id', 'out-of-bounds read on a Draco attribute id that does not exist', 'draco',
+    (j) => { j.meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.attributes.POSITION = 99; },
+    INPUT(/draco_bad_attribute_id[^\n]*\/meshes\/0\/primitives\/0\/extensions\/KHR_draco_mesh_compression/)));
+  add(gltfCase('draco bufferView of the wrong type', 'nlohmann type error (exit 1) on an extension member of the wrong JSON type', 'draco',
+    (j) => { j.meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.bufferView = 'zero'; },
+    INPUT(/draco_bufferView_of_the_wrong_type[^\n]*\/meshes\/0\/primitives\/0\/extensions\/KHR_draco_mesh_compression/)));
+  add(gltfCase('draco attributes of the wrong type', 'nlohmann type error on an extension member of the wrong JSON type', 'draco',
+    (j) => { j.meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.attributes = [0, 1]; },
+    INPUT(/draco_attributes_of_the_wrong_type[^\n]*\/meshes\/0\/primitives\/0\/extensions\/KHR_draco_mesh_compression/)));
+  add(gltfCase('meshopt extension of the wrong type', 'nlohmann type error on an extension member of the wrong JSON type', 'meshopt',
+    (j) => { j.bufferViews[firstMeshoptView(j)].extensions.EXT_meshopt_compression.byteStride = '12'; },
+    INPUT(/meshopt_extension_of_the_wrong_type[^\n]*\/bufferViews\/\d+/)));
+  add(gltfCase('meshopt extension is an array', 'nlohmann type error on an extension of the wrong JSON type', 'meshopt',
+    (j) => { j.bufferViews[firstMeshoptView(j)].extensions.EXT_meshopt_compression = [1, 2, 3]; },
+    INPUT(/meshopt_extension_is_an_array[^\n]*\/bufferViews\/\d+/)));
+  add(gltfCase('bufferView past its buffer', 'view not checked against the buffer', 'float',
+    (j) => { j.bufferViews[1].byteLength = big(2n ** 40n); },
+    INPUT(/bufferView_past_its_buffer[^\n]*\/bufferViews\/1/)));
+  add(gltfCase('animation lasting 10^12 s', 'sample of a clip lasting 10^12 s hung and took gigabytes', 'float',
+    (j, bin) => {
+      const input = j.accessors[j.animations[0].samplers[0].input];
+      const view = j.bufferViews[input.bufferView];
+      const b = Buffer.from(bin);
+      b.writeFloatLE(1e12, (view.byteOffset || 0) + (input.byteOffset || 0) + 4 * (input.count - 1));
+      input.max = [1e12];
+      return b;
+    },
+    { code: [2, 3], error: /animation_lasting_10_12_s[^\n]*(frames|animations\/0)/ }, ['sample']));
+  // A valid file of that shape still reads: sparse targets without a bufferView are legal glTF.
+  add(gltfCase('sparse targets without bufferView (valid)', 'the legal form of the above', 'sparse', () => {},
+    { code: 0 }));
+
+  // glTF URIs outside the folder, and non-regular files.
+  // Enough '../' to reach / from any temporary folder: the URI really names /etc/passwd.
+  const UP = '../'.repeat(12);
+  for (const verb of ['inspect', 'sample'])
+    add({
+      name: `${verb}: buffer uri ../../../etc/passwd`, why: 'glTF buffer URIs read from anywhere',
+      expect: INPUT(/outside\.gltf[^\n]*(etc\/passwd|\/buffers\/0)/),
+      setup(ctx) {
+        const json = { asset: { version: '2.0' }, buffers: [{ uri: `${UP}etc/passwd`, byteLength: statSync('/etc/passwd').size }],  // the real size: it would load
+          bufferViews: [{ buffer: 0, byteLength: 12 }],
+          accessors: [{ bufferView: 0, componentType: 5126, count: 1, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 1] }],
+          meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }], nodes: [{ mesh: 0 }], scenes: [{ nodes: [0] }] };
+        return { args: [verb, ctx.file('sub/dir/outside.gltf', JSON.stringify(json))] };
+      },
+    });
+  for (const verb of ['inspect', 'sample']) {
+    add({ name: `${verb}: a folder`, why: "'inspect' naming a directory exited 1",
+      expect: INPUT(/afolder\.glb[^\n]*(folder|director|regular)/i),
+      setup(ctx) { const d = path.join(ctx.dir, 'afolder.glb'); mkdirSync(d); return { args: [verb, d] }; } });
+    for (const dev of ['/dev/zero', '/dev/urandom'])
+      add({ name: `${verb}: ${dev}`, why: 'a device as input hung and grew to gigabytes',
+        expect: INPUT(new RegExp(`${ptr(dev)}[^\\n]*(device|regular)`)), setup: () => ({ args: [verb, dev] }) });
+    add({ name: `${verb}: a FIFO`, why: 'a FIFO as input hung', expect: INPUT(/pipe\.glb[^\n]*(FIFO|pipe|regular)/i),
+      setup(ctx) { return { args: [verb, fifo(path.join(ctx.dir, 'pipe.glb'))] }; } });
+  }
+  add({ name: 'sample --fps 1e9', why: 'sample --fps 1e9 hung and took gigabytes',
+    expect: { code: [2, 3], error: /(--fps|frames)/ },
+    setup(ctx) { return { args: ['sample', ctx.base('float'), '--fps', '1e9'] }; } });
+
+  // ---------------------------------------------------------------------------------------------
+  // Non-regular files as build inputs: neutral, target, timeline, mtllib, texture.
+  const devices = [['/dev/zero', /\/dev\/zero[^\n]*(device|regular)/], ['/dev/urandom', /\/dev\/urandom[^\n]*(device|regular)/]];
+  for (const [dev, re] of devices) {
+    add(buildCase(`build: neutral ${dev}`, 'a device as the neutral hung', INPUT(re), () => ({ neutral: dev })));
+    add(buildCase(`build: target ${dev}`, 'a device as a target hung', INPUT(re), () => ({ args: ['--target', dev] })));
+    add(buildCase(`build: timeline ${dev}`, 'a device as the timeline hung', INPUT(re),
+      (ctx, r) => ({ args: ['--target', r.good, '--timeline', dev] })));
+  }
+  const FIFO_RE = (stem) => new RegExp(`${stem}[^\\n]*(FIFO|pipe|regular)`, 'i');
+  add(buildCase('build: neutral FIFO', 'a FIFO as the neutral hung', INPUT(FIFO_RE('fifo\\.obj')),
+    (ctx) => ({ neutral: fifo(path.join(ctx.dir, 'fifo.obj')) })));
+  add(buildCase('build: target FIFO', 'a FIFO as a target hung', INPUT(FIFO_RE('fifo\\.obj')),
+    (ctx) => ({ args: ['--target', fifo(path.join(ctx.dir, 'fifo.obj'))] })));
+  add(buildCase('build: timeline FIFO', 'a FIFO as the timeline hung', INPUT(FIFO_RE('fifo\\.json')),
+    (ctx, r) => ({ args: ['--target', r.good, '--timeline', fifo(path.join(ctx.dir, 'fifo.json'))] })));
+  // mtllib and map_Kd: refused (exit 3) or skipped with a warning naming the file; never a hang.
+  const refuseOrWarn = (re) => ({ code: [0, 3], error: re, warn: re });
+  add(buildCase('build: mtllib is a FIFO', 'a FIFO as the mtllib hung', refuseOrWarn(FIFO_RE('neutral\\.mtl')), () => ({}),
+    { rig: (ctx) => { fifo(path.join(ctx.dir, 'neutral.mtl')); return { mtl: null }; } }));
+  add(buildCase('build: mtllib links to /dev/zero', 'a device as the mtllib hung',
+    refuseOrWarn(/zero\.mtl[^\n]*(device|regular|outside)/), (ctx, r) => {
+      symlinkSync('/dev/zero', path.join(ctx.dir, 'zero.mtl'));
+      return { neutral: ctx.file('zmtl.obj', QUADS.replace('neutral.mtl', 'zero.mtl')) };
+    }));
+  add(buildCase('build: map_Kd is a FIFO', 'a FIFO as a texture hung', refuseOrWarn(FIFO_RE('skin\\.png')), (ctx) => {
+    fifo(path.join(ctx.dir, 'skin.png'));
+  }, { rig: () => ({ mtl: MTL + 'map_Kd skin.png\n' }) }));
+  add(buildCase('build: map_Kd links to /dev/urandom', 'a device as a texture hung',
+    refuseOrWarn(/rand\.png[^\n]*(device|regular|outside)/), (ctx) => {
+      symlinkSync('/dev/urandom', path.join(ctx.dir, 'rand.png'));
+    }, { rig: () => ({ mtl: MTL + 'map_Kd rand.png\n' }) }));
+  add(buildCase('build: map_Kd names a folder', "map_Kd naming a directory exited 1",
+    refuseOrWarn(/dir\.png[^\n]*(folder|director|regular)/i), (ctx) => {
+      mkdirSync(path.join(ctx.dir, 'dir.png'));
+    }, { rig: () => ({ mtl: MTL + 'map_Kd dir.png\n' }) }));
+
+  // ---------------------------------------------------------------------------------------------
+  // Limits: frames, bake, nesting, numbers, big files.
+  add(buildCase('build: --bake 1e9', '--bake 1e9 hung and took gigabytes', { code: [2, 3], error: /(--bake|frames)/ },
+    (ctx, r) => ({ args: ['--target', r.good, '--frames', '24', '--bake', '1e9'] })));
+  add(buildCase('build: clip lasting 10^12 s with --bake 24', 'bake output bounded by the frame limit',
+    { code: [2, 3], error: /(tl12\.json|--bake)[^\n]*(frames|bake|keys)/ }, (ctx, r) => {
+      const t = ctx.file('tl12.json', JSON.stringify({ fps: 24, clips: [{ name: 'long', interpolation: 'linear',
+        keys: [{ frame: 0, weights: {} }, { time: 1e12, weights: { good: 1 } }] }] }));
+      return { args: ['--target', r.good, '--timeline', t, '--bake', '24'], protect: [t] };
+    }));
+  add(buildCase('build: timeline with 10^5 nested brackets', 'stack overflow (SIGSEGV) in the JSON parser',
+    INPUT(/deep\.json:1:[^\n]*(nest|deep|depth)/i), (ctx, r) => {
+      const t = ctx.file('deep.json', '{"fps": 24, "clips": ' + '['.repeat(100000) + ']'.repeat(100000) + '}');
+      return { args: ['--target', r.good, '--timeline', t], protect: [t] };
+    }));
+  add(buildCase('build: timeline with 1e400', 'a number 1e400 in a timeline exited 1',
+    INPUT(/huge\.json:3:/), (ctx, r) => {
+      const t = ctx.file('huge.json', '{"fps": 24, "clips": [{"name": "c", "interpolation": "linear", "keys": [\n' +
+        '{"frame": 0, "weights": {}},\n{"frame": 1e400, "weights": {"good": 1}}]}]}\n');
+      return { args: ['--target', r.good, '--timeline', t], protect: [t] };
+    }));
+  add(buildCase('build: 200 MB mtllib', 'a 200 MB mtllib hung and took gigabytes',
+    { code: [0, 3], error: /big\.mtl/, warn: null }, (ctx) => {
+      const p = path.join(ctx.dir, 'big.mtl');
+      writeRepeated(p, 'Kd 0.5 0.5 0.5\n', 200 << 20, 'newmtl skin\n');
+      return { neutral: ctx.file('bigmtl.obj', QUADS.replace('neutral.mtl', 'big.mtl')) };
+    }, { heavy: true }));
+  add(buildCase('build: 30 MB MTL with a million materials', 'took 79 s and 2 GB; must build in seconds',
+    { code: 0 }, (ctx) => {
+      const fd = openSync(path.join(ctx.dir, 'million.mtl'), 'w');
+      const n = 1000000;
+      for (let start = 0; start < n; start += 50000) {
+        let s = '';
+        for (let i = start; i < start + 50000; ++i) s += `newmtl m${i}\nKd 0.5 0.25 0.125\n`;
+        writeSync(fd, s);
+      }
+      closeSync(fd);
+      return { neutral: ctx.file('million.obj', QUADS.replace('neutral.mtl', 'million.mtl').replace('usemtl skin', 'usemtl m999999')) };
+    }, { heavy: true }));
+
+  // Coordinates: NaN, Inf, 1e39 in the neutral or a target; --scale 1e30.
+  for (const [label, value] of [['NaN', 'nan'], ['Inf', 'inf'], ['-Inf', '-inf'], ['1e39', '1e39']]) {
+    const bad = QUADS.replace('v 1 0 0', `v ${value} 0 0`);  // line 3
+    add(buildCase(`build: ${label} coordinate in the neutral`, 'non-finite/absurd coordinates produced files with exit 0',
+      INPUT(/neutral\.obj:3:/), () => ({}), { rig: () => ({ neutral: bad }) }));
+    add(buildCase(`build: ${label} coordinate in a target`, 'non-finite/absurd coordinates produced NaN deltas with exit 0',
+      INPUT(/bad\.obj:3:/), (ctx) => ({ args: ['--target', ctx.file('bad.obj', bad)] })));
+  }
+  add(buildCase('build: --scale 1e30', '--scale 1e30 produced a file with exit 0',
+    { code: [2, 3], error: /(--scale|scale)/ }, (ctx, r) => ({ args: ['--target', r.good, '--scale', '1e30'] })));
+
+  // OBJ edge cases.
+  add(buildCase('build: OBJ without vt/vn', 'UB (memcpy from null) on every OBJ without vt/vn; must build, UBSan-clean',
+    { code: 0 }, (ctx) => ({ args: ['--target', ctx.file('plain_t.obj', 'v 0 0 0\nv 1 0 0\nv 1 1 0.5\nv 0 1 0\nf 1 2 3 4\n')] }),
+    { rig: () => ({ neutral: 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' }) }));
+  add(buildCase('build: face index 99999999999999999999', 'silently became the last vertex (atoi), exit 0',
+    INPUT(/neutral\.obj:16:/), () => ({}), { rig: () => ({ neutral: QUADS + 'f 1 2 99999999999999999999\n' }) }));
+  add(buildCase('build: face index 2^31', 'integer overflow in an index', INPUT(/neutral\.obj:16:/), () => ({}),
+    { rig: () => ({ neutral: QUADS + 'f 1 2 2147483648\n' }) }));
+  add(buildCase('build: one face with 100k corners', 'took 33 s to triangulate; must build in seconds', { code: 0 }, (ctx) => {
+    const n = 100000;
+    let s = '';
+    // A star-shaped (concave) polygon in the XY plane.
+    for (let i = 0; i < n; ++i) {
+      const a = (2 * Math.PI * i) / n, rad = i % 2 ? 0.8 : 1;
+      s += `v ${(rad * Math.cos(a)).toFixed(6)} ${(rad * Math.sin(a)).toFixed(6)} 0\n`;
+    }
+    s += 'f';
+    for (let i = 1; i <= n; ++i) s += ` ${i}`;
+    return { neutral: ctx.file('bigface.obj', s + '\n') };
+  }, { heavy: true }));
+
+  // ---------------------------------------------------------------------------------------------
+  // Textures and material paths: nothing of a non-image or an outside file enters the output.
+  const MARK = 'MORPHKIT-HOSTILE-SECRET-7f3a9c';
+  add(buildCase('build: map_Kd links to /etc/shadow', '/etc/shadow ended up inside the GLB with exit 0',
+    { code: 0, warn: /skin\.png/ }, (ctx) => {
+      symlinkSync('/etc/shadow', path.join(ctx.dir, 'skin.png'));
+      let secret = [];
+      try { secret = [readFileSync('/etc/shadow').subarray(0, 64)]; } catch { /* not readable here: the warning still counts */ }
+      return { absent: secret.filter((b) => b.length >= 8) };
+    }, { rig: () => ({ mtl: MTL + 'map_Kd skin.png\n' }) }));
+  add(buildCase('build: map_Kd is a non-image named .png', 'only the extension was checked, never the bytes',
+    { code: 0, warn: /fake\.png/ }, (ctx) => {
+      ctx.file('fake.png', `${MARK} this is not an image\n`.repeat(4));
+      return { absent: [Buffer.from(MARK)] };
+    }, { rig: () => ({ mtl: MTL + 'map_Kd fake.png\n' }) }));
+  add(buildCase('build: map_Kd outside the folder', 'the texture path may leave the input folder',
+    { code: [0, 3], warn: /secret\.png/, error: /secret\.png/ }, (ctx) => {
+      const png = Buffer.concat([PNG_SIGNATURE, Buffer.from(MARK)]);
+      mkdirSync(path.join(ctx.dir, 'private'));
+      writeFileSync(path.join(ctx.dir, 'private', 'secret.png'), png);
+      mkdirSync(path.join(ctx.dir, 'model'));
+      ctx.file('model/neutral.mtl', MTL + 'map_Kd ../private/secret.png\n');
+      return { neutral: ctx.file('model/neutral.obj', QUADS), out: path.join(ctx.dir, 'model', 'out.glb'),
+        absent: [Buffer.from(MARK)] };
+    }));
+  add(buildCase('build: map_Kd symlink leaving the folder', 'symlinks were followed out of the folder',
+    { code: [0, 3], warn: /link\.png/, error: /link\.png/ }, (ctx) => {
+      const png = Buffer.concat([PNG_SIGNATURE, Buffer.from(MARK)]);
+      mkdirSync(path.join(ctx.dir, 'private'));
+      writeFileSync(path.join(ctx.dir, 'private', 'real.png'), png);
+      mkdirSync(path.join(ctx.dir, 'model'));
+      symlinkSync('../private/real.png', path.join(ctx.dir, 'model', 'link.png'));
+      ctx.file('model/neutral.mtl', MTL + 'map_Kd link.png\n');
+      return { neutral: ctx.file('model/neutral.obj', QUADS), out: path.join(ctx.dir, 'model', 'out.glb'),
+        absent: [Buffer.from(MARK)] };
+    }));
+  add(buildCase('build: mtllib ../../../etc/passwd', 'mtllib was read from anywhere',
+    { code: [0, 3], warn: /etc\/passwd/, error: /etc\/passwd/ }, (ctx) => {
+      mkdirSync(path.join(ctx.dir, 'a/b/c'), { recursive: true });
+      return { neutral: ctx.file('a/b/c/n.obj', QUADS.replace('neutral.mtl', `${UP}etc/passwd`)),
+        out: path.join(ctx.dir, 'a/b/c/out.glb') };
+    }));
+
+  // ---------------------------------------------------------------------------------------------
+  // Data loss: an input given as the output.
+  const USAGE_NAMES = (stem) => ({ code: 2, error: new RegExp(stem) });
+  add(buildCase('build: -o names the neutral', 'the neutral was silently replaced', USAGE_NAMES('neutral\\.obj'),
+    (ctx, r) => ({ args: ['--target', r.good], out: r.neutral })));
+  add(buildCase('build: -o names a target', 'a target was silently replaced', USAGE_NAMES('good\\.obj'),
+    (ctx, r) => ({ args: ['--target', r.good], out: r.good })));
+  add(buildCase('build: -o names the timeline', 'the timeline was silently replaced', USAGE_NAMES('tl\\.json'),
+    (ctx, r) => ({ args: ['--target', r.good, '--timeline', r.timeline], out: r.timeline })));
+  add(buildCase('build: -o names the mtllib', 'the MTL was silently replaced', USAGE_NAMES('neutral\\.mtl'),
+    (ctx, r) => ({ args: ['--target', r.good], out: r.mtl })));
+  add(buildCase('build: -o names the neutral through a symlink', 'the path resolves to an input',
+    USAGE_NAMES('(alias\\.glb|neutral\\.obj)'), (ctx, r) => {
+      const alias = path.join(ctx.dir, 'alias.glb');
+      symlinkSync('neutral.obj', alias);
+      return { args: ['--target', r.good], out: alias };
+    }));
+  add(buildCase('build: -o out.gltf when out.bin is an input', 'out.bin was silently overwritten',
+    USAGE_NAMES('out\\.bin'), (ctx) => {
+      const bin = ctx.file('out.bin', GOOD);  // a target that happens to be called out.bin
+      return { args: ['--target', `t=${bin}`], out: path.join(ctx.dir, 'out.gltf'), protect: [bin] };
+    }));
+
+  // Valid inputs still build.
+  add(buildCase('build: the standard fixture (control)', 'valid input builds', { code: 0 },
+    (ctx, r) => ({ args: ['--target', r.good, '--timeline', r.timeline] })));
+  return list;
+}
+
+// The CLI's own files that the glTF cases start from, built once into `dir` by `run`.
+export function baseFiles(dir, run) {
+  const f = (name, text) => { const p = path.join(dir, name); writeFileSync(p, text); return p; };
+  const n = f('neutral.obj', QUADS), t = f('good.obj', GOOD);
+  f('neutral.mtl', MTL);
+  const out = {};
+  for (const [name, args] of [
+    ['float', ['--frames', '4']],
+    ['sparse', ['--sparse', 'always', '--frames', '4']],
+    ['meshopt', ['--compress', 'meshopt', '--frames', '4']],
+    ['draco', ['--compress', 'draco', '--frames', '4']],
+  ]) {
+    out[name] = path.join(dir, `${name}.glb`);
+    run(['build', n, '--target', t, ...args, '-o', out[name]]);
+  }
+  return out;
+}

@@ -1,0 +1,153 @@
+// Runs the hostile-input catalogue (cases.mjs) against the CLI in MORPHKIT_BIN (release or ASan
+// build; ctest sets it). Each run: under a 20 s wall-clock limit (killed after), peak RSS measured by
+// /usr/bin/time, no signal, no sanitizer report, never exit 1; rejected cases exit with the expected
+// code and a message naming the file and element; no output appears and an existing one is untouched.
+// Environment: MORPHKIT_HOSTILE_ONLY=REGEX runs only matching cases; MORPHKIT_HOSTILE_RSS_MB
+// (default 1024) is the memory bound; MORPHKIT_HOSTILE_TIMEOUT (seconds, default 20).
+import { test, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, readdirSync, existsSync, lstatSync, statSync, rmSync } from 'node:fs';
+import { createHash } from 'node:crypto';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { cases, baseFiles } from './cases.mjs';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const BIN = process.env.MORPHKIT_BIN || path.join(ROOT, 'build', 'morphkit');
+const TIMEOUT = Number(process.env.MORPHKIT_HOSTILE_TIMEOUT || 20);
+const RSS_MB = Number(process.env.MORPHKIT_HOSTILE_RSS_MB || 1024);
+const ONLY = process.env.MORPHKIT_HOSTILE_ONLY ? new RegExp(process.env.MORPHKIT_HOSTILE_ONLY) : null;
+const TIME = existsSync('/usr/bin/time') ? '/usr/bin/time' : null;
+const SANITIZER = /(AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|runtime error:|MemorySanitizer)/;
+
+// One CLI run: { code, signal, stdout, stderr, seconds, rssMb }. `timeout` (coreutils) kills the
+// whole process group at the limit; /usr/bin/time reports the peak RSS of everything below it.
+function run(args, cwd) {
+  const mem = path.join(tmpdir(), `morphkit-hostile-rss-${process.pid}`);
+  const argv = ['timeout', '-s', 'KILL', String(TIMEOUT), BIN, ...args];
+  const cmd = TIME ? [TIME, '-f', '%M', '-o', mem, ...argv] : argv;
+  const t0 = process.hrtime.bigint();
+  const r = spawnSync(cmd[0], cmd.slice(1), { cwd, encoding: 'utf8', maxBuffer: 1 << 28,
+    env: { ...process.env, ASAN_OPTIONS: process.env.ASAN_OPTIONS || 'detect_leaks=1:abort_on_error=0:exitcode=99' } });
+  const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
+  let rssMb = 0, signal = r.signal;
+  if (TIME && existsSync(mem)) {
+    const text = readFileSync(mem, 'utf8');
+    const m = text.match(/Command terminated by signal (\d+)/);
+    if (m) signal = `signal ${m[1]}`;
+    rssMb = Number(text.trim().split('\n').pop()) / 1024;
+    rmSync(mem, { force: true });
+  }
+  // timeout(1): 137 = killed at the limit; 128+N = the CLI died of signal N.
+  if (!signal && r.status >= 128) signal = r.status === 137 ? 'killed at the time limit' : `signal ${r.status - 128}`;
+  return { code: r.status, signal, stdout: r.stdout, stderr: r.stderr, seconds, rssMb };
+}
+
+const sha = (p) => createHash('sha256').update(readFileSync(p)).digest('hex');
+const isRegular = (p) => { try { return lstatSync(p).isFile(); } catch { return false; } };
+const listing = (dir) => {
+  const out = [];
+  const walk = (d) => { for (const e of readdirSync(d, { withFileTypes: true })) { const p = path.join(d, e.name); out.push(p); if (e.isDirectory()) walk(p); } };
+  walk(dir);
+  return out.sort();
+};
+
+function assertSane(r, what) {
+  const tail = `\n--- stderr ---\n${r.stderr.slice(0, 4000)}`;
+  assert.ok(!r.signal, `${what}: ${r.signal} after ${r.seconds.toFixed(1)} s${tail}`);
+  assert.ok(r.seconds < TIMEOUT, `${what}: took ${r.seconds.toFixed(1)} s (limit ${TIMEOUT} s)`);
+  assert.doesNotMatch(r.stderr, SANITIZER, `${what}: sanitizer report${tail}`);
+  assert.notEqual(r.code, 1, `${what}: exit 1 (internal error) where an input/usage error belongs${tail}`);
+  assert.notEqual(r.code, 99, `${what}: sanitizer exit${tail}`);
+  if (TIME) assert.ok(r.rssMb < RSS_MB, `${what}: peak memory ${r.rssMb.toFixed(0)} MB (limit ${RSS_MB} MB)`);
+}
+
+function assertValidGltf(file) {
+  const v = spawnSync(process.execPath, [path.join(ROOT, 'tools/js/validate.mjs'), file], { encoding: 'utf8' });
+  assert.equal(v.status, 0, `glTF-Validator on ${file}:\n${v.stdout}${v.stderr}`);
+}
+
+// Checks one run against the case's expectation. Returns 'ok' | 'rejected'.
+function check(c, s, r, label) {
+  const what = `${c.name} (${label})`;
+  assertSane(r, what);
+  const codes = [].concat(c.expect.code);
+  const tail = `\n--- stderr ---\n${r.stderr.slice(0, 4000)}`;
+  assert.ok(codes.includes(r.code), `${what}: exit ${r.code}, expected ${codes.join(' or ')}${tail}`);
+  if (r.code === 0) {
+    if (c.expect.warn) assert.match(r.stderr, new RegExp(`^morphkit: warning: .*(${c.expect.warn.source})`, 'm'), `${what}: warning`);
+    if (s.out) {
+      assert.ok(existsSync(s.out), `${what}: exit 0 but no output`);
+      const bytes = readFileSync(s.out);
+      for (const secret of s.absent || [])
+        assert.equal(bytes.indexOf(secret), -1, `${what}: the output contains bytes it must not (${secret.toString('latin1', 0, 16)}...)`);
+      assertValidGltf(s.out);
+    }
+    return 'ok';
+  }
+  assert.match(r.stderr, /^morphkit: error: /m, `${what}: no 'morphkit: error:' line${tail}`);
+  if (c.expect.error) assert.match(r.stderr, c.expect.error, `${what}: message does not name the file and element${tail}`);
+  return 'rejected';
+}
+
+const bases = {};
+let baseDir = null;
+function base(name) {
+  if (!baseDir) {
+    baseDir = mkdtempSync(path.join(tmpdir(), 'morphkit-hostile-base-'));
+    Object.assign(bases, baseFiles(baseDir, (args) => {
+      const r = spawnSync(BIN, args, { encoding: 'utf8' });
+      assert.equal(r.status, 0, `base file: morphkit ${args.join(' ')}\n${r.stderr}`);
+    }));
+  }
+  return bases[name];
+}
+
+for (const c of cases()) {
+  if (ONLY && !ONLY.test(c.name)) continue;
+  test(c.name, () => {
+    const dir = mkdtempSync(path.join(tmpdir(), 'morphkit-hostile-'));
+    const ctx = {
+      dir, base,
+      file(name, text) { const p = path.join(dir, name); mkdirSync(path.dirname(p), { recursive: true }); writeFileSync(p, text); return p; },
+    };
+    try {
+      const s = c.setup(ctx);
+      const protect = (s.protect || []).filter(isRegular);
+      const before = new Map(protect.map((p) => [p, sha(p)]));
+      const outIsInput = s.out && existsSync(s.out);  // -o naming an input (or a link to one)
+      const runs = [];
+      if (s.out && !outIsInput && !c.heavy) runs.push('no output yet');
+      if (s.out && !outIsInput) runs.push('existing output');
+      if (!runs.length) runs.push('run');
+      for (const label of runs) {
+        if (label === 'existing output') writeFileSync(s.out, 'previous output\n');
+        const listed = listing(dir);
+        const r = run(s.args, dir);
+        const outcome = check(c, s, r, label);
+        for (const [p, h] of before) assert.equal(sha(p), h, `${c.name} (${label}): input ${path.basename(p)} was changed`);
+        if (outcome === 'rejected' && s.out) {
+          if (label === 'existing output')
+            assert.equal(readFileSync(s.out, 'utf8'), 'previous output\n', `${c.name}: the existing output was touched`);
+          else if (!outIsInput)
+            assert.ok(!existsSync(s.out), `${c.name}: an output appeared although the build failed`);
+        }
+        if (outcome === 'rejected' || !s.out)
+          assert.deepEqual(listing(dir), listed, `${c.name} (${label}): files appeared or vanished in the folder`);
+        if (outcome === 'ok' && s.out) {
+          // Only the output (and a .gltf's .bin) may appear: no temporary file left behind.
+          const outputs = new Set([s.out, s.out.replace(/\.gltf$/, '.bin')]);
+          assert.deepEqual(listing(dir).filter((p) => !outputs.has(p)), listed.filter((p) => !outputs.has(p)),
+            `${c.name} (${label}): files other than the output appeared`);
+          if (label === 'no output yet') rmSync(s.out, { force: true });
+        }
+      }
+    } finally {
+      rmSync(dir, { recursive: true, force: true });  // generated inputs can be hundreds of MB
+    }
+  });
+}
+
+after(() => { if (baseDir) rmSync(baseDir, { recursive: true, force: true }); });
