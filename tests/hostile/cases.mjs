@@ -11,7 +11,7 @@
 //            succeeds) }. Rejected cases must match /^morphkit: error: / and `error`, which names the
 //            file and the element or line. code 0 cases must write a valid glTF file.
 //   heavy    the input is large: run once (with an existing output) instead of twice
-import { statSync, writeFileSync, mkdirSync, symlinkSync, openSync, writeSync, closeSync, readFileSync } from 'node:fs';
+import { readdirSync, statSync, writeFileSync, mkdirSync, symlinkSync, openSync, writeSync, closeSync, readFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import path from 'node:path';
 import { readGlb, writeGlb, big } from './glb.mjs';
@@ -388,9 +388,41 @@ export function cases() {
       return { args: ['--target', `t=${bin}`], out: path.join(ctx.dir, 'out.gltf'), protect: [bin] };
     }));
 
+  // Every input a fuzzer crashed on (tests/hostile/fuzz/<target>/), replayed through the CLI: handled
+  // (exit 0, a valid file) or refused as input (exit 3, naming the file); never a crash or report.
+  add(fuzzCrashCases());
+
   // Valid inputs still build.
   add(buildCase('build: the standard fixture (control)', 'valid input builds', { code: 0 },
     (ctx, r) => ({ args: ['--target', r.good, '--timeline', r.timeline] })));
+  return list;
+}
+
+const FUZZ_DIR = path.join(path.dirname(new URL(import.meta.url).pathname), 'fuzz');
+function fuzzCrashCases() {
+  const list = [];
+  const files = (t) => { try { return readdirSync(path.join(FUZZ_DIR, t)).sort(); } catch { return []; } };
+  const expect = (stem) => ({ code: [0, 3], error: new RegExp(stem.replace(/[.*+?^${}()|[\]\\]/g, '\\$&')) });
+  for (const f of files('obj'))
+    list.push(buildCase(`fuzz obj: ${f}`, 'an OBJ a fuzzer crashed on (as neutral and target)', expect(f), (ctx) => {
+      const p = ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'obj', f)));
+      return { neutral: p, args: ['--target', p] };
+    }));
+  for (const f of files('mtl'))
+    list.push(buildCase(`fuzz mtl: ${f}`, 'an MTL a fuzzer crashed on', expect(f), (ctx) => {
+      ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'mtl', f)));
+      return { neutral: ctx.file('m.obj', QUADS.replace('neutral.mtl', f)) };
+    }));
+  for (const f of files('timeline'))
+    list.push(buildCase(`fuzz timeline: ${f}`, 'a timeline a fuzzer crashed on', expect(f), (ctx, r) => {
+      const p = ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'timeline', f)));
+      return { args: ['--target', r.good, '--timeline', p] };
+    }));
+  for (const f of files('gltf'))
+    for (const verb of ['inspect', 'sample'])
+      list.push({ name: `fuzz gltf: ${verb} ${f}`, why: 'a glTF file a fuzzer crashed on', expect: { code: [0, 3], error: new RegExp(f) },
+        setup: (ctx) => ({ args: verb === 'sample' ? ['sample', ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'gltf', f))), '--fps', '4']
+          : ['inspect', ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'gltf', f)))] }) });
   return list;
 }
 
