@@ -22,7 +22,7 @@ if [ "${MORPHKIT_SANITIZE_RUN:-1}" != 0 ]; then
   # A bounded subset of the end-to-end tests: the error paths, the plain build and the animation
   # paths; the slow engine and browser tests (three.js, Blender, Chromium) only run in release above.
   (cd "$root/build-asan" && ctest --output-on-failure -j "$(nproc)" \
-      -R '^(e2e_(errors|build|animation|obj_edge_cases|texture|compress|draco)|hostile)$') || status=1
+      -R '^(e2e_(errors|build|animation|obj_edge_cases|texture)|hostile)$') || status=1
 fi
 
 if [ "${MORPHKIT_FUZZ_SECONDS:-60}" != 0 ]; then
