@@ -12,7 +12,7 @@
 
 namespace morphkit_fuzz {
 
-// An empty folder of our own (removed at exit only when still empty: a crash leaves it for study).
+// A folder of our own, removed with its one file at a normal exit (a crash leaves it for study).
 inline const std::string& scratchDir() {
     static const std::string dir = [] {
         char tmpl[] = "/tmp/morphkit-fuzz-XXXXXX";
@@ -20,6 +20,14 @@ inline const std::string& scratchDir() {
         if (!made) { std::perror("mkdtemp"); std::abort(); }
         return std::string(made);
     }();
+    static const bool cleanupRegistered = [] {
+        std::atexit([] {
+            std::remove((dir + "/fuzz.glb").c_str());
+            ::rmdir(dir.c_str());
+        });
+        return true;
+    }();
+    (void)cleanupRegistered;
     return dir;
 }
 
