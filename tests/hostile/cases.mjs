@@ -418,11 +418,18 @@ function fuzzCrashCases() {
       const p = ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'timeline', f)));
       return { args: ['--target', r.good, '--timeline', p] };
     }));
+  // fuzz_gltf sets a GLB's header length to the input's length before parsing: so does the replay.
+  const glbFixed = (b) => {
+    if (b.length >= 12 && b.toString('latin1', 0, 4) === 'glTF') b.writeUInt32LE(b.length, 8);
+    return b;
+  };
   for (const f of files('gltf'))
     for (const verb of ['inspect', 'sample'])
-      list.push({ name: `fuzz gltf: ${verb} ${f}`, why: 'a glTF file a fuzzer crashed on', expect: { code: [0, 3], error: new RegExp(f) },
-        setup: (ctx) => ({ args: verb === 'sample' ? ['sample', ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'gltf', f))), '--fps', '4']
-          : ['inspect', ctx.file(f, readFileSync(path.join(FUZZ_DIR, 'gltf', f)))] }) });
+      list.push({ name: `fuzz gltf: ${verb} ${f}`, why: 'a glTF file a fuzzer crashed on', expect: expect(f),
+        setup(ctx) {
+          const p = ctx.file(f, glbFixed(readFileSync(path.join(FUZZ_DIR, 'gltf', f))));
+          return { args: verb === 'sample' ? ['sample', p, '--fps', '4'] : ['inspect', p] };
+        } });
   return list;
 }
 
