@@ -137,7 +137,7 @@ TEST_CASE("keys per clip are bounded by limits.maxKeys, for keys and sequences",
     CHECK_THAT(s.error().message, Catch::Contains("'seq' has 3 keys"));
 }
 
-TEST_CASE("--bake 1e9 or a clip lasting 10^12 s is refused before sampling, naming the clip", "[limits]") {
+TEST_CASE("baking at 1e9 fps or a clip lasting 10^12 s is refused before sampling, naming the clip", "[limits]") {
     Timeline timeline;
     TimelineClip clip{"long", Curve::Hermite, 24, {}};
     clip.keys.push_back({0, 0, {0.0}, {}, {}});
@@ -157,7 +157,7 @@ TEST_CASE("--bake 1e9 or a clip lasting 10^12 s is refused before sampling, nami
     CHECK(bakeSampleCount(timeline.clips[0], 30) == Approx(3e13));
 }
 
-TEST_CASE("--scale that overflows a float is a usage error naming the vertex", "[limits]") {
+TEST_CASE("a scale that overflows a float is a usage error naming the vertex", "[limits]") {
     Diagnostics diag;
     auto obj = parseObjText("v 0 0 0\nv 1e9 0 0\nv 0 1 0\nf 1 2 3\n", "", "big.obj", ".", diag);
     REQUIRE(obj.ok());
@@ -230,7 +230,7 @@ TEST_CASE("textures: only PNG or JPEG bytes are embedded, typed by their signatu
     fs::remove_all(dir);
 }
 
-TEST_CASE("textures outside the input's folder tree are refused unless allowed; symlinks are resolved first",
+TEST_CASE("textures outside the input's folder tree are refused unless allowed, symlinks resolved first",
           "[limits]") {
     const fs::path outside = freshDir("texture-outside");
     const fs::path dir = outside / "rig";

@@ -152,7 +152,7 @@ test('sample --fps 1e9 is refused at once naming the clip; so is --bake 1e9', ()
   const raised = run('sample', out, '--fps', '200000', '--max-frames', '300000');
   assert.equal(raised.code, 0, raised.stderr);
   assert.equal(raised.stdout.trim().split('\n').length, 1 + 200001, 'header + frames 0..200000');
-  refusedBuild(r0, [...r0.args, '--timeline', r0.p('tl.json'), '--bake', '1e9'], 2, "clip 'raise'", '--max-frames');
+  refusedBuild(r0, [...r0.args, '--timeline', r0.p('tl.json'), '--bake', '1e9'], 2, `${r0.p('tl.json')}: --bake`, "clip 'raise'", '--max-frames');
 });
 
 test('a timeline nested 10^5 deep, or holding 1e400, is an input error naming the file and line', () => {

@@ -106,7 +106,13 @@ Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<Tar
     } else {
         timeline = seedTimeline(namesOf(targets), args.animation);
     }
-    return exportClips(timeline, args.animation, args.options.limits);
+    auto clips = exportClips(timeline, args.animation, args.options.limits);
+    if (!clips && clips.error().file.empty() && !args.timeline.empty()) {  // e.g. --bake beyond --max-frames
+        Error e = clips.error();
+        e.file = args.timeline;
+        return e;
+    }
+    return clips;
 }
 
 // Every file the build reads that the command line names (the .mtl files and textures are known
