@@ -19,8 +19,8 @@ function splitGlb(bytes) {
   const bin = at + 8 <= b.length ? b.subarray(at + 8, at + 8 + b.readUInt32LE(at)) : Buffer.alloc(0);
   return { doc, bin };
 }
-function joinGlb(doc, bin) {
-  let text = Buffer.from(JSON.stringify(doc));
+function joinGlb(doc, bin, json = JSON.stringify(doc)) {
+  let text = Buffer.from(json);
   text = Buffer.concat([text, Buffer.alloc((4 - (text.length % 4)) % 4, 0x20)]);
   const padded = Buffer.concat([bin, Buffer.alloc((4 - (bin.length % 4)) % 4)]);
   const head = Buffer.alloc(12);
@@ -70,7 +70,7 @@ function assertRefused(name, file, pointer, fragment = '') {
     const r = morphkit(verb, file);
     tested.push({ name, verb, code: r.code });
     assert.equal(r.code, 3, `${name}: ${verb} exit code; stderr:\n${r.stderr}`);
-    assert.match(r.stderr, new RegExp(`^morphkit: error: ${escape(file)}: ${pointer ? escape(pointer) + ': ' : ''}`, 'm'), name);
+    assert.match(r.stderr, new RegExp(`^morphkit: error: ${escape(file)}(:\\d+)?: ${pointer ? escape(pointer) + ': ' : ''}`, 'm'), name);
     if (fragment) assert.match(r.stderr, new RegExp(escape(fragment)), name);
     assert.doesNotMatch(r.stderr, /internal|AddressSanitizer|runtime error/, name);
   }
@@ -165,7 +165,12 @@ test('meshopt and Draco files of ours, damaged in their extension objects', () =
   assertRefused('meshopt byteStride 0', em((e) => { e.byteStride = 0; }), `${ext}/byteStride`);
   assertRefused('meshopt byteStride 3', em((e) => { e.byteStride = 3; }), `${ext}/byteStride`);
   assertRefused('meshopt byteOffset past end', em((e) => { e.byteOffset = 2 ** 40; }), ext, 'reach past');
-  const wrap = (() => { const { doc, bin } = splitGlb(readFileSync(meshopt)); doc.bufferViews[mv].extensions.EXT_meshopt_compression.byteOffset = 12345; return writeCase(joinGlb(doc, bin).toString('latin1').replace('"byteOffset":12345', '"byteOffset":18446744073709551600'), '.glb'); })();
+  const wrap = (() => {
+    const { doc, bin } = splitGlb(readFileSync(meshopt));
+    doc.bufferViews[mv].extensions.EXT_meshopt_compression.byteOffset = 12345;
+    const text = JSON.stringify(doc).replace('"byteOffset":12345', '"byteOffset":18446744073709551600');
+    return writeCase(joinGlb(null, bin, text), '.glb');
+  })();
   assertRefused('meshopt byteOffset 2^64-16', wrap, `${ext}/byteOffset`);
   assertRefused('meshopt mode as number', em((e) => { e.mode = 3; }), `${ext}/mode`, 'not a string');
   assertRefused('meshopt count as string', em((e) => { e.count = '3'; }), `${ext}/count`);
@@ -189,9 +194,9 @@ function assertReads(file, allowRefusal) {
   }
 }
 
-test('files from gltfpack read (plain, -c, -cc, -kn, -vpf, -noq)', () => {
+test('files from gltfpack read (plain, -c, -cc, -cf, -kn, -vpn, -noq)', () => {
   const neutral = path.join(HEAD, 'neutral.obj');
-  for (const flags of [[], ['-c'], ['-cc'], ['-kn'], ['-vpf'], ['-noq'], ['-cc', '-vpf', '-kn']]) {
+  for (const flags of [[], ['-c'], ['-cc'], ['-cf'], ['-kn'], ['-vpn'], ['-noq'], ['-cc', '-vpn', '-kn'], ['-c', '-si', '0.5']]) {
     const out = path.join(dir, `gltfpack${flags.join('')}.glb`);
     const r = spawnSync('gltfpack', ['-i', neutral, '-o', out, ...flags], { encoding: 'utf8' });
     assert.equal(r.status, 0, r.stderr);
