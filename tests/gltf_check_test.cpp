@@ -319,6 +319,11 @@ TEST_CASE("Draco primitives: views, attribute ids and counts checked", "[gltfche
 
 TEST_CASE("containers, JSON depth, buffer lengths", "[gltfcheck]") {
     requireRefused(readAll(bytesOf("[1,2]")), "/", "not an object");
+    json old = triangle();
+    old["asset"]["version"] = "1.0";
+    requireRefused(readAll(old), "/asset/version", "only glTF 2.0");
+    old["asset"] = "2.0";
+    requireRefused(readAll(old), "/asset", "not an object");
     auto deep = readAll(bytesOf(std::string(100000, '[') + std::string(100000, ']')));
     REQUIRE_FALSE(deep);
     CHECK(deep.error().message.find("nested deeper") != std::string::npos);
@@ -327,6 +332,8 @@ TEST_CASE("containers, JSON depth, buffer lengths", "[gltfcheck]") {
     requireRefused(readAll(doc), "/buffers/0", "holds 68 bytes");
     doc = triangle();
     doc["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@";
+    requireRefused(readAll(doc), "/buffers/0/uri", "base64");
+    doc["buffers"][0]["uri"] = "data:,abc";  // too short to hold ";base64" before the comma
     requireRefused(readAll(doc), "/buffers/0/uri", "base64");
     doc = triangle();
     doc["buffers"][0].erase("uri");

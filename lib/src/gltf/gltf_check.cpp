@@ -396,6 +396,10 @@ Error pointerError(const std::string& file, const std::string& pointer, const st
 Result<std::vector<BufferSpec>> checkTopLevel(const json& doc, const std::string& file) {
     const Checker c{file};
     if (!doc.is_object()) return c.error("", "the JSON top level is not an object");
+    MK_TRY(asset, c.object(doc, "asset", "", true));
+    MK_TRY(version, c.string(*asset, "version", "/asset", nullptr));
+    if (version.rfind("2.", 0) != 0)
+        return c.error("/asset/version", "'" + version + "': only glTF 2.0 is read (convert older files first)");
     for (const char* key : kTopArrays) {
         MK_TRY(arr, c.array(doc, key, "", false));
         if (!arr) continue;

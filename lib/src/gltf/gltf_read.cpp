@@ -159,7 +159,7 @@ Result<std::vector<std::vector<uint8_t>>> loadBuffers(const std::vector<BufferSp
         std::vector<uint8_t> data;
         if (spec.hasUri && isDataUri(spec.uri)) {
             const size_t comma = spec.uri.find(',');
-            if (comma == std::string::npos || spec.uri.compare(comma - 7, 7, ";base64") != 0)
+            if (comma == std::string::npos || comma < 12 || spec.uri.compare(comma - 7, 7, ";base64") != 0)
                 return pointerError(path, ptr + "/uri", "only base64 data: URIs are supported");
             auto decoded = base64Decode(spec.uri, comma + 1);
             if (!decoded) return pointerError(path, ptr + "/uri", "the data: URI is not valid base64");
