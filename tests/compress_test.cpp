@@ -20,7 +20,7 @@ Asset quad() {
     a.mesh.primitives.push_back(p);
     Target t;
     t.name = "t";
-    t.positionDeltas = {{{0, 0, 0}, {0.1f, 0, 0}, {0, 0.2f, 0}, {0, 0, 0.3f}, {0, 0, 0}}};
+    t.positionDeltas = {compactDeltas({{0, 0, 0}, {0.1f, 0, 0}, {0, 0.2f, 0}, {0, 0, 0.3f}, {0, 0, 0}})};
     a.targets.push_back(t);
     return a;
 }
@@ -45,7 +45,7 @@ TEST_CASE("reorder keeps every target aligned with its base vertex and keeps unu
     for (size_t i = 0; i < 5; ++i) {
         const uint32_t o = p.objPosition[i];
         CHECK(p.positions[i] == before.mesh.primitives[0].positions[o]);
-        CHECK(a.targets[0].positionDeltas[0][i] == before.targets[0].positionDeltas[0][o]);
+        CHECK(expandDeltas(a.targets[0].positionDeltas[0])[i] == expandDeltas(before.targets[0].positionDeltas[0])[o]);
     }
     for (size_t k = 0; k < p.indices.size(); ++k) CHECK(p.indices[k] < 4);  // the unused vertex goes last
 }
@@ -69,14 +69,16 @@ TEST_CASE("position rounding: base + delta is the grid point nearest the target,
     const PositionGrid g = positionGrid(a, 8);  // coarse, so the roundings are visible
     // A delta of 0.49 steps on a vertex whose base lies off the grid, rounding away in the same
     // direction: delta rounding drops it (two roundings add up), position rounding does not.
+    std::vector<glm::vec3> moved = expandDeltas(a.targets[0].positionDeltas[0]);
     for (size_t i = 0; i < 4; ++i) {
         const double steps = (double(a.mesh.primitives[0].positions[i].x) - double(g.offset.x)) / double(g.scale);
         const double r = steps - std::round(steps);
         if (std::fabs(r) > 0.05) {
-            a.targets[0].positionDeltas[0][i].x = float((r > 0 ? 0.49 : -0.49) * double(g.scale));
+            moved[i].x = float((r > 0 ? 0.49 : -0.49) * double(g.scale));
             break;
         }
     }
+    a.targets[0].positionDeltas[0] = compactDeltas(moved);
     const QuantizationError delta = quantizationError(a, g, MorphRounding::Delta);
     const QuantizationError pos = quantizationError(a, g, MorphRounding::Position);
     CHECK(pos.maxBase == delta.maxBase);
@@ -84,7 +86,7 @@ TEST_CASE("position rounding: base + delta is the grid point nearest the target,
     CHECK(delta.maxMorphed <= delta.step + 1e-9);
     CHECK(delta.maxMorphed > delta.step / 2);  // this fixture has a case where two roundings add up
     const auto& base = a.mesh.primitives[0].positions;
-    const auto& d = a.targets[0].positionDeltas[0];
+    const auto d = expandDeltas(a.targets[0].positionDeltas[0]);
     const auto qb = quantizePositions(base, g);
     const auto qd = quantizeDeltas(base, d, g, MorphRounding::Position);
     for (size_t i = 0; i < base.size(); ++i)
@@ -126,7 +128,9 @@ TEST_CASE("position rounding: a target far outside the base bounds at the finest
     Asset a = quad();
     // Vertex 4 sits at the +x extreme (x = 5); this target moves it 2.4 further out, so the target
     // position is ~2h from the centre, past what int16 holds at the finest step.
-    a.targets[0].positionDeltas[0][4] = {2.4f, 0, 0};
+    std::vector<glm::vec3> out = expandDeltas(a.targets[0].positionDeltas[0]);
+    out[4] = {2.4f, 0, 0};
+    a.targets[0].positionDeltas[0] = compactDeltas(out);
     auto g = positionGridForError(a, 2.5 / 32766 / 2 * 1.001, MorphRounding::Position);
     REQUIRE(g.ok());
     const QuantizationError e = quantizationError(a, g.value(), MorphRounding::Position);

@@ -142,9 +142,10 @@ TEST_CASE("compress draco: base accessors without bufferView, the extension requ
     asset.mesh.primitives.push_back(p);
     Target t;
     t.name = "lift";
-    t.positionDeltas.push_back(std::vector<glm::vec3>(p.positions.size(), glm::vec3(0)));
-    t.positionDeltas[0][7] = {0, 0, 0.01f};
-    t.normalDeltas.push_back(std::vector<glm::vec3>(p.positions.size(), glm::vec3(0)));
+    std::vector<glm::vec3> lift(p.positions.size(), glm::vec3(0));
+    lift[7] = {0, 0, 0.01f};
+    t.positionDeltas.push_back(compactDeltas(lift));
+    t.normalDeltas.push_back(compactDeltas(std::vector<glm::vec3>(p.positions.size(), glm::vec3(0))));
     asset.targets.push_back(t);
     BuildOptions options;
     options.compress = Compression::Draco;

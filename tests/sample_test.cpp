@@ -30,8 +30,9 @@ Asset tinyRig() {
     for (size_t i = 0; i < kEkman.size(); ++i) {
         Target t;
         t.name = kEkman[i];
-        t.positionDeltas = {std::vector<glm::vec3>(4, glm::vec3(0))};
-        t.positionDeltas[0][i % 4] = glm::vec3(0, 0, 0.1f * float(i + 1));
+        std::vector<glm::vec3> d(4, glm::vec3(0));
+        d[i % 4] = glm::vec3(0, 0, 0.1f * float(i + 1));
+        t.positionDeltas = {compactDeltas(d)};
         a.targets.push_back(t);
     }
     return a;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <atomic>
+#include <chrono>
+#include <mutex>
 #include <filesystem>
 #include <set>
 #include <thread>
@@ -31,8 +33,13 @@ Result<Unit> checkOptions(const BuildOptions& options) {
 
 }  // namespace
 
+unsigned workerCount(const BuildOptions& options) {
+    if (options.threads > 0) return options.threads;
+    return std::max(1u, std::thread::hardware_concurrency());
+}
+
 Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
-                        const BuildOptions& options, Diagnostics& diag) {
+                        const BuildOptions& options, Diagnostics& diag, const ImportHooks& hooks) {
     if (auto ok = checkOptions(options); !ok) return ok.error();
     std::set<std::string> names;
     for (const auto& t : targets) {
@@ -55,6 +62,10 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
 
     std::vector<TargetSlot> slots(targets.size());
     std::atomic<size_t> next{0};
+    std::mutex progressLock;
+    ImportProgress progress;
+    progress.targetsTotal = targets.size();
+    const auto start = std::chrono::steady_clock::now();
     auto work = [&]() {
         for (size_t i = next++; i < targets.size(); i = next++) {
             TargetSlot& slot = slots[i];
@@ -67,9 +78,17 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
                                    slot.diag);
             if (t) slot.target = std::move(t.value());
             else slot.error = t.error();
+            if (!hooks.progress) continue;
+            std::error_code ec;
+            const auto bytes = fs::file_size(targets[i].path, ec);
+            std::lock_guard<std::mutex> lock(progressLock);
+            ++progress.targetsRead;
+            progress.bytesRead += ec ? 0 : uint64_t(bytes);
+            progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            hooks.progress(progress);
         }
     };
-    const size_t workers = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), targets.size());
+    const size_t workers = std::min<size_t>(workerCount(options), targets.size());
     std::vector<std::thread> pool;
     for (size_t w = 1; w < workers; ++w) pool.emplace_back(work);
     work();

@@ -170,3 +170,30 @@ test('inspect and sample read our own compressed files (.glb and .gltf) like the
     assert.ok(i.bytes.targets > 0 && i.bytes.targets < 272318 / 2, `compressed target bytes: ${i.bytes.targets}`);
   }
 });
+
+test('the output is the same bytes with 1 and 2 threads, in every encoding', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD];
+  for (const [label, opts] of [['float', []], ['quantized', ['--quantize']], ['meshopt', ['--quantize', '--compress', 'meshopt']],
+    ['sparse', ['--sparse', 'always']]]) {
+    const files = [1, 2].map((n) => {
+      const out = path.join(dir, `${label}-${n}.glb`);
+      build(...args, ...opts, '--threads', String(n), '-o', out);
+      return readFileSync(out);
+    });
+    assert.ok(files[0].equals(files[1]), `${label}: --threads 1 and --threads 2 differ`);
+  }
+  assertValid(path.join(dir, 'float-2.glb'));
+});
+
+test('--progress draws one line on stderr with targets read and MB/s; --no-progress draws none', { skip: headSkip }, () => {
+  const out = path.join(tempDir(), 'p.glb');
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '-o', out];
+  const on = build(...args, '--progress');
+  assert.match(on.stderr, /\rmorphkit: read 6\/6 targets, \d+ MB, \d+ MB\/s/);
+  assert.equal(on.stderr.split('\n').filter((l) => l.includes('targets,')).length, 1, on.stderr);
+  const off = build(...args, '--no-progress');
+  assert.doesNotMatch(off.stderr, /targets,/);
+  const quiet = build(...args);  // stderr is a pipe here: off by default
+  assert.doesNotMatch(quiet.stderr, /targets,/);
+});

@@ -3,6 +3,7 @@
 #include "compress_options.hpp"
 
 #include <cstdio>
+#include <unistd.h>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -22,6 +23,23 @@ struct BuildArgs {
     std::string timeline;       // --timeline FILE, empty for none
     std::string interpolation;  // --interpolation of --frames clips
     AnimationOptions animation;
+    int progress = -1;          // --progress 1, --no-progress 0, -1: when stderr is a terminal
+};
+
+// One line on stderr, rewritten in place after each target: targets read / total and MB/s.
+struct ProgressLine {
+    bool shown = false;
+    void update(const ImportProgress& p) {
+        const double mb = double(p.bytesRead) / 1e6;
+        std::fprintf(stderr, "\rmorphkit: read %zu/%zu targets, %.0f MB, %.0f MB/s   ", p.targetsRead, p.targetsTotal,
+                     mb, p.seconds > 0 ? mb / p.seconds : 0.0);
+        std::fflush(stderr);
+        shown = true;
+    }
+    void finish() {
+        if (shown) std::fprintf(stderr, "\n");
+        shown = false;
+    }
 };
 
 const std::map<std::string, NormalsMode> kNormalsModes{{"auto", NormalsMode::Auto}, {"none", NormalsMode::None}};
@@ -119,7 +137,12 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     auto clips = planClips(args, targets.value());
     if (!clips) return reportError(clips.error());
     Diagnostics diag;
-    auto asset = importRig(args.neutral, targets.value(), args.options, diag);
+    ProgressLine line;
+    ImportHooks hooks;
+    if (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr))))
+        hooks.progress = [&line](const ImportProgress& p) { line.update(p); };
+    auto asset = importRig(args.neutral, targets.value(), args.options, diag, hooks);
+    line.finish();
     reportWarnings(diag);
     if (!asset) return reportError(asset.error());
     asset.value().clips = std::move(clips.value());
@@ -197,6 +220,14 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--delta-epsilon", args->options.deltaEpsilon,
                     "Delta components with magnitude below this (output units) count as zero")
         ->capture_default_str();
+    cmd->add_option("--threads", args->options.threads,
+                    "Worker threads for reading targets and encoding (0: one per core); the output is the same "
+                    "whatever the count")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    cmd->add_flag_function(
+        "--progress,!--no-progress", [args](int64_t n) { args->progress = n > 0 ? 1 : 0; },
+        "Show targets read and MB/s on one stderr line (default: when stderr is a terminal)");
     addCompressionOptions(cmd, args->options);
     addAnimationOptions(*cmd, *args);
     cmd->callback([cmd, args, &exitCode]() { exitCode = runBuild(*cmd, *args); });

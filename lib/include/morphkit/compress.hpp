@@ -63,8 +63,9 @@ void reorderForCompression(Asset& asset);
 
 // --- meshopt_encode.cpp ------------------------------------------------------------------------
 // A GLB (as gltf_write.cpp makes it) -> the same GLB with every vertex, index and animation
-// bufferView compressed with EXT_meshopt_compression (required, no fallback data).
-Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb);
+// bufferView compressed with EXT_meshopt_compression (required, no fallback data). Views are
+// encoded on `threads` workers; the bytes are the same whatever the count.
+Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb, unsigned threads = 1);
 // The inverse, for readers without the extension: every compressed view decoded into buffer 0.
 Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glb);
 

@@ -8,6 +8,7 @@
 #include "morphkit/compress.hpp"
 
 #include <array>
+#include <functional>
 #include <map>
 
 namespace morphkit {
@@ -50,6 +51,10 @@ struct MorphBasis {
 MorphBasis makeMorphBasis(const ObjFile& neutral, const Mesh& mesh);
 // Same vertex count and the same face list (corner for corner); the error names the first difference.
 Result<Unit> checkCorrespondence(const ObjFile& neutral, const ObjFile& target);
+// Dense deltas -> the DeltaArray that keeps them in the least memory, and back (zeros filled in).
+DeltaArray compactDeltas(const std::vector<glm::vec3>& dense);
+void expandDeltas(const DeltaArray& deltas, std::vector<glm::vec3>& dense);
+std::vector<glm::vec3> expandDeltas(const DeltaArray& deltas);
 Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const ObjFile& target,
                              const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
                              Diagnostics& diag);
@@ -59,9 +64,23 @@ struct TargetInput {
     std::string name;  // unique
     std::string path;
 };
-// The neutral and every target, imported and turned into an Asset (no clips yet).
+// How far importRig has got, for a caller that shows progress (the library never prints).
+struct ImportProgress {
+    size_t targetsRead = 0;   // targets read and turned into deltas so far
+    size_t targetsTotal = 0;
+    uint64_t bytesRead = 0;   // OBJ bytes of those targets
+    double seconds = 0;       // since the first target started
+};
+struct ImportHooks {
+    // Called after each target, from whichever worker thread finished it, one call at a time.
+    std::function<void(const ImportProgress&)> progress;
+};
+// The neutral and every target, imported and turned into an Asset (no clips yet). Targets are read
+// on options.threads workers; each keeps only its compact deltas (the OBJ text is dropped).
 Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
-                        const BuildOptions& options, Diagnostics& diag);
+                        const BuildOptions& options, Diagnostics& diag, const ImportHooks& hooks = {});
+// options.threads, or the hardware's when 0; at least 1.
+unsigned workerCount(const BuildOptions& options);
 // `--targets-dir`: every .obj in `dir` except `neutralPath`, in name order, named by file stem.
 Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath);
 

@@ -136,12 +136,23 @@ struct Mesh {
     std::vector<Material> materials;
 };
 
+// One attribute's deltas over one primitive's vertices, kept in the form that costs least memory
+// (morph.cpp: compactDeltas): all zero (no values), sparse (the non-zero vertices only) or dense.
+// A "zero" delta has all three components == 0 (so -0 counts as zero; the writer stores +0).
+struct DeltaArray {
+    size_t count = 0;                // the primitive's vertex count
+    bool dense = false;              // values has `count` entries, indices is empty
+    std::vector<uint32_t> indices;   // sparse: the vertices whose delta is not zero, increasing
+    std::vector<glm::vec3> values;   // sparse: one per index; dense: one per vertex
+    bool allZero() const { return values.empty(); }
+};
+
 // A morph target: deltas over every vertex of every primitive of the Mesh.
 struct Target {
     std::string name;
     std::string sourceFile;
-    std::vector<std::vector<glm::vec3>> positionDeltas;  // [primitive][vertex], scaled units
-    std::vector<std::vector<glm::vec3>> normalDeltas;    // [primitive][vertex]; empty when no normals
+    std::vector<DeltaArray> positionDeltas;  // [primitive], scaled units
+    std::vector<DeltaArray> normalDeltas;    // [primitive]; empty when the mesh has no normals
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -198,6 +209,9 @@ struct BuildOptions {
     // (fewer draw calls; vertices they share weld); the other names go to material.extras.mergedFrom.
     bool mergeMaterials = false;
     Limits limits;                        // on every file this build reads (docs/limits.md)
+    // Worker threads for reading targets and encoding: 0 = std::thread::hardware_concurrency().
+    // The output is the same bytes whatever the count.
+    unsigned threads = 0;
 };
 
 // What `build` puts in a glTF file.

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cstring>
 #include <map>
 #include <string>
@@ -173,7 +175,7 @@ void mergeViewsByRole(json& doc, std::vector<uint8_t>& bin) {
 
 }  // namespace
 
-Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbBytes) {
+Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbBytes, unsigned threads) {
     auto parsed = parseGlb(glbBytes);
     if (!parsed) return parsed.error();
     json& doc = parsed.value().doc;
@@ -226,66 +228,107 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
                             views[v].value("byteLength", size_t(0)) % 4 == 0;
     }
 
+    // Each view is encoded on its own (on `threads` workers, into its own slot), then the results
+    // are laid out in view order: the bytes do not depend on the thread count.
+    struct Encoded {
+        enum Kind { Stored, Triangles, Attributes } kind = Stored;
+        std::vector<uint8_t> bytes;
+        size_t count = 0, stride = 0;
+        bool octahedral = false;
+    };
+    for (size_t v = 0; v < views.size(); ++v) {
+        const size_t offset = views[v].value("byteOffset", size_t(0));
+        const size_t length = views[v]["byteLength"];
+        if (views[v].value("buffer", 0) != 0 || offset + length > bin.size())
+            return Error{ErrorKind::Output, "", 0, "bufferView " + std::to_string(v) + " is outside the GLB body", ""};
+    }
+    std::vector<Encoded> enc(views.size());
+    std::vector<size_t> offsetOf(views.size()), lengthOf(views.size()), strideOf(views.size());
+    std::vector<int> targetOf(views.size());
+    for (size_t v = 0; v < views.size(); ++v) {  // read the JSON before the workers start
+        offsetOf[v] = views[v].value("byteOffset", size_t(0));
+        lengthOf[v] = views[v]["byteLength"];
+        targetOf[v] = views[v].value("target", 0);
+        strideOf[v] = views[v].value("byteStride", elementSize[v]);
+    }
+    std::atomic<size_t> next{0};
+    auto work = [&]() {
+        for (size_t v = next++; v < views.size(); v = next++) {
+            const uint8_t* data = bin.data() + offsetOf[v];
+            const size_t length = lengthOf[v], stride = strideOf[v];
+            Encoded& e = enc[v];
+            if (targetOf[v] == 34963 && (stride == 2 || stride == 4) && length % (3 * stride) == 0) {
+                const size_t count = length / stride;
+                std::vector<unsigned int> idx(count);
+                unsigned int maxIndex = 0;
+                for (size_t i = 0; i < count; ++i) {
+                    if (stride == 2) { uint16_t s16; std::memcpy(&s16, data + 2 * i, 2); idx[i] = s16; }
+                    else std::memcpy(&idx[i], data + 4 * i, 4);
+                    maxIndex = std::max(maxIndex, idx[i]);
+                }
+                e.bytes.resize(meshopt_encodeIndexBufferBound(count, size_t(maxIndex) + 1));
+                e.bytes.resize(meshopt_encodeIndexBuffer(e.bytes.data(), e.bytes.size(), idx.data(), count));
+                e.kind = Encoded::Triangles;
+                e.count = count;
+                e.stride = stride;
+            } else if (!sparsePart[v] && stride > 0 && stride % 4 == 0 && stride <= 256 && length % stride == 0 &&
+                       elementSize[v] > 0) {
+                // Vertex streams (base and morph targets alike) and animation keys and values.
+                const size_t count = length / stride;
+                std::vector<uint8_t> filtered;
+                if (octahedral[v]) {  // snorm8 xyz -> unit vectors -> 8-bit octahedral
+                    std::vector<float> unit(count * 4, 0.0f);
+                    for (size_t i = 0; i < count; ++i)
+                        for (size_t k = 0; k < 3; ++k)
+                            unit[4 * i + k] = std::max(-1.0f, float(int8_t(data[4 * i + k])) / 127.0f);
+                    filtered.resize(length);
+                    meshopt_encodeFilterOct(filtered.data(), count, 4, 8, unit.data());
+                    data = filtered.data();
+                    e.octahedral = true;
+                }
+                e.bytes.resize(meshopt_encodeVertexBufferBound(count, stride));
+                e.bytes.resize(meshopt_encodeVertexBuffer(e.bytes.data(), e.bytes.size(), data, count, stride));
+                e.kind = Encoded::Attributes;
+                e.count = count;
+                e.stride = stride;
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < std::min<size_t>(std::max(1u, threads), views.size()); ++t) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+
     std::vector<uint8_t> out;       // buffer 0: compressed data and the views left as they were
     size_t fallbackBytes = 0;       // buffer 1: where the decoded views go
     for (size_t v = 0; v < views.size(); ++v) {
         json& view = views[v];
-        const size_t offset = view.value("byteOffset", size_t(0));
-        const size_t length = view["byteLength"];
-        if (view.value("buffer", 0) != 0 || offset + length > bin.size())
-            return Error{ErrorKind::Output, "", 0, "bufferView " + std::to_string(v) + " is outside the GLB body", ""};
-        const uint8_t* data = bin.data() + offset;
-        const int target = view.value("target", 0);
-        const size_t stride = view.value("byteStride", elementSize[v]);
-        json ext;
-        std::vector<uint8_t> encoded;
-        if (target == 34963 && (stride == 2 || stride == 4) && length % (3 * stride) == 0) {
-            const size_t count = length / stride;
-            std::vector<unsigned int> idx(count);
-            unsigned int maxIndex = 0;
-            for (size_t i = 0; i < count; ++i) {
-                if (stride == 2) { uint16_t s; std::memcpy(&s, data + 2 * i, 2); idx[i] = s; }
-                else std::memcpy(&idx[i], data + 4 * i, 4);
-                maxIndex = std::max(maxIndex, idx[i]);
-            }
-            encoded.resize(meshopt_encodeIndexBufferBound(count, size_t(maxIndex) + 1));
-            encoded.resize(meshopt_encodeIndexBuffer(encoded.data(), encoded.size(), idx.data(), count));
-            ext = {{"byteStride", stride}, {"count", count}, {"mode", "TRIANGLES"}};
-        } else if (!sparsePart[v] && stride > 0 && stride % 4 == 0 && stride <= 256 && length % stride == 0 &&
-                   elementSize[v] > 0) {
-            // Vertex streams (base and morph targets alike) and animation keys and values.
-            const size_t count = length / stride;
-            std::vector<uint8_t> filtered;
-            if (octahedral[v]) {  // snorm8 xyz -> unit vectors -> 8-bit octahedral
-                std::vector<float> unit(count * 4, 0.0f);
-                for (size_t i = 0; i < count; ++i)
-                    for (size_t k = 0; k < 3; ++k)
-                        unit[4 * i + k] = std::max(-1.0f, float(int8_t(data[4 * i + k])) / 127.0f);
-                filtered.resize(length);
-                meshopt_encodeFilterOct(filtered.data(), count, 4, 8, unit.data());
-                data = filtered.data();
-                ext["filter"] = "OCTAHEDRAL";
-            }
-            encoded.resize(meshopt_encodeVertexBufferBound(count, stride));
-            encoded.resize(meshopt_encodeVertexBuffer(encoded.data(), encoded.size(), data, count, stride));
-            ext["byteStride"] = stride;
-            ext["count"] = count;
-            ext["mode"] = "ATTRIBUTES";
-        } else {  // images and anything the codecs cannot take: stored as is in buffer 0
+        Encoded& e = enc[v];
+        if (e.kind == Encoded::Stored) {  // images and anything the codecs cannot take: stored as is in buffer 0
             align4(out);
             view["byteOffset"] = out.size();
-            out.insert(out.end(), data, data + length);
+            out.insert(out.end(), bin.begin() + long(offsetOf[v]), bin.begin() + long(offsetOf[v] + lengthOf[v]));
             continue;
+        }
+        json ext;
+        if (e.kind == Encoded::Triangles) {
+            ext = {{"byteStride", e.stride}, {"count", e.count}, {"mode", "TRIANGLES"}};
+        } else {
+            if (e.octahedral) ext["filter"] = "OCTAHEDRAL";
+            ext["byteStride"] = e.stride;
+            ext["count"] = e.count;
+            ext["mode"] = "ATTRIBUTES";
         }
         align4(out);
         ext["buffer"] = 0;
         ext["byteOffset"] = out.size();
-        ext["byteLength"] = encoded.size();
-        out.insert(out.end(), encoded.begin(), encoded.end());
+        ext["byteLength"] = e.bytes.size();
+        out.insert(out.end(), e.bytes.begin(), e.bytes.end());
+        std::vector<uint8_t>().swap(e.bytes);
         fallbackBytes = (fallbackBytes + 3) & ~size_t(3);
         view["buffer"] = 1;
         view["byteOffset"] = fallbackBytes;
-        fallbackBytes += length;
+        fallbackBytes += lengthOf[v];
         view["extensions"][kExt] = ext;
     }
     align4(out);

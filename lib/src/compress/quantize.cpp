@@ -1,6 +1,7 @@
 // Quantisation for KHR_mesh_quantization: positions and deltas as integers on one grid per mesh (the
 // dequantisation lives in the node transform: scale = one step), normals as snorm8, texcoords as unorm16.
 #include "morphkit/compress.hpp"
+#include "morphkit/morphkit.hpp"
 
 #include <glm/common.hpp>
 
@@ -45,7 +46,7 @@ GridReach gridReach(const Asset& asset) {
         r.half = std::max({r.half, hi[k] - double(r.offset[k]), double(r.offset[k]) - lo[k]});
     for (const auto& t : asset.targets)
         for (const auto& prim : t.positionDeltas)
-            for (const auto& d : prim)
+            for (const auto& d : prim.values)  // the zeros a compact form leaves out change nothing
                 for (int k = 0; k < 3; ++k) r.half = std::max(r.half, double(std::fabs(d[k])));
     return r;
 }
@@ -165,8 +166,9 @@ QuantizationError quantizationError(const Asset& asset, const PositionGrid& g, M
                 decoded[i][k] = double(g.offset[k]) + s * qb[i][size_t(k)];
                 e.maxBase = std::max(e.maxBase, std::fabs(decoded[i][k] - double(pos[i][k])));
             }
+        std::vector<glm::vec3> d;
         for (const auto& t : asset.targets) {
-            const auto& d = t.positionDeltas[p];
+            expandDeltas(t.positionDeltas[p], d);
             const auto qd = quantizeDeltas(pos, d, g, rounding);
             for (size_t i = 0; i < d.size(); ++i)
                 for (int k = 0; k < 3; ++k) {

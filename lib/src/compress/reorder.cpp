@@ -5,6 +5,8 @@
 
 #include <meshoptimizer.h>
 
+#include <algorithm>
+
 namespace morphkit {
 namespace {
 
@@ -15,6 +17,22 @@ void permute(std::vector<T>& v, const std::vector<unsigned int>& remap) {
     std::vector<T> out(v.size());
     for (size_t i = 0; i < v.size(); ++i) out[remap[i]] = v[i];
     v.swap(out);
+}
+
+// The same for compact deltas: dense ones permuted, sparse ones renumbered and put back in
+// increasing vertex order.
+void permute(DeltaArray& d, const std::vector<unsigned int>& remap) {
+    if (d.dense) {
+        permute(d.values, remap);
+        return;
+    }
+    std::vector<std::pair<uint32_t, glm::vec3>> moved(d.indices.size());
+    for (size_t j = 0; j < d.indices.size(); ++j) moved[j] = {remap[d.indices[j]], d.values[j]};
+    std::sort(moved.begin(), moved.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (size_t j = 0; j < moved.size(); ++j) {
+        d.indices[j] = moved[j].first;
+        d.values[j] = moved[j].second;
+    }
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <atomic>
+#include <thread>
 
 namespace morphkit {
 namespace {
@@ -19,22 +21,28 @@ namespace {
 constexpr int kArrayBuffer = TINYGLTF_TARGET_ARRAY_BUFFER;
 constexpr int kElementArrayBuffer = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
 
-// Appends views to buffer 0, each 4-byte aligned (the strictest alignment glTF asks of us).
+// Lays views out in buffer 0, each 4-byte aligned (the strictest alignment glTF asks of us). The
+// bytes are not copied into one buffer here: each view's vector is kept as a part, and the file
+// writer copies the parts once, straight into the output (gltf_write.cpp).
 struct BufferWriter {
     tinygltf::Model& model;
+    BinParts& bin;
     std::map<std::vector<uint8_t>, int> textureOf;  // image bytes -> texture index, so each is embedded once
-    int addView(const void* data, size_t bytes, int target) {
-        auto& buf = model.buffers[0].data;
-        buf.resize((buf.size() + 3) & ~size_t(3), 0);
+    int addView(std::vector<uint8_t> bytes, int target) {
+        const size_t offset = (bin.size + 3) & ~size_t(3);
         tinygltf::BufferView view;
         view.buffer = 0;
-        view.byteOffset = buf.size();
-        view.byteLength = bytes;
+        view.byteOffset = offset;
+        view.byteLength = bytes.size();
         view.target = target;  // 0 = none: animation, sparse and image data must not have one
-        const auto* p = static_cast<const uint8_t*>(data);
-        buf.insert(buf.end(), p, p + bytes);
+        bin.size = offset + bytes.size();
+        bin.parts.push_back({offset, std::move(bytes)});
         model.bufferViews.push_back(view);
         return int(model.bufferViews.size() - 1);
+    }
+    int addView(const void* data, size_t bytes, int target) {
+        const auto* p = static_cast<const uint8_t*>(data);
+        return addView(std::vector<uint8_t>(p, p + bytes), target);
     }
     int addAccessor(tinygltf::Accessor acc) {
         model.accessors.push_back(std::move(acc));
@@ -119,45 +127,62 @@ tinygltf::Accessor accessorOf(const Stream& s) {
     return acc;
 }
 
-int addAttribute(BufferWriter& w, const Stream& s, bool withBounds) {
+int addAttribute(BufferWriter& w, Stream s, bool withBounds) {
     tinygltf::Accessor acc = accessorOf(s);
-    acc.bufferView = w.addView(s.dense.data(), s.dense.size(), kArrayBuffer);
-    if (s.stride != s.packed) w.model.bufferViews.back().byteStride = s.stride;
     if (withBounds) addBounds(acc, s, nullptr);
+    acc.bufferView = w.addView(std::move(s.dense), kArrayBuffer);
+    if (s.stride != s.packed) w.model.bufferViews.back().byteStride = s.stride;
     return w.addAccessor(std::move(acc));
 }
 
+// One target attribute of one primitive, encoded and its dense/sparse form chosen, not yet laid
+// out: made on worker threads, then added to the model in target order (addDelta).
+struct EncodedDelta {
+    bool untouched = false;           // every byte zero: the primitive's shared zero accessor
+    bool sparse = false;
+    Stream dense;                     // dense (and untouched) form
+    tinygltf::Accessor accessor;      // sparse form: everything but the view indices
+    std::vector<uint8_t> indices;     // sparse form
+    std::vector<uint8_t> values;
+};
+
 // A target attribute: dense, or sparse (no bufferView: the base is zeros) when that is smaller.
 // An all-zero target stays dense: some engines crash on accessors without a bufferView.
-int addDelta(BufferWriter& w, const Stream& d, bool withBounds, SparseMode mode) {
+EncodedDelta encodeDelta(Stream d, bool withBounds, SparseMode mode) {
+    EncodedDelta out;
     std::vector<uint32_t> nonzero;
     for (size_t i = 0; i < d.count; ++i)
         if (!isZero(d, i)) nonzero.push_back(uint32_t(i));
+    out.untouched = nonzero.empty() &&
+                    std::all_of(d.dense.begin(), d.dense.end(), [](uint8_t b) { return b == 0; });
     const bool wideIndices = d.count > 65535;
     const size_t indexBytes = wideIndices ? 4 : 2;
     const size_t denseBytes = d.count * d.stride;
     const size_t sparseBytes = ((nonzero.size() * indexBytes + 3) & ~size_t(3)) + nonzero.size() * d.packed;
-    const bool sparse = !nonzero.empty() &&
-                        (mode == SparseMode::Always || (mode == SparseMode::Auto && sparseBytes < denseBytes));
-    if (!sparse) return addAttribute(w, d, withBounds);
-
-    tinygltf::Accessor acc = accessorOf(d);
+    out.sparse = !nonzero.empty() &&
+                 (mode == SparseMode::Always || (mode == SparseMode::Auto && sparseBytes < denseBytes));
+    if (!out.sparse) {
+        out.dense = std::move(d);
+        return out;
+    }
+    tinygltf::Accessor& acc = out.accessor;
+    acc = accessorOf(d);
     acc.sparse.isSparse = true;
     acc.sparse.count = int(nonzero.size());
     acc.sparse.indices.byteOffset = 0;  // tinygltf leaves these uninitialised
     acc.sparse.values.byteOffset = 0;
-    std::vector<uint8_t> values;  // packed: sparse values views have no byteStride
-    values.reserve(nonzero.size() * d.packed);
-    for (uint32_t i : nonzero) values.insert(values.end(), element(d, i), element(d, i) + d.packed);
+    out.values.reserve(nonzero.size() * d.packed);  // packed: sparse values views have no byteStride
+    for (uint32_t i : nonzero) out.values.insert(out.values.end(), element(d, i), element(d, i) + d.packed);
     if (wideIndices) {
-        acc.sparse.indices.bufferView = w.addView(nonzero.data(), nonzero.size() * 4, 0);
+        out.indices.resize(nonzero.size() * 4);
+        if (!nonzero.empty()) std::memcpy(out.indices.data(), nonzero.data(), out.indices.size());
         acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
     } else {
         std::vector<uint16_t> narrow(nonzero.begin(), nonzero.end());
-        acc.sparse.indices.bufferView = w.addView(narrow.data(), narrow.size() * 2, 0);
+        out.indices.resize(narrow.size() * 2);
+        if (!narrow.empty()) std::memcpy(out.indices.data(), narrow.data(), out.indices.size());
         acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
     }
-    acc.sparse.values.bufferView = w.addView(values.data(), values.size(), 0);
     if (withBounds) {
         // Bounds describe the array after substitution: the untouched zeros count too.
         addBounds(acc, d, &nonzero);
@@ -167,7 +192,27 @@ int addDelta(BufferWriter& w, const Stream& d, bool withBounds, SparseMode mode)
                 acc.maxValues[k] = std::max(acc.maxValues[k], 0.0);
             }
     }
-    return w.addAccessor(std::move(acc));
+    return out;
+}
+
+int addDelta(BufferWriter& w, EncodedDelta d, bool withBounds) {
+    if (!d.sparse) return addAttribute(w, std::move(d.dense), withBounds);
+    d.accessor.sparse.indices.bufferView = w.addView(std::move(d.indices), 0);
+    d.accessor.sparse.values.bufferView = w.addView(std::move(d.values), 0);
+    return w.addAccessor(std::move(d.accessor));
+}
+
+// fn(i) for i in [0, n) on `threads` threads; fn must only touch what belongs to i.
+template <class F>
+void parallelFor(size_t n, unsigned threads, F fn) {
+    std::atomic<size_t> next{0};
+    auto work = [&]() {
+        for (size_t i = next++; i < n; i = next++) fn(i);
+    };
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < std::min<size_t>(threads, n); ++t) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
 }
 
 // The encodings of one primitive's streams, float or quantized (KHR_mesh_quantization).
@@ -337,7 +382,7 @@ Result<Unit> addDracoBase(BufferWriter& w, const Primitive& src, tinygltf::Primi
 }
 
 Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& asset, size_t p, const Encoder& enc,
-                          SparseMode sparse, bool draco) {
+                          SparseMode sparse, bool draco, unsigned threads) {
     const Primitive& src = asset.mesh.primitives[p];
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
@@ -354,18 +399,29 @@ Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& 
     // A target that leaves this primitive alone (ICT rig: 69 of 120 pairs) points at one shared zero
     // accessor per attribute instead of its own: no repeated zero bytes, no repeated JSON. Dense, as
     // engines crash on target accessors that have neither a bufferView nor a sparse part.
+    // Each target's deltas are encoded on the workers (from its compact form), then laid out in
+    // target order, so the bytes do not depend on the thread count.
+    const bool normals = !src.normals.empty();
+    std::vector<EncodedDelta> pos(asset.targets.size()), nrm(normals ? asset.targets.size() : 0);
+    parallelFor(asset.targets.size(), threads, [&](size_t t) {
+        std::vector<glm::vec3> dense;
+        expandDeltas(asset.targets[t].positionDeltas[p], dense);
+        pos[t] = encodeDelta(enc.positionDeltas(src.positions, dense), true, sparse);
+        if (!normals) return;
+        expandDeltas(asset.targets[t].normalDeltas[p], dense);
+        nrm[t] = encodeDelta(enc.normalDeltas(dense), false, sparse);
+    });
     std::map<std::string, int> zero;
-    auto delta = [&](const std::string& name, const Stream& d, bool withBounds) {
-        const bool untouched = std::all_of(d.dense.begin(), d.dense.end(), [](uint8_t b) { return b == 0; });
-        if (!untouched) return addDelta(w, d, withBounds, sparse);
+    auto delta = [&](const std::string& name, EncodedDelta d, bool withBounds) {
+        if (!d.untouched) return addDelta(w, std::move(d), withBounds);
         auto it = zero.find(name);
-        if (it == zero.end()) it = zero.emplace(name, addAttribute(w, d, withBounds)).first;
+        if (it == zero.end()) it = zero.emplace(name, addAttribute(w, std::move(d.dense), withBounds)).first;
         return it->second;
     };
-    for (const Target& t : asset.targets) {
+    for (size_t t = 0; t < asset.targets.size(); ++t) {
         std::map<std::string, int> attrs;
-        attrs["POSITION"] = delta("POSITION", enc.positionDeltas(src.positions, t.positionDeltas[p]), true);
-        if (!src.normals.empty()) attrs["NORMAL"] = delta("NORMAL", enc.normalDeltas(t.normalDeltas[p]), false);
+        attrs["POSITION"] = delta("POSITION", std::move(pos[t]), true);
+        if (normals) attrs["NORMAL"] = delta("NORMAL", std::move(nrm[t]), false);
         prim.targets.push_back(std::move(attrs));
     }
     model.meshes[0].primitives.push_back(std::move(prim));
@@ -432,7 +488,18 @@ Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, 
 
 }  // namespace
 
-Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& options) {
+Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options) {
+    BinParts bin;
+    auto model = assembleModel(asset, options, bin);
+    if (!model) return model.error();
+    auto& data = model.value().buffers[0].data;
+    data.assign(bin.size, 0);
+    for (const auto& part : bin.parts)
+        if (!part.bytes.empty()) std::memcpy(data.data() + part.offset, part.bytes.data(), part.bytes.size());
+    return model;
+}
+
+Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& options, BinParts& bin) {
     // Draco would need integer attributes to match KHR_mesh_quantization's accessor types: not supported.
     if (options.compress == Compression::Draco && options.quantize)
         return Error{ErrorKind::Usage, "", 0, "--compress draco cannot be combined with --quantize",
@@ -450,7 +517,8 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     model.asset.version = "2.0";
     model.asset.generator = options.generator.empty() ? std::string("morphkit ") + kVersion : options.generator;
     model.buffers.resize(1);
-    BufferWriter w{model, {}};
+    bin = BinParts{};
+    BufferWriter w{model, bin, {}};
 
     tinygltf::Mesh mesh;
     bool latin1 = false;  // the name comes from a file name: keep the JSON valid whatever it is
@@ -479,7 +547,8 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     const SparseMode sparse = options.compress == Compression::Meshopt ? SparseMode::Never : options.sparse;
     const bool draco = options.compress == Compression::Draco;
     for (size_t p = 0; p < asset.mesh.primitives.size(); ++p)
-        if (auto ok = addPrimitive(model, w, asset, p, enc, sparse, draco); !ok) return ok.error();
+        if (auto ok = addPrimitive(model, w, asset, p, enc, sparse, draco, workerCount(options)); !ok)
+            return ok.error();
     for (const Clip& clip : asset.clips)
         if (auto ok = addClip(model, w, clip, asset.targets.size()); !ok) return ok.error();
 

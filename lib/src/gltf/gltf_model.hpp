@@ -7,11 +7,24 @@
 
 namespace morphkit {
 
-// gltf_build.cpp: Asset -> tinygltf model (one buffer, one node, one mesh).
+// Buffer 0's bytes as the views were laid out: each view's bytes at its offset, zeros between
+// (4-byte alignment). Copied once, into the output file's bytes.
+struct BinPart {
+    size_t offset = 0;
+    std::vector<uint8_t> bytes;
+};
+struct BinParts {
+    std::vector<BinPart> parts;  // in offset order
+    size_t size = 0;             // buffer 0's byteLength
+};
+
+// gltf_build.cpp: Asset -> tinygltf model (one buffer, one node, one mesh). The first form leaves
+// buffers[0].data empty and returns its bytes as `bin`; the second fills buffers[0].data (tests).
+Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options, BinParts& bin);
 Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options);
 
-// gltf_write.cpp: model -> GLB bytes (deterministic).
-Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model);
+// gltf_write.cpp: model (buffers[0].data empty) + its buffer 0 -> GLB bytes (deterministic).
+Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts& bin);
 
 // gltf_read.cpp: any .glb / .gltf -> model, external buffers and images resolved next to it.
 // Meshopt-compressed files (.glb or .gltf) are decoded first. `parseModel` does the same from bytes.

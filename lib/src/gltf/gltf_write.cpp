@@ -12,13 +12,68 @@
 namespace fs = std::filesystem;
 
 namespace morphkit {
-Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model) {
+namespace {
+
+void putU32(std::vector<uint8_t>& b, uint32_t v) {
+    const auto* p = reinterpret_cast<const uint8_t*>(&v);
+    b.insert(b.end(), p, p + 4);
+}
+
+// Buffer 0's bytes appended to `out` (its parts in offset order, zeros between), then zeros up to
+// a multiple of 4; each part is freed once copied, so the bytes exist about once.
+void appendBin(std::vector<uint8_t>& out, BinParts& bin) {
+    const size_t base = out.size();
+    for (auto& part : bin.parts) {
+        out.resize(base + part.offset, 0);
+        out.insert(out.end(), part.bytes.begin(), part.bytes.end());
+        std::vector<uint8_t>().swap(part.bytes);
+    }
+    out.resize(base + bin.size, 0);
+    out.resize(base + ((bin.size + 3) & ~size_t(3)), 0);
+}
+
+// The model's JSON as tinygltf writes it into a GLB. The model's buffer 0 has no data (its bytes
+// are in `bin`), so tinygltf writes byteLength 0, which is set to the real length here.
+Result<std::string> glbJson(const tinygltf::Model& model, size_t binBytes) {
     std::ostringstream ss;
     tinygltf::TinyGLTF writer;
     if (!writer.WriteGltfSceneToStream(&model, ss, false, true))
         return Error{ErrorKind::Output, "", 0, "could not serialise the glTF model", ""};
-    const std::string s = ss.str();
-    return std::vector<uint8_t>(s.begin(), s.end());
+    std::string glb = ss.str();  // header (12), JSON chunk header (8), JSON padded with spaces
+    if (glb.size() < 20) return Error{ErrorKind::Output, "", 0, "could not serialise the glTF model", ""};
+    std::string json = glb.substr(20);
+    while (!json.empty() && json.back() == ' ') json.pop_back();
+    // Inside JSON strings every '"' is escaped, so this text can only be the buffers array itself.
+    const std::string empty = "\"buffers\":[{\"byteLength\":0}]";
+    const size_t at = json.find(empty);
+    if (at == std::string::npos || json.find(empty, at + 1) != std::string::npos)
+        return Error{ErrorKind::Output, "", 0, "internal: unexpected buffers in the serialised glTF model", ""};
+    json.replace(at, empty.size(), "\"buffers\":[{\"byteLength\":" + std::to_string(binBytes) + "}]");
+    return json;
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts& bin) {
+    auto json = glbJson(model, bin.size);
+    if (!json) return json.error();
+    std::string& text = json.value();
+    text.resize((text.size() + 3) & ~size_t(3), ' ');
+    const size_t binChunk = (bin.size + 3) & ~size_t(3);
+    std::vector<uint8_t> out;
+    out.reserve(12 + 8 + text.size() + (bin.size ? 8 + binChunk : 0));
+    putU32(out, 0x46546C67u);  // "glTF"
+    putU32(out, 2);
+    putU32(out, uint32_t(12 + 8 + text.size() + (bin.size ? 8 + binChunk : 0)));
+    putU32(out, uint32_t(text.size()));
+    putU32(out, 0x4E4F534Au);  // "JSON"
+    out.insert(out.end(), text.begin(), text.end());
+    if (bin.size) {
+        putU32(out, uint32_t(binChunk));
+        putU32(out, 0x004E4942u);  // "BIN\0"
+        appendBin(out, bin);
+    }
+    return out;
 }
 
 Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
@@ -28,12 +83,32 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
     if (ext != ".glb" && ext != ".gltf")
         return Error{ErrorKind::Usage, outputPath, 0, "output must end in .glb or .gltf",
                      "use -o NAME.glb for binary glTF or -o NAME.gltf for JSON plus .bin"};
-    auto model = assembleModel(asset, options);
+    BinParts bin;
+    auto model = assembleModel(asset, options, bin);
     if (!model) return model.error();
-    auto glb = serializeGlb(model.value());
+    const fs::path binPath = fs::path(outputPath).replace_extension(".bin");
+    if (ext == ".gltf" && options.compress != Compression::Meshopt) {
+        // The GLB's JSON with buffers[0] pointing at the .bin, which holds what the BIN chunk would.
+        auto json = glbJson(model.value(), bin.size);
+        if (!json) return json.error();
+        nlohmann::json doc = nlohmann::json::parse(json.value());
+        std::vector<uint8_t> data;
+        data.reserve((bin.size + 3) & ~size_t(3));
+        appendBin(data, bin);
+        if (doc.contains("buffers") && !doc["buffers"].empty()) {
+            doc["buffers"][0]["uri"] = binPath.filename().string();
+            doc["buffers"][0]["byteLength"] = data.size();
+        }
+        const std::string text = doc.dump(2) + "\n";
+        std::vector<EncodedFile> files;
+        files.push_back({binPath.string(), std::move(data)});
+        files.push_back({outputPath, std::vector<uint8_t>(text.begin(), text.end())});
+        return files;
+    }
+    auto glb = serializeGlb(model.value(), bin);
     if (!glb) return glb.error();
     if (options.compress == Compression::Meshopt) {  // a pass over the finished GLB (meshopt_encode.cpp)
-        glb = meshoptCompressGlb(glb.value());
+        glb = meshoptCompressGlb(glb.value(), workerCount(options));
         if (!glb) return glb.error();
     }
     if (ext == ".glb") return std::vector<EncodedFile>{{outputPath, std::move(glb.value())}};
@@ -41,15 +116,14 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
     auto parsed = parseGlb(glb.value());
     if (!parsed) return Error{ErrorKind::Output, outputPath, 0, "could not split the serialised GLB", ""};
     nlohmann::json& doc = parsed.value().doc;
-    std::vector<uint8_t>& bin = parsed.value().bin;
-    const fs::path binPath = fs::path(outputPath).replace_extension(".bin");
+    std::vector<uint8_t>& data = parsed.value().bin;
     if (doc.contains("buffers") && !doc["buffers"].empty()) {
         doc["buffers"][0]["uri"] = binPath.filename().string();
-        doc["buffers"][0]["byteLength"] = bin.size();
+        doc["buffers"][0]["byteLength"] = data.size();
     }
     const std::string text = doc.dump(2) + "\n";
     std::vector<EncodedFile> files;
-    files.push_back({binPath.string(), std::move(bin)});
+    files.push_back({binPath.string(), std::move(data)});
     files.push_back({outputPath, std::vector<uint8_t>(text.begin(), text.end())});
     return files;
 }

@@ -181,11 +181,47 @@ StoredJson storedJson(const std::vector<uint8_t>& bytes) {
 
 }  // namespace
 
+// The same categories as bytesByCategory, from the JSON alone: the build's size report must not
+// load (and decode) the file it has just written. A view's stored bytes are its byteLength, or a
+// meshopt view's compressed byteLength; Draco's decoded views are not in the JSON at all.
 Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb) {
-    Diagnostics ignored;  // the caller has the file's warnings already
-    auto model = parseModel(glb, "", ignored);
-    if (!model) return model.error();
-    return bytesByCategory(model.value(), storedJson(glb).viewBytes);
+    using nlohmann::json;
+    const json doc = json::parse(gltfJsonText(glb), nullptr, false);
+    if (doc.is_discarded() || !doc.is_object()) return Error{ErrorKind::Input, "", 0, "not a glTF file", ""};
+    const json views = doc.value("bufferViews", json::array()), accessors = doc.value("accessors", json::array());
+    std::vector<std::string> cat(views.size());
+    auto markView = [&](const json& v, const char* c) {
+        if (v.is_number_unsigned() && v.get<size_t>() < cat.size() && cat[v.get<size_t>()].empty()) cat[v.get<size_t>()] = c;
+    };
+    auto mark = [&](const json& a, const char* c) {
+        if (!a.is_number_unsigned() || a.get<size_t>() >= accessors.size()) return;
+        const json& acc = accessors[a.get<size_t>()];
+        if (acc.contains("bufferView")) markView(acc["bufferView"], c);
+        if (acc.contains("sparse") && acc["sparse"].is_object())
+            for (const char* part : {"indices", "values"})
+                if (acc["sparse"].contains(part) && acc["sparse"][part].contains("bufferView"))
+                    markView(acc["sparse"][part]["bufferView"], c);
+    };
+    for (const auto& mesh : doc.value("meshes", json::array()))
+        for (const auto& prim : mesh.value("primitives", json::array())) {
+            const json draco = prim.value("/extensions/KHR_draco_mesh_compression/bufferView"_json_pointer, json());
+            if (!draco.is_null()) markView(draco, "geometry");
+            if (prim.contains("indices")) mark(prim["indices"], "geometry");
+            for (const auto& [name, a] : prim.value("attributes", json::object()).items()) mark(a, "geometry");
+            for (const auto& target : prim.value("targets", json::array()))
+                for (const auto& [name, a] : target.items()) mark(a, "targets");
+        }
+    for (const auto& anim : doc.value("animations", json::array()))
+        for (const auto& sampler : anim.value("samplers", json::array())) {
+            if (sampler.contains("input")) mark(sampler["input"], "animation");
+            if (sampler.contains("output")) mark(sampler["output"], "animation");
+        }
+    for (const auto& image : doc.value("images", json::array()))
+        if (image.contains("bufferView")) markView(image["bufferView"], "images");
+    const std::vector<size_t> stored = storedJson(glb).viewBytes;
+    std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
+    for (size_t v = 0; v < cat.size() && v < stored.size(); ++v) bytes[cat[v].empty() ? "other" : cat[v]] += stored[v];
+    return bytes;
 }
 
 std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes) {

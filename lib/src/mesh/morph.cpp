@@ -4,6 +4,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace morphkit {
@@ -19,30 +21,58 @@ Error mismatch(const ObjFile& target, int line, std::string message) {
 
 }  // namespace
 
+namespace {
+
+// The first face (< faces) whose corner count or corner positions differ; `faces` when none does.
+// No strings here: this runs over every face of every target.
+size_t firstDifferentFace(const ObjFile& neutral, const ObjFile& target, size_t faces) {
+    if (neutral.faceStart.size() < faces + 1 || target.faceStart.size() < faces + 1) return 0;
+    if (std::equal(neutral.faceStart.begin(), neutral.faceStart.begin() + long(faces + 1), target.faceStart.begin())) {
+        // Same face layout: one pass over the corners' positions.
+        const size_t corners = neutral.faceStart[faces];
+        size_t c = 0;
+        while (c < corners && neutral.corners[c].position == target.corners[c].position) ++c;
+        if (c == corners) return faces;
+        return size_t(std::upper_bound(neutral.faceStart.begin(), neutral.faceStart.begin() + long(faces + 1),
+                                       uint32_t(c)) - neutral.faceStart.begin()) - 1;
+    }
+    for (size_t f = 0; f < faces; ++f) {
+        const uint32_t n0 = neutral.faceStart[f], t0 = target.faceStart[f];
+        const uint32_t nc = neutral.faceStart[f + 1] - n0, tc = target.faceStart[f + 1] - t0;
+        if (nc != tc) return f;
+        for (uint32_t c = 0; c < nc; ++c)
+            if (neutral.corners[n0 + c].position != target.corners[t0 + c].position) return f;
+    }
+    return faces;
+}
+
+// The message for face f, which firstDifferentFace found to differ.
+Error faceMismatch(const ObjFile& neutral, const ObjFile& target, size_t f) {
+    const uint32_t n0 = neutral.faceStart[f], t0 = target.faceStart[f];
+    const uint32_t nc = neutral.faceStart[f + 1] - n0, tc = target.faceStart[f + 1] - t0;
+    const std::string where = "face " + std::to_string(f + 1) + " differs from the neutral's (" +
+                              fileName(neutral.path) + ":" + std::to_string(neutral.faceLine[f]) + "): ";
+    if (nc != tc)
+        return mismatch(target, target.faceLine[f],
+                        where + "it has " + std::to_string(tc) + " corners, the neutral's has " + std::to_string(nc));
+    uint32_t c = 0;
+    while (c + 1 < nc && neutral.corners[n0 + c].position == target.corners[t0 + c].position) ++c;
+    const int np = neutral.corners[n0 + c].position, tp = target.corners[t0 + c].position;
+    return mismatch(target, target.faceLine[f],
+                    where + "corner " + std::to_string(c + 1) + " uses vertex " + std::to_string(tp + 1) +
+                        ", the neutral's uses vertex " + std::to_string(np + 1));
+}
+
+}  // namespace
+
 Result<Unit> checkCorrespondence(const ObjFile& neutral, const ObjFile& target) {
     if (target.positions.size() != neutral.positions.size())
         return mismatch(target, 0,
                         "has " + std::to_string(target.positions.size()) + " vertices, the neutral " +
                             fileName(neutral.path) + " has " + std::to_string(neutral.positions.size()));
     const size_t faces = std::min(neutral.faceLine.size(), target.faceLine.size());
-    for (size_t f = 0; f < faces; ++f) {
-        const uint32_t n0 = neutral.faceStart[f], t0 = target.faceStart[f];
-        const uint32_t nc = neutral.faceStart[f + 1] - n0, tc = target.faceStart[f + 1] - t0;
-        const std::string where = "face " + std::to_string(f + 1) + " differs from the neutral's (" +
-                                  fileName(neutral.path) + ":" + std::to_string(neutral.faceLine[f]) + "): ";
-        if (nc != tc)
-            return mismatch(target, target.faceLine[f],
-                            where + "it has " + std::to_string(tc) + " corners, the neutral's has " +
-                                std::to_string(nc));
-        for (uint32_t c = 0; c < nc; ++c) {
-            const int np = neutral.corners[n0 + c].position, tp = target.corners[t0 + c].position;
-            if (np != tp)
-                return mismatch(target, target.faceLine[f],
-                                where + "corner " + std::to_string(c + 1) + " uses vertex " +
-                                    std::to_string(tp + 1) + ", the neutral's uses vertex " +
-                                    std::to_string(np + 1));
-        }
-    }
+    if (const size_t f = firstDifferentFace(neutral, target, faces); f < faces)
+        return faceMismatch(neutral, target, f);
     if (target.faceLine.size() > faces)
         return mismatch(target, target.faceLine[faces],
                         "has " + std::to_string(target.faceLine.size()) + " faces, the neutral " +
@@ -55,6 +85,44 @@ Result<Unit> checkCorrespondence(const ObjFile& neutral, const ObjFile& target) 
                             " (the first missing one is at " + fileName(neutral.path) + ":" +
                             std::to_string(neutral.faceLine[faces]) + ")");
     return Unit{};
+}
+
+DeltaArray compactDeltas(const std::vector<glm::vec3>& dense) {
+    DeltaArray out;
+    out.count = dense.size();
+    auto zero = [](const glm::vec3& d) { return d.x == 0.0f && d.y == 0.0f && d.z == 0.0f; };
+    size_t nonzero = 0;
+    for (const auto& d : dense) nonzero += zero(d) ? 0 : 1;
+    if (nonzero == 0) return out;
+    // Sparse costs an index and a value (16 bytes) per non-zero vertex, dense 12 per vertex.
+    if (nonzero * 16 >= dense.size() * 12) {
+        out.dense = true;
+        out.values = dense;
+        return out;
+    }
+    out.indices.reserve(nonzero);
+    out.values.reserve(nonzero);
+    for (size_t i = 0; i < dense.size(); ++i)
+        if (!zero(dense[i])) {
+            out.indices.push_back(uint32_t(i));
+            out.values.push_back(dense[i]);
+        }
+    return out;
+}
+
+void expandDeltas(const DeltaArray& d, std::vector<glm::vec3>& out) {
+    if (d.dense) {
+        out.assign(d.values.begin(), d.values.end());
+        return;
+    }
+    out.assign(d.count, glm::vec3(0.0f));
+    for (size_t j = 0; j < d.indices.size(); ++j) out[d.indices[j]] = d.values[j];
+}
+
+std::vector<glm::vec3> expandDeltas(const DeltaArray& d) {
+    std::vector<glm::vec3> out;
+    expandDeltas(d, out);
+    return out;
 }
 
 MorphBasis makeMorphBasis(const ObjFile& neutral, const Mesh& mesh) {
@@ -79,14 +147,21 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
             if (std::abs(d[k]) < eps) d[k] = 0.0f;
         return d;
     };
+    std::vector<glm::vec3> deltas;  // one primitive's dense deltas, reused
     for (const auto& prim : mesh.primitives) {
-        std::vector<glm::vec3> deltas(prim.objPosition.size());
+        deltas.resize(prim.objPosition.size());
         for (size_t v = 0; v < deltas.size(); ++v) {
             const uint32_t p = prim.objPosition[v];
             // In double: the difference of two floats is exact there, rounded once to float.
             deltas[v] = clean(glm::vec3((glm::dvec3(target.positions[p]) - glm::dvec3(neutral.positions[p])) * scale));
         }
-        out.positionDeltas.push_back(std::move(deltas));
+        for (size_t v = 0; v < deltas.size(); ++v)
+            if (!std::isfinite(deltas[v].x) || !std::isfinite(deltas[v].y) || !std::isfinite(deltas[v].z))
+                return Error{ErrorKind::Usage, target.path, 0,
+                             "the delta of vertex " + std::to_string(prim.objPosition[v] + 1) +
+                                 " is not a finite number after --scale " + std::to_string(scale),
+                             "use a smaller --scale, or check the vertex's coordinates"};
+        out.positionDeltas.push_back(compactDeltas(deltas));
     }
     if (mesh.normalSource == NormalSource::None) return out;
 
@@ -105,7 +180,7 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
                                                      "follow the change of the smooth normals"});
     }
     for (const auto& prim : mesh.primitives) {
-        std::vector<glm::vec3> deltas(prim.objPosition.size());
+        deltas.resize(prim.objPosition.size());
         for (size_t v = 0; v < deltas.size(); ++v) {
             const uint32_t p = prim.objPosition[v];
             glm::vec3 moved;
@@ -117,7 +192,7 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
                 moved = smooth[p];
             deltas[v] = clean(moved - prim.normals[v]);
         }
-        out.normalDeltas.push_back(std::move(deltas));
+        out.normalDeltas.push_back(compactDeltas(deltas));
     }
     if (fixed > 0)
         diag.warnings.push_back({target.path, 0, std::to_string(fixed) +
