@@ -202,21 +202,25 @@ Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uin
                 if (acc["sparse"].contains(part) && acc["sparse"][part].contains("bufferView"))
                     markView(acc["sparse"][part]["bufferView"], c);
     };
-    for (const auto& mesh : doc.value("meshes", json::array()))
+    const json meshes = doc.value("meshes", json::array()), animations = doc.value("animations", json::array()),
+               images = doc.value("images", json::array());
+    for (const auto& mesh : meshes)
         for (const auto& prim : mesh.value("primitives", json::array())) {
             const json draco = prim.value("/extensions/KHR_draco_mesh_compression/bufferView"_json_pointer, json());
             if (!draco.is_null()) markView(draco, "geometry");
             if (prim.contains("indices")) mark(prim["indices"], "geometry");
-            for (const auto& [name, a] : prim.value("attributes", json::object()).items()) mark(a, "geometry");
-            for (const auto& target : prim.value("targets", json::array()))
+            const json attributes = prim.value("attributes", json::object());  // items() must not outlive it
+            for (const auto& [name, a] : attributes.items()) mark(a, "geometry");
+            const json targets = prim.value("targets", json::array());
+            for (const auto& target : targets)
                 for (const auto& [name, a] : target.items()) mark(a, "targets");
         }
-    for (const auto& anim : doc.value("animations", json::array()))
+    for (const auto& anim : animations)
         for (const auto& sampler : anim.value("samplers", json::array())) {
             if (sampler.contains("input")) mark(sampler["input"], "animation");
             if (sampler.contains("output")) mark(sampler["output"], "animation");
         }
-    for (const auto& image : doc.value("images", json::array()))
+    for (const auto& image : images)
         if (image.contains("bufferView")) markView(image["bufferView"], "images");
     const std::vector<size_t> stored = storedJson(glb).viewBytes;
     std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
