@@ -173,7 +173,8 @@ test('inspect and sample read our own compressed files (.glb and .gltf) like the
 
 test('the output is the same bytes with 1 and 2 threads, in every encoding', { skip: headSkip }, () => {
   const dir = tempDir();
-  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD];
+  // --name: the mesh is named after the output file otherwise, and the two outputs' names differ
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--name', 'head'];
   for (const [label, opts] of [['float', []], ['quantized', ['--quantize']], ['meshopt', ['--quantize', '--compress', 'meshopt']],
     ['sparse', ['--sparse', 'always']]]) {
     const files = [1, 2].map((n) => {
