@@ -47,7 +47,7 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
             return Error{ErrorKind::Usage, t.path, 0, "duplicate target name '" + t.name + "'",
                          "give each target a unique name with --target NAME=PATH"};
     }
-    auto neutral = parseObjFile(neutralPath, diag);
+    auto neutral = parseObjFile(neutralPath, diag, ObjRead::WithMaterials, options.limits);
     if (!neutral) return neutral.error();
     auto mesh = buildMesh(neutral.value(), options, diag);
     if (!mesh) return mesh.error();
@@ -58,7 +58,7 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
     auto work = [&]() {
         for (size_t i = next++; i < targets.size(); i = next++) {
             TargetSlot& slot = slots[i];
-            auto obj = parseObjFile(targets[i].path, slot.diag, ObjRead::GeometryOnly);
+            auto obj = parseObjFile(targets[i].path, slot.diag, ObjRead::GeometryOnly, options.limits);
             if (!obj) {
                 slot.error = obj.error();
                 continue;

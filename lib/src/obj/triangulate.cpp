@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 
 namespace morphkit {
@@ -57,14 +58,11 @@ double dist2(const glm::vec3& a, const glm::vec3& b) {
     return double(glm::dot(d, d));
 }
 
-}  // namespace
-
-std::vector<std::array<uint32_t, 3>> triangulatePolygon(const std::vector<glm::vec3>& poly) {
+// Today's exact ear clipping (every other corner tested per ear: O(n^2) and worse), kept for the
+// polygons real meshes have so their triangles stay byte-identical.
+std::vector<std::array<uint32_t, 3>> clipSmall(const std::vector<glm::vec3>& poly, const std::vector<P2>& p) {
     const uint32_t n = uint32_t(poly.size());
     std::vector<std::array<uint32_t, 3>> tris;
-    if (n < 3) return tris;
-    if (n == 3) return {{0, 1, 2}};
-    const std::vector<P2> p = project(poly);
     std::vector<uint32_t> ring(n);
     for (uint32_t i = 0; i < n; ++i) ring[i] = i;
     if (n == 4) {
@@ -92,6 +90,138 @@ std::vector<std::array<uint32_t, 3>> triangulatePolygon(const std::vector<glm::v
     // What is left is a triangle, or a degenerate remainder that no ear exists for: fan it.
     for (size_t k = 1; k + 1 < ring.size(); ++k) tris.push_back({ring[0], ring[k], ring[k + 1]});
     return tris;
+}
+
+// Ear clipping over a linked ring for large polygons, near-linear in practice. Only corners that
+// are not strictly convex can lie inside an ear of a simple polygon (if any corner does, a reflex one
+// does), so those alone are tested: from a uniform grid (about one cell per corner) when the ear's box
+// covers fewer cells than there are such corners, else from their list. After each ear the walk steps
+// past the new edge (as mapbox earcut does), so ears stay small and local instead of fanning out from
+// one corner; after a whole round of misses (a degenerate remainder) the rest is fanned.
+class LargeClipper {
+public:
+    explicit LargeClipper(const std::vector<P2>& p) : p_(p), n_(uint32_t(p.size())) {
+        prev_.resize(n_);
+        next_.resize(n_);
+        for (uint32_t i = 0; i < n_; ++i) {
+            prev_[i] = (i + n_ - 1) % n_;
+            next_[i] = (i + 1) % n_;
+        }
+        alive_.assign(n_, 1);
+        concave_.assign(n_, 0);
+        inGrid_.assign(n_, 0);
+        makeGrid();
+        for (uint32_t i = 0; i < n_; ++i) update(i);
+    }
+
+    std::vector<std::array<uint32_t, 3>> run() {
+        std::vector<std::array<uint32_t, 3>> tris;
+        tris.reserve(n_ - 2);
+        uint32_t cur = 0;
+        size_t ring = n_, misses = 0;
+        while (ring > 3 && misses < ring) {
+            if (isEar(cur)) {
+                const uint32_t a = prev_[cur], c = next_[cur];
+                tris.push_back({a, cur, c});
+                next_[a] = c;
+                prev_[c] = a;
+                alive_[cur] = 0;
+                --ring;
+                misses = 0;
+                update(a);
+                update(c);
+                cur = next_[c];  // step past the new edge, as earcut does: no growing fan
+            } else {
+                cur = next_[cur];
+                ++misses;
+            }
+        }
+        // Fan the rest from its lowest corner, as clipSmall does (its ring keeps the input order).
+        uint32_t first = cur;
+        for (uint32_t k = next_[cur]; k != cur; k = next_[k]) first = std::min(first, k);
+        for (uint32_t k = next_[first]; next_[k] != first; k = next_[k]) tris.push_back({first, k, next_[k]});
+        return tris;
+    }
+
+private:
+    double cross(uint32_t v) const { return cross2(p_[prev_[v]], p_[v], p_[next_[v]]); }
+
+    void makeGrid() {
+        lo_ = hi_ = p_[0];
+        for (const P2& q : p_)
+            for (int k = 0; k < 2; ++k) {
+                lo_[k] = std::min(lo_[k], q[k]);
+                hi_[k] = std::max(hi_[k], q[k]);
+            }
+        side_ = std::max(1, int(std::ceil(std::sqrt(double(n_)))));
+        for (int k = 0; k < 2; ++k) scale_[k] = hi_[k] > lo_[k] ? side_ / (hi_[k] - lo_[k]) : 0.0;
+        cells_.resize(size_t(side_) * size_t(side_));
+    }
+
+    int cellOf(double x, int k) const { return std::min(side_ - 1, std::max(0, int((x - lo_[k]) * scale_[k]))); }
+
+    // Re-evaluates corner v after its neighbours changed; a newly concave corner joins the grid.
+    void update(uint32_t v) {
+        concave_[v] = cross(v) <= 0;
+        if (!concave_[v] || inGrid_[v]) return;
+        inGrid_[v] = 1;
+        concaveList_.push_back(v);
+        cells_[size_t(cellOf(p_[v][1], 1)) * size_t(side_) + size_t(cellOf(p_[v][0], 0))].push_back(v);
+    }
+
+    // Whether corner q (still in the ring and concave) blocks the ear a-b-c, as clipSmall's isEar decides.
+    bool blocks(uint32_t q, uint32_t a, uint32_t b, uint32_t c) const {
+        if (!alive_[q] || !concave_[q] || q == a || q == b || q == c) return false;
+        const P2& pq = p_[q];
+        if (pq == p_[a] || pq == p_[b] || pq == p_[c]) return false;  // coincident corners are no obstacle
+        return inTriangle(pq, p_[a], p_[b], p_[c]);
+    }
+
+    bool isEar(uint32_t b) const {
+        const uint32_t a = prev_[b], c = next_[b];
+        if (cross2(p_[a], p_[b], p_[c]) <= 0) return false;
+        int c0[2], c1[2];
+        for (int k = 0; k < 2; ++k) {
+            c0[k] = cellOf(std::min({p_[a][k], p_[b][k], p_[c][k]}), k);
+            c1[k] = cellOf(std::max({p_[a][k], p_[b][k], p_[c][k]}), k);
+        }
+        const size_t boxCells = size_t(c1[0] - c0[0] + 1) * size_t(c1[1] - c0[1] + 1);
+        if (boxCells > concaveList_.size()) {
+            for (uint32_t q : concaveList_)
+                if (blocks(q, a, b, c)) return false;
+            return true;
+        }
+        for (int y = c0[1]; y <= c1[1]; ++y)
+            for (int x = c0[0]; x <= c1[0]; ++x)
+                for (uint32_t q : cells_[size_t(y) * size_t(side_) + size_t(x)])
+                    if (blocks(q, a, b, c)) return false;
+        return true;
+    }
+
+    const std::vector<P2>& p_;
+    uint32_t n_;
+    std::vector<uint32_t> prev_, next_;
+    std::vector<char> alive_, concave_, inGrid_;
+    std::vector<uint32_t> concaveList_;  // every corner that was ever concave (stale ones skipped)
+    P2 lo_{}, hi_{};
+    double scale_[2] = {0, 0};  // cells per unit, per axis
+    int side_ = 1;              // the grid is side_ x side_ cells over the polygon's box
+    std::vector<std::vector<uint32_t>> cells_;
+};
+
+}  // namespace
+
+std::vector<std::array<uint32_t, 3>> triangulateLarge(const std::vector<glm::vec3>& poly) {
+    if (poly.size() < 3) return {};
+    return LargeClipper(project(poly)).run();
+}
+
+std::vector<std::array<uint32_t, 3>> triangulatePolygon(const std::vector<glm::vec3>& poly) {
+    const size_t n = poly.size();
+    if (n < 3) return {};
+    if (n == 3) return {{0, 1, 2}};
+    if (n > kLargePolygon) return triangulateLarge(poly);
+    return clipSmall(poly, project(poly));
 }
 
 }  // namespace morphkit

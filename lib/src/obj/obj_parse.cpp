@@ -1,0 +1,262 @@
+// Stage 1a: OBJ text -> geometry, in one pass over the bytes (no per-line copies, no streams).
+// It follows tinyobjloader's reading of valid files exactly (tests/obj_reader_test.cpp runs both over
+// every OBJ we have): lines end at \n, \r\n or \r; leading blanks skipped; `#` comments; `v x y z
+// [w | r g b]` (only x y z kept), `vt u [v [w]]`, `vn x y z`; `f` corners v, v/vt, v//vn, v/vt/vn with
+// negative indices relative to the elements read so far; `usemtl NAME` (first word), `mtllib` names;
+// everything else (o, g, s, l, p, vp, ...) ignored. Where tinyobjloader silently reads nonsense
+// (an index that overflows int, "1e39", "nan", "1,5", a word for a number) this is an error at its line.
+#include "obj_parse.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+
+namespace morphkit::obj {
+namespace {
+
+bool isBlank(char c) { return c == ' ' || c == '\t'; }
+
+const char* skipBlanks(const char* p, const char* end) {
+    while (p < end && isBlank(*p)) ++p;
+    return p;
+}
+
+const char* tokenEnd(const char* p, const char* end) {
+    while (p < end && !isBlank(*p)) ++p;
+    return p;
+}
+
+// A number token's value, parsed as from_chars does (correctly rounded to float) but also taking a
+// leading '+' as tinyobjloader does. Underflow reads as (signed) zero, as tinyobjloader's does.
+enum class NumberStatus { Ok, Malformed, Overflow };
+NumberStatus parseFloat(const char* s, const char* e, float& x) {
+    const char* b = s + (*s == '+');
+    if (b == e || *b == '+' || (b != s && *b == '-')) return NumberStatus::Malformed;
+    auto [ptr, ec] = std::from_chars(b, e, x, std::chars_format::general);
+    if (ec == std::errc() && ptr == e) return NumberStatus::Ok;
+    if (ec != std::errc::result_out_of_range || ptr != e) return NumberStatus::Malformed;
+    double d = 0;
+    auto [dptr, dec] = std::from_chars(b, e, d, std::chars_format::general);
+    const bool tiny = dec == std::errc() ? std::abs(d) < 1.0
+                                         : (std::memchr(b, '-', size_t(e - b)) != nullptr);  // 1e-400
+    if (!tiny) return NumberStatus::Overflow;
+    x = (*b == '-') ? -0.0f : 0.0f;
+    if (dec == std::errc()) x = float(d);
+    (void)dptr;
+    return NumberStatus::Ok;
+}
+
+struct Scanner {
+    const std::string& path;
+    const ScanOptions& options;
+    ObjFile& out;
+    Diagnostics& diag;
+    ObjScan scan;
+    std::optional<Error> error;
+    size_t texcoordCount = 0;  // `vt` lines so far (parsed, or only counted for geometryOnly)
+    int maxIndex[3] = {-1, -1, -1};  // largest 0-based position, texcoord, normal index used
+    std::vector<ObjCorner> face;     // the corners of the `f` line being read
+
+    bool fail(int line, std::string message, std::string advice) {
+        error = Error{ErrorKind::Input, path, line, std::move(message), std::move(advice)};
+        return false;
+    }
+
+    // Reads `count` numbers of a `kind` line into x[]; the first `required` must be there, the
+    // others default to 0 as in tinyobjloader (`vt u` means v = 0). Anything after is ignored.
+    bool numbers(const char* p, const char* end, int line, const char* kind, int count, int required, float* x) {
+        for (int k = 0; k < count; ++k) {
+            p = skipBlanks(p, end);
+            const char* e = tokenEnd(p, end);
+            x[k] = 0.0f;
+            if (p == e) {
+                if (k < required)
+                    return fail(line, std::string("'") + kind + "' line has " + std::to_string(k) +
+                                          " number(s), it needs " + std::to_string(required),
+                                "write each '" + std::string(kind) + "' line with its coordinates");
+                continue;
+            }
+            const NumberStatus st = parseFloat(p, e, x[k]);
+            if (st == NumberStatus::Malformed)
+                return fail(line, "'" + std::string(p, e) + "' is not a number",
+                            "write plain decimal numbers such as -1.25e-3");
+            if (st == NumberStatus::Overflow || !std::isfinite(x[k]) || std::abs(x[k]) > float(options.maxCoordinate))
+                return fail(line, "coordinate " + std::string(p, e) + " is not finite or larger than " + limitText(),
+                            "fix the exporter's output; coordinates beyond the limit are refused "
+                            "(Limits::maxCoordinate, docs/limits.md)");
+            p = e;
+        }
+        return true;
+    }
+
+    std::string limitText() const {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", options.maxCoordinate);
+        return buf;
+    }
+
+    // One index of a corner: 1-based or negative (relative to the `count` elements read so far).
+    bool index(const char*& p, const char* end, int line, int count, int kind, int& out0) {
+        static const char* const names[3] = {"vertex", "texture coordinate", "normal"};
+        const char* b = p + (p < end && *p == '+');
+        int v = 0;
+        auto [ptr, ec] = std::from_chars(b, end, v);
+        if (ec == std::errc::result_out_of_range)
+            return fail(line, std::string(names[kind]) + " index " + std::string(p, ptr) + " is out of range",
+                        "indices must be between 1 and the number of elements in the file");
+        if (ec != std::errc() || (b != p && *b == '-'))
+            return fail(line, "face corner '" + std::string(p, tokenEnd(p, end)) + "' is not v, v/vt, v//vn or v/vt/vn",
+                        "write face corners as 1-based (or negative) whole numbers");
+        if (v == 0)
+            return fail(line, std::string(names[kind]) + " index 0 in a face: OBJ indices start at 1",
+                        "indices must be between 1 and the number of elements (or negative, counting back)");
+        out0 = v > 0 ? v - 1 : count + v;
+        if (out0 < 0)
+            return fail(line, std::string(names[kind]) + " index " + std::to_string(v) + " points before the first one (" +
+                                  std::to_string(count) + " read so far)",
+                        "negative indices count back from the last element read");
+        if (out0 > maxIndex[kind]) maxIndex[kind] = out0;
+        p = ptr;
+        return true;
+    }
+
+    // v, v/vt, v//vn or v/vt/vn, ending at a blank or the end of the line.
+    bool corner(const char*& p, const char* end, int line, ObjCorner& c) {
+        const char* start = p;
+        const int np = int(out.positions.size()), nt = int(texcoordCount), nn = int(out.normals.size());
+        if (!index(p, end, line, np, 0, c.position)) return false;
+        if (p < end && *p == '/') {
+            ++p;
+            if (p < end && *p != '/' && !index(p, end, line, nt, 1, c.texcoord)) return false;
+            if (p < end && *p == '/') {
+                ++p;
+                if (!index(p, end, line, nn, 2, c.normal)) return false;
+            } else if (p[-1] == '/') {
+                return fail(line, "face corner '" + std::string(start, tokenEnd(start, end)) + "' is incomplete",
+                            "write face corners as v, v/vt, v//vn or v/vt/vn");
+            }
+        }
+        if (p < end && !isBlank(*p))
+            return fail(line, "face corner '" + std::string(start, tokenEnd(start, end)) + "' is not v, v/vt, v//vn or v/vt/vn",
+                        "write face corners as 1-based (or negative) whole numbers");
+        return true;
+    }
+
+    bool faceLine(const char* p, const char* end, int line) {
+        face.clear();
+        for (p = skipBlanks(p, end); p < end; p = skipBlanks(p, end)) {
+            ObjCorner c;
+            if (!corner(p, end, line, c)) return false;
+            face.push_back(c);
+        }
+        if (face.size() < 3) {  // tinyobjloader drops these too
+            diag.warnings.push_back({path, line, "face with " + std::to_string(face.size()) +
+                                                     " corner(s) ignored: a face needs at least 3"});
+            return true;
+        }
+        out.corners.insert(out.corners.end(), face.begin(), face.end());
+        out.faceStart.push_back(uint32_t(out.corners.size()));
+        out.faceLine.push_back(line);
+        return true;
+    }
+
+    bool vertexLine(const char* p, const char* end, int line, std::vector<glm::vec3>& into, const char* kind) {
+        float x[3];
+        if (!numbers(p, end, line, kind, 3, 3, x)) return false;
+        into.emplace_back(x[0], x[1], x[2]);
+        return true;
+    }
+
+    bool texcoordLine(const char* p, const char* end, int line) {
+        ++texcoordCount;
+        if (options.geometryOnly) return true;
+        float x[2];
+        if (!numbers(p, end, line, "vt", 2, 1, x)) return false;
+        out.texcoords.emplace_back(x[0], x[1]);
+        return true;
+    }
+
+    void mtllibLine(const char* s, const char* end, int line) {
+        if (scan.firstMtllibLine == 0) scan.firstMtllibLine = line;
+        for (const char* p = skipBlanks(s, end); p < end; p = skipBlanks(p, end)) {
+            const char* e = tokenEnd(p, end);
+            scan.mtllibs.emplace_back(p, e);
+            p = e;
+        }
+    }
+
+    // One line without its end; s is past the leading blanks.
+    bool line(const char* s, const char* end, int number) {
+        const size_t n = size_t(end - s);
+        if (n < 2 || s[0] == '#') return true;
+        if (s[0] == 'v') {
+            if (isBlank(s[1])) return vertexLine(s + 2, end, number, out.positions, "v");
+            if (n >= 3 && isBlank(s[2])) {
+                if (s[1] == 't') return texcoordLine(s + 3, end, number);
+                if (s[1] == 'n') return vertexLine(s + 3, end, number, out.normals, "vn");
+            }
+            return true;
+        }
+        if (s[0] == 'f' && isBlank(s[1])) return faceLine(s + 2, end, number);
+        // tinyobjloader matches "usemtl" without a following blank and keeps the first word.
+        if (n >= 6 && std::memcmp(s, "usemtl", 6) == 0) {
+            if (!options.geometryOnly) {
+                const char* p = skipBlanks(s + 6, end);
+                scan.useMtl.push_back({out.faceLine.size(), number, std::string(p, tokenEnd(p, end))});
+            }
+            return true;
+        }
+        if (n >= 7 && std::memcmp(s, "mtllib", 6) == 0 && isBlank(s[6])) mtllibLine(s + 7, end, number);
+        return true;
+    }
+
+    // Forward references are legal (tinyobjloader checks against the final counts): checked once
+    // at the end, and only when some index is too large, to name the first face at fault.
+    bool checkRanges() {
+        const size_t counts[3] = {out.positions.size(), texcoordCount, out.normals.size()};
+        static const char* const names[3] = {"a vertex", "a texture coordinate", "a normal"};
+        static const char* const lines[3] = {"'v'", "'vt'", "'vn'"};
+        for (int k = 0; k < 3; ++k) {
+            if (maxIndex[k] < int(counts[k])) continue;
+            for (size_t f = 0; f + 1 < out.faceStart.size(); ++f)
+                for (uint32_t c = out.faceStart[f]; c < out.faceStart[f + 1]; ++c) {
+                    const ObjCorner& oc = out.corners[c];
+                    const int i = k == 0 ? oc.position : k == 1 ? oc.texcoord : oc.normal;
+                    if (i >= int(counts[k]))
+                        return fail(out.faceLine[f],
+                                    std::string("face refers to ") + names[k] + " that does not exist (index " +
+                                        std::to_string(i + 1) + ", the file has " + std::to_string(counts[k]) + ")",
+                                    std::string("indices must be between 1 and the number of ") + lines[k] + " lines");
+                }
+        }
+        return true;
+    }
+};
+
+}  // namespace
+
+Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
+                        ObjFile& out, Diagnostics& diag) {
+    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}, {}};
+    out.faceStart.assign(1, 0);
+    const char* p = data;
+    const char* const end = data + size;
+    for (int number = 1; p < end; ++number) {
+        const char* eol = p;
+        while (eol < end && *eol != '\n' && *eol != '\r') ++eol;
+        if (!sc.line(skipBlanks(p, eol), eol, number)) return *sc.error;
+        p = eol;
+        if (p < end) p += (*p == '\r' && p + 1 < end && p[1] == '\n') ? 2 : 1;
+    }
+    if (out.positions.empty() || out.faceLine.empty())
+        return Error{ErrorKind::Input, path, 0,
+                     "no mesh found (" + std::to_string(out.positions.size()) + " 'v' lines, " +
+                         std::to_string(out.faceLine.size()) + " faces)",
+                     "pass a Wavefront OBJ file with vertices and faces"};
+    if (!sc.checkRanges()) return *sc.error;
+    return std::move(sc.scan);
+}
+
+}  // namespace morphkit::obj

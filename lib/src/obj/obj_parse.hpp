@@ -1,0 +1,45 @@
+// The OBJ text scanner (obj_parse.cpp): one pass over the bytes, no copies of the text.
+// Internal to lib/src/obj; obj_import.cpp turns its result and the MTL files into an ObjFile.
+#pragma once
+
+#include "morphkit/types.hpp"
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace morphkit::obj {
+
+// What the text says beyond ObjFile's geometry: material libraries and `usemtl` switches.
+struct ObjScan {
+    std::vector<std::string> mtllibs;  // every name on every `mtllib` line, in file order
+    int firstMtllibLine = 0;           // 1-based; 0 when there is none (materials are bound from it on)
+    struct UseMtl {
+        size_t face;   // index of the first face it applies to
+        int line;      // 1-based
+        std::string name;
+    };
+    std::vector<UseMtl> useMtl;
+};
+
+struct ScanOptions {
+    bool geometryOnly = false;  // targets: `vt` lines counted, not parsed; no `usemtl` kept
+    double maxCoordinate = 1e30;  // |x| above this, or non-finite, is an error (Limits::maxCoordinate)
+};
+
+// Parses `size` bytes of OBJ text into `out` (positions, texcoords, normals, corners, faceStart,
+// faceLine; faceMaterial and materials are left empty). Errors name `path` and the line.
+Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
+                        ObjFile& out, Diagnostics& diag);
+
+// mtl_read.cpp: every material of the (concatenated) MTL text, as tinyobjloader's LoadMtl reads
+// them, with map_Kd resolved lexically against `textureDir`; `byName`: the first of each name.
+struct MtlTable {
+    std::vector<ObjMaterial> materials;
+    std::map<std::string, int> byName;
+};
+MtlTable readMaterials(const std::string& text, const std::string& textureDir, const std::string& path,
+                       Diagnostics& diag);
+
+}  // namespace morphkit::obj
