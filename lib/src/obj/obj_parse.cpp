@@ -57,7 +57,6 @@ struct Scanner {
     std::optional<Error> error;
     size_t texcoordCount = 0;  // `vt` lines so far (parsed, or only counted for geometryOnly)
     int maxIndex[3] = {-1, -1, -1};  // largest 0-based position, texcoord, normal index used
-    std::vector<ObjCorner> face;     // the corners of the `f` line being read
 
     bool fail(int line, std::string message, std::string advice) {
         error = Error{ErrorKind::Input, path, line, std::move(message), std::move(advice)};
@@ -144,19 +143,20 @@ struct Scanner {
         return true;
     }
 
+    // Corners go straight into out.corners; a face of fewer than 3 is taken back out.
     bool faceLine(const char* p, const char* end, int line) {
-        face.clear();
+        const size_t first = out.corners.size();
         for (p = skipBlanks(p, end); p < end; p = skipBlanks(p, end)) {
-            ObjCorner c;
+            ObjCorner& c = out.corners.emplace_back();
             if (!corner(p, end, line, c)) return false;
-            face.push_back(c);
         }
-        if (face.size() < 3) {  // tinyobjloader drops these too
-            diag.warnings.push_back({path, line, "face with " + std::to_string(face.size()) +
+        const size_t n = out.corners.size() - first;
+        if (n < 3) {  // tinyobjloader drops these too
+            out.corners.resize(first);
+            diag.warnings.push_back({path, line, "face with " + std::to_string(n) +
                                                      " corner(s) ignored: a face needs at least 3"});
             return true;
         }
-        out.corners.insert(out.corners.end(), face.begin(), face.end());
         out.faceStart.push_back(uint32_t(out.corners.size()));
         out.faceLine.push_back(line);
         return true;
@@ -235,51 +235,11 @@ struct Scanner {
     }
 };
 
-// The arrays' sizes guessed from 16 samples of 4 KiB spread over the text, so that they are
-// allocated once instead of growing by doubling (each doubling copies and faults in fresh pages).
-// A wrong guess only costs a regrowth or a little unused capacity (5 % margin).
-void reserveFromSamples(const char* data, size_t size, bool geometryOnly, ObjFile& out) {
-    constexpr size_t kSamples = 16, kWindow = 4096;
-    if (size < 4 * kSamples * kWindow) return;  // small files: growing is cheap
-    size_t v = 0, vt = 0, vn = 0, faces = 0, corners = 0, bytes = 0;
-    for (size_t k = 0; k < kSamples; ++k) {
-        const char* p = data + size / kSamples * k;
-        const char* const e = p + kWindow;
-        while (p < e && *p != '\n') ++p;  // from the next whole line
-        const char* const start = p;
-        while (p < e) {
-            const char* eol = static_cast<const char*>(std::memchr(p + 1, '\n', size_t(e - p - 1)));
-            if (!eol) break;
-            const char* q = skipBlanks(p + 1, eol);
-            if (eol - q > 2 && q[0] == 'v') {
-                v += isBlank(q[1]);
-                vt += q[1] == 't' && isBlank(q[2]);
-                vn += q[1] == 'n' && isBlank(q[2]);
-            } else if (eol - q > 2 && q[0] == 'f' && isBlank(q[1])) {
-                ++faces;
-                for (q = skipBlanks(q + 1, eol); q < eol; q = skipBlanks(tokenEnd(q, eol), eol)) ++corners;
-            }
-            p = eol;
-        }
-        bytes += size_t(p - start);
-    }
-    if (bytes == 0) return;
-    const double scale = 1.05 * double(size) / double(bytes);
-    auto guess = [scale](size_t n) { return size_t(double(n) * scale); };
-    out.positions.reserve(guess(v));
-    out.normals.reserve(guess(vn));
-    if (!geometryOnly) out.texcoords.reserve(guess(vt));
-    out.corners.reserve(guess(corners));
-    out.faceStart.reserve(guess(faces) + 1);
-    out.faceLine.reserve(guess(faces));
-}
-
 }  // namespace
 
 Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
                         ObjFile& out, Diagnostics& diag) {
-    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}, {}};
-    reserveFromSamples(data, size, options.geometryOnly, out);
+    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
     out.faceStart.assign(1, 0);
     const char* p = data;
     const char* const end = data + size;
