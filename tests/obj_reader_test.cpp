@@ -297,7 +297,7 @@ TEST_CASE("index 0, indices out of range and malformed corners name their line",
 }
 
 TEST_CASE("NaN, Inf, 1e39, words and |x| above the limit are errors at their line", "[obj][errors]") {
-    for (const std::string bad : {"nan", "inf", "-inf", "1e39", "1,5", "abc", "1.5e", "0x10", "+-1"}) {
+    for (const std::string bad : {"nan", "inf", "-inf", "1e39", "-1e400", "1e400", "1,5", "abc", "1.5e", "0x10", "+-1"}) {
         INFO(bad);
         const Error e = errorOf("v 0 0 0\nv 1 0 0\nv 0 " + bad + " 0\nf 1 2 3\n");
         CHECK(e.file == "bad.obj");
@@ -313,6 +313,11 @@ TEST_CASE("NaN, Inf, 1e39, words and |x| above the limit are errors at their lin
     CHECK(e.line == 4);
     CHECK_THAT(e.message, Catch::Contains("11"));
     CHECK(fixtures::parse(tri + "v 1e30 -1e30 0\nf 1 2 3\n").positions[3].x == 1e30f);  // at the default limit
+    const glm::vec3 tiny = fixtures::parse(tri + "v 1e-50 -1e-400 1e-40\nf 1 2 3\n").positions[3];
+    CHECK(tiny.x == 0.0f);  // underflow reads as zero, as in tinyobjloader
+    CHECK(tiny.y == 0.0f);
+    CHECK(std::signbit(tiny.y));
+    CHECK(tiny.z == float(1e-40));  // a subnormal float
 }
 
 TEST_CASE("a target reads no vt numbers and no materials", "[obj]") {

@@ -38,13 +38,13 @@ NumberStatus parseFloat(const char* s, const char* e, float& x) {
     if (ec == std::errc() && ptr == e) return NumberStatus::Ok;
     if (ec != std::errc::result_out_of_range || ptr != e) return NumberStatus::Malformed;
     double d = 0;
-    auto [dptr, dec] = std::from_chars(b, e, d, std::chars_format::general);
-    const bool tiny = dec == std::errc() ? std::abs(d) < 1.0
-                                         : (std::memchr(b, '-', size_t(e - b)) != nullptr);  // 1e-400
+    const std::errc dec = std::from_chars(b, e, d, std::chars_format::general).ec;
+    // Out of double's range too: tiny when the exponent is negative (1e-400), else too large.
+    const char* exp = b;
+    while (exp < e && *exp != 'e' && *exp != 'E') ++exp;
+    const bool tiny = dec == std::errc() ? std::abs(d) < 1.0 : (exp + 1 < e && exp[1] == '-');
     if (!tiny) return NumberStatus::Overflow;
-    x = (*b == '-') ? -0.0f : 0.0f;
-    if (dec == std::errc()) x = float(d);
-    (void)dptr;
+    x = dec == std::errc() ? float(d) : (*b == '-') ? -0.0f : 0.0f;
     return NumberStatus::Ok;
 }
 
