@@ -62,6 +62,13 @@ Result<WeightTrack> readTrack(const tinygltf::Model& model, const tinygltf::Anim
     int components = 0;
     auto input = readAccessor(model, sampler.input, components);
     if (!input) return Error{input.error().kind, path, 0, where + input.error().message, input.error().advice};
+    // The evaluator's binary search needs what the spec demands: scalar, finite, strictly increasing times.
+    const std::string inputAt = "/accessors/" + std::to_string(sampler.input);
+    if (components != 1) return fileError(path, where + inputAt + ": sampler input must be SCALAR key times");
+    for (size_t k = 0; k < input.value().size(); ++k)
+        if (!std::isfinite(input.value()[k]) || (k > 0 && !(input.value()[k] > input.value()[k - 1])))
+            return fileError(path, where + inputAt + ": key time " + std::to_string(k) +
+                                       " is not finite or not greater than the one before (times must strictly increase)");
     auto output = readAccessor(model, sampler.output, components);
     if (!output) return Error{output.error().kind, path, 0, where + output.error().message, output.error().advice};
     track.input = std::move(input.value());
