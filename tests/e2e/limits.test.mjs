@@ -71,10 +71,8 @@ test('a timeline that is /dev/zero, a FIFO or a folder is an input error naming 
   }
 });
 
-// The OBJ reader (lib/src/obj, issue 10's OBJ work) reads the neutral, targets and mtllib through
-// readInputFile; these cases pass once that reader is merged.
-test('a neutral, target or mtllib that is /dev/zero, a FIFO or a folder is an input error naming it',
-  { todo: 'needs the OBJ reader that reads through readInputFile (obj branch)' }, () => {
+// The OBJ reader (lib/src/obj) reads the neutral, targets and mtllib through readInputText.
+test('a neutral, target or mtllib that is /dev/zero, a FIFO or a folder is an input error naming it', () => {
     const r0 = rig();
     for (const file of Object.values(specials(r0))) {
       refusedBuild(r0, [file, '--target', `up=${r0.p('up.obj')}`], 3, file);
@@ -211,8 +209,7 @@ test('an output that is an input is refused, the input unchanged: neutral, targe
   assert.ok(readFileSync(r0.p('neutral.obj')).equals(before));
 });
 
-test('an output that is the MTL is refused, the MTL unchanged',
-  { todo: 'needs ObjFile::materialLibraries filled by the OBJ reader (obj branch)' }, () => {
+test('an output that is the MTL is refused, the MTL unchanged', () => {
     const r0 = rig({ mtl: 'lib.glb' });
     const before = readFileSync(r0.p('lib.glb'));
     const r = run('build', ...r0.args, '-o', r0.p('lib.glb'));

@@ -64,8 +64,9 @@ void addMaterials(const obj::ObjScan& scan, const std::string& mtlText, const st
 
 // Every mtllib, each resolved inside the OBJ's folder tree (unless allowed outside) and read with
 // the side-file size limit; one that cannot be used is a warning and its materials are white.
+// `read` gets the resolved path of every library read (for the input-as-output check).
 std::string readMaterialLibraries(const obj::ObjScan& scan, const std::string& path, const Limits& limits,
-                                  std::string& textureDir, Diagnostics& diag) {
+                                  std::string& textureDir, std::vector<std::string>& read, Diagnostics& diag) {
     const fs::path dir = fs::path(path).parent_path();
     std::string mtlText;
     for (size_t i = 0; i < scan.mtllibs.size(); ++i) {
@@ -81,12 +82,13 @@ std::string readMaterialLibraries(const obj::ObjScan& scan, const std::string& p
         if (!mtl) {
             const bool missing = !fs::exists(fs::path(resolved.value()));
             diag.warnings.push_back(
-                {path, 0, "material library '" + name + "' " +
+                {path, scan.firstMtllibLine, "material library '" + name + "' (" + resolved.value() + ") " +
                               (missing ? std::string("not found") : "not read (" + mtl.error().message + ")") +
                               "; its materials are white"});
             continue;
         }
         if (i == 0) textureDir = (dir / name).parent_path().string();  // map_Kd is relative to the .mtl
+        read.push_back(resolved.value());
         mtlText += mtl.value();
         mtlText += '\n';
     }
@@ -126,7 +128,8 @@ Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead
         return obj;
     }
     std::string textureDir = fs::path(path).parent_path().string();
-    const std::string mtlText = readMaterialLibraries(scan, path, limits, textureDir, diag);
+    const std::string mtlText =
+        readMaterialLibraries(scan, path, limits, textureDir, obj.value().materialLibraries, diag);
     addMaterials(scan, mtlText, textureDir, obj.value(), diag);
     return obj;
 }
