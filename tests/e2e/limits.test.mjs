@@ -220,7 +220,7 @@ test('an output that is the MTL is refused, the MTL unchanged', () => {
 
 test('--help of build, inspect and sample lists the limit options with defaults from Limits{}', () => {
   const b = run('build', '--help');
-  for (const [opt, def] of [['--max-input-bytes', '4294967296'], ['--max-side-file-bytes', '268435456'],
+  for (const [opt, def] of [['--max-input-bytes', '4294967296'], ['--max-side-file-bytes', '67108864'],
     ['--max-json-depth', '64'], ['--max-coordinate', '1e\\+?30'], ['--max-frames', '100000'], ['--max-keys', '10000000']])
     assert.match(b.stdout, new RegExp(`${opt}[^\\n]*=${def}`), `build --help: ${opt} with ${def}`);
   assert.match(b.stdout, /--allow-outside-paths/);

@@ -68,7 +68,7 @@ struct Limits {
     uint64_t maxInputBytes = uint64_t(4) << 30;  // bytes per mesh or glTF input (OBJ, .glb, .gltf, .bin)
     // Bytes per side file: .mtl, texture image, timeline. Lower than maxInputBytes because a JSON
     // DOM takes about 10x its text in memory.
-    uint64_t maxSideFileBytes = uint64_t(256) << 20;
+    uint64_t maxSideFileBytes = uint64_t(64) << 20;  // bytes per .mtl, texture image or timeline
     int maxJsonDepth = 64;                       // nesting of arrays/objects in any JSON input
     double maxCoordinate = 1e30;                 // |x| above this (or non-finite) is an input error
     // Frames `sample` prints or `--bake` samples per clip: 100,000 is 55 min at 30 fps; sample keeps

@@ -98,26 +98,28 @@ Material loadMaterial(const ObjFile& obj, int id, const Limits& limits, Diagnost
     return m;
 }
 
-// Every neutral position times --scale must be finite: a scale that overflows float (--scale 1e30
-// on coordinates of 1e9) is the caller's mistake, named with the vertex (1-based, as OBJ counts).
 std::string g(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
     return buf;
 }
 
-// Every neutral position times --scale must be finite: a scale that overflows float (--scale 1e30
-// on coordinates of 1e9) is the caller's mistake, named with the vertex (1-based, as OBJ counts).
-Result<Unit> checkScaledPositions(const ObjFile& obj, float scale) {
+// Every neutral position times --scale must be finite and within the coordinate limit, as the file's
+// own coordinates are: a scale that overflows float (--scale 1e30 on coordinates of 1e9) or makes
+// absurd coordinates (--scale 1e30 on metres) is the caller's mistake, named with the vertex
+// (1-based, as OBJ counts).
+Result<Unit> checkScaledPositions(const ObjFile& obj, float scale, double maxCoordinate) {
+    auto within = [maxCoordinate](double x) { return std::abs(x) <= maxCoordinate; };  // false for NaN
     for (size_t i = 0; i < obj.positions.size(); ++i) {
         const glm::vec3 p = obj.positions[i];
-        const glm::vec3 q = p * scale;
-        if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) continue;
+        const glm::dvec3 q = glm::dvec3(p) * double(scale);
+        if (within(q.x) && within(q.y) && within(q.z)) continue;
         const std::string v = "vertex " + std::to_string(i + 1) + " (" + g(p.x) + " " + g(p.y) + " " + g(p.z) + ")";
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             return Error{ErrorKind::Input, obj.path, 0, v + " is not a finite number", "fix the coordinate"};
-        return Error{ErrorKind::Usage, obj.path, 0, "--scale " + g(scale) + " makes " + v + " too large for a float",
-                     "check --scale: 0.01 turns centimetres into metres"};
+        return Error{ErrorKind::Usage, obj.path, 0,
+                     "--scale " + g(scale) + " makes " + v + " larger than the coordinate limit " + g(maxCoordinate),
+                     "check --scale: 0.01 turns centimetres into metres (docs/limits.md)"};
     }
     return Unit{};
 }
@@ -148,7 +150,7 @@ void warnMerged(const Mesh& mesh, size_t own, const std::string& path, Diagnosti
 }  // namespace
 
 Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnostics& diag) {
-    if (auto ok = checkScaledPositions(obj, options.scale); !ok) return ok.error();
+    if (auto ok = checkScaledPositions(obj, options.scale, options.limits.maxCoordinate); !ok) return ok.error();
     const bool hasTexcoords = allCornersHave(obj, &ObjCorner::texcoord, obj.texcoords.size());
     const bool fileNormals = options.normals == NormalsMode::Auto &&
                              allCornersHave(obj, &ObjCorner::normal, obj.normals.size());
