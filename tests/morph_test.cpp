@@ -54,7 +54,7 @@ TEST_CASE("a face with a different corner count is named, and faces before it ar
 
 TEST_CASE("a delta that is not finite after --scale is a usage error naming the file and vertex") {
     BuildOptions options;
-    options.scale = 1e30f;
+    options.scale = 1e20f;  // the neutral (|x| <= 1) stays within the coordinate limit; the target delta 1e40 does not fit a float
     auto neutral = parse(fixtures::quad());
     auto far = parse("v 0 0 0\nv 1 0 0\nv 1 1 1e20\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n", "",
                      "far.obj");
