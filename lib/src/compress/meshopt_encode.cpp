@@ -24,24 +24,6 @@ using nlohmann::json;
 
 constexpr const char* kExt = "EXT_meshopt_compression";
 
-size_t componentSize(int type) {
-    switch (type) {
-        case 5120: case 5121: return 1;
-        case 5122: case 5123: return 2;
-        default: return 4;
-    }
-}
-
-size_t componentCount(const std::string& type) {
-    if (type == "SCALAR") return 1;
-    if (type == "VEC2") return 2;
-    if (type == "VEC3") return 3;
-    if (type == "VEC4" || type == "MAT2") return 4;
-    if (type == "MAT3") return 9;
-    if (type == "MAT4") return 16;
-    return 0;
-}
-
 void addExtension(json& doc, const char* list) {
     if (!doc.contains(list)) doc[list] = json::array();
     for (const auto& e : doc[list])
@@ -107,8 +89,8 @@ void mergeViewsByRole(json& doc, std::vector<uint8_t>& bin) {
                         (role[a].rfind("target:", 0) == 0 && target == 34962) ||
                         (role[a] == "indices" && target == 34963);
         // Two accessors in one vertex view need an explicit byteStride (a multiple of 4).
-        const size_t element = componentSize(acc.value("componentType", 5126)) *
-                               componentCount(acc.value("type", std::string()));
+        const size_t element = componentBytes(acc.value("componentType", 5126u)) *
+                               componentsOf(acc.value("type", std::string()));
         const size_t stride = view.value("byteStride", element);
         if (target == 34962 && (stride % 4 != 0 || stride < element)) mergeable[v] = false;
         if (!ok || (!key[v].empty() && key[v] != k)) mergeable[v] = false;
@@ -198,7 +180,7 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
         if (acc.contains("bufferView")) {
             const size_t v = acc["bufferView"];
             if (v < views.size())
-                elementSize[v] = componentSize(acc.value("componentType", 5126)) * componentCount(acc.value("type", ""));
+                elementSize[v] = componentBytes(acc.value("componentType", 5126u)) * componentsOf(acc.value("type", std::string()));
         }
         if (acc.contains("sparse")) {
             for (const char* part : {"indices", "values"}) {

@@ -122,24 +122,6 @@ const json& arrayOf(const json& doc, const char* key) {
     return it == doc.end() ? empty : *it;
 }
 
-uint64_t componentBytes(uint64_t componentType) {
-    switch (componentType) {
-        case 5120: case 5121: return 1;  // BYTE, UNSIGNED_BYTE
-        case 5122: case 5123: return 2;  // SHORT, UNSIGNED_SHORT
-        case 5125: case 5126: return 4;  // UNSIGNED_INT, FLOAT
-        default: return 0;
-    }
-}
-
-uint64_t componentsOf(const std::string& type) {
-    if (type == "SCALAR") return 1;
-    if (type == "VEC2") return 2;
-    if (type == "VEC3") return 3;
-    if (type == "VEC4" || type == "MAT2") return 4;
-    if (type == "MAT3") return 9;
-    if (type == "MAT4") return 16;
-    return 0;
-}
 
 // The legal byteStride values of a meshopt view for its mode and filter (EXT_meshopt_compression;
 // meshoptimizer 0.18 asserts on anything else).
@@ -381,6 +363,25 @@ struct DocChecker : Checker {
 };
 
 }  // namespace
+
+uint64_t componentBytes(uint64_t componentType) {
+    switch (componentType) {
+        case 5120: case 5121: return 1;  // BYTE, UNSIGNED_BYTE
+        case 5122: case 5123: return 2;  // SHORT, UNSIGNED_SHORT
+        case 5125: case 5126: return 4;  // UNSIGNED_INT, FLOAT
+        default: return 0;
+    }
+}
+
+uint64_t componentsOf(const std::string& type) {
+    if (type == "SCALAR") return 1;
+    if (type == "VEC2") return 2;
+    if (type == "VEC3") return 3;
+    if (type == "VEC4" || type == "MAT2") return 4;
+    if (type == "MAT3") return 9;
+    if (type == "MAT4") return 16;
+    return 0;
+}
 
 bool mulAdd(uint64_t a, uint64_t b, uint64_t c, uint64_t& out) {
     uint64_t p = 0;

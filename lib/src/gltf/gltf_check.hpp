@@ -9,6 +9,11 @@
 
 namespace morphkit {
 
+// Bytes per component of a glTF componentType, 0 when it is not one (5130 DOUBLE is not glTF 2.0).
+uint64_t componentBytes(uint64_t componentType);
+// Components per element of an accessor type ("VEC3" -> 3), 0 when it is not one.
+uint64_t componentsOf(const std::string& type);
+
 // One entry of the file's `buffers` array, as declared.
 struct BufferSpec {
     uint64_t byteLength = 0;
