@@ -76,6 +76,21 @@ Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts
     return out;
 }
 
+// A .gltf output: the .bin holding `data` (the BIN chunk's bytes) and the JSON with buffers[0]
+// pointing at it; the .bin comes first, so it is renamed into place before the JSON that needs it.
+static std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> data, const std::string& binPath,
+                                          const std::string& outputPath) {
+    if (doc.contains("buffers") && !doc["buffers"].empty()) {
+        doc["buffers"][0]["uri"] = fs::path(binPath).filename().string();
+        doc["buffers"][0]["byteLength"] = data.size();
+    }
+    const std::string text = doc.dump(2) + "\n";
+    std::vector<EncodedFile> files;
+    files.push_back({binPath, std::move(data)});
+    files.push_back({outputPath, std::vector<uint8_t>(text.begin(), text.end())});
+    return files;
+}
+
 Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
                                              const std::string& outputPath) {
     std::string ext = fs::path(outputPath).extension().string();
@@ -95,15 +110,7 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
         std::vector<uint8_t> data;
         data.reserve((bin.size + 3) & ~size_t(3));
         appendBin(data, bin);
-        if (doc.contains("buffers") && !doc["buffers"].empty()) {
-            doc["buffers"][0]["uri"] = binPath.filename().string();
-            doc["buffers"][0]["byteLength"] = data.size();
-        }
-        const std::string text = doc.dump(2) + "\n";
-        std::vector<EncodedFile> files;
-        files.push_back({binPath.string(), std::move(data)});
-        files.push_back({outputPath, std::vector<uint8_t>(text.begin(), text.end())});
-        return files;
+        return gltfFiles(doc, std::move(data), binPath.string(), outputPath);
     }
     auto glb = serializeGlb(model.value(), bin);
     if (!glb) return glb.error();
@@ -117,15 +124,7 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
     if (!parsed) return Error{ErrorKind::Output, outputPath, 0, "could not split the serialised GLB", ""};
     nlohmann::json& doc = parsed.value().doc;
     std::vector<uint8_t>& data = parsed.value().bin;
-    if (doc.contains("buffers") && !doc["buffers"].empty()) {
-        doc["buffers"][0]["uri"] = binPath.filename().string();
-        doc["buffers"][0]["byteLength"] = data.size();
-    }
-    const std::string text = doc.dump(2) + "\n";
-    std::vector<EncodedFile> files;
-    files.push_back({binPath.string(), std::move(data)});
-    files.push_back({outputPath, std::vector<uint8_t>(text.begin(), text.end())});
-    return files;
+    return gltfFiles(doc, std::move(data), binPath.string(), outputPath);
 }
 
 }  // namespace morphkit
