@@ -67,14 +67,15 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
     progress.targetsTotal = targets.size();
     const auto start = std::chrono::steady_clock::now();
     auto work = [&]() {
+        ObjScratch scratch;  // this worker's buffers, reused target after target
         for (size_t i = next++; i < targets.size(); i = next++) {
             TargetSlot& slot = slots[i];
-            auto obj = parseObjFile(targets[i].path, slot.diag, ObjRead::GeometryOnly, options.limits);
+            auto obj = parseTargetObj(targets[i].path, slot.diag, options.limits, scratch);
             if (!obj) {
                 slot.error = obj.error();
                 continue;
             }
-            auto t = computeTarget(targets[i].name, neutral.value(), obj.value(), mesh.value(), basis, options,
+            auto t = computeTarget(targets[i].name, neutral.value(), *obj.value(), mesh.value(), basis, options,
                                    slot.diag);
             if (t) slot.target = std::move(t.value());
             else slot.error = t.error();

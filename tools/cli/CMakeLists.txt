@@ -1,6 +1,7 @@
 # The morphkit CLI: one file per command over the library; messages and exit codes live here.
 add_executable(morphkit_cli
   main.cpp
+  huge_pages.cpp        # build/sample re-run with glibc.malloc.hugetlb=1 (docs/benchmarks.md)
   report.cpp
   cmd_build.cpp
   compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)

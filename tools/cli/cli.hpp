@@ -21,6 +21,8 @@ int exitCodeFor(const Error& e);
 int reportError(const Error& e);
 void reportWarnings(const Diagnostics& diag);
 
+// huge_pages.cpp: for build and sample, re-executes the process once with glibc's huge-page tunable.
+void useHugePages(int argc, char** argv);
 void addBuildCommand(CLI::App& app, int& exitCode);
 void addInspectCommand(CLI::App& app, int& exitCode);
 void addSampleCommand(CLI::App& app, int& exitCode);

@@ -3,6 +3,7 @@
 #include "compress_options.hpp"
 #include "limit_options.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <unistd.h>
 #include <filesystem>
@@ -25,6 +26,26 @@ struct BuildArgs {
     std::string interpolation;  // --interpolation of --frames clips
     AnimationOptions animation;
     int progress = -1;          // --progress 1, --no-progress 0, -1: when stderr is a terminal
+    bool timings = false;       // --timings: wall time of each stage on stderr (benchmarks)
+};
+
+// Wall time of the build's stages, for --timings (tools/bench/speed.sh, docs/benchmarks.md).
+struct StageClock {
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point start = Clock::now(), last = start;
+    std::string text;
+    void lap(const char* stage) {
+        const auto now = Clock::now();
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%s%s %.3f s", text.empty() ? "" : ", ", stage,
+                      std::chrono::duration<double>(now - last).count());
+        text += buf;
+        last = now;
+    }
+    void print() const {
+        std::fprintf(stderr, "morphkit: timings: %s; total %.3f s\n", text.c_str(),
+                     std::chrono::duration<double>(Clock::now() - start).count());
+    }
 };
 
 // One line on stderr, rewritten in place after each target: targets read / total and MB/s.
@@ -167,13 +188,16 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     ImportHooks hooks;
     if (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr))))
         hooks.progress = [&line](const ImportProgress& p) { line.update(p); };
+    StageClock clock;
     auto asset = importRig(args.neutral, targets.value(), args.options, diag, hooks);
+    clock.lap("read");
     line.finish();
     reportWarnings(diag);
     if (!asset) return reportError(asset.error());
     asset.value().clips = std::move(clips.value());
     asset.value().mesh.name = args.name.empty() ? fs::path(args.output).stem().string() : args.name;
     auto files = encodeAsset(asset.value(), args.options, args.output);
+    clock.lap("encode");
     if (!files) return reportError(files.error());
     {  // the .mtl files and textures, known now; and the exact names the encoder chose
         std::vector<std::string> outputs, inputs = namedInputs(args, targets.value());
@@ -182,6 +206,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
         if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
     }
     if (auto ok = writeFilesAtomically(files.value()); !ok) return reportError(ok.error());
+    clock.lap("write");
     size_t bytes = 0;
     for (const auto& f : files.value()) bytes += f.bytes.size();
     const Asset& a = asset.value();
@@ -189,6 +214,8 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
                 args.output.c_str(), countVertices(a.mesh), countTriangles(a.mesh), a.mesh.primitives.size(),
                 a.targets.size(), a.clips.size(), bytes);
     printSizeReport(a, files.value(), args.neutral, targets.value());
+    clock.lap("report");
+    if (args.timings) clock.print();
     return kOk;
 }
 
@@ -260,6 +287,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag_function(
         "--progress,!--no-progress", [args](int64_t n) { args->progress = n > 0 ? 1 : 0; },
         "Show targets read and MB/s on one stderr line (default: when stderr is a terminal)");
+    cmd->add_flag("--timings", args->timings, "Print the wall time of each stage (read, encode, write, report) on stderr");
     addCompressionOptions(cmd, args->options);
     addAnimationOptions(*cmd, *args);
     addLimitOptions(cmd, args->options.limits, kAllLimits);

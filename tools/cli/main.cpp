@@ -6,6 +6,7 @@
 
 int main(int argc, char** argv) {
     using namespace morphkit::cli;
+    useHugePages(argc, argv);
     CLI::App app{"morphkit: turns a neutral OBJ and one OBJ per expression into a glTF 2.0 file with morph "
                  "targets and weight animation.",
                  "morphkit"};

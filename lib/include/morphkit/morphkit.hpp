@@ -23,6 +23,15 @@ enum class ObjRead { WithMaterials, GeometryOnly };  // targets need no material
 // range or overflowing, a coordinate non-finite or above limits.maxCoordinate) name the file and line.
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read = ObjRead::WithMaterials,
                              const Limits& limits = Limits{});
+// A target's geometry (as ObjRead::GeometryOnly) into `scratch`, whose buffers (the text and every
+// array) are reused from the previous call: a worker reading target after target allocates, and
+// so touches fresh pages, only when a file is larger than any before. Returns scratch.obj.
+struct ObjScratch {
+    std::string text;
+    ObjFile obj;
+};
+Result<const ObjFile*> parseTargetObj(const std::string& path, Diagnostics& diag, const Limits& limits,
+                                      ObjScratch& scratch);
 // The same from memory: `path` is used in messages, `textureDir` resolves map_Kd. `mtlText`
 // (all material libraries) is read at the first `mtllib` line, as tinyobjloader does.
 Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
@@ -107,6 +116,8 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
 // input error before any byte is read) of at most `maxBytes` bytes.
 Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
+// The same into `out`, reusing its capacity (a worker reading one file after another).
+Result<Unit> readInputTextInto(const std::string& path, uint64_t maxBytes, std::string& out);
 // JSON text nested deeper than `maxDepth` arrays/objects is an input error naming `file` and the
 // line (checked before any JSON parser sees it: nlohmann recurses and would overflow the stack).
 Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file);

@@ -41,7 +41,8 @@ Result<GlbChunks> splitGlb(const std::vector<uint8_t>& glb) {
             out.json.assign(reinterpret_cast<const char*>(glb.data() + at + 8), size_t(len));
             haveJson = true;
         } else if (type == kBinChunk && !haveBin) {
-            out.bin.assign(glb.begin() + long(at + 8), glb.begin() + long(at + 8 + len));
+            out.bin = glb.data() + at + 8;
+            out.binSize = size_t(len);
             haveBin = true;
         }
         at += 8 + size_t(len);
@@ -56,7 +57,7 @@ Result<GlbFile> parseGlb(const std::vector<uint8_t>& glb) {
     GlbFile out;
     out.doc = nlohmann::json::parse(chunks.value().json, nullptr, false);
     if (out.doc.is_discarded()) return Error{ErrorKind::Input, "", 0, "not a GLB file", ""};
-    out.bin = std::move(chunks.value().bin);
+    out.bin = chunks.value().binCopy();
     return out;
 }
 

@@ -13,10 +13,14 @@ struct GlbFile {
     std::vector<uint8_t> bin;   // the BIN chunk (padding included), empty when absent
 };
 
-// The JSON chunk's text (unparsed) and the BIN chunk of a GLB, every length checked.
+// The JSON chunk's text (unparsed) and where the BIN chunk lies in the GLB's bytes, every length
+// checked. The BIN chunk is not copied: callers that only need the JSON (the size report, inspect's
+// stored-JSON fields) would otherwise copy the whole binary payload.
 struct GlbChunks {
     std::string json;
-    std::vector<uint8_t> bin;
+    const uint8_t* bin = nullptr;  // into the bytes given to splitGlb; null when there is no BIN chunk
+    size_t binSize = 0;
+    std::vector<uint8_t> binCopy() const { return bin ? std::vector<uint8_t>(bin, bin + binSize) : std::vector<uint8_t>{}; }
 };
 Result<GlbChunks> splitGlb(const std::vector<uint8_t>& bytes);
 Result<GlbFile> parseGlb(const std::vector<uint8_t>& bytes);

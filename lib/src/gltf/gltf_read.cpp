@@ -367,7 +367,7 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
         auto chunks = splitGlb(b);
         if (!chunks) return Error{ErrorKind::Input, path, 0, chunks.error().message, "the file is damaged or truncated"};
         text = std::move(chunks.value().json);
-        bin = std::move(chunks.value().bin);
+        bin = chunks.value().binCopy();
     } else {
         text.assign(b.begin(), b.end());
     }

@@ -118,7 +118,12 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
         glb = meshoptCompressGlb(glb.value(), workerCount(options));
         if (!glb) return glb.error();
     }
-    if (ext == ".glb") return std::vector<EncodedFile>{{outputPath, std::move(glb.value())}};
+    if (ext == ".glb") {  // not an initializer list: its elements are const, so the bytes would be copied
+        std::vector<EncodedFile> files(1);
+        files[0].path = outputPath;
+        files[0].bytes = std::move(glb.value());
+        return files;
+    }
 
     auto parsed = parseGlb(glb.value());
     if (!parsed) return Error{ErrorKind::Output, outputPath, 0, "could not split the serialised GLB", ""};

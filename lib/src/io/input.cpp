@@ -49,12 +49,12 @@ Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t m
     return std::make_pair(fd, uint64_t(st.st_size));
 }
 
+// Into `out`, whose capacity is reused: a worker reading target after target touches no new pages.
 template <class Buffer>
-Result<Buffer> readAll(const std::string& path, uint64_t maxBytes) {
+Result<Unit> readAllInto(const std::string& path, uint64_t maxBytes, Buffer& out) {
     auto opened = openRegular(path, maxBytes);
     if (!opened) return opened.error();
     const auto [fd, size] = opened.value();
-    Buffer out;
     out.resize(size_t(size));
     size_t done = 0;
     while (done < out.size()) {
@@ -70,6 +70,13 @@ Result<Buffer> readAll(const std::string& path, uint64_t maxBytes) {
     }
     ::close(fd);
     out.resize(done);
+    return Unit{};
+}
+
+template <class Buffer>
+Result<Buffer> readAll(const std::string& path, uint64_t maxBytes) {
+    Buffer out;
+    if (auto ok = readAllInto(path, maxBytes, out); !ok) return ok.error();
     return out;
 }
 
@@ -81,6 +88,10 @@ Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t max
 
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes) {
     return readAll<std::string>(path, maxBytes);
+}
+
+Result<Unit> readInputTextInto(const std::string& path, uint64_t maxBytes, std::string& out) {
+    return readAllInto(path, maxBytes, out);
 }
 
 Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file) {

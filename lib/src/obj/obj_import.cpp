@@ -39,18 +39,33 @@ void bindMaterials(const obj::ObjScan& scan, const std::map<std::string, int>& b
     std::fill(obj.faceMaterial.begin() + long(from), obj.faceMaterial.end(), current);
 }
 
-Result<ObjFile> parseGeometry(const std::string& text, const std::string& path, ObjRead read,
-                              const Limits& limits, obj::ObjScan& scan, Diagnostics& diag) {
+// Into `obj`, whose arrays are cleared (capacity kept) first.
+Result<Unit> parseGeometryInto(const std::string& text, const std::string& path, ObjRead read,
+                               const Limits& limits, obj::ObjScan& scan, ObjFile& obj, Diagnostics& diag) {
     if (std::memchr(text.data(), '\0', text.size()))
         return inputError(path, 0, "is a binary file, not an OBJ text file", "pass a Wavefront OBJ (text) file");
-    ObjFile obj;
     obj.path = path;
+    for (auto* v : {&obj.positions, &obj.normals}) v->clear();
+    obj.texcoords.clear();
+    obj.corners.clear();
+    obj.faceStart.clear();
+    obj.faceLine.clear();
+    obj.faceMaterial.clear();
+    obj.materials.clear();
+    obj.materialLibraries.clear();
     obj::ScanOptions options;
     options.geometryOnly = read == ObjRead::GeometryOnly;
     options.maxCoordinate = limits.maxCoordinate;
     auto scanned = obj::scanObj(text.data(), text.size(), path, options, obj, diag);
     if (!scanned) return scanned.error();
     scan = std::move(scanned.value());
+    return Unit{};
+}
+
+Result<ObjFile> parseGeometry(const std::string& text, const std::string& path, ObjRead read,
+                              const Limits& limits, obj::ObjScan& scan, Diagnostics& diag) {
+    ObjFile obj;
+    if (auto ok = parseGeometryInto(text, path, read, limits, scan, obj, diag); !ok) return ok.error();
     return obj;
 }
 
@@ -115,6 +130,16 @@ Result<std::string> readTextFile(const std::string& path) {
     ss << in.rdbuf();
     if (in.bad()) return Error{ErrorKind::Input, path, 0, "cannot read file", ""};
     return ss.str();
+}
+
+Result<const ObjFile*> parseTargetObj(const std::string& path, Diagnostics& diag, const Limits& limits,
+                                      ObjScratch& scratch) {
+    if (auto ok = readInputTextInto(path, limits.maxInputBytes, scratch.text); !ok) return ok.error();
+    obj::ObjScan scan;
+    if (auto ok = parseGeometryInto(scratch.text, path, ObjRead::GeometryOnly, limits, scan, scratch.obj, diag); !ok)
+        return ok.error();
+    scratch.obj.faceMaterial.assign(scratch.obj.faceLine.size(), -1);  // a target's materials are the neutral's
+    return &scratch.obj;
 }
 
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read, const Limits& limits) {

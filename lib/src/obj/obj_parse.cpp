@@ -28,6 +28,19 @@ const char* tokenEnd(const char* p, const char* end) {
     return p;
 }
 
+// std::from_chars for int, with the common case (plain digits, at most 9) done inline: faces are
+// most of a mesh's text and this runs once per corner index.
+std::from_chars_result parseIndex(const char* b, const char* end, int& v) {
+    const char* q = b;
+    int x = 0;
+    while (q < end && q - b < 9 && unsigned(*q - '0') < 10) x = x * 10 + (*q++ - '0');
+    if (q > b && (q == end || unsigned(*q - '0') >= 10)) {
+        v = x;
+        return {q, std::errc()};
+    }
+    return std::from_chars(b, end, v);  // signs, 10+ digits (overflow), not a number
+}
+
 // A number token's value, parsed as from_chars does (correctly rounded to float) but also taking a
 // leading '+' as tinyobjloader does. Underflow reads as (signed) zero, as tinyobjloader's does.
 enum class NumberStatus { Ok, Malformed, Overflow };
@@ -101,7 +114,7 @@ struct Scanner {
         static const char* const names[3] = {"vertex", "texture coordinate", "normal"};
         const char* b = p + (p < end && *p == '+');
         int v = 0;
-        auto [ptr, ec] = std::from_chars(b, end, v);
+        auto [ptr, ec] = parseIndex(b, end, v);
         if (ec == std::errc::result_out_of_range)
             return fail(line, std::string(names[kind]) + " index " + std::string(p, ptr) + " is out of range",
                         "indices must be between 1 and the number of elements in the file");
@@ -243,9 +256,16 @@ Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, 
     out.faceStart.assign(1, 0);
     const char* p = data;
     const char* const end = data + size;
+    // Lines end at \n, \r\n or \r. Most files have no \r at all: then memchr finds each end.
+    const bool anyCR = std::memchr(data, '\r', size) != nullptr;
     for (int number = 1; p < end; ++number) {
         const char* eol = p;
-        while (eol < end && *eol != '\n' && *eol != '\r') ++eol;
+        if (anyCR) {
+            while (eol < end && *eol != '\n' && *eol != '\r') ++eol;
+        } else {
+            eol = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
+            if (!eol) eol = end;
+        }
         if (!sc.line(skipBlanks(p, eol), eol, number)) return *sc.error;
         p = eol;
         if (p < end) p += (*p == '\r' && p + 1 < end && p[1] == '\n') ? 2 : 1;
