@@ -196,7 +196,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     if (!asset) return reportError(asset.error());
     asset.value().clips = std::move(clips.value());
     asset.value().mesh.name = args.name.empty() ? fs::path(args.output).stem().string() : args.name;
-    auto files = encodeAsset(asset.value(), args.options, args.output);
+    auto files = encodeAssetReleasing(asset.value(), args.options, args.output);  // deltas freed as encoded
     clock.lap("encode");
     if (!files) return reportError(files.error());
     {  // the .mtl files and textures, known now; and the exact names the encoder chose

@@ -110,6 +110,11 @@ struct EncodedFile {
 // .glb -> one file; .gltf -> the JSON and a .bin beside it (same stem). Nothing touches the disk.
 Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
                                              const std::string& outputPath);
+// The same, freeing each target's deltas as soon as they are encoded, so that the deltas and the
+// output bytes are not both in memory (the CLI's build). Afterwards every Target keeps its name and
+// source file, but its positionDeltas/normalDeltas are empty; the mesh and clips are untouched.
+Result<std::vector<EncodedFile>> encodeAssetReleasing(Asset& asset, const BuildOptions& options,
+                                                      const std::string& outputPath);
 
 // --- io/input.cpp ------------------------------------------------------------------------------
 // Every input file is read through this: it must be a regular file (a FIFO, device or folder is an

@@ -381,8 +381,9 @@ Result<Unit> addDracoBase(BufferWriter& w, const Primitive& src, tinygltf::Primi
     return Unit{};
 }
 
+// `release`: the targets whose deltas may be freed once encoded (asset.targets itself, or null).
 Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& asset, size_t p, const Encoder& enc,
-                          SparseMode sparse, bool draco, unsigned threads) {
+                          SparseMode sparse, bool draco, unsigned threads, std::vector<Target>* release) {
     const Primitive& src = asset.mesh.primitives[p];
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
@@ -407,9 +408,11 @@ Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& 
         std::vector<glm::vec3> dense;
         expandDeltas(asset.targets[t].positionDeltas[p], dense);
         pos[t] = encodeDelta(enc.positionDeltas(src.positions, dense), true, sparse);
+        if (release) (*release)[t].positionDeltas[p] = DeltaArray{};
         if (!normals) return;
         expandDeltas(asset.targets[t].normalDeltas[p], dense);
         nrm[t] = encodeDelta(enc.normalDeltas(dense), false, sparse);
+        if (release) (*release)[t].normalDeltas[p] = DeltaArray{};
     });
     std::map<std::string, int> zero;
     auto delta = [&](const std::string& name, EncodedDelta d, bool withBounds) {
@@ -500,6 +503,11 @@ Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& op
 }
 
 Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& options, BinParts& bin) {
+    return assembleModel(input, options, bin, nullptr);
+}
+
+Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& options, BinParts& bin,
+                                      std::vector<Target>* releaseInput) {
     // Draco would need integer attributes to match KHR_mesh_quantization's accessor types: not supported.
     if (options.compress == Compression::Draco && options.quantize)
         return Error{ErrorKind::Usage, "", 0, "--compress draco cannot be combined with --quantize",
@@ -513,6 +521,9 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
         reorderForCompression(reordered);
     }
     const Asset& asset = options.compress == Compression::Meshopt ? reordered : input;
+    // The deltas that may be freed as they are encoded: the reordered copy's always, the input's
+    // when the caller gave them up (encodeAssetReleasing). Peak memory is then about one output.
+    std::vector<Target>* release = options.compress == Compression::Meshopt ? &reordered.targets : releaseInput;
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = options.generator.empty() ? std::string("morphkit ") + kVersion : options.generator;
@@ -547,7 +558,7 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     const SparseMode sparse = options.compress == Compression::Meshopt ? SparseMode::Never : options.sparse;
     const bool draco = options.compress == Compression::Draco;
     for (size_t p = 0; p < asset.mesh.primitives.size(); ++p)
-        if (auto ok = addPrimitive(model, w, asset, p, enc, sparse, draco, workerCount(options)); !ok)
+        if (auto ok = addPrimitive(model, w, asset, p, enc, sparse, draco, workerCount(options), release); !ok)
             return ok.error();
     for (const Clip& clip : asset.clips)
         if (auto ok = addClip(model, w, clip, asset.targets.size()); !ok) return ok.error();

@@ -21,6 +21,9 @@ struct BinParts {
 // gltf_build.cpp: Asset -> tinygltf model (one buffer, one node, one mesh). The first form leaves
 // buffers[0].data empty and returns its bytes as `bin`; the second fills buffers[0].data (tests).
 Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options, BinParts& bin);
+// The same, freeing each of `releaseInput`'s deltas (asset.targets) once encoded; null frees none.
+Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options, BinParts& bin,
+                                      std::vector<Target>* releaseInput);
 Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& options);
 
 // gltf_write.cpp: model (buffers[0].data empty) + its buffer 0 -> GLB bytes (deterministic).

@@ -91,15 +91,17 @@ static std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8
     return files;
 }
 
-Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
-                                             const std::string& outputPath) {
+namespace {
+
+Result<std::vector<EncodedFile>> encode(const Asset& asset, std::vector<Target>* release, const BuildOptions& options,
+                                        const std::string& outputPath) {
     std::string ext = fs::path(outputPath).extension().string();
     for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".glb" && ext != ".gltf")
         return Error{ErrorKind::Usage, outputPath, 0, "output must end in .glb or .gltf",
                      "use -o NAME.glb for binary glTF or -o NAME.gltf for JSON plus .bin"};
     BinParts bin;
-    auto model = assembleModel(asset, options, bin);
+    auto model = assembleModel(asset, options, bin, release);
     if (!model) return model.error();
     const fs::path binPath = fs::path(outputPath).replace_extension(".bin");
     if (ext == ".gltf" && options.compress != Compression::Meshopt) {
@@ -130,6 +132,18 @@ Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOpti
     nlohmann::json& doc = parsed.value().doc;
     std::vector<uint8_t>& data = parsed.value().bin;
     return gltfFiles(doc, std::move(data), binPath.string(), outputPath);
+}
+
+}  // namespace
+
+Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
+                                             const std::string& outputPath) {
+    return encode(asset, nullptr, options, outputPath);
+}
+
+Result<std::vector<EncodedFile>> encodeAssetReleasing(Asset& asset, const BuildOptions& options,
+                                                      const std::string& outputPath) {
+    return encode(asset, &asset.targets, options, outputPath);
 }
 
 }  // namespace morphkit
