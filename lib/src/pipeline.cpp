@@ -70,12 +70,12 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
         ObjScratch scratch;  // this worker's buffers, reused target after target
         for (size_t i = next++; i < targets.size(); i = next++) {
             TargetSlot& slot = slots[i];
-            auto obj = parseTargetObj(targets[i].path, slot.diag, options.limits, scratch);
-            if (!obj) {
-                slot.error = obj.error();
+            auto read = parseTargetObj(targets[i].path, neutral.value(), slot.diag, options.limits, scratch);
+            if (!read) {
+                slot.error = read.error();
                 continue;
             }
-            auto t = computeTarget(targets[i].name, neutral.value(), *obj.value(), mesh.value(), basis, options,
+            auto t = computeTarget(targets[i].name, neutral.value(), scratch.view(), mesh.value(), basis, options,
                                    slot.diag);
             if (t) slot.target = std::move(t.value());
             else slot.error = t.error();

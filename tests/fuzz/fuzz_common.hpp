@@ -12,7 +12,7 @@
 
 namespace morphkit_fuzz {
 
-// A folder of our own, removed with its one file at a normal exit (a crash leaves it for study).
+// A folder of our own, removed with its files at a normal exit (a crash leaves it for study).
 inline const std::string& scratchDir() {
     static const std::string dir = [] {
         char tmpl[] = "/tmp/morphkit-fuzz-XXXXXX";
@@ -23,6 +23,7 @@ inline const std::string& scratchDir() {
     static const bool cleanupRegistered = [] {
         std::atexit([] {
             std::remove((dir + "/fuzz.glb").c_str());
+            std::remove((dir + "/target.obj").c_str());
             ::rmdir(dir.c_str());
         });
         return true;

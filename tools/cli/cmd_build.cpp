@@ -27,6 +27,7 @@ struct BuildArgs {
     AnimationOptions animation;
     int progress = -1;          // --progress 1, --no-progress 0, -1: when stderr is a terminal
     bool timings = false;       // --timings: wall time of each stage on stderr (benchmarks)
+    bool fsync = false;         // --fsync: each output flushed to disk before it is renamed into place
 };
 
 // Wall time of the build's stages, for --timings (tools/bench/speed.sh, docs/benchmarks.md).
@@ -205,10 +206,10 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
         inputs.insert(inputs.end(), asset.value().mesh.sourceFiles.begin(), asset.value().mesh.sourceFiles.end());
         if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
     }
-    if (auto ok = writeFilesAtomically(files.value()); !ok) return reportError(ok.error());
+    if (auto ok = writeFilesAtomically(files.value(), args.fsync); !ok) return reportError(ok.error());
     clock.lap("write");
     size_t bytes = 0;
-    for (const auto& f : files.value()) bytes += f.bytes.size();
+    for (const auto& f : files.value()) bytes += f.size();
     const Asset& a = asset.value();
     std::printf("morphkit: wrote %s: %zu vertices, %zu triangles, %zu primitives, %zu targets, %zu clips, %zu bytes\n",
                 args.output.c_str(), countVertices(a.mesh), countTriangles(a.mesh), a.mesh.primitives.size(),
@@ -287,6 +288,9 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag_function(
         "--progress,!--no-progress", [args](int64_t n) { args->progress = n > 0 ? 1 : 0; },
         "Show targets read and MB/s on one stderr line (default: when stderr is a terminal)");
+    cmd->add_flag("--fsync", args->fsync,
+                  "Flush each output to disk (fsync) before renaming it into place, so it also survives a power "
+                  "loss; a kill never leaves a partial file either way (docs/limits.md)");
     cmd->add_flag("--timings", args->timings, "Print the wall time of each stage (read, encode, write, report) on stderr");
     addCompressionOptions(cmd, args->options);
     addAnimationOptions(*cmd, *args);

@@ -80,9 +80,10 @@ void printSizeReport(const Asset& asset, const std::vector<EncodedFile>& files,
         if (!ec) in += size_t(n);
     }
     for (const auto& m : asset.mesh.materials) in += m.textureBytes.size();
-    for (const auto& f : files) out += f.bytes.size();
+    for (const auto& f : files) out += f.size();
     std::printf("morphkit: size: input %zu bytes, output %zu bytes", in, out);
-    // The categories come from the GLB (a .gltf's .bin carries the same views).
+    // The categories come from the GLB's JSON (a .gltf's .bin carries the same views); `bytes` holds
+    // at least the JSON chunk, also when the BIN chunk is kept as a tail (encodeAssetReleasing).
     for (const auto& f : files) {
         if (f.bytes.size() < 4 || std::string(f.bytes.begin(), f.bytes.begin() + 4) != "glTF") continue;
         auto sizes = bytesByCategoryOfGlb(f.bytes);

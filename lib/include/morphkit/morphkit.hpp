@@ -23,15 +23,6 @@ enum class ObjRead { WithMaterials, GeometryOnly };  // targets need no material
 // range or overflowing, a coordinate non-finite or above limits.maxCoordinate) name the file and line.
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read = ObjRead::WithMaterials,
                              const Limits& limits = Limits{});
-// A target's geometry (as ObjRead::GeometryOnly) into `scratch`, whose buffers (the text and every
-// array) are reused from the previous call: a worker reading target after target allocates, and
-// so touches fresh pages, only when a file is larger than any before. Returns scratch.obj.
-struct ObjScratch {
-    std::string text;
-    ObjFile obj;
-};
-Result<const ObjFile*> parseTargetObj(const std::string& path, Diagnostics& diag, const Limits& limits,
-                                      ObjScratch& scratch);
 // The same from memory: `path` is used in messages, `textureDir` resolves map_Kd. `mtlText`
 // (all material libraries) is read at the first `mtllib` line, as tinyobjloader does.
 Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
@@ -76,6 +67,35 @@ std::vector<glm::vec3> expandDeltas(const DeltaArray& deltas);
 Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const ObjFile& target,
                              const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
                              Diagnostics& diag);
+// What computeTarget needs of a target whose faces are already known to match the neutral's
+// (the streaming target reader checks them as it reads, parseTargetObj): its `v` and `vn` lines
+// and, per corner in the neutral's order, the `vn` index it uses (-1 for none).
+struct TargetView {
+    const std::string& path;
+    const std::vector<glm::vec3>& positions;
+    const std::vector<glm::vec3>& normals;
+    const std::vector<int>& cornerNormal;
+};
+Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const TargetView& target,
+                             const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
+                             Diagnostics& diag);
+
+// --- obj_import.cpp: targets -------------------------------------------------------------------
+// A worker's buffers, reused from one target to the next: a worker touches fresh pages only for a
+// file larger than any before.
+struct ObjScratch {
+    std::string text;              // one block of the file being read (about 1 MiB)
+    ObjFile obj;                   // its positions and normals (the fallback: the whole file)
+    std::vector<int> cornerNormal;
+    bool fullRead = false;         // the last target was read again in full (it differed or failed)
+    TargetView view() const { return TargetView{obj.path, obj.positions, obj.normals, cornerNormal}; }
+};
+// Reads a target OBJ against the neutral, streaming: faces are checked as they are read and not
+// stored, the text is never held whole. When anything differs or fails, the file is read again in
+// full (parseObjFile, GeometryOnly) and checked with checkCorrespondence, so every error and warning
+// is the one that path gives. On success scratch.view() is the target.
+Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Diagnostics& diag,
+                            const Limits& limits, ObjScratch& scratch);
 
 // --- pipeline.cpp ------------------------------------------------------------------------------
 struct TargetInput {
@@ -105,7 +125,22 @@ Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std:
 // --- gltf_build.cpp + gltf_write.cpp -----------------------------------------------------------
 struct EncodedFile {
     std::string path;
-    std::vector<uint8_t> bytes;
+    std::vector<uint8_t> bytes;  // the file's bytes; with a `tail`, only its first ones
+    // encodeAssetReleasing keeps a .glb's BIN chunk as the encoded views themselves, written after
+    // `bytes` in order and never joined: the output is in memory once. Empty otherwise.
+    std::vector<std::vector<uint8_t>> tail;
+    size_t size() const {
+        size_t n = bytes.size();
+        for (const auto& t : tail) n += t.size();
+        return n;
+    }
+    std::vector<uint8_t> joined() const {  // bytes + tail in one buffer
+        std::vector<uint8_t> all;
+        all.reserve(size());
+        all.insert(all.end(), bytes.begin(), bytes.end());
+        for (const auto& t : tail) all.insert(all.end(), t.begin(), t.end());
+        return all;
+    }
 };
 // .glb -> one file; .gltf -> the JSON and a .bin beside it (same stem). Nothing touches the disk.
 Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
@@ -123,6 +158,21 @@ Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t max
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
 // The same into `out`, reusing its capacity (a worker reading one file after another).
 Result<Unit> readInputTextInto(const std::string& path, uint64_t maxBytes, std::string& out);
+// An input file read in blocks, for parsers that stream: opened with the same checks.
+class InputFile {
+public:
+    static Result<InputFile> open(const std::string& path, uint64_t maxBytes);
+    InputFile(InputFile&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) { other.fd_ = -1; }
+    InputFile& operator=(InputFile&&) = delete;
+    ~InputFile();
+    // Up to `n` bytes into `into`; 0 at the end of the file.
+    Result<size_t> read(char* into, size_t n);
+
+private:
+    InputFile(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+    int fd_ = -1;
+    std::string path_;
+};
 // JSON text nested deeper than `maxDepth` arrays/objects is an input error naming `file` and the
 // line (checked before any JSON parser sees it: nlohmann recurses and would overflow the stack).
 Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file);
@@ -138,7 +188,9 @@ Result<std::string> resolveInside(const std::string& ref, const std::string& bas
 // leaves no partial file and the old outputs untouched.
 // The unnamed file (O_TMPFILE) is given a name only to be renamed: a kill leaves nothing
 // (docs/limits.md); where O_TMPFILE is missing, stale `.NAME.XXXXXX` of ours are cleaned up.
-Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files);
+// `flushToDisk`: fsync each file before it is renamed, so that it survives a power loss too (a kill
+// is covered either way); off by default, as in cp, gltfpack and Blender (CLI --fsync).
+Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files, bool flushToDisk = false);
 // An output that is one of the inputs (same device and inode: any spelling, symlink or hard link)
 // is a usage error naming both. Outputs that do not exist yet pass.
 Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);

@@ -67,8 +67,13 @@ bool readView(const tinygltf::Model& model, int viewIndex, size_t offset, size_t
 
 std::string gltfJsonText(const std::vector<uint8_t>& b) {
     if (b.size() < 4 || std::memcmp(b.data(), "glTF", 4) != 0) return std::string(b.begin(), b.end());
-    auto chunks = splitGlb(b);
-    return chunks ? chunks.value().json : std::string();
+    // Only the first chunk is looked at: `b` may be a GLB's first bytes only (EncodedFile::tail).
+    if (b.size() < 20) return std::string();
+    uint32_t length = 0, type = 0;
+    std::memcpy(&length, b.data() + 12, 4);
+    std::memcpy(&type, b.data() + 16, 4);
+    if (type != 0x4E4F534Au || length > b.size() - 20) return std::string();  // "JSON"
+    return std::string(reinterpret_cast<const char*>(b.data() + 20), length);
 }
 
 namespace {

@@ -52,16 +52,16 @@ Result<std::string> glbJson(const tinygltf::Model& model, size_t binBytes) {
     return json;
 }
 
-}  // namespace
 
-Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts& bin) {
+// The GLB's first bytes: header, JSON chunk and (when there is a buffer) the BIN chunk's header.
+Result<std::vector<uint8_t>> glbHead(const tinygltf::Model& model, const BinParts& bin, size_t reserveBin) {
     auto json = glbJson(model, bin.size);
     if (!json) return json.error();
     std::string& text = json.value();
     text.resize((text.size() + 3) & ~size_t(3), ' ');
     const size_t binChunk = (bin.size + 3) & ~size_t(3);
     std::vector<uint8_t> out;
-    out.reserve(12 + 8 + text.size() + (bin.size ? 8 + binChunk : 0));
+    out.reserve(12 + 8 + text.size() + (bin.size ? 8 + reserveBin : 0));
     putU32(out, 0x46546C67u);  // "glTF"
     putU32(out, 2);
     putU32(out, uint32_t(12 + 8 + text.size() + (bin.size ? 8 + binChunk : 0)));
@@ -71,10 +71,39 @@ Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts
     if (bin.size) {
         putU32(out, uint32_t(binChunk));
         putU32(out, 0x004E4942u);  // "BIN\0"
-        appendBin(out, bin);
     }
     return out;
 }
+
+}  // namespace
+
+Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts& bin) {
+    auto out = glbHead(model, bin, (bin.size + 3) & ~size_t(3));
+    if (!out) return out;
+    if (bin.size) appendBin(out.value(), bin);
+    return out;
+}
+
+namespace {
+
+// The GLB as `file.bytes` (serializeGlb's head) and `file.tail`: the parts themselves, moved, with
+// the zeros between them and the final padding as small parts of their own. Nothing is copied.
+Result<Unit> serializeGlbParts(const tinygltf::Model& model, BinParts& bin, EncodedFile& file) {
+    auto head = glbHead(model, bin, 0);
+    if (!head) return head.error();
+    file.bytes = std::move(head.value());
+    size_t at = 0;
+    for (auto& part : bin.parts) {
+        if (part.offset > at) file.tail.emplace_back(part.offset - at, uint8_t(0));
+        at = part.offset + part.bytes.size();
+        file.tail.push_back(std::move(part.bytes));
+    }
+    const size_t end = bin.size ? (bin.size + 3) & ~size_t(3) : 0;
+    if (end > at) file.tail.emplace_back(end - at, uint8_t(0));
+    return Unit{};
+}
+
+}  // namespace
 
 // A .gltf output: the .bin holding `data` (the BIN chunk's bytes) and the JSON with buffers[0]
 // pointing at it; the .bin comes first, so it is renamed into place before the JSON that needs it.
@@ -113,6 +142,12 @@ Result<std::vector<EncodedFile>> encode(const Asset& asset, std::vector<Target>*
         data.reserve((bin.size + 3) & ~size_t(3));
         appendBin(data, bin);
         return gltfFiles(doc, std::move(data), binPath.string(), outputPath);
+    }
+    if (release && ext == ".glb" && options.compress != Compression::Meshopt) {
+        std::vector<EncodedFile> files(1);
+        files[0].path = outputPath;
+        if (auto ok = serializeGlbParts(model.value(), bin, files[0]); !ok) return ok.error();
+        return files;
     }
     auto glb = serializeGlb(model.value(), bin);
     if (!glb) return glb.error();

@@ -68,20 +68,32 @@ Result<TempFile> createTemp(const std::string& target, TempMode mode) {
     return createNamed(target);
 }
 
-Result<Unit> fillTemp(TempFile& temp, const std::vector<uint8_t>& bytes) {
+// Every byte of [data, data + size) to fd; false with errno set when that fails.
+static bool writeAll(int fd, const uint8_t* data, size_t size) {
     size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(temp.fd, bytes.data() + done, bytes.size() - done);
+    while (done < size) {
+        const ssize_t n = ::write(fd, data + done, size - done);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) {
-            Error e = outputError(temp.target, "cannot write", n == 0 ? ENOSPC : errno);
-            discardTemp(temp);
-            return e;
+            if (n == 0) errno = ENOSPC;
+            return false;
         }
         done += size_t(n);
     }
+    return true;
+}
+
+Result<Unit> fillTemp(TempFile& temp, const std::vector<uint8_t>& bytes,
+                      const std::vector<std::vector<uint8_t>>& tail, bool flushToDisk) {
+    bool ok = writeAll(temp.fd, bytes.data(), bytes.size());
+    for (size_t i = 0; ok && i < tail.size(); ++i) ok = writeAll(temp.fd, tail[i].data(), tail[i].size());
+    if (!ok) {
+        Error e = outputError(temp.target, "cannot write", errno);
+        discardTemp(temp);
+        return e;
+    }
     ::fchmod(temp.fd, 0644);  // mkstemp makes 0600; outputs are ordinary files
-    if (::fsync(temp.fd) != 0) {
+    if (flushToDisk && ::fsync(temp.fd) != 0) {
         Error e = outputError(temp.target, "cannot flush");
         discardTemp(temp);
         return e;
@@ -162,7 +174,7 @@ size_t removeStaleTemps(const std::string& dir, std::time_t before) {
 
 }  // namespace io
 
-Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files) {
+Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files, bool flushToDisk) {
     std::vector<io::TempFile> temps;
     auto cleanup = [&]() {
         for (auto& t : temps) io::discardTemp(t);
@@ -174,7 +186,7 @@ Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files) {
             return t.error();
         }
         temps.push_back(t.value());
-        if (auto ok = io::fillTemp(temps.back(), f.bytes); !ok) {
+        if (auto ok = io::fillTemp(temps.back(), f.bytes, f.tail, flushToDisk); !ok) {
             cleanup();
             return ok.error();
         }

@@ -20,8 +20,10 @@ struct TempFile {
 };
 
 Result<TempFile> createTemp(const std::string& target, TempMode mode);
-// Writes, flushes and makes `temp` 0644. On failure the temporary file is gone.
-Result<Unit> fillTemp(TempFile& temp, const std::vector<uint8_t>& bytes);
+// Writes `bytes` (then `tail`, in order), makes `temp` 0644 and, with flushToDisk, fsyncs it.
+// On failure the temporary file is gone.
+Result<Unit> fillTemp(TempFile& temp, const std::vector<uint8_t>& bytes,
+                      const std::vector<std::vector<uint8_t>>& tail = {}, bool flushToDisk = false);
 // Puts `temp` in place of its target (replacing it atomically) and closes it.
 Result<Unit> commitTemp(TempFile& temp);
 // Closes `temp` and removes its name if it has one.

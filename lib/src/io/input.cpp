@@ -90,6 +90,25 @@ Result<std::string> readInputText(const std::string& path, uint64_t maxBytes) {
     return readAll<std::string>(path, maxBytes);
 }
 
+Result<InputFile> InputFile::open(const std::string& path, uint64_t maxBytes) {
+    auto opened = openRegular(path, maxBytes);
+    if (!opened) return opened.error();
+    return InputFile(opened.value().first, path);
+}
+
+InputFile::~InputFile() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+Result<size_t> InputFile::read(char* into, size_t n) {
+    for (;;) {
+        const ssize_t got = ::read(fd_, into, n);
+        if (got >= 0) return size_t(got);
+        if (errno != EINTR)
+            return inputError(path_, 0, "cannot read file: " + std::string(std::strerror(errno)), "check the file");
+    }
+}
+
 Result<Unit> readInputTextInto(const std::string& path, uint64_t maxBytes, std::string& out) {
     return readAllInto(path, maxBytes, out);
 }

@@ -137,6 +137,15 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
                              const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
                              Diagnostics& diag) {
     if (auto ok = checkCorrespondence(neutral, target); !ok) return ok.error();
+    std::vector<int> cornerNormal(target.corners.size());
+    for (size_t c = 0; c < cornerNormal.size(); ++c) cornerNormal[c] = target.corners[c].normal;
+    return computeTarget(name, neutral, TargetView{target.path, target.positions, target.normals, cornerNormal},
+                         mesh, basis, options, diag);
+}
+
+Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const TargetView& target,
+                             const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
+                             Diagnostics& diag) {
     Target out;
     out.name = name;
     out.sourceFile = target.path;
@@ -168,8 +177,8 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
     // Normals from the target file when both files have them per corner; otherwise the change of the
     // smooth normal (computed identically for both) is applied to the neutral's normal.
     bool targetFileNormals = !target.normals.empty();
-    for (const auto& c : target.corners)
-        if (c.normal < 0 || size_t(c.normal) >= target.normals.size()) targetFileNormals = false;
+    for (const int n : target.cornerNormal)
+        if (n < 0 || size_t(n) >= target.normals.size()) targetFileNormals = false;
     const bool neutralFileNormals = mesh.normalSource == NormalSource::File;
     size_t fixed = 0;
     std::vector<glm::vec3> smooth;
@@ -185,7 +194,7 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
             const uint32_t p = prim.objPosition[v];
             glm::vec3 moved;
             if (smooth.empty())
-                moved = unitOr(target.normals[size_t(target.corners[prim.objCorner[v]].normal)], fixed);
+                moved = unitOr(target.normals[size_t(target.cornerNormal[prim.objCorner[v]])], fixed);
             else if (neutralFileNormals)
                 moved = unitOr(prim.normals[v] + smooth[p] - basis.smoothNormals[p], fixed);
             else

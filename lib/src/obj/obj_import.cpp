@@ -132,14 +132,31 @@ Result<std::string> readTextFile(const std::string& path) {
     return ss.str();
 }
 
-Result<const ObjFile*> parseTargetObj(const std::string& path, Diagnostics& diag, const Limits& limits,
-                                      ObjScratch& scratch) {
-    if (auto ok = readInputTextInto(path, limits.maxInputBytes, scratch.text); !ok) return ok.error();
-    obj::ObjScan scan;
-    if (auto ok = parseGeometryInto(scratch.text, path, ObjRead::GeometryOnly, limits, scan, scratch.obj, diag); !ok)
-        return ok.error();
-    scratch.obj.faceMaterial.assign(scratch.obj.faceLine.size(), -1);  // a target's materials are the neutral's
-    return &scratch.obj;
+Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Diagnostics& diag,
+                            const Limits& limits, ObjScratch& scratch) {
+    auto file = InputFile::open(path, limits.maxInputBytes);
+    if (!file) return file.error();
+    obj::ScanOptions options;
+    options.geometryOnly = true;
+    options.maxCoordinate = limits.maxCoordinate;
+    Diagnostics fast;
+    auto same = obj::scanTargetAgainst(file.value(), path, neutral, options, scratch.text, scratch.obj,
+                                       scratch.cornerNormal, fast);
+    if (!same) return same.error();
+    scratch.fullRead = !same.value();
+    if (same.value()) {
+        diag.warnings.insert(diag.warnings.end(), fast.warnings.begin(), fast.warnings.end());
+        return Unit{};
+    }
+    auto full = parseObjFile(path, diag, ObjRead::GeometryOnly, limits);
+    if (!full) return full.error();
+    if (auto ok = checkCorrespondence(neutral, full.value()); !ok) return ok.error();
+    // It corresponds after all (a face of fewer than 3 corners, dropped with a warning, say).
+    ObjFile& f = full.value();
+    scratch.cornerNormal.resize(f.corners.size());
+    for (size_t c = 0; c < f.corners.size(); ++c) scratch.cornerNormal[c] = f.corners[c].normal;
+    scratch.obj = std::move(f);
+    return Unit{};
 }
 
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read, const Limits& limits) {

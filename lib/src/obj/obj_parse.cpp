@@ -70,6 +70,13 @@ struct Scanner {
     std::optional<Error> error;
     size_t texcoordCount = 0;  // `vt` lines so far (parsed, or only counted for geometryOnly)
     int maxIndex[3] = {-1, -1, -1};  // largest 0-based position, texcoord, normal index used
+    // Target mode (scanTargetAgainst): faces are compared with the neutral's as they are read, not
+    // stored; only each corner's normal index is kept. At the first difference `diverged` is set and
+    // the scan stops: the caller reads the file again in full, for the exact message.
+    const ObjFile* against = nullptr;
+    std::vector<int>* cornerNormal = nullptr;
+    size_t face = 0;
+    bool diverged = false;
 
     bool fail(int line, std::string message, std::string advice) {
         error = Error{ErrorKind::Input, path, line, std::move(message), std::move(advice)};
@@ -156,8 +163,30 @@ struct Scanner {
         return true;
     }
 
+    bool diverge() {
+        diverged = true;
+        return false;
+    }
+
+    // Target mode: each corner is checked against the neutral's face `face` (count and vertex).
+    bool targetFaceLine(const char* p, const char* end, int line) {
+        if (face + 1 >= against->faceStart.size()) return diverge();  // an extra face
+        const uint32_t n0 = against->faceStart[face], nc = against->faceStart[face + 1] - n0;
+        uint32_t k = 0;
+        for (p = skipBlanks(p, end); p < end; p = skipBlanks(p, end), ++k) {
+            ObjCorner c;
+            if (!corner(p, end, line, c)) return false;
+            if (k >= nc || c.position != against->corners[n0 + k].position) return diverge();
+            cornerNormal->push_back(c.normal);
+        }
+        if (k != nc) return diverge();  // fewer corners (also a face of fewer than 3, which is dropped)
+        ++face;
+        return true;
+    }
+
     // Corners go straight into out.corners; a face of fewer than 3 is taken back out.
     bool faceLine(const char* p, const char* end, int line) {
+        if (against) return targetFaceLine(p, end, line);
         const size_t first = out.corners.size();
         for (p = skipBlanks(p, end); p < end; p = skipBlanks(p, end)) {
             ObjCorner& c = out.corners.emplace_back();
@@ -248,17 +277,14 @@ struct Scanner {
     }
 };
 
-}  // namespace
-
-Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
-                        ObjFile& out, Diagnostics& diag) {
-    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
-    out.faceStart.assign(1, 0);
+// Every line of [data, data + size); `number` is the first one's 1-based number and ends past the
+// last. Lines end at \n, \r\n or \r; most files have no \r at all, and then memchr finds each end.
+// False when a line fails (sc.error set, or sc.diverged in target mode).
+bool scanLines(Scanner& sc, const char* data, size_t size, int& number) {
     const char* p = data;
     const char* const end = data + size;
-    // Lines end at \n, \r\n or \r. Most files have no \r at all: then memchr finds each end.
     const bool anyCR = std::memchr(data, '\r', size) != nullptr;
-    for (int number = 1; p < end; ++number) {
+    for (; p < end; ++number) {
         const char* eol = p;
         if (anyCR) {
             while (eol < end && *eol != '\n' && *eol != '\r') ++eol;
@@ -266,10 +292,21 @@ Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, 
             eol = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
             if (!eol) eol = end;
         }
-        if (!sc.line(skipBlanks(p, eol), eol, number)) return *sc.error;
+        if (!sc.line(skipBlanks(p, eol), eol, number)) return false;
         p = eol;
         if (p < end) p += (*p == '\r' && p + 1 < end && p[1] == '\n') ? 2 : 1;
     }
+    return true;
+}
+
+}  // namespace
+
+Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
+                        ObjFile& out, Diagnostics& diag) {
+    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
+    out.faceStart.assign(1, 0);
+    int number = 1;
+    if (!scanLines(sc, data, size, number)) return *sc.error;
     if (out.positions.empty() || out.faceLine.empty())
         return Error{ErrorKind::Input, path, 0,
                      "no mesh found (" + std::to_string(out.positions.size()) + " 'v' lines, " +
@@ -277,6 +314,47 @@ Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, 
                      "pass a Wavefront OBJ file with vertices and faces"};
     if (!sc.checkRanges()) return *sc.error;
     return std::move(sc.scan);
+}
+
+Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const ObjFile& neutral,
+                               const ScanOptions& options, std::string& buffer, ObjFile& out,
+                               std::vector<int>& cornerNormal, Diagnostics& diag) {
+    out.path = path;
+    out.positions.clear();
+    out.normals.clear();
+    cornerNormal.clear();
+    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
+    sc.against = &neutral;
+    sc.cornerNormal = &cornerNormal;
+    // Blocks of kTargetBlock bytes; each scan ends after the block's last \n and the rest moves to
+    // the front. A block without any \n (a \r-only file, a huge line) grows until one comes.
+    constexpr size_t kTargetBlock = size_t(1) << 20;
+    size_t have = 0;
+    int number = 1;
+    for (bool atEnd = false; !atEnd;) {
+        if (buffer.size() < have + kTargetBlock) buffer.resize(have + kTargetBlock);
+        auto got = file.read(&buffer[have], kTargetBlock);
+        if (!got) return got.error();
+        atEnd = got.value() == 0;
+        have += got.value();
+        if (std::memchr(buffer.data(), '\0', have)) return false;  // binary: the full read says so
+        size_t cut = have;
+        if (!atEnd) {
+            const char* nl = static_cast<const char*>(memrchr(buffer.data(), '\n', have));
+            if (!nl) continue;
+            cut = size_t(nl - buffer.data()) + 1;
+        }
+        // A difference, or an error: the full read gives the message it always gave (an error
+        // later in the file than a difference, or a NUL in a later block, takes precedence there).
+        if (!scanLines(sc, buffer.data(), cut, number)) return false;
+        // The block ended with a \n, so its last line is complete and `number` is the next one's.
+        std::memmove(&buffer[0], buffer.data() + cut, have - cut);
+        have -= cut;
+    }
+    const size_t counts[3] = {out.positions.size(), sc.texcoordCount, out.normals.size()};
+    for (int k = 0; k < 3; ++k)
+        if (sc.maxIndex[k] >= int(counts[k])) return false;  // an index past the end: the full read names it
+    return sc.face + 1 == neutral.faceStart.size() && out.positions.size() == neutral.positions.size();
 }
 
 }  // namespace morphkit::obj

@@ -2,7 +2,7 @@
 // Internal to lib/src/obj; obj_import.cpp turns its result and the MTL files into an ObjFile.
 #pragma once
 
-#include "morphkit/types.hpp"
+#include "morphkit/morphkit.hpp"
 
 #include <cstddef>
 #include <map>
@@ -32,6 +32,16 @@ struct ScanOptions {
 // faceLine; faceMaterial and materials are left empty). Errors name `path` and the line.
 Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
                         ObjFile& out, Diagnostics& diag);
+
+// A target, streamed from `file` in blocks through `buffer` (reused), against the neutral: `v` and
+// `vn` lines into out.positions/normals, each corner's `vn` index into cornerNormal, and every face
+// compared with the neutral's as it is read (nothing else stored). True when the file has the
+// neutral's vertex count and faces, corner for corner; false at the first difference, the first
+// line that fails to parse, or anything the full reader would warn about: the caller then reads
+// the file in full, so every message is the one it always was. An error only when reading fails.
+Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const ObjFile& neutral,
+                               const ScanOptions& options, std::string& buffer, ObjFile& out,
+                               std::vector<int>& cornerNormal, Diagnostics& diag);
 
 // mtl_read.cpp: every material of the (concatenated) MTL text, as tinyobjloader's LoadMtl reads
 // them, with map_Kd resolved lexically against `textureDir`; `byName`: the first of each name.
