@@ -5,6 +5,7 @@
 #include "morphkit/types.hpp"
 #include "morphkit/version.hpp"
 #include "morphkit/animation.hpp"
+#include "morphkit/capture.hpp"
 #include "morphkit/compress.hpp"
 
 #include <array>

@@ -1,0 +1,204 @@
+// Fitting captured weight curves to the fewest keys shared by every target of a clip (one glTF sampler).
+// Keys sit on captured rows and keep their captured values; a segment between two keys is extended
+// as far as the tolerance allows (galloping, then bisection), each candidate checked at every row it
+// covers, for every target, from the float data the file will hold and with the spec's evaluation
+// (glTF 2.0 Appendix C). Hermite segments are independent: key a's out-tangent and key b's in-tangent
+// are a per-target least-squares fit of the rows between them, in weight per second (the spec
+// multiplies them by the key interval td). A final pass through evaluateSampler, the evaluator of
+// `morphkit sample`, measures the largest error that goes in the report.
+#include "morphkit/morphkit.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace morphkit {
+namespace {
+
+constexpr std::array<std::pair<FitMode, const char*>, 3> kFitNames{{
+    {FitMode::Hermite, "hermite"},
+    {FitMode::Linear, "linear"},
+    {FitMode::None, "none"},
+}};
+
+// A tangent beyond float range (a jump of 1e38 in one row) is written as 0: glTF needs finite floats.
+float finiteOrZero(float v) { return std::isfinite(v) ? v : 0.0f; }
+
+struct Segment {
+    std::vector<float> out;  // per target: out-tangent of the first key (hermite only)
+    std::vector<float> in;   // per target: in-tangent of the second key
+};
+
+struct Fitter {
+    const std::vector<double>& times;
+    const std::vector<std::vector<double>>& curves;  // [target][row]
+    FitMode mode;
+    double tolerance;
+    std::vector<float> keyTimes;                     // keyTime(times[j]) per row
+    std::vector<std::vector<float>> stored;          // [target][row]: the float values a key would hold
+
+    double td(size_t a, size_t b) const { return double(keyTimes[b]) - double(keyTimes[a]); }
+    double sOf(size_t a, size_t b, size_t j) const { return (times[j] - double(keyTimes[a])) / td(a, b); }
+
+    // Least-squares tangents of the rows strictly between a and b, with a faint pull toward the
+    // chord slope so that a segment with fewer than two inner rows is still determined.
+    Segment tangents(size_t a, size_t b) const {
+        const size_t n = curves.size();
+        Segment seg{std::vector<float>(n), std::vector<float>(n)};
+        const double d = td(a, b);
+        double pp = 0, pq = 0, qq = 0;
+        for (size_t j = a + 1; j < b; ++j) {
+            const double s = sOf(a, b, j), p = d * (s * s * s - 2 * s * s + s), q = d * (s * s * s - s * s);
+            pp += p * p, pq += p * q, qq += q * q;
+        }
+        const double lambda = 1e-9 * (pp + qq) + 1e-300;
+        const double det = (pp + lambda) * (qq + lambda) - pq * pq;
+        for (size_t i = 0; i < n; ++i) {
+            const double va = stored[i][a], vb = stored[i][b], chord = (vb - va) / d;
+            double pr = lambda * chord, qr = lambda * chord;
+            for (size_t j = a + 1; j < b; ++j) {
+                const double s = sOf(a, b, j), s2 = s * s, s3 = s2 * s;
+                const double r = curves[i][j] - (2 * s3 - 3 * s2 + 1) * va - (-2 * s3 + 3 * s2) * vb;
+                pr += d * (s3 - 2 * s2 + s) * r, qr += d * (s3 - s2) * r;
+            }
+            seg.out[i] = finiteOrZero(float(((qq + lambda) * pr - pq * qr) / det));
+            seg.in[i] = finiteOrZero(float(((pp + lambda) * qr - pq * pr) / det));
+        }
+        return seg;
+    }
+
+    // Whether the segment a -> b reproduces rows a .. b-1 within the tolerance (row b belongs to the
+    // next segment). Evaluated as evaluateSampler does, from the float values and tangents.
+    bool covers(size_t a, size_t b, const Segment* seg) const {
+        const double d = td(a, b);
+        for (size_t i = 0; i < curves.size(); ++i) {
+            const double va = stored[i][a], vb = stored[i][b];
+            for (size_t j = a; j < b; ++j) {
+                const double s = sOf(a, b, j);
+                double v;
+                if (!seg) {
+                    v = va * (1 - s) + vb * s;
+                } else {
+                    const double s2 = s * s, s3 = s2 * s;
+                    v = (2 * s3 - 3 * s2 + 1) * va + d * (s3 - 2 * s2 + s) * double(seg->out[i]) +
+                        (-2 * s3 + 3 * s2) * vb + d * (s3 - s2) * double(seg->in[i]);
+                }
+                if (!(std::abs(v - curves[i][j]) <= tolerance)) return false;
+            }
+        }
+        return true;
+    }
+
+    bool fits(size_t a, size_t b, Segment& seg) const {
+        if (mode == FitMode::Linear) return covers(a, b, nullptr);
+        seg = tangents(a, b);
+        return covers(a, b, &seg);
+    }
+
+    // The furthest key b after a that fits: doubling the reach until it fails, then bisecting.
+    // b = a + 1 is taken even if float rounding alone breaks a zero tolerance.
+    size_t nextKey(size_t a, Segment& best) const {
+        const size_t last = times.size() - 1;
+        size_t good = a + 1, bad = 0;
+        Segment seg;
+        fits(a, good, best);
+        for (size_t reach = 2; good < last; reach *= 2) {
+            const size_t b = std::min(last, a + reach);
+            if (!fits(a, b, seg)) {
+                bad = b;
+                break;
+            }
+            good = b, best = seg;
+        }
+        while (bad > good + 1) {
+            const size_t mid = good + (bad - good) / 2;
+            if (fits(a, mid, seg)) good = mid, best = seg;
+            else bad = mid;
+        }
+        return good;
+    }
+};
+
+// The CUBICSPLINE output array (per key: n in-tangents, n values, n out-tangents), or the values.
+std::vector<float> samplerOutput(const Clip& clip, size_t n) {
+    if (clip.interpolation != Interpolation::CubicSpline) return clip.values;
+    std::vector<float> out;
+    for (size_t k = 0; k < clip.times.size(); ++k) {
+        out.insert(out.end(), clip.inTangents.begin() + long(k * n), clip.inTangents.begin() + long((k + 1) * n));
+        out.insert(out.end(), clip.values.begin() + long(k * n), clip.values.begin() + long((k + 1) * n));
+        out.insert(out.end(), clip.outTangents.begin() + long(k * n), clip.outTangents.begin() + long((k + 1) * n));
+    }
+    return out;
+}
+
+}  // namespace
+
+std::optional<FitMode> fitModeFromName(const std::string& name) {
+    for (const auto& [mode, text] : kFitNames)
+        if (name == text) return mode;
+    return std::nullopt;
+}
+
+const char* fitModeName(FitMode mode) {
+    for (const auto& [m, text] : kFitNames)
+        if (m == mode) return text;
+    return "hermite";
+}
+
+double clipError(const Clip& clip, const std::vector<double>& times, const std::vector<std::vector<double>>& curves,
+                 size_t& worstTarget, double& worstTime) {
+    const size_t n = curves.size();
+    const std::vector<float> output = samplerOutput(clip, n);
+    const SamplerMode mode = clip.interpolation == Interpolation::CubicSpline ? SamplerMode::CubicSpline
+                             : clip.interpolation == Interpolation::Step   ? SamplerMode::Step
+                                                                           : SamplerMode::Linear;
+    double worst = 0;
+    worstTarget = 0, worstTime = 0;
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = 0; j < times.size(); ++j) {
+            const double e = std::abs(evaluateSampler(clip.times, output, mode, n, i, times[j]) - curves[i][j]);
+            if (e > worst || std::isnan(e)) worst = e, worstTarget = i, worstTime = times[j];
+        }
+    return worst;
+}
+
+Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& times,
+                           const std::vector<std::vector<double>>& curves, FitMode mode, double tolerance, double fps) {
+    if (!(tolerance >= 0) || !std::isfinite(tolerance))
+        return Error{ErrorKind::Usage, "", 0, "--fit-tolerance must be zero or a positive weight", "for example 0.001"};
+    if (times.size() < 2) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "' needs at least 2 rows", ""};
+    for (const auto& c : curves)
+        if (c.size() != times.size()) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "': ragged curves", ""};
+    Fitter f{times, curves, mode, tolerance, {}, {}};
+    for (double t : times) f.keyTimes.push_back(keyTime(t));
+    for (const auto& c : curves) f.stored.emplace_back(c.begin(), c.end());
+    const size_t n = curves.size(), last = times.size() - 1;
+    FittedClip out;
+    Clip& clip = out.clip;
+    clip.name = name;
+    clip.fps = fps > 0 ? fps : 24.0;
+    clip.interpolation = mode == FitMode::Hermite ? Interpolation::CubicSpline : Interpolation::Linear;
+    clip.curve = mode == FitMode::Hermite ? "capture-hermite" : mode == FitMode::Linear ? "capture-linear" : "capture";
+    std::vector<size_t> keys{0};
+    std::vector<Segment> segments;
+    while (keys.back() < last) {
+        Segment seg;
+        const size_t b = mode == FitMode::None ? keys.back() + 1 : f.nextKey(keys.back(), seg);
+        keys.push_back(b);
+        segments.push_back(std::move(seg));
+    }
+    for (size_t k = 0; k < keys.size(); ++k) {
+        clip.times.push_back(f.keyTimes[keys[k]]);
+        for (size_t i = 0; i < n; ++i) clip.values.push_back(f.stored[i][keys[k]]);
+        if (mode != FitMode::Hermite) continue;
+        // The first in-tangent and the last out-tangent never take part: zero, as the spec recommends.
+        for (size_t i = 0; i < n; ++i) clip.inTangents.push_back(k > 0 ? segments[k - 1].in[i] : 0.0f);
+        for (size_t i = 0; i < n; ++i) clip.outTangents.push_back(k + 1 < keys.size() ? segments[k].out[i] : 0.0f);
+    }
+    FitReport& r = out.report;
+    r.mode = mode, r.tolerance = tolerance, r.rows = times.size(), r.keys = keys.size();
+    r.maxError = clipError(clip, times, curves, r.worstTarget, r.worstTime);
+    return out;
+}
+
+}  // namespace morphkit
