@@ -3,6 +3,7 @@ add_executable(morphkit_cli
   main.cpp
   report.cpp
   cmd_build.cpp
+  capture_options.cpp   # --capture takes, --fit, and the fit report (docs/capture.md)
   compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)
   limit_options.cpp     # --max-* and --allow-outside-paths (docs/limits.md)
   cmd_inspect.cpp

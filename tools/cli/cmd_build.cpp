@@ -1,4 +1,5 @@
 // `morphkit build`: neutral + targets -> .glb / .gltf.
+#include "capture_options.hpp"
 #include "cli.hpp"
 #include "compress_options.hpp"
 #include "limit_options.hpp"
@@ -24,6 +25,7 @@ struct BuildArgs {
     std::string timeline;       // --timeline FILE, empty for none
     std::string interpolation;  // --interpolation of --frames clips
     AnimationOptions animation;
+    CaptureArgs capture;        // --capture takes and their switches (capture_options.cpp)
     int progress = -1;          // --progress 1, --no-progress 0, -1: when stderr is a terminal
 };
 
@@ -109,14 +111,16 @@ std::vector<std::string> namesOf(const std::vector<TargetInput>& targets) {
     return names;
 }
 
-// The clips to export, from --timeline or --frames; checked before any OBJ is read.
-Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<TargetInput>& targets) {
+// The clips to export, from --timeline or --frames, and --capture takes; checked before any OBJ is read.
+// `timeline` is the loaded timeline (its capture clips' files are inputs too).
+Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<TargetInput>& targets, Timeline& timeline,
+                                    Diagnostics& diag, std::vector<CaptureSummary>& captures) {
     const bool bake = args.animation.bakeFps > 0;
     if (args.timeline.empty() && args.animation.frames == 0) {
-        if (bake) return Error{ErrorKind::Usage, "", 0, "--bake needs clips to bake", "add --timeline FILE or --frames N"};
-        return std::vector<Clip>{};
+        if (bake && args.capture.takes.empty())
+            return Error{ErrorKind::Usage, "", 0, "--bake needs clips to bake", "add --timeline FILE or --frames N"};
+        return withCaptureClips({}, timeline, args.capture, namesOf(targets), args.options.limits, bake, diag, captures);
     }
-    Timeline timeline;
     if (!args.timeline.empty()) {
         auto loaded = loadTimeline(args.timeline, namesOf(targets), args.options.limits);
         if (!loaded) return loaded.error();
@@ -130,7 +134,9 @@ Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<Tar
         e.file = args.timeline;
         return e;
     }
-    return clips;
+    if (!clips) return clips;
+    return withCaptureClips(std::move(clips.value()), timeline, args.capture, namesOf(targets), args.options.limits,
+                            bake, diag, captures);
 }
 
 // Every file the build reads that the command line names (the .mtl files and textures are known
@@ -138,6 +144,7 @@ Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<Tar
 std::vector<std::string> namedInputs(const BuildArgs& args, const std::vector<TargetInput>& targets) {
     std::vector<std::string> inputs{args.neutral, args.timeline};
     for (const auto& t : targets) inputs.push_back(t.path);
+    for (const auto& c : captureInputs(args.capture, nullptr)) inputs.push_back(c);
     return inputs;
 }
 
@@ -154,15 +161,24 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     args.options.sparse = kSparseModes.at(args.sparse);
     if (auto ok = checkOutputPath(args.output); !ok) return reportError(ok.error());
     warnIgnoredQuantizeOptions(cmd, args.options);
+    if (cmd.count("--fps") > 0 && args.animation.frames == 0 && args.capture.takes.empty())
+        return reportError(Error{ErrorKind::Usage, "", 0, "--fps applies to --frames clips and --capture takes only",
+                                 "add --frames N, or a --capture take with a frame column"});
+    if (auto ok = checkCaptureArgs(cmd, args.capture, args.animation.fps); !ok) return reportError(ok.error());
     auto targets = collectTargets(cmd, args);
     if (!targets) return reportError(targets.error());
     // No input is ever overwritten: refused before any work (docs/limits.md).
     if (auto ok = checkOutputsNotInputs(plannedOutputs(args.output), namedInputs(args, targets.value())); !ok)
         return reportError(ok.error());
     args.animation.interpolation = *curveFromName(args.interpolation);  // CLI11 checked the name
-    auto clips = planClips(args, targets.value());
-    if (!clips) return reportError(clips.error());
     Diagnostics diag;
+    Timeline timeline;
+    std::vector<CaptureSummary> captures;
+    auto clips = planClips(args, targets.value(), timeline, diag, captures);
+    if (!clips) {
+        reportWarnings(diag);
+        return reportError(clips.error());
+    }
     ProgressLine line;
     ImportHooks hooks;
     if (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr))))
@@ -179,6 +195,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
         std::vector<std::string> outputs, inputs = namedInputs(args, targets.value());
         for (const auto& f : files.value()) outputs.push_back(f.path);
         inputs.insert(inputs.end(), asset.value().mesh.sourceFiles.begin(), asset.value().mesh.sourceFiles.end());
+        for (const auto& c : captureInputs({}, &timeline)) inputs.push_back(c);
         if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
     }
     if (auto ok = writeFilesAtomically(files.value()); !ok) return reportError(ok.error());
@@ -189,6 +206,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
                 args.output.c_str(), countVertices(a.mesh), countTriangles(a.mesh), a.mesh.primitives.size(),
                 a.targets.size(), a.clips.size(), bytes);
     printSizeReport(a, files.value(), args.neutral, targets.value());
+    printCaptureReport(captures);
     return kOk;
 }
 
@@ -208,9 +226,9 @@ void addAnimationOptions(CLI::App& cmd, BuildArgs& args) {
         ->check(CLI::IsMember({"linear", "hermite"}))
         ->needs(frames)
         ->capture_default_str();
-    cmd.add_option("--fps", args.animation.fps, "Frames per second of the --frames clips")
+    cmd.add_option("--fps", args.animation.fps,
+                   "Frames per second of the --frames clips, and of a --capture CSV's frame column")
         ->check(CLI::PositiveNumber)
-        ->needs(frames)
         ->capture_default_str();
     char bakeHelp[200];
     std::snprintf(bakeHelp, sizeof bakeHelp,
@@ -262,6 +280,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
         "Show targets read and MB/s on one stderr line (default: when stderr is a terminal)");
     addCompressionOptions(cmd, args->options);
     addAnimationOptions(*cmd, *args);
+    addCaptureOptions(cmd, args->capture);
     addLimitOptions(cmd, args->options.limits, kAllLimits);
     cmd->callback([cmd, args, &exitCode]() { exitCode = runBuild(*cmd, *args); });
 }

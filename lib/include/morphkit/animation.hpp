@@ -3,6 +3,7 @@
 #pragma once
 
 #include "morphkit/types.hpp"
+#include "morphkit/capture.hpp"
 
 namespace morphkit {
 
@@ -49,9 +50,18 @@ struct TimelineClip {
     std::vector<TimelineKey> keys;  // at least 2
 };
 
+// A clip with "capture": a take fitted at build time (docs/capture.md), not keys.
+struct TimelineCapture {
+    size_t position = 0;      // its index in the file's "clips" (the glTF animation order)
+    std::string name;
+    std::string path;         // the take, resolved against the timeline's folder
+    CaptureOptions options;   // mapPath resolved the same way
+};
+
 struct Timeline {
     double fps = 24.0;
-    std::vector<TimelineClip> clips;
+    std::vector<TimelineClip> clips;        // the authored clips, in file order
+    std::vector<TimelineCapture> captures;  // the capture clips, in file order
 };
 
 // The JSON Schema (schema/timeline.schema.json, embedded at build time).

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <set>
@@ -318,6 +319,49 @@ Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const
     return clip;
 }
 
+const char* const kCaptureFields[] = {"captureMap", "captureFormat", "fit", "fitTolerance", "trim",
+                                      "timecodeFps", "fps", "strict"};
+
+// A "capture" clip: its take and map resolved against the timeline's folder (inside it unless
+// limits.allowOutsidePaths), its fields as CaptureOptions. The take is read at build time.
+Result<TimelineCapture> captureClip(const Resolver& r, const json& cj, const std::string& pointer, size_t position,
+                                    const std::string& name) {
+    const std::string dir = std::filesystem::path(r.path).parent_path().string();
+    auto resolved = [&](const char* field) -> Result<std::string> {
+        auto p = resolveInside(cj[field].get<std::string>(), dir, dir, r.limits.allowOutsidePaths, r.path);
+        if (!p) {
+            Error e = p.error();
+            e.message = child(pointer, field) + ": " + e.message;
+            return e;
+        }
+        return p;
+    };
+    TimelineCapture capture;
+    capture.position = position;
+    capture.name = name;
+    auto take = resolved("capture");
+    if (!take) return take.error();
+    capture.path = take.value();
+    CaptureOptions& o = capture.options;
+    if (member(cj, "captureMap")) {
+        auto map = resolved("captureMap");
+        if (!map) return map.error();
+        o.mapPath = map.value();
+    }
+    o.format = *captureFormatFromName(cj.value("captureFormat", "auto"));  // the schema's enums
+    o.fit = *fitModeFromName(cj.value("fit", "hermite"));
+    o.tolerance = cj.value("fitTolerance", o.tolerance);
+    o.timecodeFps = cj.value("timecodeFps", o.timecodeFps);
+    o.fps = cj.value("fps", 0.0);
+    o.strict = cj.value("strict", false);
+    if (member(cj, "trim")) {
+        o.trim = true, o.trimStart = cj["trim"][0].get<double>(), o.trimEnd = cj["trim"][1].get<double>();
+        if (!(o.trimEnd > o.trimStart))
+            return problem(r.path, child(pointer, "trim"), cj["trim"], "trim [start, end] needs end > start", kSeeDocs);
+    }
+    return capture;
+}
+
 Result<Timeline> resolve(const json& doc, const std::string& path, const std::vector<std::string>& targetNames,
                          const Limits& limits) {
     Resolver r{path, targetNames, limits, {}};
@@ -336,6 +380,16 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
         if (!seen.insert(clip.name).second)
             return problem(path, child(pointer, "name"), cj["name"], "duplicate clip name",
                            "each clip becomes a glTF animation and needs its own name");
+        if (cj.contains("capture")) {
+            auto capture = captureClip(r, cj, pointer, c, clip.name);
+            if (!capture) return capture.error();
+            timeline.captures.push_back(std::move(capture.value()));
+            continue;
+        }
+        for (const char* name : kCaptureFields)
+            if (member(cj, name))
+                return problem(path, child(pointer, name), cj[name],
+                               "\"" + std::string(name) + "\" applies to \"capture\" clips only", kSeeDocs);
         auto made = cj.contains("keys") ? keysClip(r, cj, pointer, std::move(clip))
                                         : sequenceClip(r, cj, pointer, std::move(clip));
         if (!made) return made.error();
