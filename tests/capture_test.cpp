@@ -356,3 +356,38 @@ TEST_CASE("loadCaptureClip: a take on disk to a fitted clip named after the file
     CHECK_FALSE(loadCaptureClip(file.string(), "", targets, bad, Limits{}, diag).ok());
     std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("timeline capture clips: resolved next to the timeline, in file order; capture fields elsewhere refused",
+          "[capture]") {
+    const std::vector<std::string> targets{"jawOpen"};
+    auto t = parseTimeline(R"({"clips": [
+        {"name": "a", "interpolation": "linear", "keys": [{"frame": 0, "weights": {}}, {"frame": 1, "weights": {}}]},
+        {"name": "b", "capture": "takes/b.csv", "fit": "linear", "fitTolerance": 0.01, "trim": [1, 2],
+         "timecodeFps": 30, "fps": 25, "strict": true, "captureFormat": "csv", "captureMap": "map.json"}]})",
+                           "/tmp/tl/timeline.json", targets);
+    REQUIRE(t.ok());
+    REQUIRE(t.value().clips.size() == 1);
+    REQUIRE(t.value().captures.size() == 1);
+    const TimelineCapture& c = t.value().captures[0];
+    CHECK(c.position == 1);
+    CHECK(c.name == "b");
+    CHECK(c.path == "/tmp/tl/takes/b.csv");
+    CHECK(c.options.mapPath == "/tmp/tl/map.json");
+    CHECK(c.options.fit == FitMode::Linear);
+    CHECK(c.options.tolerance == 0.01);
+    CHECK(c.options.trim);
+    CHECK(c.options.trimEnd == 2);
+    CHECK(c.options.timecodeFps == 30);
+    CHECK(c.options.fps == 25);
+    CHECK(c.options.strict);
+    CHECK(c.options.format == CaptureFormat::Csv);
+    auto outside = parseTimeline(R"({"clips": [{"name": "b", "capture": "../b.csv"}]})", "/tmp/tl/timeline.json", targets);
+    REQUIRE_FALSE(outside.ok());
+    CHECK(contains(outside.error().message, "/clips/0/capture"));
+    auto misplaced = parseTimeline(R"({"clips": [{"name": "a", "interpolation": "linear", "fit": "none",
+        "keys": [{"frame": 0, "weights": {}}, {"frame": 1, "weights": {}}]}]})", "tl.json", targets);
+    REQUIRE_FALSE(misplaced.ok());
+    CHECK(contains(misplaced.error().message, "/clips/0/fit"));
+    CHECK_FALSE(parseTimeline(R"({"clips": [{"name": "b", "capture": "b.csv", "interpolation": "linear"}]})", "tl.json",
+                              targets).ok());
+}

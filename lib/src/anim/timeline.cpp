@@ -375,7 +375,8 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
         const json& cj = clips[c];
         TimelineClip clip;
         clip.name = cj["name"].get<std::string>();
-        clip.curve = *curveFromName(cj["interpolation"].get<std::string>());  // the schema's enum
+        if (cj.contains("interpolation"))  // keys and sequence clips (the schema's enum); capture clips fit theirs
+            clip.curve = *curveFromName(cj["interpolation"].get<std::string>());
         clip.fps = timeline.fps;
         if (!seen.insert(clip.name).second)
             return problem(path, child(pointer, "name"), cj["name"], "duplicate clip name",
