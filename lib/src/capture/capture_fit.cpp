@@ -89,9 +89,59 @@ struct Fitter {
         return true;
     }
 
+    // Target i's largest error over the inner rows with tangents (out, in), in double.
+    double innerError(size_t i, size_t a, size_t b, double out, double in, std::vector<double>* errors) const {
+        const double d = td(a, b), va = stored[i][a], vb = stored[i][b];
+        double worst = 0;
+        for (size_t j = a + 1; j < b; ++j) {
+            const double s = sOf(a, b, j), s2 = s * s, s3 = s2 * s;
+            const double v = (2 * s3 - 3 * s2 + 1) * va + d * (s3 - 2 * s2 + s) * out + (-2 * s3 + 3 * s2) * vb +
+                             d * (s3 - s2) * in;
+            const double e = std::abs(v - curves[i][j]);
+            if (errors) (*errors)[j - a - 1] = e;
+            worst = std::max(worst, e);
+        }
+        return worst;
+    }
+
+    // Least squares spreads the error; the tolerance bounds the largest. For a target whose
+    // least-squares tangents miss it, a few Lawson iterations (weights follow the errors) move
+    // toward the minimax tangents, so segments reach further.
+    void refine(size_t i, size_t a, size_t b, Segment& seg) const {
+        const size_t inner = b - a - 1;
+        if (inner < 3) return;
+        const double d = td(a, b), va = stored[i][a], vb = stored[i][b], chord = (vb - va) / d;
+        std::vector<double> w(inner, 1.0), e(inner);
+        double out = seg.out[i], in = seg.in[i];
+        for (int it = 0; it < 6; ++it) {
+            if (innerError(i, a, b, out, in, &e) <= tolerance) break;
+            double total = 0;
+            for (size_t j = 0; j < inner; ++j) total += w[j] * e[j];
+            if (!(total > 0)) break;
+            double pp = 0, pq = 0, qq = 0, pr = 0, qr = 0;
+            for (size_t j = 0; j < inner; ++j) {
+                w[j] = w[j] * e[j] / total;
+                const double s = sOf(a, b, a + 1 + j), s2 = s * s, s3 = s2 * s;
+                const double p = d * (s3 - 2 * s2 + s), q = d * (s3 - s2);
+                const double r = curves[i][a + 1 + j] - (2 * s3 - 3 * s2 + 1) * va - (-2 * s3 + 3 * s2) * vb;
+                pp += w[j] * p * p, pq += w[j] * p * q, qq += w[j] * q * q, pr += w[j] * p * r, qr += w[j] * q * r;
+            }
+            const double lambda = 1e-9 * (pp + qq) + 1e-300;
+            pr += lambda * chord, qr += lambda * chord;
+            const double det = (pp + lambda) * (qq + lambda) - pq * pq;
+            out = ((qq + lambda) * pr - pq * qr) / det;
+            in = ((pp + lambda) * qr - pq * pr) / det;
+        }
+        if (innerError(i, a, b, out, in, nullptr) < innerError(i, a, b, seg.out[i], seg.in[i], nullptr))
+            seg.out[i] = finiteOrZero(float(out)), seg.in[i] = finiteOrZero(float(in));
+    }
+
     bool fits(size_t a, size_t b, Segment& seg) const {
         if (mode == FitMode::Linear) return covers(a, b, nullptr);
         seg = tangents(a, b);
+        if (covers(a, b, &seg)) return true;
+        for (size_t i = 0; i < curves.size(); ++i)
+            if (innerError(i, a, b, seg.out[i], seg.in[i], nullptr) > tolerance) refine(i, a, b, seg);
         return covers(a, b, &seg);
     }
 
