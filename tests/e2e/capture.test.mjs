@@ -261,7 +261,7 @@ test('bad takes: each refused with file, row (line) and column; exit 3; nothing 
   refuse('ragged.csv', `${HEAD}0.2,0.5\n`, [/ragged\.csv:4: ragged row: 2 fields.*'EyeBlinkLeft'/]);
   refuse('text.csv', `${HEAD}0.2,abc,0\n`, [/text\.csv:4: column 'JawOpen': 'abc' is not a finite number/]);
   refuse('nan.csv', `${HEAD}0.2,0,NaN\n`, [/nan\.csv:4: column 'EyeBlinkLeft': 'NaN'/]);
-  refuse('dup.csv', `${HEAD}0.1,0,0\n`, [/dup\.csv:4: column 'time': row 3 .*not after the previous row/]);
+  refuse('dup.csv', `${HEAD}0.1,0,0\n`, [/dup\.csv:4: column 'time': data row 3 .*not after the previous row/]);
   refuse('back.csv', `${HEAD}0.05,0,0\n`, [/back\.csv:4: column 'time': .*strictly increase/]);
   refuse('notime.csv', 'seconds,JawOpen\n0,0\n1,1\n', [/notime\.csv:1: no 'time' or 'frame' column/]);
   refuse('empty.csv', 'time,JawOpen\n', [/empty\.csv:1: the take has no rows/]);

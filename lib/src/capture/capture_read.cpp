@@ -151,7 +151,7 @@ Result<Unit> finishTimes(CaptureTake& take, const std::string& timeColumn) {
     for (size_t j = 1; j < take.times.size(); ++j)
         if (!(keyTime(take.times[j]) > keyTime(take.times[j - 1])))
             return inputError(take.file, take.lines[j],
-                              "column '" + timeColumn + "': row " + std::to_string(j + 1) + " is at " +
+                              "column '" + timeColumn + "': data row " + std::to_string(j + 1) + " is at " +
                                   num(take.times[j] + take.startTime) + " s, not after the previous row (" +
                                   num(take.times[j - 1] + take.startTime) +
                                   " s): times must strictly increase (duplicate or out-of-order row)",
