@@ -126,6 +126,7 @@ struct FitReport {
     double maxError = 0;      // largest |glTF-evaluated weight - captured weight| over every row and target
     size_t worstTarget = 0;   // where maxError is
     double worstTime = 0;     // seconds
+    double seconds = 0;       // wall-clock time the fit took (for reports and benchmarks; not in the file)
 };
 
 struct FittedClip {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 
 namespace morphkit {
@@ -219,6 +220,7 @@ Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& t
     if (times.size() < 2) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "' needs at least 2 rows", ""};
     for (const auto& c : curves)
         if (c.size() != times.size()) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "': ragged curves", ""};
+    const auto start = std::chrono::steady_clock::now();
     Fitter f{times, curves, mode, tolerance, {}, {}};
     for (double t : times) f.keyTimes.push_back(keyTime(t));
     for (const auto& c : curves) f.stored.emplace_back(c.begin(), c.end());
@@ -248,6 +250,7 @@ Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& t
     FitReport& r = out.report;
     r.mode = mode, r.tolerance = tolerance, r.rows = times.size(), r.keys = keys.size();
     r.maxError = clipError(clip, times, curves, r.worstTarget, r.worstTime);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
 }
 
