@@ -391,3 +391,23 @@ TEST_CASE("timeline capture clips: resolved next to the timeline, in file order;
     CHECK_FALSE(parseTimeline(R"({"clips": [{"name": "b", "capture": "b.csv", "interpolation": "linear"}]})", "tl.json",
                               targets).ok());
 }
+
+TEST_CASE("CSV details: byte order mark, quotes, blank lines, CR LF; rows bounded by limits.maxKeys", "[capture]") {
+    const CaptureTake t = read("\xEF\xBB\xBFtime,\"jaw, open\",\"say \"\"hi\"\"\"\r\n\r\n0,1,2\r\n\r\n1,3,4\r\n");
+    REQUIRE(t.channels.size() == 2);
+    CHECK(t.channels[0].name == "jaw, open");
+    CHECK(t.channels[1].name == "say \"hi\"");
+    CHECK(t.channels[1].values == std::vector<double>{2, 4});
+    CHECK(t.lines == std::vector<int>{3, 5});
+    Limits small;
+    small.maxKeys = 2;
+    Diagnostics diag;
+    auto many = parseCapture("time,a\n0,0\n1,1\n2,2\n", "big.csv", {}, small, diag);
+    REQUIRE_FALSE(many.ok());
+    CHECK(many.error().line == 4);
+    CHECK(contains(many.error().message, "more than 2 rows"));
+    auto frames = parseCapture(R"({"exportFps": 30, "numFrames": 3, "facsNames": ["a"], "weightMat": [[0], [1], [2]]})",
+                               "big.json", {}, small, diag);
+    REQUIRE_FALSE(frames.ok());
+    CHECK(contains(frames.error().message, "3 frames, more than the limit"));
+}

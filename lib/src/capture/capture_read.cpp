@@ -96,22 +96,28 @@ struct CsvLine {
     std::vector<std::string> fields;
 };
 
-// Non-blank lines as records; a UTF-8 byte order mark and CR line ends are dropped.
-std::vector<CsvLine> csvLines(const std::string& text) {
-    std::vector<CsvLine> out;
-    size_t start = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+// The non-blank lines of a text as records, one at a time (a take is never held split in memory);
+// a UTF-8 byte order mark and CR line ends are dropped.
+struct CsvReader {
+    const std::string& text;
+    size_t start = 0;
     int line = 1;
-    while (start <= text.size()) {
-        size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
-        std::string s = text.substr(start, end - start);
-        if (!s.empty() && s.back() == '\r') s.pop_back();
-        if (!trimmed(s).empty()) out.push_back({line, splitCsv(s)});
-        start = end + 1;
-        ++line;
+
+    explicit CsvReader(const std::string& t) : text(t), start(t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0) {}
+
+    std::optional<CsvLine> next() {
+        while (start <= text.size()) {
+            size_t end = text.find('\n', start);
+            if (end == std::string::npos) end = text.size();
+            std::string s = text.substr(start, end - start);
+            if (!s.empty() && s.back() == '\r') s.pop_back();
+            start = end + 1;
+            const int at = line++;
+            if (!trimmed(s).empty()) return CsvLine{at, splitCsv(s)};
+        }
+        return std::nullopt;
     }
-    return out;
-}
+};
 
 // HH:MM:SS:FF.fff (';' before FF for drop-frame) -> seconds, FF counted at `fps`.
 std::optional<double> parseTimecode(const std::string& cell, double fps) {
@@ -203,20 +209,17 @@ Result<CsvLayout> csvLayout(const CaptureTake& take, const std::vector<std::stri
 
 Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const CaptureOptions& options,
                              const Limits& limits, Diagnostics& diag) {
-    const std::vector<CsvLine> lines = csvLines(text);
-    if (lines.empty()) return inputError(take.file, 1, "the file is empty (no header row)", kSeeDocs);
-    const std::vector<std::string>& header = lines[0].fields;
-    auto layout = csvLayout(take, header, lines[0].line, diag);
+    CsvReader reader(text);
+    const std::optional<CsvLine> first = reader.next();
+    if (!first) return inputError(take.file, 1, "the file is empty (no header row)", kSeeDocs);
+    const std::vector<std::string>& header = first->fields;
+    const int headerLine = first->line;
+    auto layout = csvLayout(take, header, headerLine, diag);
     if (!layout) return layout.error();
     const CsvLayout& l = layout.value();
     if (l.frames && !(options.fps > 0))
-        return Error{ErrorKind::Usage, take.file, lines[0].line, "the take has a 'frame' column but no frame rate",
+        return Error{ErrorKind::Usage, take.file, headerLine, "the take has a 'frame' column but no frame rate",
                      "give the frames per second with --fps (timeline: \"fps\" on the clip)"};
-    if (lines.size() - 1 > limits.maxKeys)
-        return inputError(take.file, 0,
-                          std::to_string(lines.size() - 1) + " rows, more than the limit of " +
-                              std::to_string(limits.maxKeys) + " keys per clip",
-                          "trim the take, or raise --max-keys if it is genuine (docs/limits.md)");
     for (size_t c = 0; c < header.size(); ++c) {
         const std::string key = lower(trimmed(header[c]));
         if (take.format == CaptureFormat::LiveLinkFace && kRotationColumns.count(key))
@@ -224,8 +227,12 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
     }
     for (int c : l.channelColumns) take.channels.push_back({trimmed(header[size_t(c)]), c + 1, {}});
     const std::string timeName = trimmed(header[size_t(l.timeColumn)]);
-    for (size_t r = 1; r < lines.size(); ++r) {
-        const CsvLine& row = lines[r];
+    while (const std::optional<CsvLine> next = reader.next()) {
+        const CsvLine& row = *next;
+        if (take.times.size() >= limits.maxKeys)
+            return inputError(take.file, row.line,
+                              "more than " + std::to_string(limits.maxKeys) + " rows, the limit of keys per clip",
+                              "trim the take, or raise --max-keys if it is genuine (docs/limits.md)");
         if (row.fields.size() != header.size()) {
             const size_t at = std::min(row.fields.size(), header.size());
             const std::string column = at < header.size() ? trimmed(header[at]) : "(beyond the header)";
@@ -261,7 +268,7 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
     if (!take.ignoredColumns.empty()) {
         std::string list;
         for (const auto& c : take.ignoredColumns) list += (list.empty() ? "" : ", ") + c;
-        diag.warnings.push_back({take.file, lines[0].line,
+        diag.warnings.push_back({take.file, headerLine,
                                  "head and eye rotation columns ignored (a morph-target file has no skeleton): " + list});
     }
     return take;
@@ -367,10 +374,11 @@ Result<CaptureTake> parseA2f(const std::string& text, CaptureTake take, const Li
 CaptureFormat detectFormat(const std::string& text) {
     const size_t first = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
     if (first != std::string::npos && text[first] == '{') return CaptureFormat::Audio2Face;
-    const std::vector<CsvLine> lines = csvLines(text.substr(0, text.find('\n', first == std::string::npos ? 0 : first)));
+    const std::string head = text.substr(0, text.find('\n', first == std::string::npos ? 0 : first));
+    const std::optional<CsvLine> header = CsvReader(head).next();
     bool timecode = false, count = false;
-    if (!lines.empty())
-        for (const auto& f : lines[0].fields) {
+    if (header)
+        for (const auto& f : header->fields) {
             timecode = timecode || lower(trimmed(f)) == "timecode";
             count = count || lower(trimmed(f)) == "blendshapecount";
         }
