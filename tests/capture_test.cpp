@@ -406,6 +406,19 @@ TEST_CASE("CSV details: byte order mark, quotes, blank lines, CR LF; rows bounde
     REQUIRE_FALSE(many.ok());
     CHECK(many.error().line == 4);
     CHECK(contains(many.error().message, "more than 2 rows"));
+    Limits narrow;
+    narrow.maxCaptureColumns = 3;
+    auto wide = parseCapture("time,a,b,c\n0,0,0,0\n1,1,1,1\n", "wide.csv", {}, narrow, diag);
+    REQUIRE_FALSE(wide.ok());
+    CHECK(wide.error().line == 1);
+    CHECK(contains(wide.error().message, "more than 3 columns"));
+    CHECK(parseCapture("time,a,b\n0,0,0\n1,1,1\n", "ok.csv", {}, narrow, diag).ok());
+    auto wideA2f = parseCapture(R"({"exportFps": 30, "numFrames": 0, "facsNames": ["a", "b", "c", "d"], "weightMat": []})",
+                                "wide.json", {}, narrow, diag);
+    REQUIRE_FALSE(wideA2f.ok());
+    CHECK(contains(wideA2f.error().message, "4 poses, more than the limit of 3"));
+    const Error extra = refused("time,a\n0,0\n1,1,2,3,4\n");
+    CHECK(contains(extra.message, "ragged row: more than 2 fields, the header has 2"));
     auto frames = parseCapture(R"({"exportFps": 30, "numFrames": 3, "facsNames": ["a"], "weightMat": [[0], [1], [2]]})",
                                "big.json", {}, small, diag);
     REQUIRE_FALSE(frames.ok());

@@ -271,6 +271,36 @@ export function cases() {
         '{"frame": 0, "weights": {}},\n{"frame": 1e400, "weights": {"good": 1}}]}]}\n');
       return { args: ['--target', r.good, '--timeline', t], protect: [t] };
     }));
+  // Capture takes (docs/capture.md): side files read like timelines.
+  add(buildCase('build: capture take with 32 million columns', 'a 64 MiB header of one-letter columns took 1.2 GB',
+    INPUT(/wide\.csv:1: the header has more than 10000 columns/), (ctx, r) => {
+      const t = path.join(ctx.dir, 'wide.csv');
+      writeRepeated(t, ',a', 60 << 20, 'time');
+      return { args: ['--target', r.good, '--capture', t], protect: [t] };
+    }, { heavy: true }));
+  add(buildCase('build: capture FIFO', 'a FIFO as a capture take must not hang', INPUT(FIFO_RE('fifo\\.csv')),
+    (ctx, r) => ({ args: ['--target', r.good, '--capture', fifo(path.join(ctx.dir, 'fifo.csv'))] })));
+  add(buildCase('build: Audio2Face take with 10^5 nested brackets', 'the JSON parser recurses per level',
+    INPUT(/deep\.json:1:[^\n]*(nest|deep|depth)/i), (ctx, r) => {
+      const t = ctx.file('deep.json', '{"exportFps": 30, "weightMat": ' + '['.repeat(100000) + ']'.repeat(100000) + '}');
+      return { args: ['--target', r.good, '--capture', t], protect: [t] };
+    }));
+  add(buildCase('build: Audio2Face take with 1e400', 'a number beyond a double in a take', INPUT(/huge\.json/),
+    (ctx, r) => {
+      const t = ctx.file('huge.json', '{"exportFps": 30, "numFrames": 2, "facsNames": ["good"], "weightMat": [[0], [1e400]]}');
+      return { args: ['--target', r.good, '--capture', t], protect: [t] };
+    }));
+  add(buildCase('build: capture map with 10^5 nested brackets', 'the JSON parser recurses per level',
+    INPUT(/deepmap\.json:1:[^\n]*(nest|deep|depth)/i), (ctx, r) => {
+      const t = ctx.file('take.csv', 'time,good\n0,0\n1,1\n');
+      const m = ctx.file('deepmap.json', '{"channels": ' + '['.repeat(100000) + ']'.repeat(100000) + '}');
+      return { args: ['--target', r.good, '--capture', t, '--capture-map', m], protect: [t, m] };
+    }));
+  add(buildCase('build: timeline capture clip outside the folder', 'a timeline must not read files beyond its folder',
+    INPUT(/tlcap\.json[^\n]*\/clips\/0\/capture[^\n]*outside/), (ctx, r) => {
+      const t = ctx.file('tlcap.json', JSON.stringify({ clips: [{ name: 'c', capture: '../../../../etc/passwd' }] }));
+      return { args: ['--target', r.good, '--timeline', t], protect: [t] };
+    }));
   add(buildCase('build: 200 MB mtllib', 'a 200 MB mtllib hung and took gigabytes',
     { code: [0, 3], error: /big\.mtl/, warn: null }, (ctx) => {
       const p = path.join(ctx.dir, 'big.mtl');

@@ -27,6 +27,10 @@ void addLimitOptions(CLI::App* cmd, Limits& limits, unsigned which) {
     if (which & kMaxKeys)
         cmd->add_option("--max-keys", limits.maxKeys, "Most keys in one clip (timeline or glTF sampler)")
             ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
+    if (which & kMaxCaptureColumns)
+        cmd->add_option("--max-capture-columns", limits.maxCaptureColumns,
+                        "Most columns in a capture take (CSV header or Audio2Face facsNames)")
+            ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
     if (which & kAllowOutsidePaths)
         cmd->add_flag("--allow-outside-paths", limits.allowOutsidePaths,
                       "Let mtllib, map_Kd and glTF URIs name files outside the input's folder tree "

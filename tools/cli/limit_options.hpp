@@ -17,7 +17,8 @@ enum LimitOption : unsigned {
     kMaxFrames = 1u << 4,         // --max-frames
     kMaxKeys = 1u << 5,           // --max-keys
     kAllowOutsidePaths = 1u << 6, // --allow-outside-paths
-    kAllLimits = (1u << 7) - 1,
+    kMaxCaptureColumns = 1u << 7, // --max-capture-columns
+    kAllLimits = (1u << 8) - 1,
 };
 
 // Binds the chosen options to `limits` (which must outlive the parse), in a "Limits" group.

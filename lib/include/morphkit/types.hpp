@@ -75,6 +75,9 @@ struct Limits {
     // frames x weights doubles in memory (100,000 x 52 ARKit targets: 42 MB).
     uint64_t maxFrames = 100000;
     uint64_t maxKeys = 10000000;                 // keys in one clip (timeline or glTF sampler)
+    // Columns of a capture take (CSV header, Audio2Face facsNames): Live Link Face writes 63. Each
+    // costs about 100 bytes before any row is read; 32M one-letter columns fit in 64 MiB.
+    uint64_t maxCaptureColumns = 10000;
     bool allowOutsidePaths = false;              // mtllib, map_Kd, glTF URIs may leave the input's folder
 };
 

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cfloat>
+#include <cstdint>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -71,10 +72,11 @@ std::optional<double> parseNumber(const std::string& cell) {
 }
 
 // One CSV record within a line: fields split at commas outside double quotes ("" is a quote).
-std::vector<std::string> splitCsv(const std::string& line) {
+// Stops after `cap` fields (the caller refuses that many): a hostile line cannot allocate millions.
+std::vector<std::string> splitCsv(const std::string& line, size_t cap) {
     std::vector<std::string> fields(1);
     bool quoted = false;
-    for (size_t i = 0; i < line.size(); ++i) {
+    for (size_t i = 0; i < line.size() && fields.size() <= cap; ++i) {
         const char c = line[i];
         if (quoted) {
             if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
@@ -83,6 +85,10 @@ std::vector<std::string> splitCsv(const std::string& line) {
         } else if (c == '"') {
             quoted = true;
         } else if (c == ',') {
+            if (fields.size() == cap) {
+                fields.emplace_back();
+                break;
+            }
             fields.emplace_back();
         } else {
             fields.back() += c;
@@ -105,7 +111,8 @@ struct CsvReader {
 
     explicit CsvReader(const std::string& t) : text(t), start(t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0) {}
 
-    std::optional<CsvLine> next() {
+    // The next record, split into at most cap + 1 fields.
+    std::optional<CsvLine> next(size_t cap) {
         while (start <= text.size()) {
             size_t end = text.find('\n', start);
             if (end == std::string::npos) end = text.size();
@@ -113,7 +120,7 @@ struct CsvReader {
             if (!s.empty() && s.back() == '\r') s.pop_back();
             start = end + 1;
             const int at = line++;
-            if (!trimmed(s).empty()) return CsvLine{at, splitCsv(s)};
+            if (s.find_first_not_of(" \t") != std::string::npos) return CsvLine{at, splitCsv(s, cap)};
         }
         return std::nullopt;
     }
@@ -210,8 +217,13 @@ Result<CsvLayout> csvLayout(const CaptureTake& take, const std::vector<std::stri
 Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const CaptureOptions& options,
                              const Limits& limits, Diagnostics& diag) {
     CsvReader reader(text);
-    const std::optional<CsvLine> first = reader.next();
+    const std::optional<CsvLine> first = reader.next(size_t(std::min<uint64_t>(limits.maxCaptureColumns, SIZE_MAX - 1)));
     if (!first) return inputError(take.file, 1, "the file is empty (no header row)", kSeeDocs);
+    if (first->fields.size() > limits.maxCaptureColumns)
+        return inputError(take.file, first->line,
+                          "the header has more than " + std::to_string(limits.maxCaptureColumns) + " columns",
+                          "a capture take has one column per channel (Live Link Face: 63); raise "
+                          "--max-capture-columns if yours is genuine (docs/limits.md)");
     const std::vector<std::string>& header = first->fields;
     const int headerLine = first->line;
     auto layout = csvLayout(take, header, headerLine, diag);
@@ -227,7 +239,7 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
     }
     for (int c : l.channelColumns) take.channels.push_back({trimmed(header[size_t(c)]), c + 1, {}});
     const std::string timeName = trimmed(header[size_t(l.timeColumn)]);
-    while (const std::optional<CsvLine> next = reader.next()) {
+    while (const std::optional<CsvLine> next = reader.next(header.size())) {
         const CsvLine& row = *next;
         if (take.times.size() >= limits.maxKeys)
             return inputError(take.file, row.line,
@@ -237,7 +249,8 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
             const size_t at = std::min(row.fields.size(), header.size());
             const std::string column = at < header.size() ? trimmed(header[at]) : "(beyond the header)";
             return inputError(take.file, row.line,
-                              "ragged row: " + std::to_string(row.fields.size()) + " fields, the header has " +
+                              "ragged row: " + std::string(row.fields.size() > header.size() ? "more than " : "") +
+                                  std::to_string(std::min(row.fields.size(), header.size())) + " fields, the header has " +
                                   std::to_string(header.size()) + " (first missing or extra: column " +
                                   std::to_string(at + 1) + " '" + column + "')",
                               "every row needs one value per header column");
@@ -336,6 +349,9 @@ Result<CaptureTake> parseA2f(const std::string& text, CaptureTake take, const Li
                                             std::to_string(limits.maxKeys) + " keys per clip",
                           "trim the take, or raise --max-keys if it is genuine (docs/limits.md)");
     const json& names = doc["facsNames"];
+    if (names.size() > limits.maxCaptureColumns)
+        return a2fError(take.file, "/facsNames", std::to_string(names.size()) + " poses, more than the limit of " +
+                                                     std::to_string(limits.maxCaptureColumns) + " (--max-capture-columns)");
     std::set<std::string> seen;
     for (size_t p = 0; p < names.size(); ++p) {
         const std::string pointer = "/facsNames/" + std::to_string(p);
@@ -375,7 +391,7 @@ CaptureFormat detectFormat(const std::string& text) {
     const size_t first = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
     if (first != std::string::npos && text[first] == '{') return CaptureFormat::Audio2Face;
     const std::string head = text.substr(0, text.find('\n', first == std::string::npos ? 0 : first));
-    const std::optional<CsvLine> header = CsvReader(head).next();
+    const std::optional<CsvLine> header = CsvReader(head).next(64);
     bool timecode = false, count = false;
     if (header)
         for (const auto& f : header->fields) {
