@@ -11,7 +11,7 @@ void addLimitOptions(CLI::App* cmd, Limits& limits, unsigned which) {
             ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
     if (which & kMaxSideFileBytes)
         cmd->add_option("--max-side-file-bytes", limits.maxSideFileBytes,
-                        "Largest .mtl, texture image or timeline file, in bytes")
+                        "Largest .mtl, texture image, timeline, capture take or capture map, in bytes")
             ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
     if (which & kMaxJsonDepth)
         cmd->add_option("--max-json-depth", limits.maxJsonDepth,
