@@ -177,6 +177,7 @@ TEST_CASE("every malformed take is refused with its file, line and column", "[ca
         {"time,jawOpen\n0,0\n0.1,1\n0.1,1\n", 4, "column 'time'"},
         {"time,jawOpen\n0,0\n0.2,1\n0.1,1\n", 4, "column 'time'"},
         {"time,jawOpen\n0,0\nx,1\n", 3, "column 'time'"},
+        {"time,jawOpen\n0,0\n1e39,1\n2e39,1\n", 4, "column 'time'"},  // both FLT_MAX as float key times
         {"seconds,jawOpen\n0,0\n0.1,1\n", 1, "'time'"},
         {"time,jawOpen\n", 1, "no rows"},
         {"time,jawOpen\n0,1\n", 2, "single row"},
@@ -324,6 +325,10 @@ TEST_CASE("fit none keeps every row exactly; overshoot and steps are never clamp
         CHECK(fit.value().report.maxError <= 1e-3);
     }
     CHECK_FALSE(fitClip("c", times, curves, FitMode::Hermite, -1, 10).ok());
+    curves[1][3] = 1e39;  // a map gain of 1e30 on a weight of 1e9
+    auto huge = fitClip("c", times, curves, FitMode::Hermite, 1e-3, 10);
+    REQUIRE_FALSE(huge.ok());
+    CHECK(contains(huge.error().message, "row 4 is beyond float range"));
 }
 
 TEST_CASE("fit speed: a minute of 60 fps, 52-channel capture well under a second (informative)", "[capture][speed]") {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 
@@ -218,8 +219,16 @@ Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& t
     if (!(tolerance >= 0) || !std::isfinite(tolerance))
         return Error{ErrorKind::Usage, "", 0, "--fit-tolerance must be zero or a positive weight", "for example 0.001"};
     if (times.size() < 2) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "' needs at least 2 rows", ""};
-    for (const auto& c : curves)
-        if (c.size() != times.size()) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "': ragged curves", ""};
+    for (size_t i = 0; i < curves.size(); ++i) {
+        if (curves[i].size() != times.size()) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "': ragged curves", ""};
+        for (size_t j = 0; j < times.size(); ++j)
+            if (!(std::abs(curves[i][j]) <= FLT_MAX))  // a map gain can push a weight beyond float
+                return Error{ErrorKind::Input, "", 0,
+                             "clip '" + name + "': target " + std::to_string(i) + "'s weight at row " +
+                                 std::to_string(j + 1) + " is beyond float range (glTF stores float weights)",
+                             "check the gains of the capture map"};
+    }
+
     const auto start = std::chrono::steady_clock::now();
     Fitter f{times, curves, mode, tolerance, {}, {}};
     for (double t : times) f.keyTimes.push_back(keyTime(t));
