@@ -4,6 +4,7 @@ add_executable(morphkit_cli
   huge_pages.cpp        # build/sample re-run with glibc.malloc.hugetlb=1 (docs/benchmarks.md)
   report.cpp
   cmd_build.cpp
+  capture_options.cpp   # --capture takes, --fit, and the fit report (docs/capture.md)
   compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)
   limit_options.cpp     # --max-* and --allow-outside-paths (docs/limits.md)
   cmd_inspect.cpp
