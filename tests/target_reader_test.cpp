@@ -168,7 +168,11 @@ TEST_CASE("streamed targets: every correspondence error is the full reader's") {
     variant("two-corner-face.obj", ok + "f 1 2\n");                 // dropped with a warning: it corresponds
     variant("mismatch-then-error.obj", other + "v 1 2 nope\n");     // the parse error wins, as before
     variant("index-past-end.obj", ok.substr(0, ok.find("f 2/5")) + "f 2/5 3/6 6/8 9/7\n");
-    variant("negative.obj", ok.substr(0, ok.find("f 1/1")) + "f -6/1 -5/2 -2/4 -3/3\nf -5/5 -4/6 -1/8 -2/7\n");
+    // Negative indices that name the neutral's vertices correspond: streamed, no full read.
+    requireSame(neutral.string(),
+                writeFile("negative.obj", ok.substr(0, ok.find("f 1/1")) + "f -6/1 -5/2 -2/4 -3/3\nf -5/5 -4/6 -1/8 -2/7\n")
+                    .string(),
+                scratch, true);
     variant("no-faces.obj", "v 0 0 0\n");
     variant("empty.obj", "");
 }

@@ -129,7 +129,7 @@ struct EncodedFile {
     std::vector<uint8_t> bytes;  // the file's bytes; with a `tail`, only its first ones
     // encodeAssetReleasing keeps a .glb's BIN chunk as the encoded views themselves, written after
     // `bytes` in order and never joined: the output is in memory once. Empty otherwise.
-    std::vector<std::vector<uint8_t>> tail;
+    std::vector<std::vector<uint8_t>> tail = {};
     size_t size() const {
         size_t n = bytes.size();
         for (const auto& t : tail) n += t.size();
