@@ -4,13 +4,10 @@
 #include "morphkit/morphkit.hpp"
 
 #include "timeline_schema.hpp"
+#include "io/json_input.hpp"
 
 #include <nlohmann/json.hpp>
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
-#include <valijson/validation_results.hpp>
-#include <valijson/validator.hpp>
 
 #include <cfloat>
 #include <cmath>
@@ -38,11 +35,8 @@ std::string pointerToken(const std::string& s) {
 std::string child(const std::string& pointer, const std::string& token) { return pointer + "/" + pointerToken(token); }
 std::string child(const std::string& pointer, size_t index) { return pointer + "/" + std::to_string(index); }
 
-// The value as JSON, cut to a readable length for a one-line message.
-std::string shortDump(const json& v) {
-    std::string s = v.dump();
-    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
+using jsonin::lineColumn;
+using jsonin::shortDump;
 
 std::string frameText(double frame) {
     char buf[32];
@@ -55,16 +49,6 @@ Error problem(const std::string& path, const std::string& pointer, const json& v
     return Error{ErrorKind::Input, path, 0,
                  (pointer.empty() ? std::string("/") : pointer) + ": " + what + " (value: " + shortDump(value) + ")",
                  advice};
-}
-
-// 1-based line and column of a byte offset (nlohmann reports the byte after the bad token).
-std::pair<int, int> lineColumn(const std::string& text, size_t byte) {
-    int line = 1, column = 1;
-    for (size_t i = 0; i < byte && i < text.size(); ++i) {
-        if (text[i] == '\n') line++, column = 1;
-        else column++;
-    }
-    return {line, column};
 }
 
 // The first number outside strings that does not fit a double (1e400), as (line, column, text);
@@ -124,51 +108,19 @@ Result<json> parseJson(const std::string& text, const std::string& path, const L
 
 // The embedded schema, parsed once (a function-local static: thread-safe initialisation).
 const valijson::Schema& compiledSchema() {
-    static const std::unique_ptr<valijson::Schema> schema = [] {
-        auto s = std::make_unique<valijson::Schema>();  // not copyable nor movable
-        const json doc = json::parse(kTimelineSchema);
-        valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-        valijson::adapters::NlohmannJsonAdapter adapter(doc);
-        parser.populateSchema(adapter, *s);
-        return s;
-    }();
+    static const std::unique_ptr<valijson::Schema> schema = jsonin::compileSchema(kTimelineSchema);
     return *schema;
 }
 
-// valijson's context is {"<root>", "[clips]", "[0]", ...}: strip the brackets, join as a pointer.
-std::string pointerOf(const std::vector<std::string>& context) {
-    std::string pointer;
-    for (size_t i = 1; i < context.size(); ++i) {
-        const std::string& c = context[i];
-        pointer = child(pointer, c.size() >= 2 && c.front() == '[' && c.back() == ']' ? c.substr(1, c.size() - 2) : c);
-    }
-    return pointer;
-}
-
-const json& valueAt(const json& doc, const std::string& pointer) {
-    static const json missing;
-    try {
-        return doc.at(json::json_pointer(pointer));
-    } catch (const json::exception&) {
-        return missing;
-    }
-}
-
 Result<Unit> validateAgainstSchema(const json& doc, const std::string& path) {
-    valijson::Validator validator;
-    valijson::ValidationResults results;
-    valijson::adapters::NlohmannJsonAdapter adapter(doc);
-    if (validator.validate(compiledSchema(), adapter, &results)) return Unit{};
-    // valijson lists the innermost failure first; the rest are its enclosing "failed to validate" echoes.
-    valijson::ValidationResults::Error first;
-    results.popError(first);
-    const std::string pointer = pointerOf(first.context);
-    std::string what = first.description;
+    jsonin::SchemaViolation v;
+    if (!jsonin::firstViolation(compiledSchema(), doc, v)) return Unit{};
+    std::string what = v.description;
     if (!what.empty() && what.back() == '.') what.pop_back();
     std::string advice = kSeeDocs;
-    if (pointer.size() >= 14 && pointer.compare(pointer.size() - 14, 14, "/interpolation") == 0)
+    if (v.pointer.size() >= 14 && v.pointer.compare(v.pointer.size() - 14, 14, "/interpolation") == 0)
         advice = "interpolation is one of step, linear, hermite, catmull-rom, cubic";
-    return problem(path, pointer, valueAt(doc, pointer), "does not match the timeline schema: " + what, advice);
+    return problem(path, v.pointer, v.value, "does not match the timeline schema: " + what, advice);
 }
 
 // --- semantic resolution -------------------------------------------------------------------------

@@ -6,13 +6,10 @@
 #include "morphkit/morphkit.hpp"
 
 #include "capture_map_schema.hpp"
+#include "io/json_input.hpp"
 
 #include <nlohmann/json.hpp>
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
-#include <valijson/validation_results.hpp>
-#include <valijson/validator.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -46,48 +43,19 @@ std::string list(const std::vector<std::string>& names) {
     return out;
 }
 
-std::string shortDump(const json& v) {
-    std::string s = v.dump();
-    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
+using jsonin::shortDump;
 
 const valijson::Schema& compiledSchema() {
-    static const std::unique_ptr<valijson::Schema> schema = [] {
-        auto s = std::make_unique<valijson::Schema>();
-        const json doc = json::parse(kCaptureMapSchema);
-        valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-        valijson::adapters::NlohmannJsonAdapter adapter(doc);
-        parser.populateSchema(adapter, *s);
-        return s;
-    }();
+    static const std::unique_ptr<valijson::Schema> schema = jsonin::compileSchema(kCaptureMapSchema);
     return *schema;
 }
 
-std::string pointerOf(const std::vector<std::string>& context) {
-    std::string pointer;
-    for (size_t i = 1; i < context.size(); ++i) {
-        const std::string& c = context[i];
-        pointer += "/" + (c.size() >= 2 && c.front() == '[' && c.back() == ']' ? c.substr(1, c.size() - 2) : c);
-    }
-    return pointer;
-}
-
 Result<Unit> validateMap(const json& doc, const std::string& path) {
-    valijson::Validator validator;
-    valijson::ValidationResults results;
-    valijson::adapters::NlohmannJsonAdapter adapter(doc);
-    if (validator.validate(compiledSchema(), adapter, &results)) return Unit{};
-    valijson::ValidationResults::Error first;
-    results.popError(first);
-    const std::string pointer = pointerOf(first.context);
-    json value;
-    try {
-        value = doc.at(json::json_pointer(pointer));
-    } catch (const json::exception&) {
-    }
+    jsonin::SchemaViolation v;
+    if (!jsonin::firstViolation(compiledSchema(), doc, v)) return Unit{};
     return Error{ErrorKind::Input, path, 0,
-                 (pointer.empty() ? "/" : pointer) + ": does not match the capture-map schema: " + first.description +
-                     " (value: " + shortDump(value) + ")",
+                 (v.pointer.empty() ? "/" : v.pointer) + ": does not match the capture-map schema: " + v.description +
+                     " (value: " + shortDump(v.value) + ")",
                  kMapDocs};
 }
 

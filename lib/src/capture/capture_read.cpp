@@ -4,6 +4,7 @@
 // The CSV splitter is hand-written: no CSV library is packaged for Debian 12, and the takes are
 // numbers under one header row (RFC 4180 quoting is honoured within a line).
 #include "morphkit/morphkit.hpp"
+#include "io/json_input.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -289,14 +290,7 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
 
 // --- Audio2Face JSON ------------------------------------------------------------------------------
 
-std::pair<int, int> lineColumn(const std::string& text, size_t byte) {
-    int line = 1, column = 1;
-    for (size_t i = 0; i < byte && i < text.size(); ++i) {
-        if (text[i] == '\n') line++, column = 1;
-        else column++;
-    }
-    return {line, column};
-}
+using jsonin::lineColumn;
 
 Result<json> parseJsonText(const std::string& text, const std::string& path, const Limits& limits) {
     if (auto ok = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !ok) return ok.error();

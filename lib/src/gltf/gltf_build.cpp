@@ -556,6 +556,8 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     }
     // meshopt compresses whole bufferViews and sparse ones gain little: its targets are dense.
     const SparseMode sparse = options.compress == Compression::Meshopt ? SparseMode::Never : options.sparse;
+    // Measured before the primitives are added: they free the deltas they encode (`release`).
+    const QuantizationError qerror = enc.quantize ? quantizationError(asset, enc.grid, enc.rounding) : QuantizationError{};
     const bool draco = options.compress == Compression::Draco;
     for (size_t p = 0; p < asset.mesh.primitives.size(); ++p)
         if (auto ok = addPrimitive(model, w, asset, p, enc, sparse, draco, workerCount(options), release); !ok)
@@ -572,7 +574,7 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
         model.extensionsUsed.push_back("KHR_mesh_quantization");
         model.extensionsRequired.push_back("KHR_mesh_quantization");
         // What only the build can know, kept for `inspect`: the error against the float data.
-        const QuantizationError e = quantizationError(asset, enc.grid, enc.rounding);
+        const QuantizationError& e = qerror;
         tinygltf::Value::Object q, morphkit, extras;
         q["step"] = tinygltf::Value(e.step);
         q["maxBaseError"] = tinygltf::Value(e.maxBase);

@@ -1,0 +1,30 @@
+// Internal: what every reader of a JSON input file shares (timelines, capture maps, Audio2Face
+// takes): messages that point at the place, and schema validation with valijson.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <valijson/schema.hpp>
+
+#include <memory>
+#include <string>
+#include <utility>
+
+namespace morphkit::jsonin {
+
+// The value as JSON, cut to a readable length for a one-line message.
+std::string shortDump(const nlohmann::json& v);
+// 1-based line and column of a byte offset (nlohmann reports the byte after the bad token).
+std::pair<int, int> lineColumn(const std::string& text, size_t byte);
+// An embedded JSON Schema (draft 7), compiled; keep it in a function-local static (parsed once).
+std::unique_ptr<valijson::Schema> compileSchema(const char* schemaText);
+
+// The first (innermost) place where `doc` breaks `schema`: its JSON pointer (RFC 6901, "" for the
+// root), valijson's description, and the value there (null when the pointer names nothing).
+struct SchemaViolation {
+    std::string pointer;
+    std::string description;
+    nlohmann::json value;
+};
+bool firstViolation(const valijson::Schema& schema, const nlohmann::json& doc, SchemaViolation& out);
+
+}  // namespace morphkit::jsonin
