@@ -160,10 +160,17 @@ Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Dia
 }
 
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read, const Limits& limits) {
-    auto text = readInputText(path, limits.maxInputBytes);
-    if (!text) return text.error();
-    obj::ObjScan scan;
-    auto obj = parseGeometry(text.value(), path, read, limits, scan, diag);
+    auto file = InputFile::open(path, limits.maxInputBytes);
+    if (!file) return file.error();
+    obj::ScanOptions options;
+    options.geometryOnly = read == ObjRead::GeometryOnly;
+    options.maxCoordinate = limits.maxCoordinate;
+    Result<ObjFile> obj = ObjFile{};
+    obj.value().path = path;
+    std::string buffer;  // one block: the text is never held whole (a 32 MB neutral: 1 MiB)
+    auto scanned = obj::scanObjFile(file.value(), path, options, buffer, obj.value(), diag);
+    if (!scanned) obj = scanned.error();
+    const obj::ObjScan scan = scanned ? std::move(scanned.value()) : obj::ObjScan{};
     if (!obj || read == ObjRead::GeometryOnly) {
         // A target's materials are the neutral's: every face -1, no library read.
         if (obj) obj.value().faceMaterial.assign(obj.value().faceLine.size(), -1);

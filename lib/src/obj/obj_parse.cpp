@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <optional>
 
 namespace morphkit::obj {
@@ -301,12 +302,10 @@ bool scanLines(Scanner& sc, const char* data, size_t size, int& number) {
 
 }  // namespace
 
-Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
-                        ObjFile& out, Diagnostics& diag) {
-    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
-    out.faceStart.assign(1, 0);
-    int number = 1;
-    if (!scanLines(sc, data, size, number)) return *sc.error;
+namespace {
+
+// The checks once every line is read: a mesh at all, and no index past the end.
+Result<ObjScan> finishScan(Scanner& sc, const std::string& path, const ObjFile& out) {
     if (out.positions.empty() || out.faceLine.empty())
         return Error{ErrorKind::Input, path, 0,
                      "no mesh found (" + std::to_string(out.positions.size()) + " 'v' lines, " +
@@ -314,6 +313,64 @@ Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, 
                      "pass a Wavefront OBJ file with vertices and faces"};
     if (!sc.checkRanges()) return *sc.error;
     return std::move(sc.scan);
+}
+
+enum class BlockStop { Done, Binary, Failed };
+
+// Feeds `file` to `scan` in blocks of about 1 MiB through `buffer` (reused), each ending after a
+// \n (the last at the end of the file); a block without any \n (a \r-only file, a huge line) grows
+// until one comes. A NUL byte anywhere makes the file binary, and that wins over a failed scan
+// (the rest of the file is read to look for one), as when the whole text is checked first.
+Result<BlockStop> scanBlocks(InputFile& file, std::string& buffer, const std::function<bool(const char*, size_t)>& scan) {
+    constexpr size_t kBlock = size_t(1) << 20;
+    size_t have = 0;
+    bool failed = false;
+    for (bool atEnd = false; !atEnd;) {
+        if (buffer.size() < have + kBlock) buffer.resize(have + kBlock);
+        auto got = file.read(&buffer[have], kBlock);
+        if (!got) return got.error();
+        atEnd = got.value() == 0;
+        if (std::memchr(buffer.data() + have, '\0', got.value())) return BlockStop::Binary;
+        have += got.value();
+        if (failed) {
+            have = 0;
+            continue;
+        }
+        size_t cut = have;
+        if (!atEnd) {
+            const char* nl = static_cast<const char*>(memrchr(buffer.data(), '\n', have));
+            if (!nl) continue;
+            cut = size_t(nl - buffer.data()) + 1;
+        }
+        if (!scan(buffer.data(), cut)) failed = true;
+        std::memmove(&buffer[0], buffer.data() + cut, have - cut);
+        have -= cut;
+    }
+    return failed ? BlockStop::Failed : BlockStop::Done;
+}
+
+}  // namespace
+
+Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
+                        ObjFile& out, Diagnostics& diag) {
+    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
+    out.faceStart.assign(1, 0);
+    int number = 1;
+    if (!scanLines(sc, data, size, number)) return *sc.error;
+    return finishScan(sc, path, out);
+}
+
+Result<ObjScan> scanObjFile(InputFile& file, const std::string& path, const ScanOptions& options,
+                            std::string& buffer, ObjFile& out, Diagnostics& diag) {
+    Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
+    out.faceStart.assign(1, 0);
+    int number = 1;
+    auto stop = scanBlocks(file, buffer, [&](const char* data, size_t size) { return scanLines(sc, data, size, number); });
+    if (!stop) return stop.error();
+    if (stop.value() == BlockStop::Binary)
+        return Error{ErrorKind::Input, path, 0, "is a binary file, not an OBJ text file", "pass a Wavefront OBJ (text) file"};
+    if (stop.value() == BlockStop::Failed) return *sc.error;
+    return finishScan(sc, path, out);
 }
 
 Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const ObjFile& neutral,
@@ -326,31 +383,11 @@ Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const O
     Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
     sc.against = &neutral;
     sc.cornerNormal = &cornerNormal;
-    // Blocks of kTargetBlock bytes; each scan ends after the block's last \n and the rest moves to
-    // the front. A block without any \n (a \r-only file, a huge line) grows until one comes.
-    constexpr size_t kTargetBlock = size_t(1) << 20;
-    size_t have = 0;
     int number = 1;
-    for (bool atEnd = false; !atEnd;) {
-        if (buffer.size() < have + kTargetBlock) buffer.resize(have + kTargetBlock);
-        auto got = file.read(&buffer[have], kTargetBlock);
-        if (!got) return got.error();
-        atEnd = got.value() == 0;
-        have += got.value();
-        if (std::memchr(buffer.data(), '\0', have)) return false;  // binary: the full read says so
-        size_t cut = have;
-        if (!atEnd) {
-            const char* nl = static_cast<const char*>(memrchr(buffer.data(), '\n', have));
-            if (!nl) continue;
-            cut = size_t(nl - buffer.data()) + 1;
-        }
-        // A difference, or an error: the full read gives the message it always gave (an error
-        // later in the file than a difference, or a NUL in a later block, takes precedence there).
-        if (!scanLines(sc, buffer.data(), cut, number)) return false;
-        // The block ended with a \n, so its last line is complete and `number` is the next one's.
-        std::memmove(&buffer[0], buffer.data() + cut, have - cut);
-        have -= cut;
-    }
+    // A difference, an error or a NUL byte: the caller reads the file in full for the message.
+    auto stop = scanBlocks(file, buffer, [&](const char* data, size_t size) { return scanLines(sc, data, size, number); });
+    if (!stop) return stop.error();
+    if (stop.value() != BlockStop::Done) return false;
     const size_t counts[3] = {out.positions.size(), sc.texcoordCount, out.normals.size()};
     for (int k = 0; k < 3; ++k)
         if (sc.maxIndex[k] >= int(counts[k])) return false;  // an index past the end: the full read names it

@@ -33,6 +33,10 @@ struct ScanOptions {
 Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
                         ObjFile& out, Diagnostics& diag);
 
+// The same from `file`, read in blocks of about 1 MiB through `buffer`: the text is never held whole.
+Result<ObjScan> scanObjFile(InputFile& file, const std::string& path, const ScanOptions& options,
+                            std::string& buffer, ObjFile& out, Diagnostics& diag);
+
 // A target, streamed from `file` in blocks through `buffer` (reused), against the neutral: `v` and
 // `vn` lines into out.positions/normals, each corner's `vn` index into cornerNormal, and every face
 // compared with the neutral's as it is read (nothing else stored). True when the file has the
