@@ -163,6 +163,9 @@ EncodedDelta encodeDelta(Stream d, bool withBounds, SparseMode mode) {
                  (mode == SparseMode::Always || (mode == SparseMode::Auto && sparseBytes < denseBytes));
     if (!out.sparse) {
         out.dense = std::move(d);
+        // An untouched target keeps no bytes: all of them are zero, and the one shared zero accessor
+        // per primitive is made from the count (52 targets x 200k vertices would hold 125 MB here).
+        if (out.untouched) std::vector<uint8_t>().swap(out.dense.dense);
         return out;
     }
     tinygltf::Accessor& acc = out.accessor;
@@ -418,7 +421,10 @@ Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& 
     auto delta = [&](const std::string& name, EncodedDelta d, bool withBounds) {
         if (!d.untouched) return addDelta(w, std::move(d), withBounds);
         auto it = zero.find(name);
-        if (it == zero.end()) it = zero.emplace(name, addAttribute(w, std::move(d.dense), withBounds)).first;
+        if (it == zero.end()) {
+            d.dense.dense.assign(d.dense.count * d.dense.stride, 0);
+            it = zero.emplace(name, addAttribute(w, std::move(d.dense), withBounds)).first;
+        }
         return it->second;
     };
     for (size_t t = 0; t < asset.targets.size(); ++t) {
