@@ -10,18 +10,7 @@ import { existsSync, mkdirSync, rmSync, symlinkSync, writeFileSync } from 'node:
 import path from 'node:path';
 import { ICT, ictSkip, haveIct, morphkit, build, assertValid, threeLoad, tempDir } from './lib.mjs';
 
-// Live Link Face's column order.
-const ARKIT = ['EyeBlinkLeft', 'EyeLookDownLeft', 'EyeLookInLeft', 'EyeLookOutLeft', 'EyeLookUpLeft', 'EyeSquintLeft',
-  'EyeWideLeft', 'EyeBlinkRight', 'EyeLookDownRight', 'EyeLookInRight', 'EyeLookOutRight', 'EyeLookUpRight',
-  'EyeSquintRight', 'EyeWideRight', 'JawForward', 'JawRight', 'JawLeft', 'JawOpen', 'MouthClose', 'MouthFunnel',
-  'MouthPucker', 'MouthRight', 'MouthLeft', 'MouthSmileLeft', 'MouthSmileRight', 'MouthFrownLeft', 'MouthFrownRight',
-  'MouthDimpleLeft', 'MouthDimpleRight', 'MouthStretchLeft', 'MouthStretchRight', 'MouthRollLower', 'MouthRollUpper',
-  'MouthShrugLower', 'MouthShrugUpper', 'MouthPressLeft', 'MouthPressRight', 'MouthLowerDownLeft',
-  'MouthLowerDownRight', 'MouthUpperUpLeft', 'MouthUpperUpRight', 'BrowDownLeft', 'BrowDownRight', 'BrowInnerUp',
-  'BrowOuterUpLeft', 'BrowOuterUpRight', 'CheekPuff', 'CheekSquintLeft', 'CheekSquintRight', 'NoseSneerLeft',
-  'NoseSneerRight', 'TongueOut'];
-const ROTATIONS = ['HeadYaw', 'HeadPitch', 'HeadRoll', 'LeftEyeYaw', 'LeftEyePitch', 'LeftEyeRoll', 'RightEyeYaw',
-  'RightEyePitch', 'RightEyeRoll'];
+import { ARKIT, ROTATIONS } from '../../tools/js/arkit.mjs';  // Live Link Face's column order
 const ICT_TARGETS = ['browInnerUp_L', 'browInnerUp_R', 'eyeBlink_L', 'eyeBlink_R', 'jawOpen', 'mouthFrown_L',
   'mouthFrown_R', 'mouthSmile_L', 'mouthSmile_R', 'noseSneer_L'];
 // The automatic rules' answer, written out by hand: target -> ARKit channel (BrowInnerUp drives both sides).
