@@ -157,8 +157,6 @@ Result<std::vector<EncodedFile>> encodeAssetReleasing(Asset& asset, const BuildO
 // input error before any byte is read) of at most `maxBytes` bytes.
 Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
-// The same into `out`, reusing its capacity (a worker reading one file after another).
-Result<Unit> readInputTextInto(const std::string& path, uint64_t maxBytes, std::string& out);
 // An input file read in blocks, for parsers that stream: opened with the same checks.
 class InputFile {
 public:

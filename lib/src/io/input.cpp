@@ -49,7 +49,6 @@ Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t m
     return std::make_pair(fd, uint64_t(st.st_size));
 }
 
-// Into `out`, whose capacity is reused: a worker reading target after target touches no new pages.
 template <class Buffer>
 Result<Unit> readAllInto(const std::string& path, uint64_t maxBytes, Buffer& out) {
     auto opened = openRegular(path, maxBytes);
@@ -109,9 +108,6 @@ Result<size_t> InputFile::read(char* into, size_t n) {
     }
 }
 
-Result<Unit> readInputTextInto(const std::string& path, uint64_t maxBytes, std::string& out) {
-    return readAllInto(path, maxBytes, out);
-}
 
 Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file) {
     int depth = 0, line = 1;

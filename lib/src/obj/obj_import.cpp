@@ -39,33 +39,23 @@ void bindMaterials(const obj::ObjScan& scan, const std::map<std::string, int>& b
     std::fill(obj.faceMaterial.begin() + long(from), obj.faceMaterial.end(), current);
 }
 
-// Into `obj`, whose arrays are cleared (capacity kept) first.
-Result<Unit> parseGeometryInto(const std::string& text, const std::string& path, ObjRead read,
-                               const Limits& limits, obj::ObjScan& scan, ObjFile& obj, Diagnostics& diag) {
-    if (std::memchr(text.data(), '\0', text.size()))
-        return inputError(path, 0, "is a binary file, not an OBJ text file", "pass a Wavefront OBJ (text) file");
-    obj.path = path;
-    for (auto* v : {&obj.positions, &obj.normals}) v->clear();
-    obj.texcoords.clear();
-    obj.corners.clear();
-    obj.faceStart.clear();
-    obj.faceLine.clear();
-    obj.faceMaterial.clear();
-    obj.materials.clear();
-    obj.materialLibraries.clear();
+// Options the scanner takes from the read mode and the limits.
+obj::ScanOptions scanOptions(ObjRead read, const Limits& limits) {
     obj::ScanOptions options;
     options.geometryOnly = read == ObjRead::GeometryOnly;
     options.maxCoordinate = limits.maxCoordinate;
-    auto scanned = obj::scanObj(text.data(), text.size(), path, options, obj, diag);
-    if (!scanned) return scanned.error();
-    scan = std::move(scanned.value());
-    return Unit{};
+    return options;
 }
 
 Result<ObjFile> parseGeometry(const std::string& text, const std::string& path, ObjRead read,
                               const Limits& limits, obj::ObjScan& scan, Diagnostics& diag) {
+    if (std::memchr(text.data(), '\0', text.size()))
+        return inputError(path, 0, "is a binary file, not an OBJ text file", "pass a Wavefront OBJ (text) file");
     ObjFile obj;
-    if (auto ok = parseGeometryInto(text, path, read, limits, scan, obj, diag); !ok) return ok.error();
+    obj.path = path;
+    auto scanned = obj::scanObj(text.data(), text.size(), path, scanOptions(read, limits), obj, diag);
+    if (!scanned) return scanned.error();
+    scan = std::move(scanned.value());
     return obj;
 }
 
@@ -136,11 +126,9 @@ Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Dia
                             const Limits& limits, ObjScratch& scratch) {
     auto file = InputFile::open(path, limits.maxInputBytes);
     if (!file) return file.error();
-    obj::ScanOptions options;
-    options.geometryOnly = true;
-    options.maxCoordinate = limits.maxCoordinate;
     Diagnostics fast;
-    auto same = obj::scanTargetAgainst(file.value(), path, neutral, options, scratch.text, scratch.obj,
+    auto same = obj::scanTargetAgainst(file.value(), path, neutral, scanOptions(ObjRead::GeometryOnly, limits),
+                                       scratch.text, scratch.obj,
                                        scratch.cornerNormal, fast);
     if (!same) return same.error();
     scratch.fullRead = !same.value();
@@ -162,13 +150,10 @@ Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Dia
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read, const Limits& limits) {
     auto file = InputFile::open(path, limits.maxInputBytes);
     if (!file) return file.error();
-    obj::ScanOptions options;
-    options.geometryOnly = read == ObjRead::GeometryOnly;
-    options.maxCoordinate = limits.maxCoordinate;
     Result<ObjFile> obj = ObjFile{};
     obj.value().path = path;
     std::string buffer;  // one block: the text is never held whole (a 32 MB neutral: 1 MiB)
-    auto scanned = obj::scanObjFile(file.value(), path, options, buffer, obj.value(), diag);
+    auto scanned = obj::scanObjFile(file.value(), path, scanOptions(read, limits), buffer, obj.value(), diag);
     if (!scanned) obj = scanned.error();
     const obj::ObjScan scan = scanned ? std::move(scanned.value()) : obj::ObjScan{};
     if (!obj || read == ObjRead::GeometryOnly) {
