@@ -3,6 +3,7 @@
 //   v(s) = h00 v_k + td h10 b_k + h01 v_k+1 + td h11 a_k+1,  td = t_k+1 - t_k,  s = (t - t_k) / td.
 // Hermite (seed eq. 3-5) is the case a = b = 0: v = f1 v_k + f2 v_k+1.
 #include "morphkit/morphkit.hpp"
+#include "io/name_table.hpp"
 
 #include <algorithm>
 #include <array>
@@ -38,17 +39,9 @@ double hermite(double v0, double b0, double v1, double a1, double td, double s) 
 
 }  // namespace
 
-std::optional<Curve> curveFromName(const std::string& name) {
-    for (const auto& [curve, text] : kCurveNames)
-        if (name == text) return curve;
-    return std::nullopt;
-}
+std::optional<Curve> curveFromName(const std::string& name) { return valueOfName(kCurveNames, name); }
 
-const char* curveName(Curve curve) {
-    for (const auto& [c, text] : kCurveNames)
-        if (c == curve) return text;
-    return "linear";
-}
+const char* curveName(Curve curve) { return nameOfValue(kCurveNames, curve, "linear"); }
 
 float keyTime(double seconds) {
     float f = float(seconds);

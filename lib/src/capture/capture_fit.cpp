@@ -7,6 +7,7 @@
 // multiplies them by the key interval td). A final pass through evaluateSampler, the evaluator of
 // `morphkit sample`, measures the largest error that goes in the report.
 #include "morphkit/morphkit.hpp"
+#include "io/name_table.hpp"
 
 #include <algorithm>
 #include <array>
@@ -185,17 +186,9 @@ std::vector<float> samplerOutput(const Clip& clip, size_t n) {
 
 }  // namespace
 
-std::optional<FitMode> fitModeFromName(const std::string& name) {
-    for (const auto& [mode, text] : kFitNames)
-        if (name == text) return mode;
-    return std::nullopt;
-}
+std::optional<FitMode> fitModeFromName(const std::string& name) { return valueOfName(kFitNames, name); }
 
-const char* fitModeName(FitMode mode) {
-    for (const auto& [m, text] : kFitNames)
-        if (m == mode) return text;
-    return "hermite";
-}
+const char* fitModeName(FitMode mode) { return nameOfValue(kFitNames, mode, "hermite"); }
 
 double clipError(const Clip& clip, const std::vector<double>& times, const std::vector<std::vector<double>>& curves,
                  size_t& worstTarget, double& worstTime) {

@@ -4,6 +4,7 @@
 // The CSV splitter is hand-written: no CSV library is packaged for Debian 12, and the takes are
 // numbers under one header row (RFC 4180 quoting is honoured within a line).
 #include "morphkit/morphkit.hpp"
+#include "io/name_table.hpp"
 #include "io/json_input.hpp"
 
 #include <nlohmann/json.hpp>
@@ -397,17 +398,9 @@ CaptureFormat detectFormat(const std::string& text) {
 
 }  // namespace
 
-std::optional<CaptureFormat> captureFormatFromName(const std::string& name) {
-    for (const auto& [format, text] : kFormatNames)
-        if (name == text) return format;
-    return std::nullopt;
-}
+std::optional<CaptureFormat> captureFormatFromName(const std::string& name) { return valueOfName(kFormatNames, name); }
 
-const char* captureFormatName(CaptureFormat format) {
-    for (const auto& [f, text] : kFormatNames)
-        if (f == format) return text;
-    return "auto";
-}
+const char* captureFormatName(CaptureFormat format) { return nameOfValue(kFormatNames, format, "auto"); }
 
 Result<CaptureTake> parseCapture(const std::string& text, const std::string& path, const CaptureOptions& options,
                                  const Limits& limits, Diagnostics& diag) {
