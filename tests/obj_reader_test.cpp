@@ -3,8 +3,11 @@
 // both refuse the file. Then the errors tinyobjloader does not give, each at its file and line.
 #include "fixtures.hpp"
 
+#include "obj/obj_parse.hpp"
+
 #include <tiny_obj_loader.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -375,4 +378,53 @@ TEST_CASE("a FIFO, a folder or an oversized file as the OBJ is refused before re
     REQUIRE_FALSE(r.ok());
     CHECK_THAT(r.error().message, Catch::Contains("limit"));
     fs::remove(f);
+}
+
+TEST_CASE("the decimal fast path gives std::from_chars's float, bit for bit", "[obj]") {
+    // Every digit count and decimal position the fast path takes, at random mantissas, both signs,
+    // plus the edges: 2^24 - 1 (taken), 2^24 (left to from_chars), 10 and 11 decimals.
+    uint64_t state = 0x9E3779B97F4A7C15ull;
+    auto next = [&] { return state = state * 6364136223846793005ull + 1442695040888963407ull; };
+    size_t taken = 0, left = 0;
+    auto check = [&](uint32_t m, int decimals, bool negative) {
+        std::string digits = std::to_string(m);
+        if (int(digits.size()) <= decimals) digits.insert(0, size_t(decimals + 1) - digits.size(), '0');
+        std::string text = (negative ? "-" : "") + digits;
+        if (decimals > 0) text.insert(text.size() - size_t(decimals), ".");
+        float fast = 12345.0f, ref = 0.0f;
+        const char* b = text.data();
+        const char* e = b + text.size();
+        const bool ok = obj::parseDecimalFast(b, e, fast);
+        const bool expected = m < (1u << 24) && decimals <= 10 && digits.size() <= 9;
+        CHECK(ok == expected);
+        if (!ok) {
+            CHECK(fast == 12345.0f);  // untouched
+            ++left;
+            return;
+        }
+        ++taken;
+        REQUIRE(std::from_chars(b, e, ref, std::chars_format::general).ec == std::errc());
+        uint32_t fb, rb;
+        std::memcpy(&fb, &fast, 4);
+        std::memcpy(&rb, &ref, 4);
+        if (fb != rb) FAIL_CHECK(text << ": fast path " << fast << ", from_chars " << ref);
+    };
+    for (int i = 0; i < 400000; ++i) {
+        const uint64_t r = next();
+        const int digits = 1 + int((r >> 8) % 8);  // 1..8 digits
+        uint32_t m = uint32_t((r >> 20) % 100000000u);
+        for (int d = 8; d > digits; --d) m /= 10;
+        check(m, int((r >> 52) % 11), (r >> 63) != 0);
+    }
+    for (uint32_t m : {0u, 1u, (1u << 24) - 1, 1u << 24, 99999999u})
+        for (int k : {0, 1, 6, 8, 10, 11}) {
+            check(m, k, false);
+            check(m, k, true);
+        }
+    CHECK(taken > 250000);  // 8-digit mantissas of 2^24 and more are left to from_chars
+    CHECK(left > 0);
+    float x = 7.0f;
+    for (const char* s : {"", "-", ".5", "1.", "1e5", "1.5e3", "inf", "nan", "0x10", "1.2.3", "--1", "+1", "1,5", "1234567890"})
+        CHECK_FALSE(obj::parseDecimalFast(s, s + std::strlen(s), x));
+    CHECK(x == 7.0f);
 }

@@ -42,12 +42,41 @@ std::from_chars_result parseIndex(const char* b, const char* end, int& v) {
     return std::from_chars(b, end, v);  // signs, 10+ digits (overflow), not a number
 }
 
+}  // namespace
+
+// Clinger's fast path: a plain decimal [-]digits[.digits] whose digits, read as one integer m, stay
+// below 2^24 with at most 10 after the point is m / 10^k with both operands exact floats, and one
+// IEEE division rounds it correctly: the same float std::from_chars gives, in a few nanoseconds.
+// OBJ exporters write "%f"-style numbers (6 decimals), so nearly every coordinate takes it.
+bool parseDecimalFast(const char* b, const char* e, float& x) {
+    static constexpr float kPow10[11] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f, 1e9f, 1e10f};
+    const bool negative = b < e && *b == '-';
+    const char* p = b + negative;
+    uint32_t m = 0;
+    int digits = 0, decimals = 0;
+    for (; p < e && unsigned(*p - '0') < 10 && digits < 9; ++p, ++digits) m = m * 10 + uint32_t(*p - '0');
+    if (digits == 0) return false;
+    if (p < e && *p == '.') {
+        const char* q = ++p;
+        for (; p < e && unsigned(*p - '0') < 10 && digits < 9; ++p, ++digits) m = m * 10 + uint32_t(*p - '0');
+        decimals = int(p - q);
+        if (decimals == 0) return false;  // "1." is left to from_chars
+    }
+    if (p != e || m >= (uint32_t(1) << 24) || decimals > 10) return false;
+    const float v = float(m) / kPow10[decimals];
+    x = negative ? -v : v;
+    return true;
+}
+
+namespace {
+
 // A number token's value, parsed as from_chars does (correctly rounded to float) but also taking a
 // leading '+' as tinyobjloader does. Underflow reads as (signed) zero, as tinyobjloader's does.
 enum class NumberStatus { Ok, Malformed, Overflow };
 NumberStatus parseFloat(const char* s, const char* e, float& x) {
     const char* b = s + (*s == '+');
     if (b == e || *b == '+' || (b != s && *b == '-')) return NumberStatus::Malformed;
+    if (parseDecimalFast(b, e, x)) return NumberStatus::Ok;
     auto [ptr, ec] = std::from_chars(b, e, x, std::chars_format::general);
     if (ec == std::errc() && ptr == e) return NumberStatus::Ok;
     if (ec != std::errc::result_out_of_range || ptr != e) return NumberStatus::Malformed;

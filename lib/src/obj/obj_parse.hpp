@@ -47,6 +47,10 @@ Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const O
                                const ScanOptions& options, std::string& buffer, ObjFile& out,
                                std::vector<int>& cornerNormal, Diagnostics& diag);
 
+// A plain decimal ([-]digits[.digits], under 2^24 as one integer, at most 10 decimals) as the float
+// std::from_chars gives; false (x untouched) for anything else, which from_chars then reads.
+bool parseDecimalFast(const char* b, const char* e, float& x);
+
 // mtl_read.cpp: every material of the (concatenated) MTL text, as tinyobjloader's LoadMtl reads
 // them, with map_Kd resolved lexically against `textureDir`; `byName`: the first of each name.
 struct MtlTable {
