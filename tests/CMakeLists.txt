@@ -25,14 +25,17 @@ add_test(NAME js_tools COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tools/js/sel
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The hostile-input catalogue (tests/hostile, docs/testing.md) against this build's CLI: every
-# case under 20 s and the memory bound (1 GB; 3 GB under ASan, whose shadow memory counts in RSS).
+# case under 20 s and the memory bound (1 GB). Under ASan both are wider: its shadow memory counts
+# in RSS (3 GB), and it runs 2-3x slower (60 s: the million-material MTL took 20 s under load).
 if(MORPHKIT_SANITIZE OR MORPHKIT_FUZZ)
   set(MORPHKIT_HOSTILE_RSS_MB 3072)
+  set(MORPHKIT_HOSTILE_TIMEOUT 60)
 else()
   set(MORPHKIT_HOSTILE_RSS_MB 1024)
+  set(MORPHKIT_HOSTILE_TIMEOUT 20)
 endif()
 add_test(NAME hostile COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile.test.mjs
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(hostile PROPERTIES
-  ENVIRONMENT "MORPHKIT_BIN=$<TARGET_FILE:morphkit_cli>;MORPHKIT_HOSTILE_RSS_MB=${MORPHKIT_HOSTILE_RSS_MB}"
+  ENVIRONMENT "MORPHKIT_BIN=$<TARGET_FILE:morphkit_cli>;MORPHKIT_HOSTILE_RSS_MB=${MORPHKIT_HOSTILE_RSS_MB};MORPHKIT_HOSTILE_TIMEOUT=${MORPHKIT_HOSTILE_TIMEOUT}"
   TIMEOUT 3000)

@@ -3,8 +3,8 @@
 # catalogue) through ctest; then the same unit tests, a bounded subset of the end-to-end tests and the
 # hostile catalogue against an ASan+UBSan build (build-asan/, any report fails); then every libFuzzer
 # target for MORPHKIT_FUZZ_SECONDS (default 60) each on its committed corpus (tools/fuzz.sh).
-# MORPHKIT_FUZZ_SECONDS=0 skips the fuzz stage. The ASan+UBSan stage is opt-in for now
-# (MORPHKIT_SANITIZE_RUN=1): it has not yet run to the end on this machine (docs/testing.md).
+# MORPHKIT_FUZZ_SECONDS=0 skips the fuzz stage; MORPHKIT_SANITIZE_RUN=0 skips the ASan+UBSan stage
+# (for a quick local run; CI runs both, docs/testing.md).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/tools/setup.sh"
@@ -12,7 +12,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 status=0
 (cd "$root/build" && ctest --output-on-failure -j "$(nproc)" "$@") || status=1
 
-if [ "${MORPHKIT_SANITIZE_RUN:-0}" != 0 ]; then
+if [ "${MORPHKIT_SANITIZE_RUN:-1}" != 0 ]; then
   echo "test: ASan+UBSan build (build-asan)"
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMORPHKIT_SANITIZE=ON >/dev/null
   cmake --build "$root/build-asan" -j "$(nproc)" --target morphkit_tests morphkit_cli
