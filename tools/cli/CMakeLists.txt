@@ -9,7 +9,10 @@ add_executable(morphkit_cli
   limit_options.cpp     # --max-* and --allow-outside-paths (docs/limits.md)
   cmd_inspect.cpp
   cmd_sample.cpp        # the spec evaluator of weight animations (docs/timeline.md)
-  cmd_view.cpp)         # runs tools/viewer/serve.mjs from the source tree (env MORPHKIT_VIEWER overrides)
+  cmd_view.cpp
+  cmd_extract.cpp       # the editing commands (docs/editing.md)
+  cmd_animate.cpp
+  cmd_targets.cpp)         # runs tools/viewer/serve.mjs from the source tree (env MORPHKIT_VIEWER overrides)
 set_target_properties(morphkit_cli PROPERTIES OUTPUT_NAME morphkit RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(morphkit_cli PRIVATE MORPHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(morphkit_cli PRIVATE morphkit::morphkit CLI11::CLI11 nlohmann_json::nlohmann_json)

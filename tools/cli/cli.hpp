@@ -27,5 +27,9 @@ void addBuildCommand(CLI::App& app, int& exitCode);
 void addInspectCommand(CLI::App& app, int& exitCode);
 void addSampleCommand(CLI::App& app, int& exitCode);
 void addViewCommand(CLI::App& app, int& exitCode);
+// The editing commands (docs/editing.md): cmd_extract.cpp, cmd_animate.cpp, cmd_targets.cpp.
+void addExtractCommand(CLI::App& app, int& exitCode);
+void addAnimateCommand(CLI::App& app, int& exitCode);
+void addTargetsCommand(CLI::App& app, int& exitCode);
 
 }  // namespace morphkit::cli

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
     addInspectCommand(app, exitCode);
     addSampleCommand(app, exitCode);
     addViewCommand(app, exitCode);
+    addExtractCommand(app, exitCode);
+    addAnimateCommand(app, exitCode);
+    addTargetsCommand(app, exitCode);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

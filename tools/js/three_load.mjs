@@ -8,6 +8,7 @@
 // Output (stdout, JSON):
 //   { "file", "meshes": [ { "name", "targetNames", "targetCount", "vertexCount", "primitives", "consistent" } ],
 //     "animations": [ { "name", "duration", "tracks" } ],
+//     "skinned": [ { "name", "bones", "boneInverses" } ],        // every SkinnedMesh (one per primitive)
 //     "samples": { clipName: [ [w0, w1, ...] per frame ] },   // only with --sample
 //     "sampledNodes": { clipName: nodeName },                   // only with --sample
 //     "warnings": [ "THREE.GLTFLoader: ..." ] }
@@ -133,7 +134,14 @@ for (const clip of gltf.animations) {
 }
 const animations = gltf.animations.map((clip, i) => ({ name: clipKeys[i], duration: clip.duration, tracks: clip.tracks.length }));
 
-const out = { file: opts.file, meshes, animations };
+// Skinned meshes as three.js bound them: bone count and the inverse bind matrices it will use.
+const skinned = [];
+gltf.scene.traverse((o) => {
+  if (o.isSkinnedMesh) skinned.push({ name: o.name, bones: o.skeleton.bones.length,
+    boneInverses: o.skeleton.boneInverses.map((m) => Array.from(m.elements)) });
+});
+
+const out = { file: opts.file, meshes, animations, skinned };
 
 if (opts.sample) {
   const chosen = opts.clip === null ? clipKeys : [opts.clip];

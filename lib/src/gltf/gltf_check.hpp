@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
 namespace morphkit {
 
 // Bytes per component of a glTF componentType, 0 when it is not one (5130 DOUBLE is not glTF 2.0).
@@ -42,5 +44,23 @@ Result<Unit> checkModelAccessor(const tinygltf::Model& model, size_t accessor, u
 
 // Overflow-checked a * b + c; false when it does not fit in 64 bits.
 bool mulAdd(uint64_t a, uint64_t b, uint64_t c, uint64_t& out);
+
+
+// gltf_read.cpp, for the editing commands (docs/editing.md): a file's JSON as written and each
+// buffer's bytes, meshopt views still compressed, after the same checks parseModel makes
+// (container, depth, top level, buffers and URI policy, checkDocument).
+struct RawGltf {
+    nlohmann::json doc;
+    bool glb = false;
+    std::vector<BufferSpec> specs;
+    std::vector<std::vector<uint8_t>> buffers;  // [buffer]: its bytes (empty for a meshopt fallback)
+};
+Result<RawGltf> readRawGltf(const std::vector<uint8_t>& bytes, const std::string& path, Diagnostics& diag,
+                            const Limits& limits);
+// A relative URI named at `pointer` of `path`, percent-decoded and resolved under the folder policy.
+Result<std::string> resolveGltfUri(const std::string& uri, const std::string& pointer, const std::string& path,
+                                   const Limits& limits);
+// The bytes of a base64 data: URI; nullopt when it is not one or does not decode.
+std::optional<std::vector<uint8_t>> decodeDataUri(const std::string& uri);
 
 }  // namespace morphkit

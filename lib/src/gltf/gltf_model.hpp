@@ -3,6 +3,7 @@
 
 #include "morphkit/morphkit.hpp"
 
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 namespace morphkit {
@@ -28,6 +29,11 @@ Result<tinygltf::Model> assembleModel(const Asset& asset, const BuildOptions& op
 
 // gltf_write.cpp: model (buffers[0].data empty) + its buffer 0 -> GLB bytes (deterministic).
 Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts& bin);
+
+// A .gltf output: `data` as the .bin at `binPath` (first, so it is renamed into place first), and
+// `doc` with buffers[0] pointing at it (also used by the editing commands, lib/src/edit).
+std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> data, const std::string& binPath,
+                                   const std::string& outputPath);
 
 // gltf_read.cpp: any .glb / .gltf -> model, external buffers and images resolved next to it.
 // Meshopt-compressed files (.glb or .gltf) are decoded first. `parseModel` does the same from bytes.

@@ -429,6 +429,56 @@ Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& pa
     }
 }
 
+Result<RawGltf> readRawGltf(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
+                            const Limits& limits) {
+    try {
+        const bool glb = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
+        std::string text;
+        std::vector<uint8_t> bin;
+        if (glb) {
+            auto chunks = splitGlb(b);
+            if (!chunks) return Error{ErrorKind::Input, path, 0, chunks.error().message, "the file is damaged or truncated"};
+            text = std::move(chunks.value().json);
+            bin = chunks.value().binCopy();
+        } else {
+            text.assign(b.begin(), b.end());
+        }
+        if (auto depth = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !depth)
+            return depth.error();
+        RawGltf raw;
+        raw.glb = glb;
+        raw.doc = json::parse(text, nullptr, false);
+        if (raw.doc.is_discarded())
+            return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse", "pass a .glb or .gltf file"};
+        auto specs = checkTopLevel(raw.doc, path);
+        if (!specs) return specs.error();
+        auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits);
+        if (!buffers) return buffers.error();
+        std::vector<uint64_t> present;
+        for (const auto& d : buffers.value()) present.push_back(d.size());
+        if (auto ok = checkDocument(raw.doc, specs.value(), present, path); !ok) return ok.error();
+        if (auto ok = checkImageUris(raw.doc, path, limits, diag); !ok) return ok.error();
+        raw.specs = std::move(specs.value());
+        raw.buffers = std::move(buffers.value());
+        return raw;
+    } catch (const nlohmann::json::exception& e) {
+        return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
+                     "check the file with the Khronos glTF-Validator"};
+    }
+}
+
+Result<std::string> resolveGltfUri(const std::string& uri, const std::string& pointer, const std::string& path,
+                                   const Limits& limits) {
+    return resolveUri(uri, pointer, path, limits);
+}
+
+std::optional<std::vector<uint8_t>> decodeDataUri(const std::string& uri) {
+    if (!isDataUri(uri)) return std::nullopt;
+    const size_t comma = uri.find(',');
+    if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0) return std::nullopt;
+    return base64Decode(uri, comma + 1);
+}
+
 Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits) {
     auto bytes = readInputFile(path, limits.maxInputBytes);
     if (!bytes) return bytes.error();

@@ -107,7 +107,7 @@ Result<Unit> serializeGlbParts(const tinygltf::Model& model, BinParts& bin, Enco
 
 // A .gltf output: the .bin holding `data` (the BIN chunk's bytes) and the JSON with buffers[0]
 // pointing at it; the .bin comes first, so it is renamed into place before the JSON that needs it.
-static std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> data, const std::string& binPath,
+std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> data, const std::string& binPath,
                                           const std::string& outputPath) {
     if (doc.contains("buffers") && !doc["buffers"].empty()) {
         doc["buffers"][0]["uri"] = fs::path(binPath).filename().string();

@@ -1,0 +1,276 @@
+// `targets`: add, replace, remove, rename and reorder a mesh's morph targets in an existing glTF
+// file. Every primitive keeps the same target count and order; default weights and every weights
+// sampler are remapped so each clip keeps driving the same shapes (docs/editing.md).
+#include "edit/edit_doc.hpp"
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include <algorithm>
+#include <set>
+
+namespace morphkit {
+namespace {
+
+using json = nlohmann::json;
+
+// One target of the edited mesh: where its data comes from, and its JSON per primitive.
+struct Slot {
+    std::string name;
+    int from = -1;             // the input's target index whose weights it keeps; -1 = new (weight 0)
+    std::vector<json> prims;   // [primitive]: the morph target object ({"POSITION": a, ...})
+};
+
+Error usage(const std::string& what, const std::vector<Slot>& slots) {
+    std::string list;
+    for (const auto& s : slots) list += (list.empty() ? "" : ", ") + s.name;
+    return Error{ErrorKind::Usage, "", 0, what, "the mesh's targets: " + (list.empty() ? "(none)" : list)};
+}
+
+long find(const std::vector<Slot>& slots, const std::string& name) {
+    for (size_t i = 0; i < slots.size(); ++i)
+        if (slots[i].name == name) return long(i);
+    return -1;
+}
+
+// The selected mesh for editing targets: as selectMesh, but a file with one mesh and no targets
+// yet may take its first ones.
+Result<int> targetsMesh(const tinygltf::Model& model, const MeshSelector& select, const std::string& path) {
+    if (select.mesh.empty() && model.meshes.size() == 1 && !model.meshes[0].primitives.empty() &&
+        model.meshes[0].primitives[0].targets.empty())
+        return 0;
+    return selectMesh(model, select, path, false);
+}
+
+// What `extract` writes for the mesh, as an ObjFile: the topology a shape OBJ must have.
+struct Neutral {
+    ObjFile obj;
+    std::vector<size_t> first;  // [primitive]: its first vertex's OBJ position index
+    glm::mat3 toMesh{1.0f};     // output units -> the mesh's own (undoes the dequantizing transform and --scale)
+    glm::mat3 normalToMesh{1.0f};
+};
+
+Result<Neutral> neutralOf(const std::string& path, const MeshSelector& select, float scale, const Limits& limits,
+                          const tinygltf::Model& model, int mesh) {
+    ExtractOptions options;
+    options.select = select;
+    options.scale = scale;
+    options.limits = limits;
+    Diagnostics quiet;  // extract's warnings are about files it writes; none are written here
+    auto ex = extractGltf(path, "", options, quiet);
+    if (!ex) return ex.error();
+    const EncodedFile& file = ex.value().files[0];  // neutral.obj
+    Neutral n;
+    const std::string text(file.bytes.begin(), file.bytes.end());
+    Limits objLimits = limits;
+    objLimits.maxCoordinate = 3.4e38;  // the file's own floats: checked finite by the OBJ reader still
+    auto obj = parseObjText(text, "", "the neutral of " + path + " (as 'morphkit extract' writes it)", "", quiet, objLimits);
+    if (!obj) return obj.error();
+    n.obj = std::move(obj.value());
+    n.first.push_back(0);
+    for (const auto& p : model.meshes[size_t(mesh)].primitives) {
+        const auto it = p.attributes.find("POSITION");
+        n.first.push_back(n.first.back() + model.accessors[size_t(it->second)].count);
+    }
+    bool applied = false;
+    const glm::mat4 m = dequantizeTransform(model, mesh, applied);
+    n.toMesh = glm::inverse(glm::mat3(m) * scale);
+    n.normalToMesh = glm::transpose(glm::mat3(m));
+    return n;
+}
+
+// A shape OBJ as one morph target per primitive: POSITION deltas against the neutral, NORMAL
+// deltas where the primitive's other targets have them (from the OBJ's normals, else zero).
+Result<std::vector<json>> shapeTarget(EditDoc& d, int mesh, const Neutral& neutral, const std::string& objPath,
+                                      const std::vector<Slot>& slots, const Limits& limits, Diagnostics& diag) {
+    auto target = parseObjFile(objPath, diag, ObjRead::GeometryOnly, limits);
+    if (!target) return target.error();
+    if (auto ok = checkCorrespondence(neutral.obj, target.value()); !ok) return ok.error();
+    const ObjFile& t = target.value();
+    // The target's normal per OBJ position (= glTF vertex): its first corner's.
+    std::vector<int> normalOf(neutral.obj.positions.size(), -1);
+    for (const auto& c : t.corners)
+        if (c.normal >= 0 && normalOf[size_t(c.position)] < 0) normalOf[size_t(c.position)] = c.normal;
+    const auto& prims = d.model.meshes[size_t(mesh)].primitives;
+    std::vector<json> out;
+    for (size_t p = 0; p < prims.size(); ++p) {
+        const size_t count = neutral.first[p + 1] - neutral.first[p];
+        std::vector<glm::vec3> deltas(count);
+        for (size_t v = 0; v < count; ++v) {
+            const size_t g = neutral.first[p] + v;
+            const glm::dvec3 diff = glm::dvec3(t.positions[g]) - glm::dvec3(neutral.obj.positions[g]);
+            deltas[v] = neutral.toMesh * glm::vec3(diff);
+        }
+        json morph{{"POSITION", appendDeltas(d, deltas, true)}};
+        bool withNormals = false;
+        for (const auto& s : slots)
+            withNormals |= p < s.prims.size() && s.prims[p].contains("NORMAL");
+        const auto nit = prims[p].attributes.find("NORMAL");
+        if (slots.empty()) withNormals = nit != prims[p].attributes.end() && !t.normals.empty();
+        if (withNormals && nit != prims[p].attributes.end()) {
+            int comps = 0;
+            auto base = readAccessor(d.model, nit->second, comps);
+            if (!base) return base.error();
+            std::vector<glm::vec3> nd(count, glm::vec3(0.0f));
+            for (size_t v = 0; v < count; ++v) {
+                const int n = normalOf[neutral.first[p] + v];
+                if (n < 0) continue;
+                glm::vec3 shaped = neutral.normalToMesh * t.normals[size_t(n)];
+                if (glm::length(shaped) > 0) shaped = glm::normalize(shaped);
+                const glm::vec3 b(base.value()[v * 3], base.value()[v * 3 + 1], base.value()[v * 3 + 2]);
+                nd[v] = shaped - b;
+            }
+            morph["NORMAL"] = appendDeltas(d, nd, false);
+        }
+        out.push_back(morph);
+    }
+    return out;
+}
+
+// `old` (keys x n, or keys x 3n for CUBICSPLINE) with its columns in slot order (new ones 0).
+std::vector<float> remapColumns(const std::vector<float>& old, size_t n, const std::vector<Slot>& slots) {
+    const size_t rows = n ? old.size() / n : 0;
+    std::vector<float> out(rows * slots.size(), 0.0f);
+    for (size_t r = 0; r < rows; ++r)
+        for (size_t s = 0; s < slots.size(); ++s)
+            if (slots[s].from >= 0) out[r * slots.size() + s] = old[r * n + size_t(slots[s].from)];
+    return out;
+}
+
+}  // namespace
+
+Result<std::vector<std::pair<std::string, std::string>>> loadRenameMap(const std::string& path, const Limits& limits) {
+    auto text = readInputText(path, limits.maxSideFileBytes);
+    if (!text) return text.error();
+    if (auto ok = checkJsonDepth(text.value().data(), text.value().size(), limits.maxJsonDepth, path); !ok)
+        return ok.error();
+    const json j = json::parse(text.value(), nullptr, false);
+    if (j.is_discarded() || !j.is_object())
+        return Error{ErrorKind::Input, path, 0, "a rename map is a JSON object {\"old name\": \"new name\", ...}", ""};
+    std::vector<std::pair<std::string, std::string>> out;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        if (!it.value().is_string())
+            return Error{ErrorKind::Input, path, 0, "/" + it.key() + ": the new name must be a string", ""};
+        out.emplace_back(it.key(), it.value().get<std::string>());
+    }
+    return out;
+}
+
+Result<TargetsReport> editTargets(const std::string& path, const std::string& outputPath, const MeshSelector& select,
+                                  const TargetEdits& edits, Diagnostics& diag, const Limits& limits) {
+    auto opened = openEditDoc(path, diag, limits);
+    if (!opened) return opened.error();
+    EditDoc& d = opened.value();
+    auto meshIndex = targetsMesh(d.model, select, path);
+    if (!meshIndex) return meshIndex.error();
+    const int mesh = meshIndex.value();
+    auto clips = readWeightClips(d.model, mesh, path);
+    if (!clips) return clips.error();
+    const auto& prims = d.model.meshes[size_t(mesh)].primitives;
+    const size_t n = prims[0].targets.size();
+    for (size_t p = 1; p < prims.size(); ++p)
+        if (prims[p].targets.size() != n)
+            return Error{ErrorKind::Input, path, 0,
+                         "/meshes/" + std::to_string(mesh) + "/primitives/" + std::to_string(p) + ": " +
+                             std::to_string(prims[p].targets.size()) + " morph targets, primitive 0 has " + std::to_string(n),
+                         "glTF requires the same count in every primitive"};
+    TargetsReport report;
+    report.mesh = meshLabel(d.model, mesh);
+    std::vector<Slot> slots;
+    const std::vector<std::string> names = meshTargetNames(d.model, mesh, &diag, path);
+    json& meshDoc = d.doc["meshes"][size_t(mesh)];
+    for (size_t t = 0; t < n; ++t) {
+        Slot s{names[t], int(t), {}};
+        for (size_t p = 0; p < prims.size(); ++p) s.prims.push_back(meshDoc["primitives"][p]["targets"][t]);
+        slots.push_back(std::move(s));
+    }
+    report.before = names;
+
+    std::optional<Neutral> neutral;
+    auto shape = [&](const std::string& objPath) -> Result<std::vector<json>> {
+        if (!neutral) {
+            auto made = neutralOf(path, select, edits.scale, limits, d.model, mesh);
+            if (!made) return made.error();
+            neutral = std::move(made.value());
+        }
+        return shapeTarget(d, mesh, *neutral, objPath, slots, limits, diag);
+    };
+    for (const auto& [name, obj] : edits.replace) {
+        const long at = find(slots, name);
+        if (at < 0) return usage("--replace " + name + ": no target of that name", slots);
+        auto t = shape(obj);
+        if (!t) return t.error();
+        slots[size_t(at)].prims = std::move(t.value());
+    }
+    for (const auto& name : edits.remove) {
+        const long at = find(slots, name);
+        if (at < 0) return usage("--remove " + name + ": no target of that name", slots);
+        slots.erase(slots.begin() + at);
+    }
+    for (const auto& [from, to] : edits.rename) {
+        const long at = find(slots, from);
+        if (at < 0) return usage("--rename " + from + "=" + to + ": no target named '" + from + "'", slots);
+        if (to.empty()) return usage("--rename " + from + "=: the new name is empty", slots);
+        const long clash = find(slots, to);
+        if (clash >= 0 && clash != at) return usage("--rename " + from + "=" + to + ": a target is already named '" + to + "'", slots);
+        slots[size_t(at)].name = to;
+    }
+    for (const auto& [name, obj] : edits.add) {
+        if (name.empty()) return usage("--add =" + obj + ": the name is empty", slots);
+        if (find(slots, name) >= 0) return usage("--add " + name + ": a target is already named '" + name + "' (use --replace)", slots);
+        auto t = shape(obj);
+        if (!t) return t.error();
+        slots.push_back(Slot{name, -1, std::move(t.value())});
+    }
+    if (!edits.reorder.empty()) {
+        std::set<std::string> listed(edits.reorder.begin(), edits.reorder.end());
+        if (listed.size() != edits.reorder.size() || edits.reorder.size() != slots.size())
+            return usage("--reorder must list every target once (" + std::to_string(slots.size()) + " names)", slots);
+        std::vector<Slot> ordered;
+        for (const auto& name : edits.reorder) {
+            const long at = find(slots, name);
+            if (at < 0) return usage("--reorder: no target named '" + name + "'", slots);
+            ordered.push_back(slots[size_t(at)]);
+        }
+        slots = std::move(ordered);
+    }
+    if (slots.empty() && !clips.value().empty())
+        return usage("removing every target would leave " + std::to_string(clips.value().size()) +
+                         " weights clips driving nothing", slots);
+
+    // Write back: targets per primitive, names, default weights, node weights, weight samplers.
+    for (size_t p = 0; p < prims.size(); ++p) {
+        json targets = json::array();
+        for (const auto& s : slots) targets.push_back(s.prims[p]);
+        if (targets.empty()) meshDoc["primitives"][p].erase("targets");
+        else meshDoc["primitives"][p]["targets"] = targets;
+    }
+    json namesJson = json::array();
+    for (const auto& s : slots) namesJson.push_back(s.name), report.after.push_back(s.name);
+    if (!meshDoc.contains("extras") || !meshDoc["extras"].is_object()) meshDoc["extras"] = json::object();
+    if (slots.empty()) meshDoc["extras"].erase("targetNames");
+    else meshDoc["extras"]["targetNames"] = namesJson;
+    if (meshDoc["extras"].empty()) meshDoc.erase("extras");
+    auto remapWeights = [&](json& holder) {
+        if (!holder.contains("weights") || !holder["weights"].is_array() || holder["weights"].size() != n) return;
+        json w = json::array();
+        for (const auto& s : slots) w.push_back(s.from >= 0 ? holder["weights"][size_t(s.from)] : json(0.0));
+        if (w.empty()) holder.erase("weights");
+        else holder["weights"] = w;
+    };
+    remapWeights(meshDoc);
+    for (int node : nodesOfMesh(d.model, mesh)) remapWeights(d.doc["nodes"][size_t(node)]);
+    std::set<std::pair<int, int>> done;  // (animation, sampler): a sampler two channels share is rewritten once
+    for (const auto& clip : clips.value()) {
+        if (!done.insert({clip.animation, clip.sampler}).second) continue;
+        setSamplerOutput(d, clip, remapColumns(clip.output, n, slots));
+        ++report.clipsRemapped;
+    }
+    auto files = encodeEditDoc(d, outputPath);
+    if (!files) return files.error();
+    report.files = std::move(files.value());
+    return report;
+}
+
+}  // namespace morphkit

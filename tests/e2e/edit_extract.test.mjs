@@ -1,0 +1,192 @@
+// `morphkit extract` end to end: build -> extract -> build reproduces positions, deltas and clips
+// (float, dense, --quantize, meshopt; the sample head and the ICT rig), the extracted OBJs pass
+// the independent delta checker, and a file morphkit did not make extracts too.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, readdirSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip } from './lib.mjs';
+import { readGlb, readObj, checkTarget } from './objcheck.mjs';
+import { readCompactGlb, readAccessor, decodeWorld, positionError } from './glbdecode.mjs';
+import { writeSkinnedFixture, PNG, FACE_TARGETS } from './edit_fixture.mjs';
+
+const EKMAN = ['anger', 'disgust', 'fear', 'happiness', 'sadness', 'surprise'];
+const headSkip = existsSync(path.join(HEAD, 'neutral.obj')) ? false : 'samples/head not generated yet';
+const CURVES = path.join(HEAD, '..', 'timelines', 'curves.json');
+
+function extract(input, dir, ...args) {
+  const r = morphkit('extract', input, '-o', dir, ...args);
+  assert.equal(r.code, 0, `morphkit extract failed:\n${r.stderr}`);
+  return r;
+}
+
+function sampled(file) {
+  const r = morphkit('sample', file, '--format', 'json', '--fps', '60');
+  assert.equal(r.code, 0, r.stderr);
+  return JSON.parse(r.stdout).clips;
+}
+
+// Per primitive, vertex for vertex (morphkit keeps the order): base positions and every target's
+// POSITION (and NORMAL) deltas, targets matched by name. Returns the largest differences.
+async function compareFiles(aFile, bFile) {
+  const [a, b] = [await readCompactGlb(aFile), await readCompactGlb(bFile)];
+  const ma = a.json.meshes[0], mb = b.json.meshes[0];
+  assert.equal(mb.primitives.length, ma.primitives.length, 'primitive count');
+  assert.deepEqual([...mb.extras.targetNames].sort(), [...ma.extras.targetNames].sort(), 'target names');
+  let base = 0, delta = 0, normal = 0, extent = 0;
+  ma.primitives.forEach((pa, p) => {
+    const pb = mb.primitives[p];
+    const [xa, xb] = [readAccessor(a, pa.attributes.POSITION), readAccessor(b, pb.attributes.POSITION)];
+    assert.equal(xb.length, xa.length, `primitive ${p}: vertex count`);
+    for (let i = 0; i < xa.length; i++) { base = Math.max(base, Math.abs(xa[i] - xb[i])); extent = Math.max(extent, Math.abs(xa[i])); }
+    ma.extras.targetNames.forEach((name, ta) => {
+      const tb = mb.extras.targetNames.indexOf(name);
+      const [da, db] = [readAccessor(a, pa.targets[ta].POSITION), readAccessor(b, pb.targets[tb].POSITION)];
+      for (let i = 0; i < da.length; i++) delta = Math.max(delta, Math.abs(da[i] - db[i]));
+      if (pa.targets[ta].NORMAL !== undefined) {
+        const [na, nb] = [readAccessor(a, pa.targets[ta].NORMAL), readAccessor(b, pb.targets[tb].NORMAL)];
+        for (let i = 0; i < na.length; i++) normal = Math.max(normal, Math.abs(na[i] - nb[i]));
+      }
+    });
+  });
+  return { base, delta, normal, extent };
+}
+
+function assertClipsEqual(aFile, bFile) {
+  const [ca, cb] = [sampled(aFile), sampled(bFile)];
+  assert.deepEqual(cb.map((c) => c.name), ca.map((c) => c.name));
+  ca.forEach((clip, i) => {
+    const other = cb[i];
+    assert.equal(other.times.length, clip.times.length, `${clip.name}: frames`);
+    clip.targets.forEach((name, t) => {
+      const u = other.targets.indexOf(name);
+      clip.weights.forEach((row, k) => assert.ok(Math.abs(row[t] - other.weights[k][u]) <= 1e-6,
+        `${clip.name} ${name} frame ${k}: ${row[t]} vs ${other.weights[k][u]}`));
+    });
+  });
+}
+
+// The independent checker: base + delta of every glTF vertex of `glbFile` lands on the extracted OBJ.
+function assertObjsMatch(glbFile, dir, names, scale = 1) {
+  const glb = readGlb(glbFile);
+  const order = glb.json.meshes[0].extras.targetNames;
+  const neutral = readObj(path.join(dir, 'neutral.obj'));
+  for (const name of names) {
+    const r = checkTarget(glb, neutral, readObj(path.join(dir, `${name}.obj`)), order.indexOf(name), scale);
+    assert.equal(r.unmatched, 0, `${name}: ${r.unmatched} vertices match no neutral position`);
+    assert.ok(r.worst <= r.tol, `${name}: off by ${r.worst} (tolerance ${r.tol})`);
+    assert.equal(r.unreached, 0, `${name}: ${r.unreached} positions never reached`);
+  }
+}
+
+for (const [label, args] of [['float, sparse', []], ['dense', ['--sparse', 'never']]]) {
+  test(`head round trip (${label}): build -> extract -> build keeps positions, deltas and every clip`, { skip: headSkip }, async () => {
+    const dir = tempDir();
+    const a = path.join(dir, 'a.glb'), b = path.join(dir, 'b.glb'), x = path.join(dir, 'x');
+    build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', CURVES, ...args, '-o', a);
+    const r = extract(a, x);
+    assert.match(r.stdout, /6 targets, 5 clips/);
+    assert.match(r.stdout, /rebuild with: morphkit build/);
+    for (const f of ['neutral.obj', 'neutral.mtl', 'clips.json', ...EKMAN.map((e) => `${e}.obj`)])
+      assert.ok(existsSync(path.join(x, f)), f);
+    assert.equal(readdirSync(path.join(x, 'clips')).length, 5);
+    const kinds = JSON.parse(readFileSync(path.join(x, 'clips.json'))).clips.map((c) => c.interpolation);
+    assert.deepEqual(kinds, ['step', 'linear', 'cubic', 'cubic', 'hermite']);
+    assertObjsMatch(a, x, EKMAN);
+    build(path.join(x, 'neutral.obj'), '--targets-dir', x, '--timeline', path.join(x, 'clips.json'), ...args, '-o', b);
+    assertValid(b);
+    const d = await compareFiles(a, b);
+    const ulp = d.extent * 2 ** -23;
+    assert.ok(d.base <= ulp, `base positions differ by ${d.base} (float rounding ${ulp})`);
+    assert.ok(d.delta <= 2 * ulp, `deltas differ by ${d.delta} (float rounding ${2 * ulp})`);
+    assert.ok(d.normal <= 1e-6, `normal deltas differ by ${d.normal}`);
+    assertClipsEqual(a, b);
+    assert.deepEqual(threeLoad(b).meshes[0].targetNames, EKMAN);
+  });
+}
+
+for (const [label, args] of [['--quantize', ['--quantize']], ['meshopt', ['--compress', 'meshopt']],
+  ['--quantize meshopt', ['--quantize', '--compress', 'meshopt']]]) {
+  test(`head round trip (${label}): within the stored precision`, { skip: headSkip }, async () => {
+    const dir = tempDir();
+    const ref = path.join(dir, 'ref.glb'), a = path.join(dir, 'a.glb'), b = path.join(dir, 'b.glb'), x = path.join(dir, 'x');
+    const inputs = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD];
+    build(...inputs, '-o', ref);
+    build(...inputs, ...args, '-o', a);
+    const r = extract(a, x);
+    if (args.includes('--quantize')) assert.match(r.stdout, /dequantized/);
+    build(path.join(x, 'neutral.obj'), '--targets-dir', x, ...args, '-o', b);
+    assertValid(b);
+    const json = readGlb(a).json;
+    const step = args.includes('--quantize') ? json.nodes[0].scale[0] : 0;
+    // The rebuilt file against the float reference: the stored precision twice at most (a step
+    // when the positions were quantized, none otherwise) plus float rounding.
+    const e = positionError(await decodeWorld(b), await decodeWorld(ref));
+    const tol = 2 * step + 1e-6;
+    assert.equal(e.unmatched, 0, 'every rebuilt vertex matches a reference vertex');
+    assert.ok(e.vertices > 6000 && e.targets === 6, `${e.vertices} vertices, ${e.targets} targets compared`);
+    assert.ok(e.base.maxAxis <= tol, `base error ${e.base.maxAxis} > ${tol}`);
+    assert.ok(e.morphed.maxAxis <= tol + step, `morphed error ${e.morphed.maxAxis} > ${tol + step}`);
+  });
+}
+
+test('ICT rig round trip: three targets at --scale 0.01, exact to float rounding', { skip: ictSkip }, async () => {
+  const dir = tempDir();
+  const a = path.join(dir, 'a.glb'), b = path.join(dir, 'b.glb'), x = path.join(dir, 'x');
+  const names = readdirSync(ICT).filter((f) => f.endsWith('.obj') && f !== 'generic_neutral_mesh.obj').slice(0, 3)
+    .map((f) => f.slice(0, -4));
+  build(path.join(ICT, 'generic_neutral_mesh.obj'), ...names.flatMap((n) => ['--target', path.join(ICT, `${n}.obj`)]),
+    '--scale', '0.01', '-o', a);
+  extract(a, x);
+  assertObjsMatch(a, x, names);
+  build(path.join(x, 'neutral.obj'), '--targets-dir', x, '-o', b);
+  assertValid(b);
+  const d = await compareFiles(a, b);
+  assert.equal(readGlb(b).json.meshes[0].primitives.length, 12);
+  assert.ok(d.base <= d.extent * 2 ** -23, `base ${d.base}`);
+  assert.ok(d.delta <= d.extent * 2 ** -22, `deltas ${d.delta}`);
+});
+
+test('a file morphkit did not make: two primitives, sparse targets, CUBICSPLINE and STEP clips, texture', () => {
+  const dir = tempDir();
+  const input = path.join(dir, 'rig.glb'), x = path.join(dir, 'x');
+  writeSkinnedFixture(input);
+  assertValid(input);
+  const many = morphkit('extract', input, '-o', x);
+  assert.equal(many.code, 2, many.stderr);
+  assert.match(many.stderr, /2 meshes have morph targets/);
+  assert.match(many.stderr, /0 'Face' \(3 targets\), 1 'Hat' \(1 targets\)/);
+  const r = extract(input, x, '--mesh', 'Face');
+  assert.match(r.stdout, /2 primitives, 13 vertices, 3 targets, 2 clips/);
+  assert.ok(readFileSync(path.join(x, 'skin.png')).equals(PNG), 'texture bytes as stored');
+  assert.match(readFileSync(path.join(x, 'neutral.mtl'), 'utf8'), /newmtl skin\nKd 1 0.8\d* 0.7\d*\nmap_Kd skin.png/);
+  const clips = JSON.parse(readFileSync(path.join(x, 'clips.json'))).clips;
+  assert.deepEqual(clips.map((c) => [c.name, c.interpolation]), [['blink', 'cubic'], ['talk', 'step']]);
+  assert.deepEqual(clips[0].keys[0], { time: 0, weights: {}, out: { blink: 2 } });
+  // Rebuilt from the folder: valid, the same shapes and clips.
+  const b = path.join(dir, 'b.glb');
+  build(path.join(x, 'neutral.obj'), '--targets-dir', x, '--timeline', path.join(x, 'clips.json'), '-o', b);
+  assertValid(b);
+  assertObjsMatch(b, x, FACE_TARGETS);
+  const want = sampled(input).filter((c) => c.name === 'blink' || c.name === 'talk');
+  const got = sampled(b);
+  assert.deepEqual(got.map((c) => c.name), ['blink', 'talk']);
+  want.forEach((clip, i) => clip.weights.forEach((row, k) => row.forEach((w, t) => {
+    const u = got[i].targets.indexOf(clip.targets[t]);
+    assert.ok(Math.abs(w - got[i].weights[k][u]) <= 1e-6, `${clip.name} frame ${k} ${clip.targets[t]}`);
+  })));
+  // The Hat by index.
+  const h = extract(input, path.join(dir, 'hat'), '--mesh', '1');
+  assert.match(h.stdout, /1 targets, 1 clips/);
+});
+
+test('extract errors: not glTF (3), no such mesh (2)', () => {
+  const dir = tempDir();
+  const r = morphkit('extract', path.join(HEAD, 'neutral.obj'), '-o', path.join(dir, 'x'));
+  assert.equal(r.code, 3, r.stderr);
+  const input = path.join(dir, 'rig.glb');
+  writeSkinnedFixture(input);
+  const m = morphkit('extract', input, '-o', path.join(dir, 'x'), '--mesh', 'Nose');
+  assert.equal(m.code, 2);
+  assert.match(m.stderr, /no mesh named or numbered 'Nose'/);
+});

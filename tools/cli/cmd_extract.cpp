@@ -1,0 +1,65 @@
+// `morphkit extract`: a glTF mesh's base, targets and weight clips as OBJ and timeline files that
+// `build` reads back (docs/editing.md).
+#include "cli.hpp"
+#include "limit_options.hpp"
+
+#include "morphkit/edit.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace morphkit::cli {
+namespace {
+
+struct ExtractArgs {
+    std::string input;
+    std::string dir;
+    ExtractOptions options;
+};
+
+int runExtract(ExtractArgs& args) {
+    Diagnostics diag;
+    auto report = extractGltf(args.input, args.dir, args.options, diag);
+    reportWarnings(diag);
+    if (!report) return reportError(report.error());
+    ExtractReport& r = report.value();
+    std::vector<std::string> outputs;
+    for (const auto& f : r.files) outputs.push_back(f.path);
+    if (auto ok = checkOutputsNotInputs(outputs, {args.input}); !ok) return reportError(ok.error());
+    std::error_code ec;
+    for (const auto& f : r.files) {
+        const fs::path parent = fs::path(f.path).parent_path();
+        if (!parent.empty() && !fs::is_directory(parent, ec) && !fs::create_directories(parent, ec) && ec)
+            return reportError(Error{ErrorKind::Output, parent.string(), 0, "could not create the folder: " + ec.message(), ""});
+    }
+    if (auto ok = writeFilesAtomically(r.files); !ok) return reportError(ok.error());
+    std::printf("morphkit: extracted mesh %s of %s to %s: %zu primitives, %zu vertices, %zu targets, %zu clips%s\n",
+                r.mesh.c_str(), args.input.c_str(), args.dir.c_str(), r.primitives, r.vertices, r.targets.size(),
+                r.clipFiles.size(), r.dequantized ? " (positions dequantized with the node's transform)" : "");
+    std::string rebuild = "morphkit build " + r.neutralFile + " --targets-dir " + args.dir;
+    if (!r.clipFiles.empty()) rebuild += " --timeline " + (fs::path(args.dir) / "clips.json").string();
+    std::printf("morphkit: rebuild with: %s -o OUT.glb\n", rebuild.c_str());
+    return kOk;
+}
+
+}  // namespace
+
+void addExtractCommand(CLI::App& app, int& exitCode) {
+    auto args = std::make_shared<ExtractArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "extract", "Write a glTF mesh's base as DIR/neutral.obj (+ .mtl, textures), one OBJ per morph target "
+                   "and its weight clips as timelines (DIR/clips.json, DIR/clips/NAME.json), for 'build' to read back");
+    cmd->add_option("input", args->input, "A .glb or .gltf file (any tool's)")->required();
+    cmd->add_option("-o,--output", args->dir, "Folder to write into (created when missing)")->required();
+    cmd->add_option("--mesh", args->options.select.mesh,
+                    "The mesh, by name or index (default: the only mesh with morph targets)");
+    cmd->add_option("--scale", args->options.scale, "Multiplies positions and deltas written")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    addLimitOptions(cmd, args->options.limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kAllowOutsidePaths);
+    cmd->callback([args, &exitCode]() { exitCode = runExtract(*args); });
+}
+
+}  // namespace morphkit::cli
