@@ -65,7 +65,7 @@ Result<Neutral> neutralOf(const std::string& path, const MeshSelector& select, f
     const std::string text(file.bytes.begin(), file.bytes.end());
     Limits objLimits = limits;
     objLimits.maxCoordinate = 3.4e38;  // the file's own floats: checked finite by the OBJ reader still
-    auto obj = parseObjText(text, "", "the neutral of " + path + " (as 'morphkit extract' writes it)", "", quiet, objLimits);
+    auto obj = parseObjText(text, "", "neutral.obj of " + path, "", quiet, objLimits);
     if (!obj) return obj.error();
     n.obj = std::move(obj.value());
     n.first.push_back(0);

@@ -1,0 +1,175 @@
+// `morphkit targets` end to end: a sculpt round trip (extract -> edit an OBJ -> --replace/--add),
+// --remove, --rename (and a JSON map), --reorder, with every clip remapped so that it keeps driving
+// the same shapes; outputs valid; correspondence errors name the OBJ and face; nothing written.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, writeFileSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { build, assertValid, threeLoad, tempDir, morphkit, HEAD } from './lib.mjs';
+import { readGlb, readObj, checkTarget } from './objcheck.mjs';
+import { readCompactGlb, readAccessor } from './glbdecode.mjs';
+import { writeSkinnedFixture, PNG, FACE_TARGETS } from './edit_fixture.mjs';
+
+const headSkip = existsSync(path.join(HEAD, 'neutral.obj')) ? false : 'samples/head not generated yet';
+
+function run(cmd, ...args) {
+  const r = morphkit(cmd, ...args);
+  assert.equal(r.code, 0, `morphkit ${cmd} ${args.join(' ')}:\n${r.stderr}`);
+  return r;
+}
+
+// Every clip's weights by target name: { clip: { target: [w per frame] } }.
+function weightsByName(file) {
+  const r = morphkit('sample', file, '--format', 'json', '--fps', '30');
+  assert.equal(r.code, 0, r.stderr);
+  const out = {};
+  for (const c of JSON.parse(r.stdout).clips) {
+    out[c.name] = {};
+    c.targets.forEach((t, i) => { out[c.name][t] = c.weights.map((row) => row[i]); });
+  }
+  return out;
+}
+
+// An OBJ like `file` with every `v` line moved by `move(index, [x, y, z])`.
+function sculpt(file, out, move) {
+  let i = 0;
+  const text = readFileSync(file, 'utf8').split('\n').map((line) => {
+    if (!line.startsWith('v ')) return line;
+    const p = line.split(/\s+/).slice(1).map(Number);
+    return `v ${move(i++, p).join(' ')}`;
+  }).join('\n');
+  writeFileSync(out, text);
+  return out;
+}
+
+function setup() {
+  const dir = tempDir();
+  const input = path.join(dir, 'rig.glb');
+  const json = writeSkinnedFixture(input);
+  const x = path.join(dir, 'x');
+  run('extract', input, '-o', x, '--mesh', 'Face');
+  return { dir, input, json, x };
+}
+
+function assertShape(file, x, objFile, name) {
+  const glb = readGlb(file);
+  const t = glb.json.meshes[0].extras.targetNames.indexOf(name);
+  const r = checkTarget(glb, readObj(path.join(x, 'neutral.obj')), readObj(objFile), t, 1);
+  assert.equal(r.unmatched, 0);
+  assert.ok(r.worst <= r.tol, `${name}: off by ${r.worst}`);
+}
+
+test('sculpt round trip on another tool\'s file: --replace and --add, clips remapped, skin and image kept', () => {
+  const { dir, input, json, x } = setup();
+  const smile2 = sculpt(path.join(x, 'smile.obj'), path.join(dir, 'smile2.obj'), (i, p) => [p[0], p[1] + (i === 4 ? 0.2 : 0), p[2]]);
+  const frown = sculpt(path.join(x, 'neutral.obj'), path.join(dir, 'frown.obj'), (i, p) => [p[0], p[1] - 0.01 * i, p[2]]);
+  const out = path.join(dir, 'out.glb');
+  const r = run('targets', input, '-o', out, '--mesh', 'Face', '--replace', `smile=${smile2}`, '--add', `frown=${frown}`);
+  assert.match(r.stdout, /3 -> 4 targets \(smile, blink, puff, frown\), 2 weights samplers remapped/);
+  assertValid(out);
+  assertShape(out, x, smile2, 'smile');
+  assertShape(out, x, frown, 'frown');
+  assertShape(out, x, path.join(x, 'puff.obj'), 'puff');
+  const b = readGlb(out).json;
+  for (const p of b.meshes[0].primitives) assert.equal(p.targets.length, 4);
+  assert.deepEqual(b.meshes[0].weights, [0, 0, 0, 0]);
+  assert.equal(b.meshes[0].extras.author, 'edit_fixture', 'other mesh extras kept');
+  for (const key of ['nodes', 'skins', 'images', 'materials', 'cameras']) assert.deepEqual(b[key], json[key], key);
+  const bin = readGlb(out).bin, v = b.bufferViews[b.images[0].bufferView];
+  assert.ok(bin.subarray(v.byteOffset, v.byteOffset + v.byteLength).equals(PNG));
+  // Clips drive the same shapes; the new target's column is 0.
+  const before = weightsByName(input), after = weightsByName(out);
+  for (const clip of ['blink', 'talk']) {
+    for (const t of FACE_TARGETS) assert.deepEqual(after[clip][t], before[clip][t], `${clip}/${t}`);
+    assert.ok(after[clip].frown.every((w) => w === 0));
+  }
+  assert.deepEqual(after.hatbob, before.hatbob);
+  const three = threeLoad(out);
+  assert.deepEqual(three.meshes[0].targetNames, ['smile', 'blink', 'puff', 'frown']);
+  assert.equal(three.meshes[0].consistent, true);
+  assert.equal(three.skinned.length, 2);
+});
+
+test('--remove, --rename, --rename-map and --reorder keep every clip on the same shapes', () => {
+  const { dir, input } = setup();
+  const map = path.join(dir, 'arkit.json');
+  writeFileSync(map, JSON.stringify({ smile: 'mouthSmileLeft', blink: 'eyeBlinkLeft' }));
+  const out = path.join(dir, 'out.glb');
+  run('targets', input, '-o', out, '--mesh', 'Face', '--rename-map', map, '--rename', 'puff=cheekPuff',
+    '--reorder', 'cheekPuff,eyeBlinkLeft,mouthSmileLeft');
+  assertValid(out);
+  const b = readGlb(out).json;
+  assert.deepEqual(b.meshes[0].extras.targetNames, ['cheekPuff', 'eyeBlinkLeft', 'mouthSmileLeft']);
+  const before = weightsByName(input), after = weightsByName(out);
+  const renamed = { smile: 'mouthSmileLeft', blink: 'eyeBlinkLeft', puff: 'cheekPuff' };
+  for (const clip of ['blink', 'talk'])
+    for (const [from, to] of Object.entries(renamed)) assert.deepEqual(after[clip][to], before[clip][from], `${clip}/${to}`);
+  const removed = path.join(dir, 'removed.glb');
+  const r = run('targets', input, '-o', removed, '--mesh', 'Face', '--remove', 'blink');
+  assert.match(r.stdout, /3 -> 2 targets \(smile, puff\)/);
+  assertValid(removed);
+  const w = weightsByName(removed);
+  assert.deepEqual(Object.keys(w.blink), ['smile', 'puff']);
+  assert.deepEqual(w.talk.puff, before.talk.puff);
+  assert.deepEqual(w.blink.smile, before.blink.smile);
+});
+
+test('reordered targets keep their deltas', async () => {
+  const { dir, input } = setup();
+  const out = path.join(dir, 'out.glb');
+  run('targets', input, '-o', out, '--mesh', 'Face', '--reorder', 'puff,smile,blink');
+  const [a, b] = [await readCompactGlb(input), await readCompactGlb(out)];
+  a.json.meshes[0].primitives.forEach((pa, p) => {
+    const pb = b.json.meshes[0].primitives[p];
+    FACE_TARGETS.forEach((name, t) => {
+      const u = ['puff', 'smile', 'blink'].indexOf(name);
+      assert.deepEqual(Array.from(readAccessor(b, pb.targets[u].POSITION)), Array.from(readAccessor(a, pa.targets[t].POSITION)));
+    });
+  });
+  assert.deepEqual(b.json.nodes, a.json.nodes);
+});
+
+test('targets errors: unknown names (2), a shape that does not correspond (3), nothing written', () => {
+  const { dir, input, x } = setup();
+  const out = path.join(dir, 'out.glb');
+  const unknown = morphkit('targets', input, '-o', out, '--mesh', 'Face', '--remove', 'jawOpen');
+  assert.equal(unknown.code, 2);
+  assert.match(unknown.stderr, /no target of that name/);
+  assert.match(unknown.stderr, /smile, blink, puff/);
+  const partial = morphkit('targets', input, '-o', out, '--mesh', 'Face', '--reorder', 'smile,blink');
+  assert.equal(partial.code, 2);
+  // A face with other corners.
+  const bad = path.join(dir, 'bad.obj');
+  const lines = readFileSync(path.join(x, 'neutral.obj'), 'utf8').split('\n');
+  const f = lines.findIndex((l) => l.startsWith('f '));
+  lines[f] = 'f 1/1/1 3/3/3 2/2/2';
+  writeFileSync(bad, lines.join('\n'));
+  const r = morphkit('targets', input, '-o', out, '--mesh', 'Face', '--add', `bad=${bad}`);
+  assert.equal(r.code, 3, r.stderr);
+  assert.match(r.stderr, new RegExp(`${bad.replace(/[.*+?^${}()|[\]\\]/g, '\\$&')}:${f + 1}:`));
+  const none = morphkit('targets', input, '-o', out, '--mesh', 'Face');
+  assert.equal(none.code, 2);
+  assert.ok(!existsSync(out));
+});
+
+test('head: a target added back from its extracted OBJ equals the one built from it', { skip: headSkip }, async () => {
+  const dir = tempDir();
+  const six = path.join(dir, 'six.glb'), five = path.join(dir, 'five.glb'), x = path.join(dir, 'x');
+  const names = ['anger', 'disgust', 'fear', 'happiness', 'sadness'];
+  build(path.join(HEAD, 'neutral.obj'), ...names.map((n) => ['--target', path.join(HEAD, `${n}.obj`)]).flat(),
+    '--target', path.join(HEAD, 'surprise.obj'), '-o', six);
+  build(path.join(HEAD, 'neutral.obj'), ...names.map((n) => ['--target', path.join(HEAD, `${n}.obj`)]).flat(), '-o', five);
+  run('extract', six, '-o', x);
+  const out = path.join(dir, 'added.glb');
+  run('targets', five, '-o', out, '--add', `surprise=${path.join(x, 'surprise.obj')}`);
+  assertValid(out);
+  const [a, b] = [await readCompactGlb(six), await readCompactGlb(out)];
+  let worst = 0, extent = 0;
+  a.json.meshes[0].primitives.forEach((pa, p) => {
+    const da = readAccessor(a, pa.targets[5].POSITION), db = readAccessor(b, b.json.meshes[0].primitives[p].targets[5].POSITION);
+    const base = readAccessor(a, pa.attributes.POSITION);
+    for (let i = 0; i < da.length; i++) { worst = Math.max(worst, Math.abs(da[i] - db[i])); extent = Math.max(extent, Math.abs(base[i])); }
+  });
+  assert.ok(worst <= extent * 2 ** -22, `surprise deltas differ by ${worst}`);
+  assert.deepEqual(threeLoad(out).meshes[0].targetNames, [...names, 'surprise']);
+});
