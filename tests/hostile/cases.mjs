@@ -84,7 +84,26 @@ function buildCase(name, why, expect, extra, opts = {}) {
 }
 
 // glTF files: the CLI's own outputs (float, sparse, meshopt, draco) changed in one place.
-function gltfCase(name, why, base, mutate, expect, verbs = ['inspect', 'sample']) {
+// Every verb that reads a glTF file, run on `file`: inspect and sample, and the editing commands
+// (docs/editing.md), whose outputs go to the folder `o` (made beforehand; `outDir`).
+// `checkOutput`: the output must then be valid glTF (files whose input was valid).
+export function readerRun(ctx, verb, file, checkOutput = true) {
+  const o = path.join(ctx.dir, 'o');
+  const out = (name) => (checkOutput ? { out: path.join(o, name) } : {});
+  mkdirSync(o, { recursive: true });
+  switch (verb) {
+    case 'sample': return { args: ['sample', file, '--fps', '4'], protect: [file] };
+    case 'extract': return { args: ['extract', file, '-o', path.join(o, 'x')], protect: [file], outDir: o };
+    case 'animate': return { args: ['animate', file, '-o', path.join(o, 'a.glb'), '--frames', '2', '--replace-clips'],
+      protect: [file], outDir: o, ...out('a.glb') };
+    case 'targets': return { args: ['targets', file, '-o', path.join(o, 't.glb'), '--rename', 'good=renamed'],
+      protect: [file], outDir: o, ...out('t.glb') };
+    default: return { args: ['inspect', file], protect: [file] };
+  }
+}
+export const READERS = ['inspect', 'sample', 'extract', 'animate', 'targets'];
+
+function gltfCase(name, why, base, mutate, expect, verbs = READERS) {
   return verbs.map((verb) => ({
     name: `${verb}: ${name}`, why, expect,
     setup(ctx) {
@@ -92,7 +111,7 @@ function gltfCase(name, why, base, mutate, expect, verbs = ['inspect', 'sample']
       const file = path.join(ctx.dir, `${name.replace(/[^a-z0-9]+/gi, '_')}.glb`);
       const changed = mutate(json, bin) || bin;
       writeGlb(file, json, changed);
-      return { args: verb === 'sample' ? ['sample', file, '--fps', '4'] : ['inspect', file], protect: [file] };
+      return readerRun(ctx, verb, file);
     },
   }));
 }
@@ -183,6 +202,10 @@ export function cases() {
   // A valid file of that shape still reads: sparse targets without a bufferView are legal glTF.
   add(gltfCase('sparse targets without bufferView (valid)', 'the legal form of the above', 'sparse', () => {},
     { code: 0 }));
+  // Compressed files read and, edited, stay valid (Draco primitives and meshopt views are kept as written).
+  for (const base of ['draco', 'meshopt'])
+    add(gltfCase(`${base} file (valid)`, 'the editing commands keep compressed data as written', base, () => {}, { code: 0 },
+      ['extract', 'animate', 'targets']));
 
   // glTF URIs outside the folder, and non-regular files.
   // Enough '../' to reach / from any temporary folder: the URI really names /etc/passwd.
@@ -454,11 +477,13 @@ function fuzzCrashCases() {
     return b;
   };
   for (const f of files('gltf'))
-    for (const verb of ['inspect', 'sample'])
-      list.push({ name: `fuzz gltf: ${verb} ${f}`, why: 'a glTF file a fuzzer crashed on', expect: expect(f),
+    for (const verb of READERS)
+      list.push({ name: `fuzz gltf: ${verb} ${f}`, why: 'a glTF file a fuzzer crashed on',
+        // The editing commands may also refuse the file's meshes (no or several morph meshes: 2).
+        expect: ['inspect', 'sample'].includes(verb) ? expect(f) : { code: [0, 2, 3] },
         setup(ctx) {
           const p = ctx.file(f, glbFixed(readFileSync(path.join(FUZZ_DIR, 'gltf', f))));
-          return { args: verb === 'sample' ? ['sample', p, '--fps', '4'] : ['inspect', p] };
+          return readerRun(ctx, verb, p, false);
         } });
   return list;
 }

@@ -134,8 +134,10 @@ for (const c of cases()) {
           else if (!outIsInput)
             assert.ok(!existsSync(s.out), `${c.name}: an output appeared although the build failed`);
         }
+        // An editing command that succeeded may write into its own folder (s.outDir) only.
+        const kept = (p) => outcome === 'rejected' || !s.outDir || !p.startsWith(s.outDir + path.sep);
         if (outcome === 'rejected' || !s.out)
-          assert.deepEqual(listing(dir), listed, `${c.name} (${label}): files appeared or vanished in the folder`);
+          assert.deepEqual(listing(dir).filter(kept), listed.filter(kept), `${c.name} (${label}): files appeared or vanished in the folder`);
         if (outcome === 'ok' && s.out) {
           // Only the output (and a .gltf's .bin) may appear: no temporary file left behind.
           const outputs = new Set([s.out, s.out.replace(/\.gltf$/, '.bin')]);
