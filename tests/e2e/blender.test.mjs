@@ -54,3 +54,21 @@ test('Blender imports float and quantized files: targets become shape keys that 
     console.log(`# Blender ${name}: ${r.status}${r.error ? `: ${r.error}` : ''}`);
   }
 });
+
+test('Blender imports an extracted-and-rebuilt file with the same shape keys and actions', { skip }, () => {
+  const dir = tempDir('morphkit-blender-edit-');
+  const a = path.join(dir, 'a.glb'), b = path.join(dir, 'b.glb'), x = path.join(dir, 'x');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', path.join(HEAD, '..', 'timelines', 'curves.json'),
+    '-o', a);
+  const r = morphkit('extract', a, '-o', x);
+  assert.equal(r.code, 0, r.stderr);
+  build(path.join(x, 'neutral.obj'), '--targets-dir', x, '--timeline', path.join(x, 'clips.json'), '-o', b);
+  const want = blenderImport(a), got = blenderImport(b);
+  assert.equal(got.status, 'loaded', got.error);
+  assert.deepEqual(got.shapeKeys[Object.keys(got.shapeKeys)[0]], want.shapeKeys[Object.keys(want.shapeKeys)[0]]);
+  assert.deepEqual(Object.values(got.shapeKeys)[0].slice(1), JSON.parse(morphkit('inspect', a, '--json').stdout)
+    .meshes[0].targets.map((t) => t.name));
+  for (const [name, d] of Object.entries(want.displacements))
+    assert.ok(Math.abs(got.displacements[name] - d) <= 1e-6, `${name}: ${got.displacements[name]} vs ${d}`);
+  assert.deepEqual([...got.actions].sort().map((s) => s.replace(/_[^_]*$/, '')), [...want.actions].sort().map((s) => s.replace(/_[^_]*$/, '')));
+});
