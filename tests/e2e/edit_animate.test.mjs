@@ -67,7 +67,7 @@ test('animate a skinned file from another tool: valid, old clips unchanged, new 
   assert.equal(several.code, 2);
   assert.match(several.stderr, /choose one with --mesh/);
   const r = animate(input, '-o', out, '--mesh', 'Face', '--timeline', timeline);
-  assert.match(r.stdout, /2 clips added to mesh 'Face' \(grin, wink\)/);
+  assert.match(r.stdout, /2 clips added to mesh 0 'Face' \(grin, wink\)/);
   assertValid(out);
   const a = readGlb(input), b = readGlb(out);
 

@@ -5,6 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
+import { spawnSync } from 'node:child_process';
 import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip } from './lib.mjs';
 import { readGlb, readObj, checkTarget } from './objcheck.mjs';
 import { readCompactGlb, readAccessor, decodeWorld, positionError } from './glbdecode.mjs';
@@ -189,4 +190,25 @@ test('extract errors: not glTF (3), no such mesh (2)', () => {
   const m = morphkit('extract', input, '-o', path.join(dir, 'x'), '--mesh', 'Nose');
   assert.equal(m.code, 2);
   assert.match(m.stderr, /no mesh named or numbered 'Nose'/);
+});
+
+test('gltfpack files (-c: meshopt, quantized, vertices merged and reordered) extract and rebuild to the same shapes', { skip: headSkip }, async () => {
+  const dir = tempDir();
+  const ref = path.join(dir, 'ref.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', CURVES, '-o', ref);
+  for (const flags of [['-c'], ['-noq']]) {
+    const packed = path.join(dir, `packed${flags.join('')}.glb`), x = path.join(dir, `x${flags.join('')}`);
+    const b = path.join(dir, `b${flags.join('')}.glb`);
+    const g = spawnSync('gltfpack', ['-i', ref, '-o', packed, ...flags], { encoding: 'utf8' });
+    assert.equal(g.status, 0, g.stderr);
+    extract(packed, x);
+    build(path.join(x, 'neutral.obj'), '--targets-dir', x, '--timeline', path.join(x, 'clips.json'), '-o', b);
+    assertValid(b);
+    // gltfpack's own precision: 14-bit positions over the extent (-noq: float, exact).
+    const e = positionError(await decodeWorld(b), await decodeWorld(ref));
+    const tol = flags[0] === '-c' ? 1e-4 : 1e-6;
+    assert.equal(e.unmatched, 0);
+    assert.ok(e.base.maxAxis <= tol && e.morphed.maxAxis <= tol, `${flags}: base ${e.base.maxAxis}, morphed ${e.morphed.maxAxis}`);
+    assertClipsEqual(packed, b);
+  }
 });

@@ -26,7 +26,7 @@ struct ExtractOptions {
 };
 
 struct ExtractReport {
-    std::string mesh;                        // the mesh's name (or "mesh <i>")
+    std::string mesh;                        // index and name: "0 'Face'" (or "0" when unnamed)
     size_t primitives = 0;
     size_t vertices = 0;                     // glTF vertices, all primitives (= OBJ `v` lines)
     std::vector<std::string> targets;        // target names, in the file's order

@@ -187,7 +187,7 @@ Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Li
 
 std::string meshLabel(const tinygltf::Model& model, int mesh) {
     const std::string& name = model.meshes[size_t(mesh)].name;
-    return name.empty() ? "mesh " + std::to_string(mesh) : "'" + name + "'";
+    return std::to_string(mesh) + (name.empty() ? "" : " '" + name + "'");
 }
 
 Result<int> selectMesh(const tinygltf::Model& model, const MeshSelector& select, const std::string& path,
@@ -200,7 +200,7 @@ Result<int> selectMesh(const tinygltf::Model& model, const MeshSelector& select,
     for (size_t m = 0; m < model.meshes.size(); ++m)
         if (targetsOf(m) > 0) {
             candidates.push_back(int(m));
-            list += (list.empty() ? "" : ", ") + std::to_string(m) + " " + meshLabel(model, int(m)) + " (" +
+            list += (list.empty() ? "" : ", ") + meshLabel(model, int(m)) + " (" +
                     std::to_string(targetsOf(m)) + " targets)";
         }
     int chosen = -1;
