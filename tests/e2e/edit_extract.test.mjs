@@ -169,6 +169,7 @@ test('a file morphkit did not make: two primitives, sparse targets, CUBICSPLINE 
   build(path.join(x, 'neutral.obj'), '--targets-dir', x, '--timeline', path.join(x, 'clips.json'), '-o', b);
   assertValid(b);
   assertObjsMatch(b, x, FACE_TARGETS);
+  assert.deepEqual(threeLoad(b).meshes[0].targetNames, [...FACE_TARGETS].sort(), '--targets-dir: name order');
   const want = sampled(input).filter((c) => c.name === 'blink' || c.name === 'talk');
   const got = sampled(b);
   assert.deepEqual(got.map((c) => c.name), ['blink', 'talk']);

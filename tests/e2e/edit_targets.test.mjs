@@ -173,3 +173,21 @@ test('head: a target added back from its extracted OBJ equals the one built from
   assert.ok(worst <= extent * 2 ** -22, `surprise deltas differ by ${worst}`);
   assert.deepEqual(threeLoad(out).meshes[0].targetNames, [...names, 'surprise']);
 });
+
+test('quantized head: a target added from its extracted OBJ moves like the one built quantized', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const q2 = path.join(dir, 'q2.glb'), q3 = path.join(dir, 'q3.glb'), x = path.join(dir, 'x');
+  const t = (n) => ['--target', path.join(HEAD, `${n}.obj`)];
+  build(path.join(HEAD, 'neutral.obj'), ...t('anger'), ...t('fear'), '--quantize', '-o', q2);
+  build(path.join(HEAD, 'neutral.obj'), ...t('anger'), ...t('fear'), ...t('surprise'), '--quantize', '-o', q3);
+  assert.match(run('extract', q3, '-o', x).stdout, /dequantized/);
+  const out = path.join(dir, 'added.glb');
+  run('targets', q2, '-o', out, '--add', `surprise=${path.join(x, 'surprise.obj')}`);
+  assertValid(out);
+  const inspect = (f) => JSON.parse(run('inspect', f, '--json').stdout);
+  const want = inspect(q3), got = inspect(out);
+  const step = want.quantization.step;
+  assert.deepEqual(got.meshes[0].targets.map((x) => x.name), ['anger', 'fear', 'surprise']);
+  const [a, b] = [want.meshes[0].targets[2].maxDisplacement, got.meshes[0].targets[2].maxDisplacement];
+  assert.ok(Math.abs(a - b) <= step * 1e-3, `surprise moves ${b}, built quantized ${a} (step ${step})`);
+});

@@ -63,9 +63,11 @@ Result<std::vector<std::string>> targetNamesOf(const std::string& path, const Me
     return meshTargetNames(model.value(), mesh.value(), &diag, path);
 }
 
-Result<AnimateReport> animateGltf(const std::string& path, const std::string& outputPath, const MeshSelector& select,
-                                  const std::vector<Clip>& clips, ClipMerge merge, Diagnostics& diag,
-                                  const Limits& limits) {
+namespace {
+
+Result<AnimateReport> animateChecked(const std::string& path, const std::string& outputPath, const MeshSelector& select,
+                                     const std::vector<Clip>& clips, ClipMerge merge, Diagnostics& diag,
+                                     const Limits& limits) {
     auto opened = openEditDoc(path, diag, limits);
     if (!opened) return opened.error();
     EditDoc& d = opened.value();
@@ -121,6 +123,19 @@ Result<AnimateReport> animateGltf(const std::string& path, const std::string& ou
     if (!files) return files.error();
     report.files = std::move(files.value());
     return report;
+}
+
+}  // namespace
+
+Result<AnimateReport> animateGltf(const std::string& path, const std::string& outputPath, const MeshSelector& select,
+                                  const std::vector<Clip>& clips, ClipMerge merge, Diagnostics& diag,
+                                  const Limits& limits) {
+    try {
+        return animateChecked(path, outputPath, select, clips, merge, diag, limits);
+    } catch (const nlohmann::json::exception& e) {  // a backstop: the members used were checked
+        return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
+                     "check the file with the Khronos glTF-Validator"};
+    }
 }
 
 }  // namespace morphkit

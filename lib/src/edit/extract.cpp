@@ -265,8 +265,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
             const auto& prim = mesh.primitives[p];
             const auto* d = target >= 0 && !prim.positionDeltas[size_t(target)].empty() ? &prim.positionDeltas[size_t(target)] : nullptr;
             for (size_t v = 0; v < prim.positions.size(); ++v) {
-                glm::vec3 pos = place(prim.positions[v]);
-                if (d) pos = place(prim.positions[v]) + linear * (*d)[v];
+                const glm::vec3 pos = d ? place(prim.positions[v]) + linear * (*d)[v] : place(prim.positions[v]);
                 putVec(out, "v", &pos.x, 3);
             }
         }
@@ -281,11 +280,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
                 putVec(out, "vn", &n.x, 3);
             }
         }
-        if (target < 0) out += faces;
-        else {
-            // The face list without materials: targets are read geometry only.
-            out += faces;
-        }
+        out += faces;  // the same face list: targets must correspond corner for corner
         return out;
     };
     const std::string source = fs::path(path).filename().string();

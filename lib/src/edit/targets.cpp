@@ -157,7 +157,9 @@ Result<std::vector<std::pair<std::string, std::string>>> loadRenameMap(const std
     return out;
 }
 
-Result<TargetsReport> editTargets(const std::string& path, const std::string& outputPath, const MeshSelector& select,
+namespace {
+
+Result<TargetsReport> editChecked(const std::string& path, const std::string& outputPath, const MeshSelector& select,
                                   const TargetEdits& edits, Diagnostics& diag, const Limits& limits) {
     auto opened = openEditDoc(path, diag, limits);
     if (!opened) return opened.error();
@@ -271,6 +273,18 @@ Result<TargetsReport> editTargets(const std::string& path, const std::string& ou
     if (!files) return files.error();
     report.files = std::move(files.value());
     return report;
+}
+
+}  // namespace
+
+Result<TargetsReport> editTargets(const std::string& path, const std::string& outputPath, const MeshSelector& select,
+                                  const TargetEdits& edits, Diagnostics& diag, const Limits& limits) {
+    try {
+        return editChecked(path, outputPath, select, edits, diag, limits);
+    } catch (const nlohmann::json::exception& e) {  // a backstop: the members used were checked
+        return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
+                     "check the file with the Khronos glTF-Validator"};
+    }
 }
 
 }  // namespace morphkit

@@ -1,0 +1,198 @@
+// The editing stage (lib/src/edit, docs/editing.md): extract, animate and targets on small files
+// written here, read back through the library's own reader.
+#include "morphkit/edit.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+using namespace morphkit;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A quad with three targets (one corner each, so sparse) and a LINEAR clip of two keys.
+Asset quadRig() {
+    Asset a;
+    a.mesh.name = "quad";
+    a.mesh.materials.push_back(Material{});
+    Primitive p;
+    p.material = 0;
+    p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    p.objPosition = p.objCorner = {0, 1, 2, 3};
+    p.indices = {0, 1, 3, 0, 3, 2};
+    a.mesh.primitives.push_back(p);
+    for (int i = 0; i < 3; ++i) {
+        Target t;
+        t.name = std::string("t") + char('a' + i);
+        std::vector<glm::vec3> d(4, glm::vec3(0));
+        d[size_t(i)] = glm::vec3(0.125f * float(i + 1), 0, 0.1f);
+        t.positionDeltas = {compactDeltas(d)};
+        a.targets.push_back(t);
+    }
+    Clip c;
+    c.name = "move";
+    c.times = {0.0f, 1.0f};
+    c.values = {0, 0, 0, 1.0f, 0.5f, 0.25f};
+    a.clips.push_back(c);
+    return a;
+}
+
+struct TempDir {
+    fs::path path = fs::temp_directory_path() / ("morphkit_edit_test_" + std::to_string(::getpid()));
+    TempDir() { fs::create_directories(path); }
+    ~TempDir() { fs::remove_all(path); }
+};
+
+std::string writeRig(const TempDir& dir) {
+    const std::string file = (dir.path / "rig.glb").string();
+    auto files = encodeAsset(quadRig(), BuildOptions{}, file);
+    REQUIRE(files.ok());
+    REQUIRE(writeFilesAtomically(files.value()).ok());
+    return file;
+}
+
+const EncodedFile& named(const std::vector<EncodedFile>& files, const std::string& name) {
+    for (const auto& f : files)
+        if (fs::path(f.path).filename() == name) return f;
+    FAIL("no file " << name);
+    return files[0];
+}
+
+ObjFile parseText(const EncodedFile& f) {
+    Diagnostics diag;
+    auto obj = parseObjText(std::string(f.bytes.begin(), f.bytes.end()), "", f.path, ".", diag);
+    REQUIRE(obj.ok());
+    return obj.value();
+}
+
+// The weights sampler output of animation `a` of a file's bytes, as stored.
+std::vector<float> samplerOutput(const std::string& file, size_t a) {
+    Diagnostics diag;
+    auto report = sampleFile(file, SampleOptions{"", 1.0}, diag);
+    REQUIRE(report.ok());
+    REQUIRE(report.value().clips.size() > a);
+    std::vector<float> out;
+    for (const auto& row : report.value().clips[a].rows) out.insert(out.end(), row.begin(), row.end());
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("extract: one v per glTF vertex, target OBJs that correspond and hold base + delta exactly", "[edit]") {
+    TempDir dir;
+    const std::string file = writeRig(dir);
+    Diagnostics diag;
+    auto r = extractGltf(file, (dir.path / "x").string(), ExtractOptions{}, diag);
+    REQUIRE(r.ok());
+    CHECK(r.value().targets == std::vector<std::string>{"ta", "tb", "tc"});
+    CHECK(r.value().vertices == 4);
+    const ObjFile neutral = parseText(named(r.value().files, "neutral.obj"));
+    CHECK(neutral.positions.size() == 4);
+    CHECK(neutral.faceStart.size() == 3);  // two triangles
+    const Asset rig = quadRig();
+    for (int t = 0; t < 3; ++t) {
+        const ObjFile target = parseText(named(r.value().files, rig.targets[size_t(t)].name + ".obj"));
+        REQUIRE(checkCorrespondence(neutral, target).ok());
+        const auto d = expandDeltas(rig.targets[size_t(t)].positionDeltas[0]);
+        for (size_t v = 0; v < 4; ++v) CHECK(target.positions[v] - neutral.positions[v] == d[v]);
+    }
+    const auto& clips = named(r.value().files, "clips.json");
+    CHECK(std::string(clips.bytes.begin(), clips.bytes.end()).find("\"linear\"") != std::string::npos);
+}
+
+TEST_CASE("animate: the input's binary data is the output's first bytes; the new clip samples to its keys", "[edit]") {
+    TempDir dir;
+    const std::string file = writeRig(dir);
+    Clip c;
+    c.name = "pulse";
+    c.interpolation = Interpolation::Step;
+    c.times = {0.0f, 0.5f};
+    c.values = {1, 0, 0, 0, 0, 1};
+    Diagnostics diag;
+    const std::string out = (dir.path / "out.glb").string();
+    auto r = animateGltf(file, out, MeshSelector{}, {c}, ClipMerge::Keep, diag);
+    REQUIRE(r.ok());
+    REQUIRE(writeFilesAtomically(r.value().files).ok());
+    CHECK(samplerOutput(out, 0) == samplerOutput(file, 0));
+    CHECK(samplerOutput(out, 1) == std::vector<float>{1, 0, 0, 0, 0, 1});
+    std::ifstream a(file, std::ios::binary), b(out, std::ios::binary);
+    const std::string in((std::istreambuf_iterator<char>(a)), {}), edited((std::istreambuf_iterator<char>(b)), {});
+    const size_t binIn = in.find("BIN"), binOut = edited.find("BIN");  // the BIN chunk's type: its data follows
+    REQUIRE(binIn != std::string::npos);
+    REQUIRE(binOut != std::string::npos);
+    CHECK(edited.compare(binOut + 4, in.size() - binIn - 4, in, binIn + 4) == 0);
+    // The same name again is a usage error unless the weights clips are replaced.
+    c.name = "move";
+    auto clash = animateGltf(file, out, MeshSelector{}, {c}, ClipMerge::Keep, diag);
+    REQUIRE_FALSE(clash.ok());
+    CHECK(clash.error().kind == ErrorKind::Usage);
+    auto replaced = animateGltf(file, out, MeshSelector{}, {c}, ClipMerge::Replace, diag);
+    REQUIRE(replaced.ok());
+    CHECK(replaced.value().removed == std::vector<std::string>{"move"});
+    // A clip with the wrong number of weights is refused.
+    c.values.pop_back();
+    CHECK_FALSE(animateGltf(file, out, MeshSelector{}, {c}, ClipMerge::Replace, diag).ok());
+}
+
+TEST_CASE("targets: remove, rename and reorder remap every clip column by name", "[edit]") {
+    TempDir dir;
+    const std::string file = writeRig(dir);
+    TargetEdits e;
+    e.remove = {"tb"};
+    e.rename = {{"tc", "jawOpen"}};
+    e.reorder = {"jawOpen", "ta"};
+    Diagnostics diag;
+    const std::string out = (dir.path / "out.glb").string();
+    auto r = editTargets(file, out, MeshSelector{}, e, diag);
+    REQUIRE(r.ok());
+    CHECK(r.value().after == std::vector<std::string>{"jawOpen", "ta"});
+    CHECK(r.value().clipsRemapped == 1);
+    REQUIRE(writeFilesAtomically(r.value().files).ok());
+    // move: key 1 was (ta 1, tb 0.5, tc 0.25) -> (jawOpen 0.25, ta 1).
+    CHECK(samplerOutput(out, 0) == std::vector<float>{0, 0, 0.25f, 1.0f});
+    auto names = targetNamesOf(out, MeshSelector{}, diag);
+    REQUIRE(names.ok());
+    CHECK(names.value() == std::vector<std::string>{"jawOpen", "ta"});
+
+    SECTION("unknown names and incomplete orders are usage errors listing the targets") {
+        TargetEdits bad;
+        bad.remove = {"nose"};
+        auto u = editTargets(file, out, MeshSelector{}, bad, diag);
+        REQUIRE_FALSE(u.ok());
+        CHECK(u.error().kind == ErrorKind::Usage);
+        CHECK(u.error().advice.find("ta, tb, tc") != std::string::npos);
+        TargetEdits partial;
+        partial.reorder = {"ta"};
+        CHECK_FALSE(editTargets(file, out, MeshSelector{}, partial, diag).ok());
+    }
+    SECTION("a shape OBJ with other faces is an input error naming it and the line") {
+        const std::string shape = (dir.path / "shape.obj").string();
+        std::ofstream(shape) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 4\nf 1 3 4\n";
+        TargetEdits add;
+        add.add = {{"new", shape}};
+        auto a = editTargets(file, out, MeshSelector{}, add, diag);
+        REQUIRE_FALSE(a.ok());
+        CHECK(a.error().kind == ErrorKind::Input);
+        CHECK(a.error().file == shape);
+        CHECK(a.error().line == 6);
+    }
+}
+
+TEST_CASE("selecting a mesh: by name or index; an unknown one is a usage error", "[edit]") {
+    TempDir dir;
+    const std::string file = writeRig(dir);
+    Diagnostics diag;
+    CHECK(targetNamesOf(file, MeshSelector{"quad"}, diag).ok());
+    CHECK(targetNamesOf(file, MeshSelector{"0"}, diag).ok());
+    auto none = targetNamesOf(file, MeshSelector{"nose"}, diag);
+    REQUIRE_FALSE(none.ok());
+    CHECK(none.error().kind == ErrorKind::Usage);
+    CHECK(none.error().advice.find("0 'quad' (3 targets)") != std::string::npos);
+    auto rename = loadRenameMap(file, Limits{});  // a .glb is no JSON object
+    CHECK_FALSE(rename.ok());
+}
