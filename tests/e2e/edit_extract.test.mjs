@@ -3,7 +3,7 @@
 // the independent delta checker, and a file morphkit did not make extracts too.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, readdirSync, existsSync } from 'node:fs';
+import { readFileSync, readdirSync, existsSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip } from './lib.mjs';
@@ -131,22 +131,24 @@ for (const [label, args] of [['--quantize', ['--quantize']], ['meshopt', ['--com
   });
 }
 
-test('ICT rig round trip: three targets at --scale 0.01, exact to float rounding', { skip: ictSkip }, async () => {
-  const dir = tempDir();
-  const a = path.join(dir, 'a.glb'), b = path.join(dir, 'b.glb'), x = path.join(dir, 'x');
-  const names = readdirSync(ICT).filter((f) => f.endsWith('.obj') && f !== 'generic_neutral_mesh.obj').slice(0, 3)
-    .map((f) => f.slice(0, -4));
-  build(path.join(ICT, 'generic_neutral_mesh.obj'), ...names.flatMap((n) => ['--target', path.join(ICT, `${n}.obj`)]),
-    '--scale', '0.01', '-o', a);
-  extract(a, x);
-  assertObjsMatch(a, x, names);
-  build(path.join(x, 'neutral.obj'), '--targets-dir', x, '-o', b);
-  assertValid(b);
-  const d = await compareFiles(a, b);
-  assert.equal(readGlb(b).json.meshes[0].primitives.length, 12);
-  assert.ok(d.base <= d.extent * 2 ** -23, `base ${d.base}`);
-  assert.ok(d.delta <= d.extent * 2 ** -22, `deltas ${d.delta}`);
-});
+for (const [label, args] of [['sparse', []], ['dense', ['--sparse', 'never']]]) {
+  test(`ICT rig round trip (${label}): three targets at --scale 0.01, exact to float rounding`, { skip: ictSkip }, async () => {
+    const dir = tempDir();
+    const a = path.join(dir, 'a.glb'), b = path.join(dir, 'b.glb'), x = path.join(dir, 'x');
+    const names = readdirSync(ICT).filter((f) => f.endsWith('.obj') && f !== 'generic_neutral_mesh.obj').slice(0, 3)
+      .map((f) => f.slice(0, -4));
+    build(path.join(ICT, 'generic_neutral_mesh.obj'), ...names.flatMap((n) => ['--target', path.join(ICT, `${n}.obj`)]),
+      '--scale', '0.01', ...args, '-o', a);
+    extract(a, x);
+    assertObjsMatch(a, x, names);
+    build(path.join(x, 'neutral.obj'), '--targets-dir', x, ...args, '-o', b);
+    assertValid(b);
+    const d = await compareFiles(a, b);
+    assert.equal(readGlb(b).json.meshes[0].primitives.length, 12);
+    assert.ok(d.base <= d.extent * 2 ** -23, `base ${d.base}`);
+    assert.ok(d.delta <= d.extent * 2 ** -22, `deltas ${d.delta}`);
+  });
+}
 
 test('a file morphkit did not make: two primitives, sparse targets, CUBICSPLINE and STEP clips, texture', () => {
   const dir = tempDir();
@@ -191,6 +193,19 @@ test('extract errors: not glTF (3), no such mesh (2)', () => {
   const m = morphkit('extract', input, '-o', path.join(dir, 'x'), '--mesh', 'Nose');
   assert.equal(m.code, 2);
   assert.match(m.stderr, /no mesh named or numbered 'Nose'/);
+  // A .gltf whose image sits beside it: extracting into its own folder would overwrite the image.
+  const { json, bin } = readGlb(input);
+  json.buffers[0].uri = 'rig.bin';
+  delete json.images[0].bufferView;
+  json.images[0].uri = 'skin.png';
+  writeFileSync(path.join(dir, 'rig.bin'), bin);
+  writeFileSync(path.join(dir, 'skin.png'), PNG);
+  writeFileSync(path.join(dir, 'rig.gltf'), JSON.stringify(json));
+  const over = morphkit('extract', path.join(dir, 'rig.gltf'), '-o', dir, '--mesh', 'Face');
+  assert.equal(over.code, 2, over.stderr);
+  assert.match(over.stderr, /skin\.png/);
+  assert.ok(readFileSync(path.join(dir, 'skin.png')).equals(PNG));
+  assert.ok(!existsSync(path.join(dir, 'neutral.obj')), 'nothing written');
 });
 
 test('gltfpack files (-c: meshopt, quantized, vertices merged and reordered) extract and rebuild to the same shapes', { skip: headSkip }, async () => {

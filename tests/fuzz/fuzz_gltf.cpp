@@ -1,8 +1,10 @@
 // libFuzzer target: the glTF reading layer behind `inspect` and `sample`. parseModel on the bytes,
 // readAccessor on every accessor, then inspectFile and sampleFile on the same bytes as a file
-// (they take paths) in a private scratch folder.
+// (they take paths) in a private scratch folder, and the editing commands (docs/editing.md):
+// extract, animate (one clip) and targets (remove, rename, reorder), all in memory.
 #include "fuzz_common.hpp"
 #include "gltf/gltf_model.hpp"
+#include "morphkit/edit.hpp"
 
 #include <cstring>
 
@@ -34,5 +36,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     SampleOptions options;
     options.fps = 4;  // few frames: sampling cost is the clip length times this
     (void)sampleFile(path, options, diag);
+    (void)extractGltf(path, morphkit_fuzz::scratchDir() + "/x", ExtractOptions{}, diag);
+    auto names = targetNamesOf(path, MeshSelector{}, diag);
+    if (!names || names.value().empty()) return 0;
+    const size_t n = names.value().size();
+    Clip clip;
+    clip.name = "fuzz";
+    clip.times = {0.0f, 1.0f};
+    clip.values.assign(2 * n, 0.5f);
+    (void)animateGltf(path, morphkit_fuzz::scratchDir() + "/a.glb", MeshSelector{}, {clip}, ClipMerge::Replace, diag);
+    TargetEdits edits;
+    edits.rename = {{names.value()[0], "renamed"}};
+    edits.reorder.push_back("renamed");
+    for (size_t i = n; i-- > 1;) edits.reorder.push_back(names.value()[i]);
+    (void)editTargets(path, morphkit_fuzz::scratchDir() + "/t.glb", MeshSelector{}, edits, diag);
+    edits = TargetEdits{};
+    edits.remove = {names.value()[n - 1]};
+    (void)editTargets(path, morphkit_fuzz::scratchDir() + "/t.glb", MeshSelector{}, edits, diag);
     return 0;
 }

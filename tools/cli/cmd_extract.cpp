@@ -27,7 +27,9 @@ int runExtract(ExtractArgs& args) {
     ExtractReport& r = report.value();
     std::vector<std::string> outputs;
     for (const auto& f : r.files) outputs.push_back(f.path);
-    if (auto ok = checkOutputsNotInputs(outputs, {args.input}); !ok) return reportError(ok.error());
+    std::vector<std::string> inputs = r.sourceFiles;
+    inputs.push_back(args.input);
+    if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
     std::error_code ec;
     for (const auto& f : r.files) {
         const fs::path parent = fs::path(f.path).parent_path();

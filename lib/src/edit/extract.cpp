@@ -70,7 +70,7 @@ struct ImageOut {
 
 // Image `i`'s bytes as stored (a bufferView, a data: URI or a file beside the glTF).
 Result<std::vector<uint8_t>> imageBytes(const tinygltf::Model& model, size_t i, const std::string& path,
-                                        const Limits& limits) {
+                                        const Limits& limits, std::vector<std::string>& read) {
     const auto& img = model.images[i];
     if (img.bufferView >= 0) {
         const auto& view = model.bufferViews[size_t(img.bufferView)];  // checked: within its buffer
@@ -81,6 +81,7 @@ Result<std::vector<uint8_t>> imageBytes(const tinygltf::Model& model, size_t i, 
     const std::string ptr = "/images/" + std::to_string(i) + "/uri";
     auto file = resolveGltfUri(img.uri, ptr, path, limits);
     if (!file) return file.error();
+    read.push_back(file.value());
     return readInputFile(file.value(), limits.maxSideFileBytes);
 }
 
@@ -201,7 +202,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
             const int image = model.textures[size_t(texture)].source;
             if (image >= 0 && size_t(image) < model.images.size()) {
                 if (!imageFile.count(image)) {
-                    auto bytes = imageBytes(model, size_t(image), path, options.limits);
+                    auto bytes = imageBytes(model, size_t(image), path, options.limits, report.sourceFiles);
                     const bool png = bytes && bytes.value().size() >= 4 && std::memcmp(bytes.value().data(), "\x89PNG", 4) == 0;
                     const bool jpg = bytes && bytes.value().size() >= 3 && std::memcmp(bytes.value().data(), "\xFF\xD8\xFF", 3) == 0;
                     if (!png && !jpg) {
