@@ -196,3 +196,19 @@ test('animate errors: an unknown target in the timeline (3), not glTF (3), outpu
   const notGltf = morphkit('animate', bad, '-o', path.join(dir, 'o.glb'), '--frames', '3');
   assert.equal(notGltf.code, 3, notGltf.stderr);
 });
+
+test('a face-capture take becomes a fitted clip of an existing file (within the fit tolerance at every row)', () => {
+  const { dir, input } = setup();
+  const rows = ['time,smile,blink,puff'];
+  const curve = (t) => [0.5 + 0.5 * Math.sin(3 * t), Math.abs(Math.sin(7 * t)), 0.2];
+  for (let i = 0; i <= 60; i++) rows.push([i / 30, ...curve(i / 30)].join(','));
+  const take = path.join(dir, 'take.csv');
+  writeFileSync(take, rows.join('\n') + '\n');
+  const out = path.join(dir, 'cap.glb');
+  const r = animate(input, '-o', out, '--mesh', 'Face', '--capture', take);
+  assert.match(r.stdout, /capture .*take\.csv -> clip 'take' \(csv, 3 channels -> 3 targets\)/);
+  assertValid(out);
+  const clip = sample(out, '--clip', 'take', '--fps', '30')[0];
+  clip.weights.forEach((row, k) => row.forEach((w, i) =>
+    assert.ok(Math.abs(w - curve(k / 30)[i]) <= 1e-3 + 1e-6, `frame ${k} ${clip.targets[i]}: ${w}`)));
+});
