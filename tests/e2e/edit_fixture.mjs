@@ -163,3 +163,20 @@ export function writeSkinnedFixture(file) {
   writeGlb(file, json, body);
   return json;
 }
+
+// One mesh, one triangle, no morph targets yet (a file that is to get its first ones).
+export function writeTriangle(file) {
+  const bin = new Bin();
+  const pos = [0, 0, 0, 1, 0, 0, 0, 1, 0];
+  const json = {
+    asset: { version: '2.0', generator: 'edit_fixture.mjs (not morphkit)' },
+    scene: 0, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0, name: 'Tri' }],
+    meshes: [{ name: 'Tri', primitives: [{ attributes: { POSITION: bin.floats(pos, 'VEC3', { target: 34962, bounds: true }) } }] }],
+  };
+  json.bufferViews = bin.views;
+  json.accessors = bin.accessors;
+  const body = bin.bytes();
+  json.buffers = [{ byteLength: body.length }];
+  writeGlb(file, json, body);
+  return json;
+}

@@ -8,7 +8,7 @@ import path from 'node:path';
 import { build, assertValid, threeLoad, tempDir, morphkit, HEAD } from './lib.mjs';
 import { readGlb, readObj, checkTarget } from './objcheck.mjs';
 import { readCompactGlb, readAccessor } from './glbdecode.mjs';
-import { writeSkinnedFixture, PNG, FACE_TARGETS } from './edit_fixture.mjs';
+import { writeSkinnedFixture, writeTriangle, PNG, FACE_TARGETS } from './edit_fixture.mjs';
 
 const headSkip = existsSync(path.join(HEAD, 'neutral.obj')) ? false : 'samples/head not generated yet';
 
@@ -190,4 +190,22 @@ test('quantized head: a target added from its extracted OBJ moves like the one b
   assert.deepEqual(got.meshes[0].targets.map((x) => x.name), ['anger', 'fear', 'surprise']);
   const [a, b] = [want.meshes[0].targets[2].maxDisplacement, got.meshes[0].targets[2].maxDisplacement];
   assert.ok(Math.abs(a - b) <= step * 1e-3, `surprise moves ${b}, built quantized ${a} (step ${step})`);
+});
+
+test('a file with one mesh and no targets: extract its neutral, sculpt, --add its first target', () => {
+  const dir = tempDir();
+  const input = path.join(dir, 'tri.glb'), x = path.join(dir, 'x');
+  writeTriangle(input);
+  assert.match(run('extract', input, '-o', x).stdout, /1 primitives, 3 vertices, 0 targets, 0 clips/);
+  const up = sculpt(path.join(x, 'neutral.obj'), path.join(dir, 'up.obj'), (i, p) => [p[0], p[1], p[2] + (i === 2 ? 0.5 : 0)]);
+  const out = path.join(dir, 'out.glb');
+  run('targets', input, '-o', out, '--add', `up=${up}`);
+  assertValid(out);
+  const b = readGlb(out).json;
+  assert.deepEqual(b.meshes[0].extras.targetNames, ['up']);
+  assertShape(out, x, up, 'up');
+  assert.deepEqual(threeLoad(out).meshes[0].targetNames, ['up']);
+  const animated = path.join(dir, 'anim.glb');
+  run('animate', out, '-o', animated, '--frames', '6');
+  assertValid(animated);
 });

@@ -215,6 +215,8 @@ Result<int> selectMesh(const tinygltf::Model& model, const MeshSelector& select,
                          list.empty() ? "the file has no mesh with morph targets" : "meshes with morph targets: " + list};
     } else {
         if (candidates.size() == 1) return candidates[0];
+        if (candidates.empty() && !needTargets && model.meshes.size() == 1 && !model.meshes[0].primitives.empty())
+            return 0;  // one mesh without targets yet: extract it, give it its first targets
         if (candidates.empty())
             return Error{ErrorKind::Input, path, 0, "no mesh has morph targets",
                          "add targets with 'morphkit targets IN --add NAME=SHAPE.obj' (docs/editing.md)"};

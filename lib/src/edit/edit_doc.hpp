@@ -22,7 +22,8 @@ struct EditDoc {
 Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Limits& limits);
 
 // The mesh `select` names, or the only one with morph targets (usage error listing them otherwise).
-// `needTargets`: a mesh without targets is an error.
+// `needTargets`: a mesh without targets is an error; without it, a file's only mesh is chosen even
+// when it has no targets yet.
 Result<int> selectMesh(const tinygltf::Model& model, const MeshSelector& select, const std::string& path,
                        bool needTargets = true);
 // targetNames when it names every target once, else target<i> (a warning says why when present but unusable).

@@ -137,7 +137,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
     auto loaded = loadModel(path, diag, options.limits);
     if (!loaded) return loaded.error();
     const tinygltf::Model& model = loaded.value();
-    auto meshIndex = selectMesh(model, options.select, path);
+    auto meshIndex = selectMesh(model, options.select, path, false);  // a mesh without targets gives its neutral
     if (!meshIndex) return meshIndex.error();
     auto read = readMorphMesh(model, meshIndex.value(), path, diag);
     if (!read) return read.error();

@@ -34,15 +34,6 @@ long find(const std::vector<Slot>& slots, const std::string& name) {
     return -1;
 }
 
-// The selected mesh for editing targets: as selectMesh, but a file with one mesh and no targets
-// yet may take its first ones.
-Result<int> targetsMesh(const tinygltf::Model& model, const MeshSelector& select, const std::string& path) {
-    if (select.mesh.empty() && model.meshes.size() == 1 && !model.meshes[0].primitives.empty() &&
-        model.meshes[0].primitives[0].targets.empty())
-        return 0;
-    return selectMesh(model, select, path, false);
-}
-
 // What `extract` writes for the mesh, as an ObjFile: the topology a shape OBJ must have.
 struct Neutral {
     ObjFile obj;
@@ -51,10 +42,10 @@ struct Neutral {
     glm::mat3 normalToMesh{1.0f};
 };
 
-Result<Neutral> neutralOf(const std::string& path, const MeshSelector& select, float scale, const Limits& limits,
+Result<Neutral> neutralOf(const std::string& path, float scale, const Limits& limits,
                           const tinygltf::Model& model, int mesh) {
     ExtractOptions options;
-    options.select = select;
+    options.select.mesh = std::to_string(mesh);  // the mesh chosen, by index
     options.scale = scale;
     options.limits = limits;
     Diagnostics quiet;  // extract's warnings are about files it writes; none are written here
@@ -164,7 +155,7 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
     auto opened = openEditDoc(path, diag, limits);
     if (!opened) return opened.error();
     EditDoc& d = opened.value();
-    auto meshIndex = targetsMesh(d.model, select, path);
+    auto meshIndex = selectMesh(d.model, select, path, false);
     if (!meshIndex) return meshIndex.error();
     const int mesh = meshIndex.value();
     auto clips = readWeightClips(d.model, mesh, path);
@@ -192,7 +183,7 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
     std::optional<Neutral> neutral;
     auto shape = [&](const std::string& objPath) -> Result<std::vector<json>> {
         if (!neutral) {
-            auto made = neutralOf(path, select, edits.scale, limits, d.model, mesh);
+            auto made = neutralOf(path, edits.scale, limits, d.model, mesh);
             if (!made) return made.error();
             neutral = std::move(made.value());
         }
