@@ -103,8 +103,9 @@ function primitive(bin, positions, tris, prim, material, uv) {
   return { attributes, indices, material, targets };
 }
 
-// Writes the fixture as .glb; returns its JSON (for expectations).
-export function writeSkinnedFixture(file) {
+// Writes the fixture as .glb; returns its JSON (for expectations). `vendor`: with the extension
+// VENDOR_custom_data (which `targets` must assume names targets by index).
+export function writeSkinnedFixture(file, { vendor = true } = {}) {
   const bin = new Bin();
   const face = { name: 'Face', primitives: [primitive(bin, GRID, GRID_TRIS, 0, 0, true), primitive(bin, QUAD, QUAD_TRIS, 1, 1, false)],
     weights: [0, 0, 0], extras: { targetNames: FACE_TARGETS, author: 'edit_fixture' } };
@@ -156,6 +157,10 @@ export function writeSkinnedFixture(file) {
       { name: 'hatbob', samplers: [{ input: t3, output: hatW }], channels: [{ sampler: 0, target: { node: 3, path: 'weights' } }] },
     ],
   };
+  if (!vendor) {
+    delete json.extensionsUsed;
+    delete json.nodes[1].extensions;
+  }
   json.bufferViews = bin.views;
   json.accessors = bin.accessors;
   const body = bin.bytes();

@@ -42,10 +42,10 @@ function sculpt(file, out, move) {
   return out;
 }
 
-function setup() {
+function setup(options) {
   const dir = tempDir();
   const input = path.join(dir, 'rig.glb');
-  const json = writeSkinnedFixture(input);
+  const json = writeSkinnedFixture(input, options);
   const x = path.join(dir, 'x');
   run('extract', input, '-o', x, '--mesh', 'Face');
   return { dir, input, json, x };
@@ -91,7 +91,7 @@ test('sculpt round trip on another tool\'s file: --replace and --add, clips rema
 });
 
 test('--remove, --rename, --rename-map and --reorder keep every clip on the same shapes', () => {
-  const { dir, input } = setup();
+  const { dir, input } = setup({ vendor: false });
   const map = path.join(dir, 'arkit.json');
   writeFileSync(map, JSON.stringify({ smile: 'mouthSmileLeft', blink: 'eyeBlinkLeft' }));
   const out = path.join(dir, 'out.glb');
@@ -115,7 +115,7 @@ test('--remove, --rename, --rename-map and --reorder keep every clip on the same
 });
 
 test('reordered targets keep their deltas', async () => {
-  const { dir, input } = setup();
+  const { dir, input } = setup({ vendor: false });
   const out = path.join(dir, 'out.glb');
   run('targets', input, '-o', out, '--mesh', 'Face', '--reorder', 'puff,smile,blink');
   const [a, b] = [await readCompactGlb(input), await readCompactGlb(out)];
@@ -138,6 +138,12 @@ test('targets errors: unknown names (2), a shape that does not correspond (3), n
   assert.match(unknown.stderr, /smile, blink, puff/);
   const partial = morphkit('targets', input, '-o', out, '--mesh', 'Face', '--reorder', 'smile,blink');
   assert.equal(partial.code, 2);
+  // An extension morphkit does not know may name targets by index: no edit may move them.
+  for (const edit of [['--remove', 'puff'], ['--reorder', 'puff,smile,blink']]) {
+    const moved = morphkit('targets', input, '-o', out, '--mesh', 'Face', ...edit);
+    assert.equal(moved.code, 2, moved.stderr);
+    assert.match(moved.stderr, /VENDOR_custom_data', which may name morph targets by index/);
+  }
   // A face with other corners.
   const bad = path.join(dir, 'bad.obj');
   const lines = readFileSync(path.join(x, 'neutral.obj'), 'utf8').split('\n');

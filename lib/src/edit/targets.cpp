@@ -119,6 +119,17 @@ Result<std::vector<json>> shapeTarget(EditDoc& d, int mesh, const Neutral& neutr
     return out;
 }
 
+// Extensions known not to name morph targets by index. Others may (VRM's blend shape binds,
+// KHR_animation_pointer's "/meshes/0/weights/2"): moving or removing targets would silently change
+// what they point at, so such a file only takes edits that keep every index (replace, rename, add).
+bool keepsTargetIndices(const std::string& ext) {
+    static const char* const kSafe[] = {"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_draco_mesh_compression",
+                                        "KHR_lights_punctual", "EXT_lights_image_based", "EXT_mesh_gpu_instancing",
+                                        "KHR_materials_variants", "KHR_xmp_json_ld", "EXT_texture_webp", "EXT_texture_avif"};
+    if (ext.rfind("KHR_materials_", 0) == 0 || ext.rfind("KHR_texture_", 0) == 0) return true;
+    return std::any_of(std::begin(kSafe), std::end(kSafe), [&](const char* s) { return ext == s; });
+}
+
 // `old` (keys x n, or keys x 3n for CUBICSPLINE) with its columns in slot order (new ones 0).
 std::vector<float> remapColumns(const std::vector<float>& old, size_t n, const std::vector<Slot>& slots) {
     const size_t rows = n ? old.size() / n : 0;
@@ -231,6 +242,18 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
     if (slots.empty() && !clips.value().empty())
         return usage("removing every target would leave " + std::to_string(clips.value().size()) +
                          " weights clips driving nothing", slots);
+
+    bool indicesKept = slots.size() >= n;
+    for (size_t t = 0; t < n && indicesKept; ++t) indicesKept = slots[t].from == int(t);
+    if (!indicesKept && d.doc.contains("extensionsUsed"))
+        for (const auto& e : d.doc["extensionsUsed"])
+            if (e.is_string() && !keepsTargetIndices(e.get<std::string>()))
+                return Error{ErrorKind::Usage, path, 0,
+                             "the file uses the extension '" + e.get<std::string>() +
+                                 "', which may name morph targets by index: --remove and --reorder would change "
+                                 "what it points at",
+                             "edit the targets in a tool that knows the extension; --replace, --rename and --add "
+                             "keep every index and are safe"};
 
     // Write back: targets per primitive, names, default weights, node weights, weight samplers.
     for (size_t p = 0; p < prims.size(); ++p) {
