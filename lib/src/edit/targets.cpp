@@ -245,13 +245,15 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
 
     bool indicesKept = slots.size() >= n;
     for (size_t t = 0; t < n && indicesKept; ++t) indicesKept = slots[t].from == int(t);
-    if (!indicesKept && d.doc.contains("extensionsUsed"))
+    // KHR_animation_pointer can animate "/meshes/M/weights" whole: its outputs hold n values per key.
+    const bool countKept = indicesKept && slots.size() == n;
+    if (!countKept && d.doc.contains("extensionsUsed"))
         for (const auto& e : d.doc["extensionsUsed"])
-            if (e.is_string() && !keepsTargetIndices(e.get<std::string>()))
+            if (e == "KHR_animation_pointer" || (!indicesKept && e.is_string() && !keepsTargetIndices(e.get<std::string>())))
                 return Error{ErrorKind::Usage, path, 0,
                              "the file uses the extension '" + e.get<std::string>() +
-                                 "', which may name morph targets by index: --remove and --reorder would change "
-                                 "what it points at",
+                                 "', which may name morph targets by index or animate their weights as a whole: "
+                                 "this edit would change what it points at",
                              "edit the targets in a tool that knows the extension; --replace, --rename and --add "
                              "keep every index and are safe"};
 
