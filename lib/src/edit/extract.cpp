@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 namespace morphkit {
 namespace {
 
-using json = nlohmann::json;
+using json = nlohmann::ordered_json;  // timelines keep their fields in the order a person writes them
 
 // %.9g: every float reads back as itself (the OBJ reader rounds correctly to float).
 void putNumber(std::string& out, float v) {
@@ -126,6 +126,20 @@ json timelineClip(const WeightClip& clip, const std::string& name, const std::ve
     }
     c["keys"] = keys;
     return c;
+}
+
+// A timeline file: one line per key, so it reads (and diffs) like a hand-written one.
+std::string timelineText(double fps, const json& clips) {
+    std::string out = "{\n  \"fps\": " + json(fps).dump() + ",\n  \"clips\": [";
+    for (size_t c = 0; c < clips.size(); ++c) {
+        const json& clip = clips[c];
+        out += std::string(c ? "," : "") + "\n    { \"name\": " + clip["name"].dump() +
+               ", \"interpolation\": " + clip["interpolation"].dump() + ",\n      \"keys\": [";
+        for (size_t k = 0; k < clip["keys"].size(); ++k)
+            out += std::string(k ? "," : "") + "\n        " + clip["keys"][k].dump();
+        out += "\n      ] }";
+    }
+    return out + "\n  ]\n}\n";
 }
 
 }  // namespace
@@ -331,9 +345,9 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
             all.push_back(c);
             const std::string file = (dir / "clips" / (uniqueStem(fileStem(name, "clip"), usedClipFiles) + ".json")).string();
             report.clipFiles.push_back(file);
-            report.files.push_back(textFile(file, json{{"fps", clipFps}, {"clips", json::array({c})}}.dump(1) + "\n"));
+            report.files.push_back(textFile(file, timelineText(clipFps, json::array({c}))));
         }
-        report.files.push_back(textFile((dir / "clips.json").string(), json{{"fps", fps}, {"clips", all}}.dump(1) + "\n"));
+        report.files.push_back(textFile((dir / "clips.json").string(), timelineText(fps, all)));
     }
     return report;
 }
