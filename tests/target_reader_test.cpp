@@ -205,3 +205,54 @@ TEST_CASE("streamed targets: every OBJ we have, read as a target of itself and o
     CHECK(checked >= 10);
     CHECK(streamedCount >= checked / 2);  // most real files are read in one streaming pass
 }
+
+TEST_CASE("streamed targets: face lines written as the neutral's are taken without parsing, exactly") {
+    const std::string text = fixtures::seamStrip();
+    const auto neutralPath = writeFile("kept.obj", text);
+    Diagnostics diag;
+    auto neutral = parseObjFile(neutralPath.string(), diag);
+    REQUIRE(neutral.ok());
+    // The neutral keeps its `f` records as written, one slice per face.
+    const ObjFile& n = neutral.value();
+    REQUIRE(n.faceTextStart.size() == n.faceStart.size());
+    std::string faces;
+    for (size_t at = text.find("\nf "); at != std::string::npos; at = text.find("\nf ", at + 1))
+        faces += text.substr(at + 3, text.find('\n', at + 1) - at - 3);
+    CHECK(n.faceText == faces);
+    // A target read (GeometryOnly) keeps none.
+    auto asTarget = parseObjFile(neutralPath.string(), diag, ObjRead::GeometryOnly);
+    REQUIRE(asTarget.ok());
+    CHECK(asTarget.value().faceText.empty());
+    CHECK(asTarget.value().faceTextStart.empty());
+
+    ObjScratch scratch;
+    const std::string up = fixtures::seamStrip(0.5f);
+    requireSame(neutralPath.string(), writeFile("kept-up.obj", up).string(), scratch, true);
+    // The same faces written differently (blanks, a '+' sign): parsed, still the same target.
+    std::string spaced = up;
+    spaced.replace(spaced.find("f 2/5 3/6 6/8 5/7"), 17, "f  2/5\t3/6 6/8 +5/7 ");
+    requireSame(neutralPath.string(), writeFile("kept-spaced.obj", spaced).string(), scratch, true);
+    // Identical face text but a vertex short: the full reader's error.
+    std::string shortV = up;
+    shortV.erase(shortV.find("v "), shortV.find('\n', shortV.find("v ")) + 1 - shortV.find("v "));
+    requireSame(neutralPath.string(), writeFile("kept-short.obj", shortV).string(), scratch, false);
+
+    // A neutral with a relative index keeps no face text: the same bytes could name other corners
+    // in a target with other counts. Targets still read (by parsing) as before.
+    std::string relative = text;
+    relative.replace(relative.find("f 2/5 3/6 6/8 5/7"), 17, "f 2/5 3/6 -1/8 5/7");
+    const auto relPath = writeFile("relative.obj", relative);
+    auto rel = parseObjFile(relPath.string(), diag);
+    REQUIRE(rel.ok());
+    CHECK(rel.value().faceText.empty());
+    requireSame(relPath.string(), writeFile("relative-t.obj", relative).string(), scratch, true);
+
+    // Over the 8 MiB budget: none kept, targets parsed.
+    const std::string big = grid(450, 0.0f);
+    const auto bigPath = writeFile("big.obj", big);
+    auto b = parseObjFile(bigPath.string(), diag);
+    REQUIRE(b.ok());
+    CHECK(b.value().faceText.empty());
+    CHECK(b.value().faceTextStart.empty());
+    requireSame(bigPath.string(), writeFile("big-up.obj", grid(450, 0.5f)).string(), scratch, true);
+}

@@ -109,6 +109,12 @@ struct ObjFile {
     std::vector<int> faceLine;           // per face: 1-based line of its `f` record
     std::vector<ObjMaterial> materials;  // from the mtllib files
     std::vector<std::string> materialLibraries;  // the .mtl files read, resolved paths (input-as-output check)
+    // The neutral's `f` records as written (the bytes after "f "), for targets whose face lines are
+    // byte-identical, which then need no parsing: face f is faceText[faceTextStart[f],
+    // faceTextStart[f + 1]). Kept by an ObjRead::WithMaterials read of a file whose face text is at
+    // most 8 MiB and has no negative (relative) index; otherwise both are empty.
+    std::string faceText;
+    std::vector<uint32_t> faceTextStart;
 };
 
 // ---------------------------------------------------------------------------------------------

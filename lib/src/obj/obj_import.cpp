@@ -44,6 +44,7 @@ obj::ScanOptions scanOptions(ObjRead read, const Limits& limits) {
     obj::ScanOptions options;
     options.geometryOnly = read == ObjRead::GeometryOnly;
     options.maxCoordinate = limits.maxCoordinate;
+    options.keepFaceText = read == ObjRead::WithMaterials;
     return options;
 }
 

@@ -7,6 +7,7 @@
 // (an index that overflows int, "1e39", "nan", "1,5", a word for a number) this is an error at its line.
 #include "obj_parse.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -91,6 +92,11 @@ NumberStatus parseFloat(const char* s, const char* e, float& x) {
     return NumberStatus::Ok;
 }
 
+// The neutral's face text kept for the byte comparison (ObjFile::faceText): enough for rigs like
+// ICT's (1.2 MB), small next to a build's other memory; a larger mesh reads its targets' faces
+// by parsing them, as before.
+constexpr size_t kFaceTextBudget = size_t(8) << 20;
+
 struct Scanner {
     const std::string& path;
     const ScanOptions& options;
@@ -107,6 +113,7 @@ struct Scanner {
     std::vector<int>* cornerNormal = nullptr;
     size_t face = 0;
     bool diverged = false;
+    bool keepFaceText = false;  // neutral mode: ObjFile::faceText is being filled
 
     bool fail(int line, std::string message, std::string advice) {
         error = Error{ErrorKind::Input, path, line, std::move(message), std::move(advice)};
@@ -161,6 +168,7 @@ struct Scanner {
         if (v == 0)
             return fail(line, std::string(names[kind]) + " index 0 in a face: OBJ indices start at 1",
                         "indices must be between 1 and the number of elements (or negative, counting back)");
+        if (v < 0) dropFaceText();  // relative indices mean different corners after different counts
         out0 = v > 0 ? v - 1 : count + v;
         if (out0 < 0)
             return fail(line, std::string(names[kind]) + " index " + std::to_string(v) + " points before the first one (" +
@@ -198,8 +206,49 @@ struct Scanner {
         return false;
     }
 
+    void startFaces() {
+        out.faceStart.assign(1, 0);
+        keepFaceText = options.keepFaceText;
+        out.faceText.clear();
+        out.faceTextStart.assign(keepFaceText ? 1 : 0, 0);
+    }
+
+    void dropFaceText() {
+        if (!keepFaceText) return;
+        keepFaceText = false;
+        std::string().swap(out.faceText);
+        std::vector<uint32_t>().swap(out.faceTextStart);
+    }
+
+    // Neutral mode: face `out.faceLine.size() - 1` was just stored from the bytes [p, end).
+    void keepFace(const char* p, const char* end) {
+        if (!keepFaceText) return;
+        if (out.faceText.size() + size_t(end - p) > kFaceTextBudget) return dropFaceText();
+        out.faceText.append(p, end);
+        out.faceTextStart.push_back(uint32_t(out.faceText.size()));
+    }
+
+    // Target mode, a face line written byte for byte as the neutral's: its corners are the
+    // neutral's (no index is relative, faceText says), taken without parsing.
+    bool sameFaceText(const char* p, const char* end) {
+        const std::vector<uint32_t>& at = against->faceTextStart;
+        if (at.size() != against->faceStart.size() || face + 1 >= at.size()) return false;
+        const size_t n = size_t(end - p);
+        if (at[face + 1] - at[face] != n || std::memcmp(against->faceText.data() + at[face], p, n) != 0) return false;
+        for (uint32_t c = against->faceStart[face]; c < against->faceStart[face + 1]; ++c) {
+            const ObjCorner& oc = against->corners[c];
+            maxIndex[0] = std::max(maxIndex[0], oc.position);
+            maxIndex[1] = std::max(maxIndex[1], oc.texcoord);
+            maxIndex[2] = std::max(maxIndex[2], oc.normal);
+            cornerNormal->push_back(oc.normal);
+        }
+        ++face;
+        return true;
+    }
+
     // Target mode: each corner is checked against the neutral's face `face` (count and vertex).
     bool targetFaceLine(const char* p, const char* end, int line) {
+        if (sameFaceText(p, end)) return true;
         if (face + 1 >= against->faceStart.size()) return diverge();  // an extra face
         const uint32_t n0 = against->faceStart[face], nc = against->faceStart[face + 1] - n0;
         uint32_t k = 0;
@@ -217,6 +266,7 @@ struct Scanner {
     // Corners go straight into out.corners; a face of fewer than 3 is taken back out.
     bool faceLine(const char* p, const char* end, int line) {
         if (against) return targetFaceLine(p, end, line);
+        const char* const text = p;
         const size_t first = out.corners.size();
         for (p = skipBlanks(p, end); p < end; p = skipBlanks(p, end)) {
             ObjCorner& c = out.corners.emplace_back();
@@ -231,6 +281,7 @@ struct Scanner {
         }
         out.faceStart.push_back(uint32_t(out.corners.size()));
         out.faceLine.push_back(line);
+        keepFace(text, end);
         return true;
     }
 
@@ -383,7 +434,7 @@ Result<BlockStop> scanBlocks(InputFile& file, std::string& buffer, const std::fu
 Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, const ScanOptions& options,
                         ObjFile& out, Diagnostics& diag) {
     Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
-    out.faceStart.assign(1, 0);
+    sc.startFaces();
     int number = 1;
     if (!scanLines(sc, data, size, number)) return *sc.error;
     return finishScan(sc, path, out);
@@ -392,7 +443,7 @@ Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, 
 Result<ObjScan> scanObjFile(InputFile& file, const std::string& path, const ScanOptions& options,
                             std::string& buffer, ObjFile& out, Diagnostics& diag) {
     Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
-    out.faceStart.assign(1, 0);
+    sc.startFaces();
     int number = 1;
     auto stop = scanBlocks(file, buffer, [&](const char* data, size_t size) { return scanLines(sc, data, size, number); });
     if (!stop) return stop.error();

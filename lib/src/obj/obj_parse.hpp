@@ -26,6 +26,7 @@ struct ObjScan {
 struct ScanOptions {
     bool geometryOnly = false;  // targets: `vt` lines counted, not parsed; no `usemtl` kept
     double maxCoordinate = 1e30;  // |x| above this, or non-finite, is an error (Limits::maxCoordinate)
+    bool keepFaceText = false;    // the neutral: fill ObjFile::faceText (within kFaceTextBudget)
 };
 
 // Parses `size` bytes of OBJ text into `out` (positions, texcoords, normals, corners, faceStart,
