@@ -7,6 +7,14 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 # Hidden visibility keeps our tinygltf copy from binding to the one Debian's libdraco exports.
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+include(GNUInstallDirs)
+
+# Embedding (docs/library.md): libmorphkit static (default) or shared, the CLI, the install rules and
+# the Python module can each be switched off.
+option(MORPHKIT_SHARED "Build libmorphkit as a shared library (libmorphkit.so.MAJOR.MINOR)" ${BUILD_SHARED_LIBS})
+option(MORPHKIT_CLI "Build the morphkit command-line tool and the sample generator" ON)
+option(MORPHKIT_INSTALL "Generate install rules (library, headers, CMake package, pkg-config, CLI, viewer)" ON)
+option(MORPHKIT_PYTHON "Build the Python module (pybind11; needs pybind11-dev and python3-dev)" ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
@@ -45,8 +53,17 @@ if(BUILD_TESTING)
   include(Catch)
 endif()
 
+if(BUILD_TESTING AND NOT MORPHKIT_CLI)
+  message(FATAL_ERROR "the tests run the CLI: configure with -DBUILD_TESTING=OFF when -DMORPHKIT_CLI=OFF")
+endif()
+
 add_subdirectory(lib)
-add_subdirectory(tools)
+if(MORPHKIT_CLI)
+  add_subdirectory(tools)
+endif()
+if(MORPHKIT_PYTHON)
+  add_subdirectory(python)
+endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

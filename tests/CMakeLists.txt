@@ -3,8 +3,7 @@
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(REMOVE_ITEM UNIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/headgen_test.cpp)
 add_executable(morphkit_tests test_main.cpp ${UNIT_TESTS})
-target_link_libraries(morphkit_tests PRIVATE morphkit::morphkit Catch2::Catch2)
-target_include_directories(morphkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_link_libraries(morphkit_tests PRIVATE morphkit_internal Catch2::Catch2)
 morphkit_warnings(morphkit_tests)
 catch_discover_tests(morphkit_tests)
 
@@ -36,3 +35,11 @@ add_test(NAME hostile COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/hostile
 set_tests_properties(hostile PROPERTIES
   ENVIRONMENT "MORPHKIT_BIN=$<TARGET_FILE:morphkit_cli>;MORPHKIT_HOSTILE_RSS_MB=${MORPHKIT_HOSTILE_RSS_MB}"
   TIMEOUT 3000)
+
+# The installed package (tests/consumer/run.sh, docs/library.md): this build and a library-only build
+# of the other linkage installed into prefixes; the docs' and README's examples built against each
+# with find_package and with pkg-config, run, their .glb files validated; `nm -D` of the shared library.
+if(MORPHKIT_INSTALL)
+  add_test(NAME consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(consumer PROPERTIES TIMEOUT 3600 PROCESSORS 2)
+endif()

@@ -1,6 +1,6 @@
 // Orchestration of the import stages: neutral -> Mesh, then every target -> Target.
 // Targets are parsed on worker threads (parsing dominates at rig scale); results keep input order.
-#include "morphkit/morphkit.hpp"
+#include "build/build_stages.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +22,9 @@ struct TargetSlot {
     Diagnostics diag;
 };
 
-Result<Unit> checkOptions(const BuildOptions& options) {
+}  // namespace
+
+Result<Unit> checkBuildOptions(const BuildOptions& options) {
     if (!(options.scale > 0.0f) || !std::isfinite(options.scale))
         return Error{ErrorKind::Usage, "", 0, "--scale must be a positive number",
                      "for centimetres to metres use --scale 0.01"};
@@ -31,8 +33,6 @@ Result<Unit> checkOptions(const BuildOptions& options) {
     return Unit{};
 }
 
-}  // namespace
-
 unsigned workerCount(const BuildOptions& options) {
     if (options.threads > 0) return options.threads;
     return std::max(1u, std::thread::hardware_concurrency());
@@ -40,7 +40,7 @@ unsigned workerCount(const BuildOptions& options) {
 
 Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
                         const BuildOptions& options, Diagnostics& diag, const ImportHooks& hooks) {
-    if (auto ok = checkOptions(options); !ok) return ok.error();
+    if (auto ok = checkBuildOptions(options); !ok) return ok.error();
     std::set<std::string> names;
     for (const auto& t : targets) {
         bool latin1 = false;

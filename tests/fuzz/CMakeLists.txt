@@ -3,8 +3,7 @@
 # each target links libFuzzer's main.
 foreach(name obj mtl timeline gltf capture)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE morphkit::morphkit)
-  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+  target_link_libraries(fuzz_${name} PRIVATE morphkit_internal)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   morphkit_warnings(fuzz_${name})

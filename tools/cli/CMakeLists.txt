@@ -14,3 +14,14 @@ set_target_properties(morphkit_cli PROPERTIES OUTPUT_NAME morphkit RUNTIME_OUTPU
 target_compile_definitions(morphkit_cli PRIVATE MORPHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(morphkit_cli PRIVATE morphkit::morphkit CLI11::CLI11 nlohmann_json::nlohmann_json)
 morphkit_warnings(morphkit_cli)
+
+# Installed: bin/morphkit (finding a shared libmorphkit in ../lib), and the viewer with the three.js
+# it serves under share/morphkit (cmd_view.cpp looks there first, relative to the executable).
+set_target_properties(morphkit_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+if(MORPHKIT_INSTALL)
+  install(TARGETS morphkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/viewer DESTINATION ${CMAKE_INSTALL_DATADIR}/morphkit/tools)
+  # npm's copy (tools/setup.sh: npm ci); Babylon.js (babylon.html, 110 MB) stays in the source tree.
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/node_modules/three/build ${PROJECT_SOURCE_DIR}/node_modules/three/examples
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/morphkit/node_modules/three OPTIONAL)
+endif()

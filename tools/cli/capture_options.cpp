@@ -25,20 +25,6 @@ std::optional<std::pair<double, double>> parseTrim(const std::string& spec) {
     }
 }
 
-Result<CaptureSummary> fitTake(const std::string& path, const std::string& name, const CaptureOptions& options,
-                               const std::vector<std::string>& targetNames, const Limits& limits, Diagnostics& diag,
-                               Clip& clip) {
-    auto loaded = loadCaptureClip(path, name, targetNames, options, limits, diag);
-    if (!loaded) return loaded.error();
-    CaptureClip& c = loaded.value();
-    std::set<size_t> channels, targets;
-    for (const auto& d : c.mapping.drives) channels.insert(d.channel), targets.insert(d.target);
-    CaptureSummary s{path, c.fitted.clip.name, c.format, channels.size(), targets.size(), c.fitted.report, ""};
-    if (s.fit.worstTarget < targetNames.size()) s.worstTarget = targetNames[s.fit.worstTarget];
-    clip = std::move(c.fitted.clip);
-    return s;
-}
-
 }  // namespace
 
 void addCaptureOptions(CLI::App* cmd, CaptureArgs& args) {
@@ -95,48 +81,6 @@ Result<Unit> checkCaptureArgs(const CLI::App& cmd, CaptureArgs& args, double fps
     }
     if (cmd.count("--fps") > 0) args.options.fps = fps;
     return checkCaptureOptions(args.options);
-}
-
-Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeline& timeline, const CaptureArgs& args,
-                                           const std::vector<std::string>& targetNames, const Limits& limits,
-                                           bool baked, Diagnostics& diag, std::vector<CaptureSummary>& summaries) {
-    for (const auto& tc : timeline.captures) {  // file order: each one's position is final once the earlier are in
-        Clip clip;
-        auto s = fitTake(tc.path, tc.name, tc.options, targetNames, limits, diag, clip);
-        if (!s) return s.error();
-        clips.insert(clips.begin() + long(std::min(tc.position, clips.size())), std::move(clip));
-        summaries.push_back(s.value());
-    }
-    for (const auto& take : args.takes) {
-        Clip clip;
-        auto s = fitTake(take, args.clipName, args.options, targetNames, limits, diag, clip);
-        if (!s) return s.error();
-        clips.push_back(std::move(clip));
-        summaries.push_back(s.value());
-    }
-    std::set<std::string> names;
-    for (const auto& c : clips)
-        if (!names.insert(c.name).second)
-            return usage("two clips are named '" + c.name + "'",
-                         "each clip becomes a glTF animation and needs its own name: rename a take, or use "
-                         "--clip-name with a single --capture");
-    if (baked)
-        for (const auto& s : summaries)
-            if (s.fit.mode == FitMode::Hermite)
-                diag.warnings.push_back({s.file, 0, "--bake leaves capture clip '" + s.clip +
-                                                        "' as fitted (CUBICSPLINE); fit it with --fit linear for LINEAR keys"});
-    return clips;
-}
-
-std::vector<std::string> captureInputs(const CaptureArgs& args, const Timeline* timeline) {
-    std::vector<std::string> inputs = args.takes;
-    if (!args.options.mapPath.empty()) inputs.push_back(args.options.mapPath);
-    if (timeline)
-        for (const auto& tc : timeline->captures) {
-            inputs.push_back(tc.path);
-            if (!tc.options.mapPath.empty()) inputs.push_back(tc.options.mapPath);
-        }
-    return inputs;
 }
 
 void printCaptureReport(const std::vector<CaptureSummary>& summaries) {

@@ -39,11 +39,13 @@ struct StageClock {
     std::string text;
     void lap(const char* stage) {
         const auto now = Clock::now();
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%s%s %.3f s", text.empty() ? "" : ", ", stage,
-                      std::chrono::duration<double>(now - last).count());
-        text += buf;
+        add(stage, std::chrono::duration<double>(now - last).count());
         last = now;
+    }
+    void add(const char* stage, double seconds) {  // a stage the library timed (BuildReport)
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%s%s %.3f s", text.empty() ? "" : ", ", stage, seconds);
+        text += buf;
     }
     void print() const {
         std::fprintf(stderr, "morphkit: timings: %s; total %.3f s\n", text.c_str(),
@@ -102,71 +104,12 @@ Result<std::vector<TargetInput>> collectTargets(const CLI::App& cmd, const Build
     return out;
 }
 
-Result<Unit> checkOutputPath(const std::string& output) {
-    std::string ext = fs::path(output).extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".glb" && ext != ".gltf")
-        return Error{ErrorKind::Usage, output, 0, "output must end in .glb or .gltf",
-                     "use -o NAME.glb (binary glTF) or -o NAME.gltf (JSON plus .bin)"};
-    const fs::path dir = fs::path(output).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-        return Error{ErrorKind::Output, output, 0, "the output folder does not exist", "create it first"};
-    return Unit{};
-}
-
-size_t countVertices(const Mesh& mesh) {
-    size_t n = 0;
-    for (const auto& p : mesh.primitives) n += p.positions.size();
-    return n;
-}
-
-size_t countTriangles(const Mesh& mesh) {
-    size_t n = 0;
-    for (const auto& p : mesh.primitives) n += p.indices.size() / 3;
-    return n;
-}
-
-std::vector<std::string> namesOf(const std::vector<TargetInput>& targets) {
-    std::vector<std::string> names;
-    for (const auto& t : targets) names.push_back(t.name);
-    return names;
-}
-
-// The clips to export, from --timeline or --frames, and --capture takes; checked before any OBJ is read.
-// `timeline` is the loaded timeline (its capture clips' files are inputs too).
-Result<std::vector<Clip>> planClips(const BuildArgs& args, const std::vector<TargetInput>& targets, Timeline& timeline,
-                                    Diagnostics& diag, std::vector<CaptureSummary>& captures) {
-    const bool bake = args.animation.bakeFps > 0;
-    if (args.timeline.empty() && args.animation.frames == 0) {
-        if (bake && args.capture.takes.empty())
-            return Error{ErrorKind::Usage, "", 0, "--bake needs clips to bake", "add --timeline FILE or --frames N"};
-        return withCaptureClips({}, timeline, args.capture, namesOf(targets), args.options.limits, bake, diag, captures);
-    }
-    if (!args.timeline.empty()) {
-        auto loaded = loadTimeline(args.timeline, namesOf(targets), args.options.limits);
-        if (!loaded) return loaded.error();
-        timeline = std::move(loaded.value());
-    } else {
-        timeline = seedTimeline(namesOf(targets), args.animation);
-    }
-    auto clips = exportClips(timeline, args.animation, args.options.limits);
-    if (!clips && clips.error().file.empty() && !args.timeline.empty()) {  // e.g. --bake beyond --max-frames
-        Error e = clips.error();
-        e.file = args.timeline;
-        return e;
-    }
-    if (!clips) return clips;
-    return withCaptureClips(std::move(clips.value()), timeline, args.capture, namesOf(targets), args.options.limits,
-                            bake, diag, captures);
-}
-
-// Every file the build reads that the command line names (the .mtl files and textures are known
-// after the import: Mesh::sourceFiles).
+// Every file the build reads that the command line names, for the check before the clips are planned.
 std::vector<std::string> namedInputs(const BuildArgs& args, const std::vector<TargetInput>& targets) {
     std::vector<std::string> inputs{args.neutral, args.timeline};
     for (const auto& t : targets) inputs.push_back(t.path);
-    for (const auto& c : captureInputs(args.capture, nullptr)) inputs.push_back(c);
+    for (const auto& c : args.capture.takes) inputs.push_back(c);
+    if (!args.capture.options.mapPath.empty()) inputs.push_back(args.capture.options.mapPath);
     return inputs;
 }
 
@@ -178,6 +121,8 @@ std::vector<std::string> plannedOutputs(const std::string& output) {
     return {output, fs::path(output).replace_extension(".bin").string()};
 }
 
+// The command line's checks (which options were given, in which order), then buildFile: the
+// library's build, which the embedding API offers as it is (morphkit/build.hpp).
 int runBuild(const CLI::App& cmd, BuildArgs& args) {
     args.options.normals = kNormalsModes.at(args.normals);
     args.options.sparse = kSparseModes.at(args.sparse);
@@ -189,50 +134,41 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     if (auto ok = checkCaptureArgs(cmd, args.capture, args.animation.fps); !ok) return reportError(ok.error());
     auto targets = collectTargets(cmd, args);
     if (!targets) return reportError(targets.error());
-    // No input is ever overwritten: refused before any work (docs/limits.md).
+    // No input is ever overwritten: refused before any work (docs/limits.md); buildFile checks again.
     if (auto ok = checkOutputsNotInputs(plannedOutputs(args.output), namedInputs(args, targets.value())); !ok)
         return reportError(ok.error());
     args.animation.interpolation = *curveFromName(args.interpolation);  // CLI11 checked the name
-    Diagnostics diag;
-    Timeline timeline;
-    std::vector<CaptureSummary> captures;
-    auto clips = planClips(args, targets.value(), timeline, diag, captures);
-    if (!clips) {
-        reportWarnings(diag);
-        return reportError(clips.error());
-    }
+
+    BuildFileOptions build;
+    build.neutral = args.neutral;
+    build.targets = std::move(targets.value());
+    build.output = args.output;
+    build.name = args.name;
+    build.build = args.options;
+    build.clips.timelineFile = args.timeline;
+    build.clips.animation = args.animation;
+    build.clips.captures = args.capture.takes;
+    build.clips.capture = args.capture.options;
+    build.clips.clipName = args.capture.clipName;
+    build.fsync = args.fsync;
     ProgressLine line;
-    ImportHooks hooks;
     if (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr))))
-        hooks.progress = [&line](const ImportProgress& p) { line.update(p); };
+        build.hooks.progress = [&line](const ImportProgress& p) { line.update(p); };
     StageClock clock;
-    auto asset = importRig(args.neutral, targets.value(), args.options, diag, hooks);
-    clock.lap("read");
+    Diagnostics diag;
+    auto report = buildFile(build, diag);
     line.finish();
     reportWarnings(diag);
-    if (!asset) return reportError(asset.error());
-    asset.value().clips = std::move(clips.value());
-    asset.value().mesh.name = args.name.empty() ? fs::path(args.output).stem().string() : args.name;
-    auto files = encodeAssetReleasing(asset.value(), args.options, args.output);  // deltas freed as encoded
-    clock.lap("encode");
-    if (!files) return reportError(files.error());
-    {  // the .mtl files and textures, known now; and the exact names the encoder chose
-        std::vector<std::string> outputs, inputs = namedInputs(args, targets.value());
-        for (const auto& f : files.value()) outputs.push_back(f.path);
-        inputs.insert(inputs.end(), asset.value().mesh.sourceFiles.begin(), asset.value().mesh.sourceFiles.end());
-        for (const auto& c : captureInputs({}, &timeline)) inputs.push_back(c);
-        if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
-    }
-    if (auto ok = writeFilesAtomically(files.value(), args.fsync); !ok) return reportError(ok.error());
-    clock.lap("write");
-    size_t bytes = 0;
-    for (const auto& f : files.value()) bytes += f.size();
-    const Asset& a = asset.value();
+    if (!report) return reportError(report.error());
+    const BuildReport& r = report.value();
+    clock.add("read", r.readSeconds);
+    clock.add("encode", r.encodeSeconds);
+    clock.add("write", r.writeSeconds);
+    clock.last = StageClock::Clock::now();
     std::printf("morphkit: wrote %s: %zu vertices, %zu triangles, %zu primitives, %zu targets, %zu clips, %zu bytes\n",
-                args.output.c_str(), countVertices(a.mesh), countTriangles(a.mesh), a.mesh.primitives.size(),
-                a.targets.size(), a.clips.size(), bytes);
-    printSizeReport(a, files.value(), args.neutral, targets.value());
-    printCaptureReport(captures);
+                args.output.c_str(), r.vertices, r.triangles, r.primitives, r.targets, r.clips, r.outputBytes);
+    printSizeReport(r);
+    printCaptureReport(r.captures);
     clock.lap("report");
     if (args.timings) clock.print();
     return kOk;

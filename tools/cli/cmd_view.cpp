@@ -27,11 +27,20 @@ bool isFile(const std::string& p) {
     return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-// MORPHKIT_VIEWER (serve.mjs itself, or the folder holding it) overrides the source tree's copy.
+// MORPHKIT_VIEWER (serve.mjs itself, or the folder holding it) overrides; then the installed copy
+// (BIN/../share/morphkit/tools/viewer, `cmake --install`), then the source tree's.
 std::string serverScript() {
     if (const char* env = std::getenv("MORPHKIT_VIEWER"); env && *env) {
         std::string p = env;
         return isDirectory(p) ? p + "/serve.mjs" : p;
+    }
+    char exe[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) {
+        std::string dir(exe, size_t(n));
+        dir = dir.substr(0, dir.rfind('/'));
+        const std::string installed = dir + "/../share/morphkit/tools/viewer/serve.mjs";
+        if (isFile(installed)) return installed;
     }
     return std::string(MORPHKIT_SOURCE_DIR) + "/tools/viewer/serve.mjs";
 }

@@ -69,40 +69,21 @@ void warnIgnoredQuantizeOptions(const CLI::App& cmd, const BuildOptions& options
             std::fprintf(stderr, "morphkit: warning: %s ignored: it only applies with --quantize\n", name);
 }
 
-void printSizeReport(const Asset& asset, const std::vector<EncodedFile>& files,
-                     const std::string& neutral, const std::vector<TargetInput>& targets) {
-    size_t in = 0, out = 0;
-    std::error_code ec;
-    std::vector<std::string> inputs{neutral};
-    for (const auto& t : targets) inputs.push_back(t.path);
-    for (const auto& path : inputs) {
-        const auto n = std::filesystem::file_size(path, ec);
-        if (!ec) in += size_t(n);
-    }
-    for (const auto& m : asset.mesh.materials) in += m.textureBytes.size();
-    for (const auto& f : files) out += f.size();
-    std::printf("morphkit: size: input %zu bytes, output %zu bytes", in, out);
-    // The categories come from the GLB's JSON (a .gltf's .bin carries the same views); `bytes` holds
-    // at least the JSON chunk, also when the BIN chunk is kept as a tail (encodeAssetReleasing).
-    for (const auto& f : files) {
-        if (f.bytes.size() < 4 || std::string(f.bytes.begin(), f.bytes.begin() + 4) != "glTF") continue;
-        auto sizes = bytesByCategoryOfGlb(f.bytes);
-        if (!sizes) break;
+void printSizeReport(const BuildReport& report) {
+    std::printf("morphkit: size: input %zu bytes, output %zu bytes", report.inputBytes, report.outputBytes);
+    if (!report.bytesByCategory.empty()) {  // a .glb's (buildFile reads them from its JSON chunk)
         std::printf(":");
         for (const char* k : {"geometry", "targets", "animation", "images", "other"}) {
-            auto it = sizes.value().find(k);
-            const size_t n = it == sizes.value().end() ? 0 : it->second;
+            auto it = report.bytesByCategory.find(k);
+            const size_t n = it == report.bytesByCategory.end() ? 0 : it->second;
             if (n > 0 || std::string(k) != "other") std::printf(" %s %zu", k, n);
         }
     }
     std::printf("\n");
     // The error the build measured against the float data, as recorded in the file (one computation).
-    for (const auto& f : files)  // the .glb, or the .gltf's JSON (not its .bin)
-        if (const auto q = quantizationRecordOf(f.bytes)) {
-            std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
-                        q->step, q->maxBaseError, q->maxMorphedError);
-            break;
-        }
+    if (const auto& q = report.quantization)
+        std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
+                    q->step, q->maxBaseError, q->maxMorphedError);
 }
 
 }  // namespace morphkit::cli

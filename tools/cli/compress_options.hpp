@@ -1,7 +1,7 @@
 // `morphkit build` options for compact output (docs/compression.md), and the size report.
 #pragma once
 
-#include "morphkit/morphkit.hpp"
+#include "morphkit/build.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -15,7 +15,6 @@ void warnIgnoredQuantizeOptions(const CLI::App& cmd, const BuildOptions& options
 
 // After a build: input bytes, output bytes by category, and (with --quantize) the largest position
 // error against the float data, as the build recorded it in the file. Input bytes: the neutral and target OBJs and the embedded textures.
-void printSizeReport(const Asset& asset, const std::vector<EncodedFile>& files,
-                     const std::string& neutral, const std::vector<TargetInput>& targets);
+void printSizeReport(const BuildReport& report);
 
 }  // namespace morphkit::cli

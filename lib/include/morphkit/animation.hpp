@@ -29,8 +29,8 @@ struct AnimationOptions {
 };
 
 // "step", "linear", "hermite", "catmull-rom", "cubic"; nullopt for anything else.
-std::optional<Curve> curveFromName(const std::string& name);
-const char* curveName(Curve curve);
+MORPHKIT_API std::optional<Curve> curveFromName(const std::string& name);
+MORPHKIT_API const char* curveName(Curve curve);
 
 // ---------------------------------------------------------------------------------------------
 // Timeline: clips resolved to target indices and seconds (timeline.cpp)
@@ -65,40 +65,40 @@ struct Timeline {
 };
 
 // The JSON Schema (schema/timeline.schema.json, embedded at build time).
-const char* timelineSchemaText();
+MORPHKIT_API const char* timelineSchemaText();
 // Parses, checks against the schema, then semantically against `targetNames`. `path` names the
 // file in errors; errors carry the JSON pointer and the offending value. `limits`: JSON depth
 // (checked before parsing), keys per clip (docs/limits.md).
-Result<Timeline> parseTimeline(const std::string& text, const std::string& path,
+MORPHKIT_API Result<Timeline> parseTimeline(const std::string& text, const std::string& path,
                                const std::vector<std::string>& targetNames, const Limits& limits = Limits{});
 // Reads through readInputText (a regular file of at most limits.maxSideFileBytes), then parses.
-Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames,
+MORPHKIT_API Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames,
                               const Limits& limits = Limits{});
 // Schema check only (no target names needed): for tools and tests that vet timeline files.
-Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path, const Limits& limits = Limits{});
+MORPHKIT_API Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path, const Limits& limits = Limits{});
 
 // ---------------------------------------------------------------------------------------------
 // Curves (curves.cpp)
 
 // The seed's run: one clip per target, named after it, weight 0 at frame 0 to 1 at frame N.
-Timeline seedTimeline(const std::vector<std::string>& targetNames, const AnimationOptions& options);
+MORPHKIT_API Timeline seedTimeline(const std::vector<std::string>& targetNames, const AnimationOptions& options);
 // Tangents of `clip` for every key and target, weight per second (zeros for step/linear/hermite).
-void clipTangents(const TimelineClip& clip, std::vector<std::vector<double>>& in,
+MORPHKIT_API void clipTangents(const TimelineClip& clip, std::vector<std::vector<double>>& in,
                   std::vector<std::vector<double>>& out);
 // The timeline's own evaluation: every target's weight at `seconds` (clamped outside the keys).
-std::vector<double> evaluateClip(const TimelineClip& clip, double seconds);
+MORPHKIT_API std::vector<double> evaluateClip(const TimelineClip& clip, double seconds);
 // The same at many instants (tangents computed once): one row of weights per time.
-std::vector<std::vector<double>> sampleClip(const TimelineClip& clip, const std::vector<double>& times);
+MORPHKIT_API std::vector<std::vector<double>> sampleClip(const TimelineClip& clip, const std::vector<double>& times);
 // A glTF-ready clip: STEP, LINEAR or CUBICSPLINE with per-second tangents.
-Clip exportClip(const TimelineClip& clip);
+MORPHKIT_API Clip exportClip(const TimelineClip& clip);
 // Checks the options, then exports every clip (baked when options.bakeFps > 0; a clip that would
 // take more than limits.maxFrames samples is a usage error naming it, before any is taken).
-Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options,
+MORPHKIT_API Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options,
                                       const Limits& limits = Limits{});
-Result<Unit> checkAnimationOptions(const AnimationOptions& options);
+MORPHKIT_API Result<Unit> checkAnimationOptions(const AnimationOptions& options);
 // Seconds as a glTF float key time, rounded toward zero so that a player evaluating at exactly
 // frame / fps (in double) is at or after the key, never just before it (matters for STEP).
-float keyTime(double seconds);
+MORPHKIT_API float keyTime(double seconds);
 
 // ---------------------------------------------------------------------------------------------
 // Baking (bake.cpp)
@@ -106,11 +106,11 @@ float keyTime(double seconds);
 // LINEAR keys at every multiple of 1/fps within the clip (plus its authored key times), minus
 // those that linear interpolation of the kept keys reproduces within `tolerance` (weight) at every
 // sampled instant. Step clips stay STEP: they are already plain keys, and a ramp could only approximate a jump.
-Clip bakeClip(const TimelineClip& clip, double fps, double tolerance);
+MORPHKIT_API Clip bakeClip(const TimelineClip& clip, double fps, double tolerance);
 // The number of grid instants bakeClip samples `clip` at (computed in double, so 1e9 fps or a
 // 10^12 s clip is just a large number); checked against limits.maxFrames before baking.
-double bakeSampleCount(const TimelineClip& clip, double fps);
-Result<Unit> checkBakeFrames(const TimelineClip& clip, double fps, const Limits& limits);
+MORPHKIT_API double bakeSampleCount(const TimelineClip& clip, double fps);
+MORPHKIT_API Result<Unit> checkBakeFrames(const TimelineClip& clip, double fps, const Limits& limits);
 
 // ---------------------------------------------------------------------------------------------
 // Sampling any glTF file per the spec (sample.cpp); independent of the timeline code above.
@@ -139,11 +139,11 @@ enum class SamplerMode { Step, Linear, CubicSpline };
 // Evaluates element `i` of a sampler with `n` weights per key at `t` seconds, per glTF 2.0
 // (Animations, Appendix C): clamped outside the key range. `output` is as stored (CUBICSPLINE:
 // in-tangents, values, out-tangents per key).
-double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output, SamplerMode mode,
+MORPHKIT_API double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output, SamplerMode mode,
                        size_t n, size_t i, double t);
 // Frames are counted in double before any is evaluated: more than limits.maxFrames (or a sampler
 // with more than limits.maxKeys keys) is an error naming the clip.
-Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
+MORPHKIT_API Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
                                 const Limits& limits = Limits{});
 
 }  // namespace morphkit

@@ -18,11 +18,11 @@ enum class FitMode {
 };
 
 // "auto", "livelinkface", "csv", "a2f"; nullopt for anything else.
-std::optional<CaptureFormat> captureFormatFromName(const std::string& name);
-const char* captureFormatName(CaptureFormat format);
+MORPHKIT_API std::optional<CaptureFormat> captureFormatFromName(const std::string& name);
+MORPHKIT_API const char* captureFormatName(CaptureFormat format);
 // "hermite", "linear", "none".
-std::optional<FitMode> fitModeFromName(const std::string& name);
-const char* fitModeName(FitMode mode);
+MORPHKIT_API std::optional<FitMode> fitModeFromName(const std::string& name);
+MORPHKIT_API const char* fitModeName(FitMode mode);
 
 // Every capture switch of `morphkit build` (and of a timeline capture clip) and its default, once.
 struct CaptureOptions {
@@ -60,15 +60,15 @@ struct CaptureTake {
 
 // Parses a take from memory; `path` names it in errors. Every error names the file, the line (row)
 // and the column. Warnings (ignored columns) go to `diag`.
-Result<CaptureTake> parseCapture(const std::string& text, const std::string& path, const CaptureOptions& options,
+MORPHKIT_API Result<CaptureTake> parseCapture(const std::string& text, const std::string& path, const CaptureOptions& options,
                                  const Limits& limits, Diagnostics& diag);
 // Reads through readInputText (a regular file of at most limits.maxSideFileBytes), then parses
 // and trims (options.trim).
-Result<CaptureTake> loadCapture(const std::string& path, const CaptureOptions& options, const Limits& limits,
+MORPHKIT_API Result<CaptureTake> loadCapture(const std::string& path, const CaptureOptions& options, const Limits& limits,
                                 Diagnostics& diag);
 // The rows with start <= t <= end, times shifted so the first kept row is at 0. Fewer than 2 rows
 // left is a usage error.
-Result<CaptureTake> trimCapture(const CaptureTake& take, double start, double end);
+MORPHKIT_API Result<CaptureTake> trimCapture(const CaptureTake& take, double start, double end);
 
 // ---------------------------------------------------------------------------------------------
 // Mapping capture channels to the rig's targets (capture_map.cpp)
@@ -102,17 +102,17 @@ struct CaptureMapping {
 
 // The automatic rule's key for a name: prefix up to the last '.' or ':' dropped, separators and
 // case dropped, a side suffix (Left/Right, _L/_R, camelCase L/R) turned into "|l" / "|r".
-std::string canonicalChannelName(const std::string& name);
-const char* captureMapSchemaText();
-Result<CaptureMap> parseCaptureMap(const std::string& text, const std::string& path, const Limits& limits = Limits{});
-Result<CaptureMap> loadCaptureMap(const std::string& path, const Limits& limits = Limits{});
+MORPHKIT_API std::string canonicalChannelName(const std::string& name);
+MORPHKIT_API const char* captureMapSchemaText();
+MORPHKIT_API Result<CaptureMap> parseCaptureMap(const std::string& text, const std::string& path, const Limits& limits = Limits{});
+MORPHKIT_API Result<CaptureMap> loadCaptureMap(const std::string& path, const Limits& limits = Limits{});
 // Applies the map (if any) then the automatic rules. A map naming a channel the take lacks or an
 // unknown target is an input error naming the map; with `strict` so is an unmapped channel or an
 // undriven target (otherwise one warning lists each kind).
-Result<CaptureMapping> mapCapture(const CaptureTake& take, const std::vector<std::string>& targetNames,
+MORPHKIT_API Result<CaptureMapping> mapCapture(const CaptureTake& take, const std::vector<std::string>& targetNames,
                                   const CaptureMap* map, bool strict, Diagnostics& diag);
 // Per target, one weight per row: the sum of gain x channel over the drives (0 when undriven).
-std::vector<std::vector<double>> targetCurves(const CaptureTake& take, const CaptureMapping& mapping,
+MORPHKIT_API std::vector<std::vector<double>> targetCurves(const CaptureTake& take, const CaptureMapping& mapping,
                                               size_t targetCount);
 
 // ---------------------------------------------------------------------------------------------
@@ -138,11 +138,11 @@ struct FittedClip {
 // evaluated per glTF 2.0 from the float data it stores, is within `tolerance` of curves[target][row]
 // at times[row] for every row and target. Hermite: independent in/out tangents per key, fitted by
 // least squares per segment. `times` strictly increasing and distinct as float seconds.
-Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& times,
+MORPHKIT_API Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& times,
                            const std::vector<std::vector<double>>& curves, FitMode mode, double tolerance, double fps);
 // Largest |clip(times[row]) - curves[target][row]|, the clip evaluated by evaluateSampler (the
 // evaluator `morphkit sample` uses); fills worst target and time.
-double clipError(const Clip& clip, const std::vector<double>& times, const std::vector<std::vector<double>>& curves,
+MORPHKIT_API double clipError(const Clip& clip, const std::vector<double>& times, const std::vector<std::vector<double>>& curves,
                  size_t& worstTarget, double& worstTime);
 
 // ---------------------------------------------------------------------------------------------
@@ -155,10 +155,10 @@ struct CaptureClip {
     CaptureFormat format = CaptureFormat::Csv;
 };
 
-Result<Unit> checkCaptureOptions(const CaptureOptions& options);
+MORPHKIT_API Result<Unit> checkCaptureOptions(const CaptureOptions& options);
 // Reads `path`, the map (options.mapPath), maps onto `targetNames`, fits. `clipName` empty: the
 // take's file stem.
-Result<CaptureClip> loadCaptureClip(const std::string& path, const std::string& clipName,
+MORPHKIT_API Result<CaptureClip> loadCaptureClip(const std::string& path, const std::string& clipName,
                                     const std::vector<std::string>& targetNames, const CaptureOptions& options,
                                     const Limits& limits, Diagnostics& diag);
 

@@ -15,42 +15,42 @@
 namespace morphkit {
 
 // --- obj_import.cpp ----------------------------------------------------------------------------
-Result<std::string> readTextFile(const std::string& path);
+MORPHKIT_API Result<std::string> readTextFile(const std::string& path);
 enum class ObjRead { WithMaterials, GeometryOnly };  // targets need no materials
 // Reads an OBJ and (WithMaterials) every mtllib it names, relative to the OBJ.
 // The OBJ is read with limits.maxInputBytes; each mtllib must resolve inside the OBJ's folder tree
 // (symlinks followed) unless limits.allowOutsidePaths, and is read with limits.maxSideFileBytes: one
 // refused or missing is a warning, its materials white. Errors (bad number, index 0, an index out of
 // range or overflowing, a coordinate non-finite or above limits.maxCoordinate) name the file and line.
-Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read = ObjRead::WithMaterials,
+MORPHKIT_API Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read = ObjRead::WithMaterials,
                              const Limits& limits = Limits{});
 // The same from memory: `path` is used in messages, `textureDir` resolves map_Kd. `mtlText`
 // (all material libraries) is read at the first `mtllib` line, as tinyobjloader does.
-Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
+MORPHKIT_API Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
                              const std::string& textureDir, Diagnostics& diag, const Limits& limits = Limits{});
 
 // --- text.cpp --------------------------------------------------------------------------------
 // `text` as UTF-8: bytes that are not valid UTF-8 are read as Latin-1; `changed` is set if any were.
-std::string toUtf8(const std::string& text, bool& changed);
+MORPHKIT_API std::string toUtf8(const std::string& text, bool& changed);
 
 // --- triangulate.cpp ---------------------------------------------------------------------------
 // Triangles as corner indices into `polygon`, winding preserved; handles concave polygons.
 // Up to kLargePolygon corners: exhaustive ear clipping (O(n^2), the triangles every release made);
 // above: triangulateLarge, near-linear, earcut's walk over a grid of the concave corners (docs/design.md).
 constexpr size_t kLargePolygon = 256;
-std::vector<std::array<uint32_t, 3>> triangulatePolygon(const std::vector<glm::vec3>& polygon);
-std::vector<std::array<uint32_t, 3>> triangulateLarge(const std::vector<glm::vec3>& polygon);
+MORPHKIT_API std::vector<std::array<uint32_t, 3>> triangulatePolygon(const std::vector<glm::vec3>& polygon);
+MORPHKIT_API std::vector<std::array<uint32_t, 3>> triangulateLarge(const std::vector<glm::vec3>& polygon);
 
 // --- mesh_build.cpp ----------------------------------------------------------------------------
-Result<Mesh> buildMesh(const ObjFile& neutral, const BuildOptions& options, Diagnostics& diag);
+MORPHKIT_API Result<Mesh> buildMesh(const ObjFile& neutral, const BuildOptions& options, Diagnostics& diag);
 // Every triangle of the mesh as OBJ position indices (3 per triangle).
-std::vector<uint32_t> positionTriangles(const Mesh& mesh);
+MORPHKIT_API std::vector<uint32_t> positionTriangles(const Mesh& mesh);
 
 // --- normals.cpp -------------------------------------------------------------------------------
 // Area-weighted smooth normals per position; zero-length ones become +Z and are counted in `fixed`.
-std::vector<glm::vec3> smoothNormals(const std::vector<glm::vec3>& positions,
+MORPHKIT_API std::vector<glm::vec3> smoothNormals(const std::vector<glm::vec3>& positions,
                                      const std::vector<uint32_t>& triangles, size_t& fixed);
-glm::vec3 unitOr(const glm::vec3& n, size_t& fixed);
+MORPHKIT_API glm::vec3 unitOr(const glm::vec3& n, size_t& fixed);
 
 // --- morph.cpp ---------------------------------------------------------------------------------
 // What every target's deltas are computed against, computed once per neutral.
@@ -58,14 +58,14 @@ struct MorphBasis {
     std::vector<uint32_t> triangles;      // positionTriangles(mesh)
     std::vector<glm::vec3> smoothNormals;  // of the neutral, per OBJ position
 };
-MorphBasis makeMorphBasis(const ObjFile& neutral, const Mesh& mesh);
+MORPHKIT_API MorphBasis makeMorphBasis(const ObjFile& neutral, const Mesh& mesh);
 // Same vertex count and the same face list (corner for corner); the error names the first difference.
-Result<Unit> checkCorrespondence(const ObjFile& neutral, const ObjFile& target);
+MORPHKIT_API Result<Unit> checkCorrespondence(const ObjFile& neutral, const ObjFile& target);
 // Dense deltas -> the DeltaArray that keeps them in the least memory, and back (zeros filled in).
-DeltaArray compactDeltas(const std::vector<glm::vec3>& dense);
-void expandDeltas(const DeltaArray& deltas, std::vector<glm::vec3>& dense);
-std::vector<glm::vec3> expandDeltas(const DeltaArray& deltas);
-Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const ObjFile& target,
+MORPHKIT_API DeltaArray compactDeltas(const std::vector<glm::vec3>& dense);
+MORPHKIT_API void expandDeltas(const DeltaArray& deltas, std::vector<glm::vec3>& dense);
+MORPHKIT_API std::vector<glm::vec3> expandDeltas(const DeltaArray& deltas);
+MORPHKIT_API Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const ObjFile& target,
                              const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
                              Diagnostics& diag);
 // What computeTarget needs of a target whose faces are already known to match the neutral's
@@ -77,7 +77,7 @@ struct TargetView {
     const std::vector<glm::vec3>& normals;
     const std::vector<int>& cornerNormal;
 };
-Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const TargetView& target,
+MORPHKIT_API Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const TargetView& target,
                              const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
                              Diagnostics& diag);
 
@@ -95,7 +95,7 @@ struct ObjScratch {
 // stored, the text is never held whole. When anything differs or fails, the file is read again in
 // full (parseObjFile, GeometryOnly) and checked with checkCorrespondence, so every error and warning
 // is the one that path gives. On success scratch.view() is the target.
-Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Diagnostics& diag,
+MORPHKIT_API Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Diagnostics& diag,
                             const Limits& limits, ObjScratch& scratch);
 
 // --- pipeline.cpp ------------------------------------------------------------------------------
@@ -116,12 +116,12 @@ struct ImportHooks {
 };
 // The neutral and every target, imported and turned into an Asset (no clips yet). Targets are read
 // on options.threads workers; each keeps only its compact deltas (the OBJ text is dropped).
-Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
+MORPHKIT_API Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
                         const BuildOptions& options, Diagnostics& diag, const ImportHooks& hooks = {});
 // options.threads, or the hardware's when 0; at least 1.
-unsigned workerCount(const BuildOptions& options);
+MORPHKIT_API unsigned workerCount(const BuildOptions& options);
 // `--targets-dir`: every .obj in `dir` except `neutralPath`, in name order, named by file stem.
-Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath);
+MORPHKIT_API Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath);
 
 // --- gltf_build.cpp + gltf_write.cpp -----------------------------------------------------------
 struct EncodedFile {
@@ -144,21 +144,21 @@ struct EncodedFile {
     }
 };
 // .glb -> one file; .gltf -> the JSON and a .bin beside it (same stem). Nothing touches the disk.
-Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
+MORPHKIT_API Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
                                              const std::string& outputPath);
 // The same, freeing each target's deltas as soon as they are encoded, so that the deltas and the
 // output bytes are not both in memory (the CLI's build). Afterwards every Target keeps its name and
 // source file, but its positionDeltas/normalDeltas are empty; the mesh and clips are untouched.
-Result<std::vector<EncodedFile>> encodeAssetReleasing(Asset& asset, const BuildOptions& options,
+MORPHKIT_API Result<std::vector<EncodedFile>> encodeAssetReleasing(Asset& asset, const BuildOptions& options,
                                                       const std::string& outputPath);
 
 // --- io/input.cpp ------------------------------------------------------------------------------
 // Every input file is read through this: it must be a regular file (a FIFO, device or folder is an
 // input error before any byte is read) of at most `maxBytes` bytes.
-Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
-Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
+MORPHKIT_API Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
+MORPHKIT_API Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
 // An input file read in blocks, for parsers that stream: opened with the same checks.
-class InputFile {
+class MORPHKIT_API InputFile {
 public:
     static Result<InputFile> open(const std::string& path, uint64_t maxBytes);
     InputFile(InputFile&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) { other.fd_ = -1; }
@@ -174,12 +174,12 @@ private:
 };
 // JSON text nested deeper than `maxDepth` arrays/objects is an input error naming `file` and the
 // line (checked before any JSON parser sees it: nlohmann recurses and would overflow the stack).
-Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file);
+MORPHKIT_API Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const std::string& file);
 // Path policy for files an input names (mtllib, map_Kd, glTF buffer and image URIs): `ref`
 // resolved against `baseDir`, symlinks followed, must lie inside the folder tree `root` (usually the
 // input file's own folder) unless `allowOutside`. Returns the resolved path; the error names `from`
 // (the file that names `ref`).
-Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir, const std::string& root,
+MORPHKIT_API Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir, const std::string& root,
                                   bool allowOutside, const std::string& from);
 
 // --- file_io.cpp -------------------------------------------------------------------------------
@@ -189,11 +189,11 @@ Result<std::string> resolveInside(const std::string& ref, const std::string& bas
 // (docs/limits.md); where O_TMPFILE is missing, stale `.NAME.XXXXXX` of ours are cleaned up.
 // `flushToDisk`: fsync each file before it is renamed, so that it survives a power loss too (a kill
 // is covered either way); off by default, as in cp, gltfpack and Blender (CLI --fsync).
-Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files, bool flushToDisk = false);
+MORPHKIT_API Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files, bool flushToDisk = false);
 // An output that is one of the inputs (same device and inode: any spelling, symlink or hard link)
 // is a usage error naming both. Outputs that do not exist yet pass.
-Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
-Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);
+MORPHKIT_API Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
+MORPHKIT_API Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);
 
 // --- inspect.cpp -------------------------------------------------------------------------------
 struct InspectTarget {
@@ -241,8 +241,8 @@ struct InspectReport {
     std::map<std::string, size_t> bytesByCategory;  // geometry, targets, animation, images, other
     size_t fileBytes = 0;
 };
-Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, const Limits& limits = Limits{});
+MORPHKIT_API Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, const Limits& limits = Limits{});
 // The quantization record of a .glb or .gltf (JSON) file's bytes, when it has one.
-std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes);
+MORPHKIT_API std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes);
 
 }  // namespace morphkit

@@ -2,6 +2,8 @@
 // No behaviour here beyond trivial accessors; invariants are written as trailing comments.
 #pragma once
 
+#include "morphkit/export.hpp"  // MORPHKIT_API: the functions a shared libmorphkit exports
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>

@@ -1,0 +1,275 @@
+"""The Python module against the CLI: the same bytes for the same input, inspect and sample equal
+to the CLI's JSON, each error kind raising its exception (run by ctest as `python`)."""
+
+import json
+import os
+import pathlib
+import pydoc
+import re
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+import morphkit
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+HEAD = ROOT / "samples" / "head"
+BIN = os.environ.get("MORPHKIT_BIN", str(ROOT / "build" / "morphkit"))
+
+
+def cli(*args, check=True):
+    r = subprocess.run([BIN, *map(str, args)], capture_output=True, text=True)
+    if check:
+        assert r.returncode == 0, f"morphkit {' '.join(map(str, args))}:\n{r.stderr}"
+    return r
+
+
+def assert_valid(*files):
+    """The Khronos validator: 0 errors, 0 warnings (tools/js/validate.mjs)."""
+    r = subprocess.run(["node", str(ROOT / "tools/js/validate.mjs"), *map(str, files)], capture_output=True, text=True)
+    assert r.returncode == 0, f"glTF-Validator:\n{r.stdout}{r.stderr}"
+
+
+HEAD_TARGETS = {"happiness": HEAD / "happiness.obj", "surprised": HEAD / "surprise.obj"}
+EKMAN = sorted(p.stem for p in HEAD.glob("*.obj") if p.stem != "neutral")  # --targets-dir's order
+
+
+def test_build_from_files_is_the_cli_build(tmp_path):
+    (tmp_path / "cli").mkdir(), (tmp_path / "py").mkdir()
+    out = cli("build", HEAD / "neutral.obj", "--target", f"happiness={HEAD / 'happiness.obj'}", "--target",
+              f"surprised={HEAD / 'surprise.obj'}", "--quantize", "--frames", 12, "--interpolation", "hermite",
+              "-o", tmp_path / "cli" / "head.glb").stdout
+    report = morphkit.build(HEAD / "neutral.obj", HEAD_TARGETS, tmp_path / "py" / "head.glb", quantize=True,
+                            frames=12, interpolation="hermite")
+    assert (tmp_path / "py" / "head.glb").read_bytes() == (tmp_path / "cli" / "head.glb").read_bytes()
+    assert_valid(tmp_path / "py" / "head.glb")
+    wrote = re.search(r"(\d+) vertices, (\d+) triangles, (\d+) primitives, (\d+) targets, (\d+) clips, (\d+) bytes", out)
+    assert [report[k] for k in ("vertices", "triangles", "primitives", "targets", "clips", "output_bytes")] == \
+        [int(g) for g in wrote.groups()]
+    assert report["files"] == [str(tmp_path / "py" / "head.glb")] and report["glb"] is None
+    step = float(re.search(r"quantization: step (\S+),", out).group(1))
+    assert report["quantization"]["step"] == pytest.approx(step, rel=1e-2)
+    assert report["quantization"]["max_morphed_error"] <= report["quantization"]["step"]
+    assert set(report["bytes_by_category"]) >= {"geometry", "targets", "animation"}
+
+
+def test_build_without_output_returns_the_glb_bytes(tmp_path):
+    cli("build", HEAD / "neutral.obj", "--target", HEAD / "happiness.obj", "-o", tmp_path / "head.glb")
+    report = morphkit.build(str(HEAD / "neutral.obj"), [("happiness", str(HEAD / "happiness.obj"))], name="head")
+    assert report["files"] == []
+    assert report["glb"] == (tmp_path / "head.glb").read_bytes()
+    assert report["output_bytes"] == len(report["glb"])
+
+
+def grid(n=6):
+    """A wavy n x n grid of quads in two materials, with texcoords: positions (n*n, 3), faces (F, 4)."""
+    u, v = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
+    positions = np.stack([u.ravel(), v.ravel(), 0.1 * np.sin(3 * u.ravel())], axis=1).astype(np.float32)
+    texcoords = np.stack([u.ravel(), v.ravel()], axis=1).astype(np.float32)
+    faces = np.array([[r * n + c, r * n + c + 1, (r + 1) * n + c + 1, (r + 1) * n + c]
+                      for r in range(n - 1) for c in range(n - 1)], dtype=np.uint32)
+    face_materials = np.array([0 if f % (n - 1) < (n - 1) // 2 else 1 for f in range(len(faces))], dtype=np.int32)
+    return positions, texcoords, faces, face_materials
+
+
+COLORS = [np.float32([0.8, 0.25, 0.2]), np.float32([0.3, 0.6, 0.9])]
+
+
+def write_obj(path, positions, texcoords=None, faces=None, face_materials=None, mtl=None):
+    lines = [f"mtllib {mtl}"] if mtl else []
+    lines += ["v %.9g %.9g %.9g" % tuple(p) for p in positions]
+    if texcoords is not None:
+        lines += ["vt %.9g %.9g" % tuple(t) for t in texcoords]
+    current = None
+    for f, face in enumerate(faces):
+        if face_materials is not None and face_materials[f] != current:
+            current = face_materials[f]
+            lines.append(f"usemtl m{current}")
+        corner = "{0}/{0}" if texcoords is not None else "{0}"
+        lines.append("f " + " ".join(corner.format(i + 1) for i in face))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_build_from_numpy_is_the_cli_build_of_the_same_obj(tmp_path):
+    positions, texcoords, faces, face_materials = grid()
+    lift = positions.copy()
+    lift[:, 2] += 0.2 * positions[:, 0] * positions[:, 1]
+    moved = np.array([3, 7, 8, 20], dtype=np.uint32)
+    deltas = np.float32([[0, 0, 0.05], [0.01, 0, 0], [0, -0.02, 0.03], [0.04, 0.04, 0]])
+    poke = positions.copy()  # what the sparse deltas make of the neutral: added in double, rounded once
+    poke[moved] = (positions[moved].astype(np.float64) + deltas.astype(np.float64)).astype(np.float32)
+
+    (tmp_path / "in").mkdir(), (tmp_path / "cli").mkdir(), (tmp_path / "py").mkdir()
+    (tmp_path / "in" / "grid.mtl").write_text("".join(
+        f"newmtl m{i}\nKd %.9g %.9g %.9g\n" % tuple(c) for i, c in enumerate(COLORS)))
+    write_obj(tmp_path / "in" / "neutral.obj", positions, texcoords, faces, face_materials, mtl="grid.mtl")
+    write_obj(tmp_path / "in" / "lift.obj", lift, texcoords, faces, face_materials)
+    write_obj(tmp_path / "in" / "poke.obj", poke, texcoords, faces, face_materials)
+    cli("build", tmp_path / "in" / "neutral.obj", "--target", tmp_path / "in" / "lift.obj", "--target",
+        tmp_path / "in" / "poke.obj", "--frames", 10, "--quantize", "-o", tmp_path / "cli" / "grid.glb")
+
+    neutral = {"positions": positions, "texcoords": texcoords, "faces": faces, "face_materials": face_materials,
+               "materials": [{"name": f"m{i}", "color": list(c)} for i, c in enumerate(COLORS)]}
+    report = morphkit.build(neutral, {"lift": lift, "poke": {"indices": moved, "deltas": deltas}},
+                            output=tmp_path / "py" / "grid.glb", frames=10, quantize=True)
+    assert (tmp_path / "py" / "grid.glb").read_bytes() == (tmp_path / "cli" / "grid.glb").read_bytes()
+    assert_valid(tmp_path / "py" / "grid.glb")
+    assert report["targets"] == 2 and report["primitives"] == 2 and report["clips"] == 2
+    # Lists of floats and ints work as well as arrays.
+    again = morphkit.build({**neutral, "positions": positions.tolist(), "faces": faces.tolist()},
+                           [("lift", lift.tolist()), ("poke", {"indices": moved.tolist(), "deltas": deltas.tolist()})],
+                           name="grid", frames=10, quantize=True)
+    assert again["glb"] == (tmp_path / "cli" / "grid.glb").read_bytes()
+
+
+def test_mixed_polygons_with_face_sizes(tmp_path):
+    positions = np.float32([[0, 0, 0], [1, 0, 0], [2, 0, 0], [2, 1, 0], [1, 1, 0], [0, 1, 0], [1, 2, 0]])
+    neutral = {"positions": positions, "face_sizes": [4, 4, 3], "indices": [0, 1, 4, 5, 1, 2, 3, 4, 5, 4, 6]}
+    up = positions + np.float32([0, 0, 0.5]) * (positions[:, 1:2] > 1.5)
+    report = morphkit.build(neutral, {"up": up}, tmp_path / "poly.glb")
+    assert report["triangles"] == 5
+    assert_valid(tmp_path / "poly.glb")
+
+
+def test_inspect_is_the_cli_json(tmp_path):
+    out = tmp_path / "head.glb"
+    morphkit.build(HEAD / "neutral.obj", {n: HEAD / f"{n}.obj" for n in EKMAN}, out, quantize=True,
+                   timeline=ROOT / "samples/timelines/tour-hermite.json")
+    expected = json.loads(cli("inspect", out, "--json").stdout)
+    assert morphkit.inspect(out) == expected
+    assert [t["name"] for t in morphkit.inspect(str(out))["meshes"][0]["targets"]] == EKMAN
+
+
+def test_sample_is_the_cli_sample(tmp_path):
+    out = tmp_path / "seed.glb"
+    morphkit.build(HEAD / "neutral.obj", HEAD_TARGETS, out, frames=12, interpolation="hermite")
+    for clip, fps in (("happiness", None), ("surprised", 30)):
+        args = ["sample", out, "--clip", clip, "--format", "json"] + (["--fps", fps] if fps else [])
+        expected = json.loads(cli(*args).stdout)["clips"][0]
+        times, names, weights = morphkit.sample(out, clip, fps)
+        assert names == expected["targets"] == ["happiness", "surprised"]
+        assert times.tolist() == expected["times"]
+        assert weights.shape == (len(expected["times"]), 2)
+        assert weights.tolist() == expected["weights"]
+    times, names, weights = morphkit.sample(out)  # the first clip
+    assert weights[-1].tolist() == [1.0, 0.0]
+
+
+def error_of(call):
+    with pytest.raises(morphkit.Error) as info:
+        call()
+    return info.value
+
+
+def test_usage_errors(tmp_path):
+    neutral = str(HEAD / "neutral.obj")
+    e = error_of(lambda: morphkit.build(neutral, [("a", HEAD / "happiness.obj"), ("a", HEAD / "surprise.obj")],
+                                        tmp_path / "x.glb"))
+    assert type(e) is morphkit.UsageError and "duplicate target name 'a'" in e.message and e.hint
+    assert e.file == str(HEAD / "surprise.obj")
+    e = error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, tmp_path / "x.glb", scale=-1))
+    assert type(e) is morphkit.UsageError and "--scale" in e.message and "0.01" in e.hint
+    assert type(error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, tmp_path / "x.obj"))) is morphkit.UsageError
+    assert type(error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, compress="zip"))) is morphkit.UsageError
+    assert type(error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, colour=1))) is morphkit.UsageError
+    e = error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, bake=30))
+    assert type(e) is morphkit.UsageError and "--bake needs clips" in e.message
+    assert not (tmp_path / "x.glb").exists()
+
+
+def test_input_errors_name_the_file_and_line(tmp_path):
+    e = error_of(lambda: morphkit.build(tmp_path / "missing.obj", {}, tmp_path / "x.glb"))
+    assert type(e) is morphkit.InputError and e.file == str(tmp_path / "missing.obj")
+    bad = tmp_path / "bad.obj"
+    bad.write_text("v 0 0 0\nv 1 0 0\nv 0 1,5 0\nf 1 2 3\n")
+    e = error_of(lambda: morphkit.build(bad, {}, tmp_path / "x.glb"))
+    assert type(e) is morphkit.InputError and (e.file, e.line) == (str(bad), 3)
+    assert str(e).startswith(f"{bad}:3: ")
+    other = tmp_path / "other.obj"
+    other.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    e = error_of(lambda: morphkit.build(HEAD / "neutral.obj", {"other": other}, tmp_path / "x.glb"))
+    assert type(e) is morphkit.InputError and e.file == str(other) and "has 3 vertices" in e.message and e.hint
+    e = error_of(lambda: morphkit.inspect(bad))
+    assert type(e) is morphkit.InputError and e.file == str(bad)
+    e = error_of(lambda: morphkit.sample(tmp_path / "missing.glb"))
+    assert type(e) is morphkit.InputError
+
+
+def test_output_error(tmp_path):
+    e = error_of(lambda: morphkit.build(HEAD / "neutral.obj", HEAD_TARGETS, tmp_path / "no" / "such" / "x.glb"))
+    assert type(e) is morphkit.OutputError and e.hint == "create it first"
+
+
+TRIANGLE = {"positions": np.float32([[0, 0, 0], [1, 0, 0], [0, 1, 0]]), "faces": np.array([[0, 1, 2]])}
+
+
+@pytest.mark.parametrize("neutral, targets, words", [
+    ({**TRIANGLE, "positions": np.zeros((3, 2))}, {}, "shape (N, 3)"),
+    ({**TRIANGLE, "positions": np.zeros(9)}, {}, "shape (N, 3)"),
+    ({**TRIANGLE, "faces": np.array([[0, 1]])}, {}, "K >= 3"),
+    ({**TRIANGLE, "faces": np.array([[0, 1, 3]])}, {}, "names position 4 of 3"),
+    ({**TRIANGLE, "faces": np.array([[0, 1, -1]])}, {}, "outside"),
+    ({**TRIANGLE, "positions": np.float32([[0, 0, 0], [1, 0, 0], [0, np.nan, 0]])}, {}, "not a finite number"),
+    ({**TRIANGLE, "texcoords": np.zeros((2, 2))}, {}, "texcoords has 2 elements"),
+    ({**TRIANGLE, "face_materials": [0]}, {}, "names material 0 of 0"),
+    ({"positions": TRIANGLE["positions"], "face_sizes": [3], "indices": [0, 1]}, {}, "3 corners but there are 2"),
+    (TRIANGLE, {"t": np.zeros((2, 3))}, "6 position numbers; the neutral 3 positions"),
+    (TRIANGLE, {"t": np.zeros((3, 3, 1))}, "shape (N, 3)"),
+    (TRIANGLE, {"t": {"indices": [0, 5], "deltas": np.zeros((2, 3))}}, "names position 6 of 3"),
+    (TRIANGLE, {"t": {"indices": [0, 1], "deltas": np.zeros((1, 3))}}, "2 sparse indices but 3 delta numbers"),
+    (TRIANGLE, {"t": {"indices": [1, 1], "deltas": np.zeros((2, 3))}}, "listed twice"),
+    (TRIANGLE, {"t": ["a", "b", "c"]}, "must hold numbers"),
+])
+def test_wrong_arrays_raise_input_errors(tmp_path, neutral, targets, words):
+    e = error_of(lambda: morphkit.build(neutral, targets, tmp_path / "x.glb"))
+    assert type(e) is morphkit.InputError and words in e.message, e.message
+    assert not (tmp_path / "x.glb").exists()
+
+
+def test_array_errors_name_the_element():
+    e = error_of(lambda: morphkit.build({"positions": TRIANGLE["positions"], "face_sizes": [3, 2],
+                                         "indices": [0, 1, 2, 0, 1]}, {}))
+    assert (e.file, e.line) == ("<neutral>", 2) and "face 2 has 2 corners" in e.message
+    e = error_of(lambda: morphkit.build(TRIANGLE, {"t": {"indices": [0, 7], "deltas": np.zeros((2, 3))}}))
+    assert (e.file, e.line) == ("<target t>", 2)
+
+
+def test_warnings_go_to_python_warnings():
+    normals = np.float32([[0, 0, 1]] * 3)
+    with pytest.warns(morphkit.MorphkitWarning, match="target has no normals of its own") as caught:
+        report = morphkit.build({**TRIANGLE, "normals": normals}, {"t": TRIANGLE["positions"] * 2})
+    assert report["warnings"] and report["warnings"][0][0] == "<target t>"
+    assert str(caught[0].message).startswith("<target t>: ")
+
+
+def test_timeline_and_bake_are_the_cli_options(tmp_path):
+    timeline = ROOT / "samples/timelines/tour-hermite.json"
+    (tmp_path / "cli").mkdir(), (tmp_path / "py").mkdir()
+    cli("build", HEAD / "neutral.obj", "--targets-dir", HEAD, "--timeline", timeline, "--bake", 30,
+        "-o", tmp_path / "cli" / "tour.glb")
+    morphkit.build(HEAD / "neutral.obj", {n: HEAD / f"{n}.obj" for n in EKMAN}, tmp_path / "py" / "tour.glb",
+                   timeline=timeline, bake=30)
+    assert (tmp_path / "cli" / "tour.glb").read_bytes() == (tmp_path / "py" / "tour.glb").read_bytes()
+
+
+def test_help_shows_the_docstrings():
+    text = pydoc.render_doc(morphkit, renderer=pydoc.plaintext)
+    for words in ("build(neutral, targets=()", "inspect(path", "sample(path, clip=None, fps=None",
+                  "class InputError", "numpy arrays"):
+        assert words in text, words
+    assert "face_sizes" in morphkit.build.__doc__ and "weights" in morphkit.sample.__doc__
+
+
+def test_readme_python_example_runs(tmp_path):
+    readme = (ROOT / "README.md").read_text()
+    code = re.search(r"<!-- example: readme_example.py -->\n```python\n(.*?)```", readme, re.S).group(1)
+    (tmp_path / "samples").symlink_to(ROOT / "samples")
+    package = str(pathlib.Path(morphkit.__file__).resolve().parents[1])  # the folder holding morphkit/
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                       env={**os.environ, "PYTHONPATH": package, "PYTHONWARNINGS": "error"})
+    assert r.returncode == 0, r.stderr
+    assert "raise" in r.stdout and "(25, 1)" in r.stdout
+    assert_valid(tmp_path / "square.glb")
