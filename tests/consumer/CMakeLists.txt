@@ -14,3 +14,6 @@ foreach(name library_example readme_example)
   target_link_libraries(${name} PRIVATE morphkit::morphkit)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
 endforeach()
+# Not a documentation example: Draco's encoder and our tinygltf's Draco decoding in one process.
+add_executable(draco_check draco_check.cpp)
+target_link_libraries(draco_check PRIVATE morphkit::morphkit)

@@ -31,6 +31,22 @@ cmake --build "$work/lib-$othername" -j "$jobs" >/dev/null
 rm -rf "$work/prefix-$othername"
 cmake --install "$work/lib-$othername" --prefix "$work/prefix-$othername" >/dev/null
 
+# The installed CLI and Python module of this build run from the prefix.
+if [ -x "$work/prefix-$this/bin/morphkit" ]; then
+  "$work/prefix-$this/bin/morphkit" --version >/dev/null || fail "the installed CLI does not run"
+fi
+site=$(find "$work/prefix-$this" -path '*site-packages/morphkit/__init__.py' | head -1)
+if [ -n "$site" ]; then
+  step "$this: import morphkit from $(dirname "$(dirname "$site")")"
+  (cd "$work" && PYTHONPATH=$(dirname "$(dirname "$site")") /usr/bin/python3 -c '
+import morphkit, sys
+assert morphkit.__file__.startswith(sys.argv[1]), morphkit.__file__
+r = morphkit.build({"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "faces": [[0, 1, 2]]},
+                   {"up": [[0, 0, 1], [1, 0, 0], [0, 1, 0]]})
+assert r["glb"][:4] == b"glTF" and r["targets"] == 1
+' "$work/prefix-$this") || fail "the installed Python module"
+fi
+
 examples=$work/examples
 mkdir -p "$examples"
 "$here/extract.sh" "$src/docs/library.md" library_example.cpp >"$examples/library_example.cpp"
@@ -58,6 +74,8 @@ for kind in static shared; do
   cmake -S "$here" -B "$work/cmake-$kind" -DCMAKE_PREFIX_PATH="$prefix" -DEXAMPLES_DIR="$examples" >/dev/null
   cmake --build "$work/cmake-$kind" -j "$jobs" >/dev/null
   run_examples "$work/cmake-$kind" "$work/out-cmake-$kind"
+  "$work/cmake-$kind/draco_check" "$work/out-cmake-$kind/draco.glb" || fail "$kind: Draco write + read in one process"
+  node "$src/tools/js/validate.mjs" "$work/out-cmake-$kind/draco.glb" >/dev/null || fail "validator on draco.glb"
 
   step "$kind: pkg-config"
   export PKG_CONFIG_PATH=$libdir/pkgconfig
@@ -75,7 +93,8 @@ for kind in static shared; do
   done
   run_examples "$work/pc-$kind" "$work/out-pc-$kind"
   if [ $kind = shared ]; then
-    ldd "$work/pc-$kind/library_example" | grep -q "$libdir/libmorphkit.so" || fail "the pkg-config program does not load $libdir/libmorphkit.so"
+    loaded=$(ldd "$work/pc-$kind/library_example")
+    grep -qF "$libdir/libmorphkit.so" <<<"$loaded" || fail "the pkg-config program does not load $libdir/libmorphkit.so"
   fi
 done
 
@@ -89,9 +108,14 @@ for f in 'morphkit::buildFile(' 'morphkit::buildFromArrays(' 'morphkit::importRi
          'morphkit::sampleFile(' 'morphkit::encodeAsset('; do
   grep -qF "$f" "$work/exported.txt" || fail "$so does not export $f"
 done
-if grep -i tinygltf "$work/exported.txt" >&2; then fail "$so exports tinygltf symbols (above)"; fi
-# Only the API: every exported function is in namespace morphkit (plus the ELF/C++ runtime's own).
-if grep -v -E ' (morphkit::|_init$|_fini$|_edata$|_end$|__bss_start$)' "$work/exported.txt" | grep -E ' [TW] ' >&2; then
-  fail "$so exports functions outside namespace morphkit (above)"
+# No symbol of the libraries it embeds or links: tinygltf above all (Debian's libdraco exports an
+# ABI-incompatible copy; ours is hidden), nor nlohmann, Draco, meshoptimizer or tinyobjloader types.
+if grep -E 'tinygltf|nlohmann::|draco::|tinyobj::|meshopt_' "$work/exported.txt" >&2; then
+  fail "$so exports symbols of its dependencies (above)"
 fi
-step "ok: $(grep -c ' T ' "$work/exported.txt") API functions exported, none of tinygltf; static and shared, CMake and pkg-config"
+# Only the API: functions of namespace morphkit, and instantiations of standard templates over
+# standard types that the compiler emits with default visibility (vague linkage, harmless).
+if grep -v -E '^[0-9a-f]+ [A-Za-z] morphkit::' "$work/exported.txt" | grep -v -E 'std::|__gnu_cxx::' >&2; then
+  fail "$so exports symbols outside namespace morphkit that are not standard-library instantiations (above)"
+fi
+step "ok: $(grep -c ' T morphkit::' "$work/exported.txt") API functions exported, none of tinygltf; static and shared, CMake and pkg-config"
