@@ -108,6 +108,17 @@ void readOptions(const py::dict& o, BuildOptions& b, ClipInputs& clips) {
     clips.clipName = get<std::string>(o, "clip_name", "");
 }
 
+// A timeline given as a dict (the wrapper passes it as JSON text): parsed and checked as a file's
+// would be, against the targets' names; "<timeline>" names it in errors.
+std::optional<Error> readTimelineText(const py::dict& o, const std::vector<std::string>& names, ClipInputs& clips,
+                                      const Limits& limits) {
+    if (!o.contains("timeline_text") || o["timeline_text"].is_none()) return std::nullopt;
+    auto t = parseTimeline(o["timeline_text"].cast<std::string>(), "<timeline>", names, limits);
+    if (!t) return t.error();
+    clips.timeline = std::move(t.value());
+    return std::nullopt;
+}
+
 py::dict reportDict(const BuildReport& r) {
     py::dict d;
     d["files"] = r.files;
@@ -164,6 +175,10 @@ py::tuple buildFiles(const std::string& neutral, const std::vector<std::pair<std
     o.fsync = get<bool>(options, "fsync", false);
     readOptions(options, o.build, o.clips);
     Diagnostics diag;
+    std::vector<std::string> names;
+    for (const auto& t : o.targets) names.push_back(t.name);
+    if (auto e = readTimelineText(options, names, o.clips, o.build.limits))
+        return outcome(Result<Unit>(*e), py::none(), diag);
     Result<BuildReport> r = Error{};
     {
         py::gil_scoped_release release;  // the build runs on worker threads and takes no Python objects
@@ -209,6 +224,10 @@ py::tuple buildArrays(const py::dict& neutral, const py::list& targets, const st
     o.fsync = get<bool>(options, "fsync", false);
     readOptions(options, o.build, o.clips);
     Diagnostics diag;
+    std::vector<std::string> names;
+    for (const auto& t : o.targets) names.push_back(t.name);
+    if (auto e = readTimelineText(options, names, o.clips, o.build.limits))
+        return outcome(Result<Unit>(*e), py::none(), diag);
     Result<BuildReport> r = Error{};
     {
         py::gil_scoped_release release;

@@ -13,6 +13,7 @@ Errors raise subclasses of morphkit.Error (UsageError, InputError, OutputError) 
 morphkit.MorphkitWarning.
 """
 
+import json as _json
 import os
 import warnings as _warnings
 
@@ -108,6 +109,8 @@ def _check_options(options, allowed):
     captures = options.get("captures")
     if isinstance(captures, (str, os.PathLike)):
         options["captures"] = [captures]
+    if isinstance(options.get("timeline"), dict):  # the timeline file's JSON, in memory
+        options["timeline_text"] = _json.dumps(options.pop("timeline"))
     for key in ("timeline", "capture_map"):
         if options.get(key) is not None:
             options[key] = os.fspath(options[key])
@@ -222,7 +225,7 @@ def build(neutral, targets=(), output=None, *, name=None, **options):
     ("auto"/"always"/"never"), delta_epsilon, threads, quantize, position_bits, position_error,
     morph_rounding ("delta"/"position"), normal_deltas ("clamp"/"float"), compress
     ("none"/"meshopt"/"draco"), drop_unused_texcoords, merge_materials; clips: timeline (a
-    file), frames, interpolation ("linear"/"hermite"), fps, bake; capture takes: captures (a list
+    file, or a dict holding what such a file holds: docs/timeline.md), frames, interpolation ("linear"/"hermite"), fps, bake; capture takes: captures (a list
     of files), capture_map, capture_format, clip_name, fit, fit_tolerance, trim ((start, end)
     seconds), timecode_fps, strict; fsync; limits: max_input_bytes, max_side_file_bytes,
     max_json_depth, max_coordinate, max_frames, max_keys, max_capture_columns, allow_outside_paths.

@@ -273,3 +273,15 @@ def test_readme_python_example_runs(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "raise" in r.stdout and "(25, 1)" in r.stdout
     assert_valid(tmp_path / "square.glb")
+
+
+def test_timeline_as_a_dict_is_the_timeline_file(tmp_path):
+    timeline = ROOT / "samples/timelines/tour-hermite.json"
+    targets = {n: HEAD / f"{n}.obj" for n in EKMAN}
+    from_file = morphkit.build(HEAD / "neutral.obj", targets, name="tour", timeline=timeline)
+    from_dict = morphkit.build(HEAD / "neutral.obj", targets, name="tour", timeline=json.loads(timeline.read_text()))
+    assert from_dict["glb"] == from_file["glb"] and from_dict["clips"] == 1
+    bad = json.loads(timeline.read_text())
+    bad["clips"][0]["sequence"][0]["to"] = "nobody"
+    e = error_of(lambda: morphkit.build(HEAD / "neutral.obj", targets, timeline=bad))
+    assert type(e) is morphkit.InputError and e.file == "<timeline>" and "unknown target 'nobody'" in e.message
