@@ -285,3 +285,45 @@ def test_timeline_as_a_dict_is_the_timeline_file(tmp_path):
     bad["clips"][0]["sequence"][0]["to"] = "nobody"
     e = error_of(lambda: morphkit.build(HEAD / "neutral.obj", targets, timeline=bad))
     assert type(e) is morphkit.InputError and e.file == "<timeline>" and "unknown target 'nobody'" in e.message
+
+
+def test_normals_from_arrays_are_the_obj_normals(tmp_path):
+    positions, _, faces, _ = grid(5)
+    normals = np.tile(np.float32([0, 0, 1]), (len(positions), 1))
+    bent = positions.copy()
+    bent[:, 2] += 0.3 * positions[:, 0] ** 2
+    bent_normals = np.stack([-0.6 * positions[:, 0], np.zeros(len(positions)), np.ones(len(positions))],
+                            axis=1).astype(np.float32)
+
+    def obj(path, p, n):
+        lines = ["v %.9g %.9g %.9g" % tuple(v) for v in p] + ["vn %.9g %.9g %.9g" % tuple(v) for v in n]
+        lines += ["f " + " ".join(f"{i + 1}//{i + 1}" for i in face) for face in faces]
+        path.write_text("\n".join(lines) + "\n")
+
+    (tmp_path / "cli").mkdir()
+    obj(tmp_path / "neutral.obj", positions, normals)
+    obj(tmp_path / "bend.obj", bent, bent_normals)
+    cli("build", tmp_path / "neutral.obj", "--target", tmp_path / "bend.obj", "-o", tmp_path / "cli" / "n.glb")
+    report = morphkit.build({"positions": positions, "normals": normals, "faces": faces},
+                            {"bend": {"positions": bent, "normals": bent_normals}}, name="n")
+    assert report["glb"] == (tmp_path / "cli" / "n.glb").read_bytes()
+    assert report["warnings"] == []
+
+
+def test_capture_takes_are_the_cli_options(tmp_path):
+    r = subprocess.run(["node", str(ROOT / "tools/bench/make_take.mjs"), str(tmp_path), "--seconds", "3"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rig = tmp_path / "rig"
+    names = sorted(p.stem for p in rig.glob("*.obj") if p.stem != "neutral")
+    (tmp_path / "cli").mkdir(), (tmp_path / "py").mkdir()
+    out = cli("build", rig / "neutral.obj", "--targets-dir", rig, "--capture", tmp_path / "take.csv", "--fit",
+              "linear", "--fit-tolerance", 0.002, "-o", tmp_path / "cli" / "face.glb").stdout
+    with pytest.warns(morphkit.MorphkitWarning, match="head and eye rotation columns ignored"):
+        report = morphkit.build(rig / "neutral.obj", {n: rig / f"{n}.obj" for n in names}, tmp_path / "py" / "face.glb",
+                                captures=[tmp_path / "take.csv"], fit="linear", fit_tolerance=0.002)
+    assert (tmp_path / "py" / "face.glb").read_bytes() == (tmp_path / "cli" / "face.glb").read_bytes()
+    assert_valid(tmp_path / "py" / "face.glb")
+    (capture,) = report["captures"]
+    keys = int(re.search(r"rows -> (\d+) keys", out).group(1))
+    assert capture["clip"] == "take" and capture["keys"] == keys and capture["max_error"] <= 0.002

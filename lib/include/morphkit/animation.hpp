@@ -70,12 +70,14 @@ MORPHKIT_API const char* timelineSchemaText();
 // file in errors; errors carry the JSON pointer and the offending value. `limits`: JSON depth
 // (checked before parsing), keys per clip (docs/limits.md).
 MORPHKIT_API Result<Timeline> parseTimeline(const std::string& text, const std::string& path,
-                               const std::vector<std::string>& targetNames, const Limits& limits = Limits{});
+                                            const std::vector<std::string>& targetNames,
+                                            const Limits& limits = Limits{});
 // Reads through readInputText (a regular file of at most limits.maxSideFileBytes), then parses.
 MORPHKIT_API Result<Timeline> loadTimeline(const std::string& path, const std::vector<std::string>& targetNames,
-                              const Limits& limits = Limits{});
+                                           const Limits& limits = Limits{});
 // Schema check only (no target names needed): for tools and tests that vet timeline files.
-MORPHKIT_API Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path, const Limits& limits = Limits{});
+MORPHKIT_API Result<Unit> checkTimelineSchema(const std::string& text, const std::string& path,
+                                              const Limits& limits = Limits{});
 
 // ---------------------------------------------------------------------------------------------
 // Curves (curves.cpp)
@@ -84,7 +86,7 @@ MORPHKIT_API Result<Unit> checkTimelineSchema(const std::string& text, const std
 MORPHKIT_API Timeline seedTimeline(const std::vector<std::string>& targetNames, const AnimationOptions& options);
 // Tangents of `clip` for every key and target, weight per second (zeros for step/linear/hermite).
 MORPHKIT_API void clipTangents(const TimelineClip& clip, std::vector<std::vector<double>>& in,
-                  std::vector<std::vector<double>>& out);
+                               std::vector<std::vector<double>>& out);
 // The timeline's own evaluation: every target's weight at `seconds` (clamped outside the keys).
 MORPHKIT_API std::vector<double> evaluateClip(const TimelineClip& clip, double seconds);
 // The same at many instants (tangents computed once): one row of weights per time.
@@ -94,7 +96,7 @@ MORPHKIT_API Clip exportClip(const TimelineClip& clip);
 // Checks the options, then exports every clip (baked when options.bakeFps > 0; a clip that would
 // take more than limits.maxFrames samples is a usage error naming it, before any is taken).
 MORPHKIT_API Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationOptions& options,
-                                      const Limits& limits = Limits{});
+                                                   const Limits& limits = Limits{});
 MORPHKIT_API Result<Unit> checkAnimationOptions(const AnimationOptions& options);
 // Seconds as a glTF float key time, rounded toward zero so that a player evaluating at exactly
 // frame / fps (in double) is at or after the key, never just before it (matters for STEP).
@@ -139,11 +141,11 @@ enum class SamplerMode { Step, Linear, CubicSpline };
 // Evaluates element `i` of a sampler with `n` weights per key at `t` seconds, per glTF 2.0
 // (Animations, Appendix C): clamped outside the key range. `output` is as stored (CUBICSPLINE:
 // in-tangents, values, out-tangents per key).
-MORPHKIT_API double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output, SamplerMode mode,
-                       size_t n, size_t i, double t);
+MORPHKIT_API double evaluateSampler(const std::vector<float>& input, const std::vector<float>& output,
+                                    SamplerMode mode, size_t n, size_t i, double t);
 // Frames are counted in double before any is evaluated: more than limits.maxFrames (or a sampler
 // with more than limits.maxKeys keys) is an error naming the clip.
 MORPHKIT_API Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
-                                const Limits& limits = Limits{});
+                                             const Limits& limits = Limits{});
 
 }  // namespace morphkit

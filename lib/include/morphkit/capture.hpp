@@ -60,12 +60,12 @@ struct CaptureTake {
 
 // Parses a take from memory; `path` names it in errors. Every error names the file, the line (row)
 // and the column. Warnings (ignored columns) go to `diag`.
-MORPHKIT_API Result<CaptureTake> parseCapture(const std::string& text, const std::string& path, const CaptureOptions& options,
-                                 const Limits& limits, Diagnostics& diag);
+MORPHKIT_API Result<CaptureTake> parseCapture(const std::string& text, const std::string& path,
+                                              const CaptureOptions& options, const Limits& limits, Diagnostics& diag);
 // Reads through readInputText (a regular file of at most limits.maxSideFileBytes), then parses
 // and trims (options.trim).
-MORPHKIT_API Result<CaptureTake> loadCapture(const std::string& path, const CaptureOptions& options, const Limits& limits,
-                                Diagnostics& diag);
+MORPHKIT_API Result<CaptureTake> loadCapture(const std::string& path, const CaptureOptions& options,
+                                             const Limits& limits, Diagnostics& diag);
 // The rows with start <= t <= end, times shifted so the first kept row is at 0. Fewer than 2 rows
 // left is a usage error.
 MORPHKIT_API Result<CaptureTake> trimCapture(const CaptureTake& take, double start, double end);
@@ -104,16 +104,17 @@ struct CaptureMapping {
 // case dropped, a side suffix (Left/Right, _L/_R, camelCase L/R) turned into "|l" / "|r".
 MORPHKIT_API std::string canonicalChannelName(const std::string& name);
 MORPHKIT_API const char* captureMapSchemaText();
-MORPHKIT_API Result<CaptureMap> parseCaptureMap(const std::string& text, const std::string& path, const Limits& limits = Limits{});
+MORPHKIT_API Result<CaptureMap> parseCaptureMap(const std::string& text, const std::string& path,
+                                                const Limits& limits = Limits{});
 MORPHKIT_API Result<CaptureMap> loadCaptureMap(const std::string& path, const Limits& limits = Limits{});
 // Applies the map (if any) then the automatic rules. A map naming a channel the take lacks or an
 // unknown target is an input error naming the map; with `strict` so is an unmapped channel or an
 // undriven target (otherwise one warning lists each kind).
 MORPHKIT_API Result<CaptureMapping> mapCapture(const CaptureTake& take, const std::vector<std::string>& targetNames,
-                                  const CaptureMap* map, bool strict, Diagnostics& diag);
+                                               const CaptureMap* map, bool strict, Diagnostics& diag);
 // Per target, one weight per row: the sum of gain x channel over the drives (0 when undriven).
 MORPHKIT_API std::vector<std::vector<double>> targetCurves(const CaptureTake& take, const CaptureMapping& mapping,
-                                              size_t targetCount);
+                                                           size_t targetCount);
 
 // ---------------------------------------------------------------------------------------------
 // Fitting (capture_fit.cpp)
@@ -139,11 +140,12 @@ struct FittedClip {
 // at times[row] for every row and target. Hermite: independent in/out tangents per key, fitted by
 // least squares per segment. `times` strictly increasing and distinct as float seconds.
 MORPHKIT_API Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& times,
-                           const std::vector<std::vector<double>>& curves, FitMode mode, double tolerance, double fps);
+                                        const std::vector<std::vector<double>>& curves, FitMode mode,
+                                        double tolerance, double fps);
 // Largest |clip(times[row]) - curves[target][row]|, the clip evaluated by evaluateSampler (the
 // evaluator `morphkit sample` uses); fills worst target and time.
-MORPHKIT_API double clipError(const Clip& clip, const std::vector<double>& times, const std::vector<std::vector<double>>& curves,
-                 size_t& worstTarget, double& worstTime);
+MORPHKIT_API double clipError(const Clip& clip, const std::vector<double>& times,
+                              const std::vector<std::vector<double>>& curves, size_t& worstTarget, double& worstTime);
 
 // ---------------------------------------------------------------------------------------------
 // A take, mapped and fitted: one clip (capture_clip.cpp)
@@ -159,7 +161,8 @@ MORPHKIT_API Result<Unit> checkCaptureOptions(const CaptureOptions& options);
 // Reads `path`, the map (options.mapPath), maps onto `targetNames`, fits. `clipName` empty: the
 // take's file stem.
 MORPHKIT_API Result<CaptureClip> loadCaptureClip(const std::string& path, const std::string& clipName,
-                                    const std::vector<std::string>& targetNames, const CaptureOptions& options,
-                                    const Limits& limits, Diagnostics& diag);
+                                                 const std::vector<std::string>& targetNames,
+                                                 const CaptureOptions& options, const Limits& limits,
+                                                 Diagnostics& diag);
 
 }  // namespace morphkit

@@ -34,14 +34,16 @@ MORPHKIT_API int16_t quantizeSnorm16(float v);  // v in [-1, 1]
 MORPHKIT_API int8_t quantizeSnorm8(float v);    // v in [-1, 1]
 MORPHKIT_API uint16_t quantizeUnorm16(float v); // v in [0, 1]
 // Grid steps, 4 shorts per vertex (the 4th is padding: vertex elements are 4-byte aligned).
-MORPHKIT_API std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p, const PositionGrid& g);
+MORPHKIT_API std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p,
+                                                                   const PositionGrid& g);
 // A delta in whole steps. Delta rounding: round(delta / step), so a morphed position is within one
 // step (two roundings); smooth deltas stay smooth, which compresses best. Position rounding: the
 // rounded target position minus the rounded base position, so base + delta is the grid point
 // nearest the target (within half a step, like the base); costs ~5% more bytes on the ICT rig.
 // A zero component stays zero either way.
-MORPHKIT_API std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& base, const std::vector<glm::vec3>& d,
-                                                 const PositionGrid& g, MorphRounding rounding);
+MORPHKIT_API std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& base,
+                                                                const std::vector<glm::vec3>& d,
+                                                                const PositionGrid& g, MorphRounding rounding);
 // Every xyz component within [-127, 127]: the deltas can be stored as BYTE.
 MORPHKIT_API bool fitsInt8(const std::vector<std::array<int16_t, 4>>& q);
 // 4 bytes per vertex, snorm8 (the 4th is padding).
@@ -54,7 +56,8 @@ struct QuantizationError {
     double maxBase = 0;      // <= step / 2
     double maxMorphed = 0;   // <= step (delta rounding), <= step / 2 (position rounding)
 };
-MORPHKIT_API QuantizationError quantizationError(const Asset& asset, const PositionGrid& grid, MorphRounding rounding);
+MORPHKIT_API QuantizationError quantizationError(const Asset& asset, const PositionGrid& grid,
+                                                 MorphRounding rounding);
 
 // --- reorder.cpp -------------------------------------------------------------------------------
 // Vertex cache then vertex fetch order (meshoptimizer) for each primitive; the base streams and
@@ -88,7 +91,8 @@ struct DracoPrimitive {
     double positionStep = 0;                 // one position quantisation step
     double maxPositionError = 0;             // measured on the decode, per axis: <= step / 2
 };
-MORPHKIT_API Result<DracoPrimitive> dracoEncodePrimitive(const Primitive& primitive, const DracoSettings& settings = {});
+MORPHKIT_API Result<DracoPrimitive> dracoEncodePrimitive(const Primitive& primitive,
+                                                         const DracoSettings& settings = {});
 
 // --- size report (inspect.cpp) ----------------------------------------------------------------
 // Bytes stored in the file's buffers per category (geometry, targets, animation, images, other);

@@ -22,12 +22,13 @@ enum class ObjRead { WithMaterials, GeometryOnly };  // targets need no material
 // (symlinks followed) unless limits.allowOutsidePaths, and is read with limits.maxSideFileBytes: one
 // refused or missing is a warning, its materials white. Errors (bad number, index 0, an index out of
 // range or overflowing, a coordinate non-finite or above limits.maxCoordinate) name the file and line.
-MORPHKIT_API Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read = ObjRead::WithMaterials,
-                             const Limits& limits = Limits{});
+MORPHKIT_API Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag,
+                                          ObjRead read = ObjRead::WithMaterials, const Limits& limits = Limits{});
 // The same from memory: `path` is used in messages, `textureDir` resolves map_Kd. `mtlText`
 // (all material libraries) is read at the first `mtllib` line, as tinyobjloader does.
-MORPHKIT_API Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText, const std::string& path,
-                             const std::string& textureDir, Diagnostics& diag, const Limits& limits = Limits{});
+MORPHKIT_API Result<ObjFile> parseObjText(const std::string& text, const std::string& mtlText,
+                                          const std::string& path, const std::string& textureDir, Diagnostics& diag,
+                                          const Limits& limits = Limits{});
 
 // --- text.cpp --------------------------------------------------------------------------------
 // `text` as UTF-8: bytes that are not valid UTF-8 are read as Latin-1; `changed` is set if any were.
@@ -49,7 +50,7 @@ MORPHKIT_API std::vector<uint32_t> positionTriangles(const Mesh& mesh);
 // --- normals.cpp -------------------------------------------------------------------------------
 // Area-weighted smooth normals per position; zero-length ones become +Z and are counted in `fixed`.
 MORPHKIT_API std::vector<glm::vec3> smoothNormals(const std::vector<glm::vec3>& positions,
-                                     const std::vector<uint32_t>& triangles, size_t& fixed);
+                                                  const std::vector<uint32_t>& triangles, size_t& fixed);
 MORPHKIT_API glm::vec3 unitOr(const glm::vec3& n, size_t& fixed);
 
 // --- morph.cpp ---------------------------------------------------------------------------------
@@ -66,8 +67,8 @@ MORPHKIT_API DeltaArray compactDeltas(const std::vector<glm::vec3>& dense);
 MORPHKIT_API void expandDeltas(const DeltaArray& deltas, std::vector<glm::vec3>& dense);
 MORPHKIT_API std::vector<glm::vec3> expandDeltas(const DeltaArray& deltas);
 MORPHKIT_API Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const ObjFile& target,
-                             const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
-                             Diagnostics& diag);
+                                          const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
+                                          Diagnostics& diag);
 // What computeTarget needs of a target whose faces are already known to match the neutral's
 // (the streaming target reader checks them as it reads, parseTargetObj): its `v` and `vn` lines
 // and, per corner in the neutral's order, the `vn` index it uses (-1 for none).
@@ -78,8 +79,8 @@ struct TargetView {
     const std::vector<int>& cornerNormal;
 };
 MORPHKIT_API Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const TargetView& target,
-                             const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
-                             Diagnostics& diag);
+                                          const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
+                                          Diagnostics& diag);
 
 // --- obj_import.cpp: targets -------------------------------------------------------------------
 // A worker's buffers, reused from one target to the next: a worker touches fresh pages only for a
@@ -96,7 +97,7 @@ struct ObjScratch {
 // full (parseObjFile, GeometryOnly) and checked with checkCorrespondence, so every error and warning
 // is the one that path gives. On success scratch.view() is the target.
 MORPHKIT_API Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Diagnostics& diag,
-                            const Limits& limits, ObjScratch& scratch);
+                                         const Limits& limits, ObjScratch& scratch);
 
 // --- pipeline.cpp ------------------------------------------------------------------------------
 struct TargetInput {
@@ -117,7 +118,7 @@ struct ImportHooks {
 // The neutral and every target, imported and turned into an Asset (no clips yet). Targets are read
 // on options.threads workers; each keeps only its compact deltas (the OBJ text is dropped).
 MORPHKIT_API Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
-                        const BuildOptions& options, Diagnostics& diag, const ImportHooks& hooks = {});
+                                     const BuildOptions& options, Diagnostics& diag, const ImportHooks& hooks = {});
 // options.threads, or the hardware's when 0; at least 1.
 MORPHKIT_API unsigned workerCount(const BuildOptions& options);
 // `--targets-dir`: every .obj in `dir` except `neutralPath`, in name order, named by file stem.
@@ -145,12 +146,12 @@ struct EncodedFile {
 };
 // .glb -> one file; .gltf -> the JSON and a .bin beside it (same stem). Nothing touches the disk.
 MORPHKIT_API Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,
-                                             const std::string& outputPath);
+                                                          const std::string& outputPath);
 // The same, freeing each target's deltas as soon as they are encoded, so that the deltas and the
 // output bytes are not both in memory (the CLI's build). Afterwards every Target keeps its name and
 // source file, but its positionDeltas/normalDeltas are empty; the mesh and clips are untouched.
 MORPHKIT_API Result<std::vector<EncodedFile>> encodeAssetReleasing(Asset& asset, const BuildOptions& options,
-                                                      const std::string& outputPath);
+                                                                   const std::string& outputPath);
 
 // --- io/input.cpp ------------------------------------------------------------------------------
 // Every input file is read through this: it must be a regular file (a FIFO, device or folder is an
@@ -179,8 +180,8 @@ MORPHKIT_API Result<Unit> checkJsonDepth(const char* text, size_t size, int maxD
 // resolved against `baseDir`, symlinks followed, must lie inside the folder tree `root` (usually the
 // input file's own folder) unless `allowOutside`. Returns the resolved path; the error names `from`
 // (the file that names `ref`).
-MORPHKIT_API Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir, const std::string& root,
-                                  bool allowOutside, const std::string& from);
+MORPHKIT_API Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir,
+                                               const std::string& root, bool allowOutside, const std::string& from);
 
 // --- file_io.cpp -------------------------------------------------------------------------------
 // Each file goes to a temporary file in its folder, then is renamed over the target: a failure
@@ -192,7 +193,8 @@ MORPHKIT_API Result<std::string> resolveInside(const std::string& ref, const std
 MORPHKIT_API Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files, bool flushToDisk = false);
 // An output that is one of the inputs (same device and inode: any spelling, symlink or hard link)
 // is a usage error naming both. Outputs that do not exist yet pass.
-MORPHKIT_API Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
+MORPHKIT_API Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs,
+                                                const std::vector<std::string>& inputs);
 MORPHKIT_API Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);
 
 // --- inspect.cpp -------------------------------------------------------------------------------
@@ -241,7 +243,8 @@ struct InspectReport {
     std::map<std::string, size_t> bytesByCategory;  // geometry, targets, animation, images, other
     size_t fileBytes = 0;
 };
-MORPHKIT_API Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, const Limits& limits = Limits{});
+MORPHKIT_API Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag,
+                                               const Limits& limits = Limits{});
 // The quantization record of a .glb or .gltf (JSON) file's bytes, when it has one.
 MORPHKIT_API std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes);
 
