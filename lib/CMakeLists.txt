@@ -55,8 +55,8 @@ target_include_directories(morphkit PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(morphkit PUBLIC glm::glm PRIVATE ${MORPHKIT_PRIVATE_DEPS})
-if(MORPHKIT_SHARED)
-  # No undefined symbols left for the consumer to supply.
+if(MORPHKIT_SHARED AND NOT (MORPHKIT_SANITIZE OR MORPHKIT_FUZZ))
+  # No undefined symbols left for the consumer to supply (clang leaves the sanitizer runtime's to the executable).
   target_link_options(morphkit PRIVATE -Wl,--no-undefined)
 endif()
 
