@@ -327,3 +327,25 @@ def test_capture_takes_are_the_cli_options(tmp_path):
     (capture,) = report["captures"]
     keys = int(re.search(r"rows -> (\d+) keys", out).group(1))
     assert capture["clip"] == "take" and capture["keys"] == keys and capture["max_error"] <= 0.002
+
+
+HAVE_BLENDER = subprocess.run(["sh", "-c", "command -v blender"], capture_output=True).returncode == 0
+
+
+@pytest.mark.skipif(not HAVE_BLENDER, reason="blender is not installed (tools/setup.sh installs it)")
+def test_blender_shape_keys_through_the_in_memory_api(tmp_path):
+    out = tmp_path / "cube.glb"
+    package = str(pathlib.Path(morphkit.__file__).resolve().parents[1])
+    r = subprocess.run(["blender", "-b", "--factory-startup", "--python", str(ROOT / "tools/blender/export_shape_keys.py"),
+                        "--", str(out), "--demo", "--frames", "12"], capture_output=True, text=True, timeout=300,
+                       env={**os.environ, "PYTHONPATH": package})
+    line = next((l for l in r.stdout.splitlines() if l.startswith("MORPHKIT_RESULT ")), None)
+    assert line, r.stdout + r.stderr
+    result = json.loads(line[len("MORPHKIT_RESULT "):])
+    assert result["names"] == ["bulge", "twist"] and result["clips"] == 2
+    assert_valid(out)
+    info = morphkit.inspect(out)
+    assert [t["name"] for t in info["meshes"][0]["targets"]] == ["bulge", "twist"]
+    # bulge scales the top face's x and y by 1.2: its corners (1, 1) move by 0.2 * sqrt(2).
+    assert info["meshes"][0]["targets"][0]["maxDisplacement"] == pytest.approx(0.2 * 2 ** 0.5, rel=1e-6)
+    assert "TEXCOORD_0" in info["meshes"][0]["primitives"][0]["attributes"]
