@@ -22,14 +22,14 @@ case "$shared" in ON|on|1|TRUE|true) this=shared; other=OFF; othername=static ;;
 
 rm -rf "$work/prefix-$this"
 step "cmake --install $build --prefix $work/prefix-$this ($this)"
-cmake --install "$build" --prefix "$work/prefix-$this" >/dev/null
+cmake --install "$build" --prefix "$work/prefix-$this" --strip >/dev/null  # no debug info: 100s of MB
 
 step "library-only $othername build ($work/lib-$othername)"
 cmake -S "$src" -B "$work/lib-$othername" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 \
   -DMORPHKIT_SHARED=$other -DMORPHKIT_CLI=OFF -DBUILD_TESTING=OFF -DMORPHKIT_PYTHON=OFF >/dev/null
 cmake --build "$work/lib-$othername" -j "$jobs" >/dev/null
 rm -rf "$work/prefix-$othername"
-cmake --install "$work/lib-$othername" --prefix "$work/prefix-$othername" >/dev/null
+cmake --install "$work/lib-$othername" --prefix "$work/prefix-$othername" --strip >/dev/null
 
 # The installed CLI and Python module of this build run from the prefix.
 if [ -x "$work/prefix-$this/bin/morphkit" ]; then
