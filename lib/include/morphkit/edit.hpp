@@ -39,8 +39,8 @@ struct ExtractReport {
 };
 // The mesh of `path` as DIR/neutral.obj (+ neutral.mtl and the base-colour images as stored), one
 // OBJ per target (named after targetNames, target<i> when unnamed) and one timeline per weight clip.
-Result<ExtractReport> extractGltf(const std::string& path, const std::string& dir, const ExtractOptions& options,
-                                  Diagnostics& diag);
+MORPHKIT_API Result<ExtractReport> extractGltf(const std::string& path, const std::string& dir,
+                                               const ExtractOptions& options, Diagnostics& diag);
 
 // ---------------------------------------------------------------------------------------------
 // animate (edit/animate.cpp)
@@ -59,13 +59,13 @@ struct AnimateReport {
 };
 // `clips` come from exportClips over a timeline parsed against the mesh's target names
 // (targetNamesOf); each has one weight per target per key.
-Result<AnimateReport> animateGltf(const std::string& path, const std::string& outputPath, const MeshSelector& select,
-                                  const std::vector<Clip>& clips, ClipMerge merge, Diagnostics& diag,
-                                  const Limits& limits = Limits{});
+MORPHKIT_API Result<AnimateReport> animateGltf(const std::string& path, const std::string& outputPath,
+                                               const MeshSelector& select, const std::vector<Clip>& clips,
+                                               ClipMerge merge, Diagnostics& diag, const Limits& limits = Limits{});
 // The target names of the selected mesh (targetNames, target<i> when unnamed): what a timeline for
 // `animate` addresses.
-Result<std::vector<std::string>> targetNamesOf(const std::string& path, const MeshSelector& select, Diagnostics& diag,
-                                               const Limits& limits = Limits{});
+MORPHKIT_API Result<std::vector<std::string>> targetNamesOf(const std::string& path, const MeshSelector& select,
+                                                            Diagnostics& diag, const Limits& limits = Limits{});
 
 // ---------------------------------------------------------------------------------------------
 // targets (edit/targets.cpp)
@@ -86,9 +86,11 @@ struct TargetsReport {
 };
 // Edits in this order: replace, remove, rename, add, reorder. Every primitive keeps the same target
 // count and order, default weights and every weights clip follow (each keeps driving the same shapes).
-Result<TargetsReport> editTargets(const std::string& path, const std::string& outputPath, const MeshSelector& select,
-                                  const TargetEdits& edits, Diagnostics& diag, const Limits& limits = Limits{});
+MORPHKIT_API Result<TargetsReport> editTargets(const std::string& path, const std::string& outputPath,
+                                               const MeshSelector& select, const TargetEdits& edits,
+                                               Diagnostics& diag, const Limits& limits = Limits{});
 // A rename map file: a JSON object {"old": "new", ...} (e.g. to ARKit names).
-Result<std::vector<std::pair<std::string, std::string>>> loadRenameMap(const std::string& path, const Limits& limits);
+MORPHKIT_API Result<std::vector<std::pair<std::string, std::string>>> loadRenameMap(const std::string& path,
+                                                                                    const Limits& limits);
 
 }  // namespace morphkit
