@@ -1,0 +1,205 @@
+// The embedding API's two builds (morphkit/build.hpp): OBJ files or arrays in, a glTF file or its
+// bytes out, and a report. The CLI's `build` is buildFile; both run the stages in this order:
+// clips (checked before any mesh is read), import, encode, output checks, write.
+#include "build/build_stages.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace morphkit {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string lowerExtension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// The files an output path will write: it, and for .gltf the .bin beside it (gltf_write.cpp's name).
+std::vector<std::string> plannedOutputs(const std::string& output) {
+    if (output.empty()) return {};
+    if (lowerExtension(output) != ".gltf") return {output};
+    return {output, fs::path(output).replace_extension(".bin").string()};
+}
+
+std::vector<std::string> namesOf(const std::vector<TargetInput>& targets) {
+    std::vector<std::string> names;
+    for (const auto& t : targets) names.push_back(t.name);
+    return names;
+}
+
+std::string meshName(const std::string& name, const std::string& output) {
+    if (!name.empty()) return name;
+    return output.empty() ? "mesh" : fs::path(output).stem().string();
+}
+
+// What both builds share after the import: encode (freeing deltas as they go), check the outputs
+// against the inputs (the .mtl files and textures are known now), write or return the bytes, report.
+Result<BuildReport> finish(Asset& asset, const BuildOptions& build, const std::string& output, bool fsync,
+                           std::vector<std::string> inputs, size_t inputBytes, const Timeline& timeline,
+                           BuildReport report, Diagnostics& diag, size_t firstWarning) {
+    auto t = Clock::now();
+    // Without an output the bytes are a .glb's; the name only tells the encoder which form to make.
+    auto files = encodeAssetReleasing(asset, build, output.empty() ? asset.mesh.name + ".glb" : output);
+    report.encodeSeconds = since(t);
+    if (!files) return files.error();
+    t = Clock::now();
+    if (!output.empty()) {
+        std::vector<std::string> outputs;
+        for (const auto& f : files.value()) outputs.push_back(f.path);
+        inputs.insert(inputs.end(), asset.mesh.sourceFiles.begin(), asset.mesh.sourceFiles.end());
+        for (const auto& c : captureInputs({}, &timeline)) inputs.push_back(c);
+        if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return ok.error();
+        if (auto ok = writeFilesAtomically(files.value(), fsync); !ok) return ok.error();
+        report.files = outputs;
+    } else {
+        report.glb = files.value().front().joined();
+    }
+    report.writeSeconds = since(t);
+
+    for (const auto& p : asset.mesh.primitives) {
+        report.vertices += p.positions.size();
+        report.triangles += p.indices.size() / 3;
+    }
+    report.primitives = asset.mesh.primitives.size();
+    report.targets = asset.targets.size();
+    report.clips = asset.clips.size();
+    report.inputBytes = inputBytes;
+    for (const auto& m : asset.mesh.materials) report.inputBytes += m.textureBytes.size();
+    for (const auto& f : files.value()) report.outputBytes += f.size();
+    // The categories come from the GLB's JSON (a .gltf's .bin carries the same views); `bytes` holds
+    // at least the JSON chunk, also when the BIN chunk is kept as a tail.
+    for (const auto& f : files.value()) {
+        if (f.bytes.size() < 4 || std::string(f.bytes.begin(), f.bytes.begin() + 4) != "glTF") continue;
+        if (auto sizes = bytesByCategoryOfGlb(f.bytes)) report.bytesByCategory = std::move(sizes.value());
+        break;
+    }
+    // The error the encoder measured against the float data, as recorded in the file (one computation).
+    for (const auto& f : files.value())  // the .glb, or the .gltf's JSON (not its .bin)
+        if (auto q = quantizationRecordOf(f.bytes)) {
+            report.quantization = q;
+            break;
+        }
+    report.warnings.assign(diag.warnings.begin() + long(firstWarning), diag.warnings.end());
+    return report;
+}
+
+}  // namespace
+
+Result<Unit> checkOutputPath(const std::string& output) {
+    const std::string ext = lowerExtension(output);
+    if (ext != ".glb" && ext != ".gltf")
+        return Error{ErrorKind::Usage, output, 0, "output must end in .glb or .gltf",
+                     "use -o NAME.glb (binary glTF) or -o NAME.gltf (JSON plus .bin)"};
+    const fs::path dir = fs::path(output).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        return Error{ErrorKind::Output, output, 0, "the output folder does not exist", "create it first"};
+    return Unit{};
+}
+
+Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag) {
+    const size_t firstWarning = diag.warnings.size();
+    if (!options.output.empty())
+        if (auto ok = checkOutputPath(options.output); !ok) return ok.error();
+    // Every file the build reads that the options name (the .mtl files and textures are known after
+    // the import). No input is ever overwritten: refused before any work (docs/limits.md).
+    std::vector<std::string> inputs{options.neutral, options.clips.timelineFile};
+    for (const auto& t : options.targets) inputs.push_back(t.path);
+    for (const auto& c : captureInputs(options.clips, nullptr)) inputs.push_back(c);
+    if (auto ok = checkOutputsNotInputs(plannedOutputs(options.output), inputs); !ok) return ok.error();
+
+    BuildReport report;
+    Timeline timeline;
+    auto clips = planClips(options.clips, namesOf(options.targets), options.build.limits, timeline, diag,
+                           report.captures);
+    if (!clips) return clips.error();
+    const auto t = Clock::now();
+    auto asset = importRig(options.neutral, options.targets, options.build, diag, options.hooks);
+    report.readSeconds = since(t);
+    if (!asset) return asset.error();
+    asset.value().clips = std::move(clips.value());
+    asset.value().mesh.name = meshName(options.name, options.output);
+    size_t inputBytes = 0;
+    std::error_code ec;
+    for (size_t i = 0; i < 1 + options.targets.size(); ++i) {
+        const auto n = fs::file_size(i == 0 ? options.neutral : options.targets[i - 1].path, ec);
+        if (!ec) inputBytes += size_t(n);
+    }
+    return finish(asset.value(), options.build, options.output, options.fsync, std::move(inputs), inputBytes,
+                  timeline, std::move(report), diag, firstWarning);
+}
+
+Result<BuildReport> buildFile(const BuildFileOptions& options) {
+    Diagnostics diag;
+    return buildFile(options, diag);
+}
+
+Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnostics& diag) {
+    const size_t firstWarning = diag.warnings.size();
+    if (!options.output.empty())
+        if (auto ok = checkOutputPath(options.output); !ok) return ok.error();
+    std::vector<std::string> inputs{options.clips.timelineFile};
+    for (const auto& c : captureInputs(options.clips, nullptr)) inputs.push_back(c);
+    for (const auto& m : options.neutral.materials) inputs.push_back(m.texture);
+    if (auto ok = checkOutputsNotInputs(plannedOutputs(options.output), inputs); !ok) return ok.error();
+    std::vector<std::string> names;
+    std::set<std::string> unique;
+    for (const auto& t : options.targets) {
+        bool latin1 = false;
+        toUtf8(t.name, latin1);
+        const std::string where = "<target " + t.name + ">";
+        if (t.name.empty()) return Error{ErrorKind::Usage, where, 0, "target has an empty name", "name every target"};
+        if (latin1) return Error{ErrorKind::Usage, where, 0, "target name '" + t.name + "' is not UTF-8", ""};
+        if (!unique.insert(t.name).second)
+            return Error{ErrorKind::Usage, where, 0, "duplicate target name '" + t.name + "'",
+                         "give each target a unique name"};
+        names.push_back(t.name);
+    }
+
+    BuildReport report;
+    Timeline timeline;
+    auto clips = planClips(options.clips, names, options.build.limits, timeline, diag, report.captures);
+    if (!clips) return clips.error();
+    const auto t0 = Clock::now();
+    // The stages importRig runs, on the arrays (one thread: there is no text to parse).
+    auto neutral = objFromArrays(options.neutral, options.build.limits);
+    if (!neutral) return neutral.error();
+    const BuildOptions& build = options.build;
+    if (auto ok = checkBuildOptions(build); !ok) return ok.error();  // what importRig checks first
+    auto mesh = buildMesh(neutral.value(), build, diag);
+    if (!mesh) return mesh.error();
+    const MorphBasis basis = makeMorphBasis(neutral.value(), mesh.value());
+    Asset asset;
+    size_t inputBytes = options.neutral.positions.size() * 4 + options.neutral.normals.size() * 4 +
+                        options.neutral.texcoords.size() * 4 + options.neutral.indices.size() * 4;
+    for (const auto& ta : options.targets) {
+        auto data = targetFromArrays(ta, neutral.value(), options.neutral, build.limits);
+        if (!data) return data.error();
+        const TargetData& d = data.value();
+        const TargetView view{d.path, d.positions, d.normals, d.cornerNormal};
+        auto target = computeTarget(ta.name, neutral.value(), view, mesh.value(), basis, build, diag);
+        if (!target) return target.error();
+        asset.targets.push_back(std::move(target.value()));
+        inputBytes += (ta.positions.size() + ta.deltas.size() + ta.normals.size() + ta.indices.size()) * 4;
+    }
+    report.readSeconds = since(t0);
+    asset.mesh = std::move(mesh.value());
+    asset.clips = std::move(clips.value());
+    asset.mesh.name = meshName(options.name, options.output);
+    return finish(asset, build, options.output, options.fsync, std::move(inputs), inputBytes, timeline,
+                  std::move(report), diag, firstWarning);
+}
+
+Result<BuildReport> buildFromArrays(const BuildArraysOptions& options) {
+    Diagnostics diag;
+    return buildFromArrays(options, diag);
+}
+
+}  // namespace morphkit
