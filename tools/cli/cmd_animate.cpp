@@ -4,6 +4,7 @@
 #include "capture_options.hpp"
 #include "limit_options.hpp"
 
+#include "morphkit/build.hpp"
 #include "morphkit/edit.hpp"
 
 #include <cstdio>
@@ -39,10 +40,16 @@ int runAnimate(const CLI::App& cmd, AnimateArgs& args) {
         return reportError(Error{ErrorKind::Usage, "", 0, "no clips to add",
                                  "pass --timeline T.json, --frames N or --capture TAKE"});
     if (auto ok = checkCaptureArgs(cmd, args.capture, args.animation.fps); !ok) return reportError(ok.error());
-    std::vector<std::string> inputs{args.input, args.timeline};
-    for (const auto& c : captureInputs(args.capture, nullptr)) inputs.push_back(c);
-    if (auto ok = checkOutputsNotInputs(outputsOf(args.output), inputs); !ok) return reportError(ok.error());
     args.animation.interpolation = *curveFromName(args.interpolation);  // CLI11 checked the name
+    ClipInputs in;
+    in.timelineFile = args.timeline;
+    in.animation = args.animation;
+    in.captures = args.capture.takes;
+    in.capture = args.capture.options;
+    in.clipName = args.capture.clipName;
+    std::vector<std::string> inputs{args.input, args.timeline};
+    for (const auto& c : captureInputs(in, nullptr)) inputs.push_back(c);
+    if (auto ok = checkOutputsNotInputs(outputsOf(args.output), inputs); !ok) return reportError(ok.error());
     Diagnostics diag;
     auto names = targetNamesOf(args.input, args.select, diag, args.limits);
     if (!names) {
@@ -50,18 +57,8 @@ int runAnimate(const CLI::App& cmd, AnimateArgs& args) {
         return reportError(names.error());
     }
     Timeline timeline;
-    if (!args.timeline.empty()) {
-        auto loaded = loadTimeline(args.timeline, names.value(), args.limits);
-        if (!loaded) return reportError(loaded.error());
-        timeline = std::move(loaded.value());
-    } else if (args.animation.frames > 0) {
-        timeline = seedTimeline(names.value(), args.animation);
-    }
-    auto clips = exportClips(timeline, args.animation, args.limits);
-    if (!clips) return reportError(clips.error());
     std::vector<CaptureSummary> captures;
-    auto all = withCaptureClips(std::move(clips.value()), timeline, args.capture, names.value(), args.limits,
-                                args.animation.bakeFps > 0, diag, captures);
+    auto all = planClips(in, names.value(), args.limits, timeline, diag, captures);
     if (!all) {
         reportWarnings(diag);
         return reportError(all.error());

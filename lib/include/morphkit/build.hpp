@@ -63,6 +63,16 @@ struct BuildReport {
     double readSeconds = 0, encodeSeconds = 0, writeSeconds = 0;  // wall time of the stages
 };
 
+// The clips `in` asks for, against a mesh's target names (what `build` and `animate` export), and
+// the timeline they came from (its capture clips' files are inputs too); each capture take's
+// summary is appended to `captures`.
+MORPHKIT_API Result<std::vector<Clip>> planClips(const ClipInputs& in, const std::vector<std::string>& targetNames,
+                                                 const Limits& limits, Timeline& timeline, Diagnostics& diag,
+                                                 std::vector<CaptureSummary>& captures);
+// The files the takes and maps are read from (inputs an output may not overwrite): those of `in`,
+// and those of `timeline`'s capture clips when given.
+MORPHKIT_API std::vector<std::string> captureInputs(const ClipInputs& in, const Timeline* timeline);
+
 // `output` ends in .glb or .gltf (any case) and its folder exists.
 MORPHKIT_API Result<Unit> checkOutputPath(const std::string& output);
 // The whole build. Warnings also go to `diag` as they happen, so a caller sees them when the build

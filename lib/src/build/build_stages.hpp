@@ -5,18 +5,11 @@
 
 namespace morphkit {
 
-// The clips to export (ClipInputs) and the timeline they came from (its capture clips' files are
-// inputs too); the capture takes' summaries are appended to `captures`.
-Result<std::vector<Clip>> planClips(const ClipInputs& in, const std::vector<std::string>& targetNames,
-                                    const Limits& limits, Timeline& timeline, Diagnostics& diag,
-                                    std::vector<CaptureSummary>& captures);
 // `clips` with the timeline's capture clips put back at their places and the takes appended. Clip
 // names must be unique across all of them.
 Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeline& timeline, const ClipInputs& in,
                                            const std::vector<std::string>& targetNames, const Limits& limits,
                                            Diagnostics& diag, std::vector<CaptureSummary>& summaries);
-// The files the takes and maps are read from (inputs an output may not overwrite).
-std::vector<std::string> captureInputs(const ClipInputs& in, const Timeline* timeline);
 
 // pipeline.cpp: the option checks importRig makes first (--scale, --delta-epsilon).
 Result<Unit> checkBuildOptions(const BuildOptions& options);
