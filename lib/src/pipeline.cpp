@@ -1,6 +1,7 @@
 // Orchestration of the import stages: neutral -> Mesh, then every target -> Target.
 // Targets are parsed on worker threads (parsing dominates at rig scale); results keep input order.
 #include "build/build_stages.hpp"
+#include "obj/obj_parse.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,7 +55,7 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
             return Error{ErrorKind::Usage, t.path, 0, "duplicate target name '" + t.name + "'",
                          "give each target a unique name with --target NAME=PATH"};
     }
-    auto neutral = parseObjFile(neutralPath, diag, ObjRead::WithMaterials, options.limits);
+    auto neutral = obj::parseObjFile(neutralPath, diag, ObjRead::WithMaterials, options.limits, !targets.empty());
     if (!neutral) return neutral.error();
     auto mesh = buildMesh(neutral.value(), options, diag);
     if (!mesh) return mesh.error();

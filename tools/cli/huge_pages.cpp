@@ -3,8 +3,6 @@
 // its buffers once: 25,800 faults on the 57-target ICT-like rig, a quarter of the CPU time. glibc
 // (2.35+) madvises its heap for huge pages when the tunable glibc.malloc.hugetlb=1 is set, and
 // tunables are read only at process start, so the CLI sets it and re-executes itself once.
-// A build without targets is left alone: it faults few pages, and 2 MiB pages only round its heap
-// up (a 200k-vertex OBJ: 60.6 MiB peak with them, 56.7 MiB without, the same wall time).
 // Measured in docs/benchmarks.md; MORPHKIT_HUGE_PAGES=0 turns it off. The library never does this:
 // an embedding program chooses its own allocator.
 #include "cli.hpp"
@@ -16,20 +14,9 @@
 #include <unistd.h>
 
 namespace morphkit::cli {
-namespace {
-
-// --target / --targets-dir (any spelling CLI11 takes: "--target X", "--target=X").
-bool hasTargets(int argc, char** argv) {
-    for (int i = 2; i < argc; ++i)
-        if (std::strncmp(argv[i], "--target", 8) == 0) return true;
-    return false;
-}
-
-}  // namespace
 
 void useHugePages(int argc, char** argv) {
     if (argc < 2 || (std::strcmp(argv[1], "build") != 0 && std::strcmp(argv[1], "sample") != 0)) return;
-    if (std::strcmp(argv[1], "build") == 0 && !hasTargets(argc, argv)) return;
     const char* off = std::getenv("MORPHKIT_HUGE_PAGES");
     if (off && std::strcmp(off, "0") == 0) return;
     const char* old = std::getenv("GLIBC_TUNABLES");

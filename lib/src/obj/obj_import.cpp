@@ -40,11 +40,11 @@ void bindMaterials(const obj::ObjScan& scan, const std::map<std::string, int>& b
 }
 
 // Options the scanner takes from the read mode and the limits.
-obj::ScanOptions scanOptions(ObjRead read, const Limits& limits) {
+obj::ScanOptions scanOptions(ObjRead read, const Limits& limits, bool keepFaceText = false) {
     obj::ScanOptions options;
     options.geometryOnly = read == ObjRead::GeometryOnly;
     options.maxCoordinate = limits.maxCoordinate;
-    options.keepFaceText = read == ObjRead::WithMaterials;
+    options.keepFaceText = keepFaceText && read == ObjRead::WithMaterials;
     return options;
 }
 
@@ -149,12 +149,17 @@ Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Dia
 }
 
 Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read, const Limits& limits) {
+    return obj::parseObjFile(path, diag, read, limits, read == ObjRead::WithMaterials);
+}
+
+Result<ObjFile> obj::parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read, const Limits& limits,
+                                  bool keepFaceText) {
     auto file = InputFile::open(path, limits.maxInputBytes);
     if (!file) return file.error();
     Result<ObjFile> obj = ObjFile{};
     obj.value().path = path;
     std::string buffer;  // one block: the text is never held whole (a 32 MB neutral: 1 MiB)
-    auto scanned = obj::scanObjFile(file.value(), path, scanOptions(read, limits), buffer, obj.value(), diag);
+    auto scanned = obj::scanObjFile(file.value(), path, scanOptions(read, limits, keepFaceText), buffer, obj.value(), diag);
     if (!scanned) obj = scanned.error();
     const obj::ObjScan scan = scanned ? std::move(scanned.value()) : obj::ObjScan{};
     if (!obj || read == ObjRead::GeometryOnly) {

@@ -48,6 +48,11 @@ Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const O
                                const ScanOptions& options, std::string& buffer, ObjFile& out,
                                std::vector<int>& cornerNormal, Diagnostics& diag);
 
+// parseObjFile, choosing whether a WithMaterials read keeps ObjFile::faceText (the public one does):
+// importRig keeps it only when targets follow, since a single mesh would hold it for nothing.
+Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead read, const Limits& limits,
+                             bool keepFaceText);
+
 // A plain decimal ([-]digits[.digits], under 2^24 as one integer, at most 10 decimals) as the float
 // std::from_chars gives; false (x untouched) for anything else, which from_chars then reads.
 bool parseDecimalFast(const char* b, const char* e, float& x);
