@@ -54,7 +54,8 @@ Result<ObjFile> parseGeometry(const std::string& text, const std::string& path, 
         return inputError(path, 0, "is a binary file, not an OBJ text file", "pass a Wavefront OBJ (text) file");
     ObjFile obj;
     obj.path = path;
-    auto scanned = obj::scanObj(text.data(), text.size(), path, scanOptions(read, limits), obj, diag);
+    const obj::ScanOptions options = scanOptions(read, limits, read == ObjRead::WithMaterials);
+    auto scanned = obj::scanObj(text.data(), text.size(), path, options, obj, diag);
     if (!scanned) return scanned.error();
     scan = std::move(scanned.value());
     return obj;
@@ -159,7 +160,8 @@ Result<ObjFile> obj::parseObjFile(const std::string& path, Diagnostics& diag, Ob
     Result<ObjFile> obj = ObjFile{};
     obj.value().path = path;
     std::string buffer;  // one block: the text is never held whole (a 32 MB neutral: 1 MiB)
-    auto scanned = obj::scanObjFile(file.value(), path, scanOptions(read, limits, keepFaceText), buffer, obj.value(), diag);
+    const obj::ScanOptions options = scanOptions(read, limits, keepFaceText);
+    auto scanned = obj::scanObjFile(file.value(), path, options, buffer, obj.value(), diag);
     if (!scanned) obj = scanned.error();
     const obj::ObjScan scan = scanned ? std::move(scanned.value()) : obj::ObjScan{};
     if (!obj || read == ObjRead::GeometryOnly) {
