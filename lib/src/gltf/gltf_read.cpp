@@ -363,8 +363,10 @@ uint64_t bufferBytes(const tinygltf::Model& model) {
     return total;
 }
 
-Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
-                                     const Limits& limits) {
+// The JSON and buffers of a .glb or .gltf, every part checked (parseModel and the editing
+// commands' readRawGltf share it); nothing decoded yet.
+Result<RawGltf> readChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
+                            const Limits& limits) {
     const bool glb = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
     std::string text;
     std::vector<uint8_t> bin;
@@ -377,26 +379,38 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
         text.assign(b.begin(), b.end());
     }
     if (auto depth = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !depth) return depth.error();
-    json doc = json::parse(text, nullptr, false);
-    if (doc.is_discarded())
-        return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse",
-                     "pass a .glb or .gltf file"};
-    auto specs = checkTopLevel(doc, path);
+    RawGltf raw;
+    raw.glb = glb;
+    raw.doc = json::parse(text, nullptr, false);
+    if (raw.doc.is_discarded())
+        return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse", "pass a .glb or .gltf file"};
+    auto specs = checkTopLevel(raw.doc, path);
     if (!specs) return specs.error();
     auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits);
     if (!buffers) return buffers.error();
     std::vector<uint64_t> present;
+    for (const auto& d : buffers.value()) present.push_back(d.size());
+    if (auto ok = checkDocument(raw.doc, specs.value(), present, path); !ok) return ok.error();
+    if (auto ok = checkImageUris(raw.doc, path, limits, diag); !ok) return ok.error();
+    raw.specs = std::move(specs.value());
+    raw.buffers = std::move(buffers.value());
+    return raw;
+}
+
+Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
+                                     const Limits& limits) {
+    auto raw = readChecked(b, path, diag, limits);
+    if (!raw) return raw.error();
+    json& doc = raw.value().doc;
     uint64_t presentTotal = b.size();
-    for (const auto& d : buffers.value()) present.push_back(d.size()), presentTotal += d.size();
-    if (auto ok = checkDocument(doc, specs.value(), present, path); !ok) return ok.error();
-    if (auto ok = checkImageUris(doc, path, limits, diag); !ok) return ok.error();
+    for (const auto& d : raw.value().buffers) presentTotal += d.size();
     // Decoders may expand data: at most kMaxExpansion times the bytes the file brings (meshopt's
     // codecs cannot beat about 64:1), and never beyond the input size limit.
     constexpr uint64_t kMaxExpansion = 128, kSlack = uint64_t(1) << 20;
     uint64_t budget = std::min<uint64_t>(limits.maxInputBytes, presentTotal * kMaxExpansion + kSlack);
-    auto joined = joinBuffers(doc, buffers.value(), budget, path);
+    auto joined = joinBuffers(doc, raw.value().buffers, budget, path);
     if (!joined) return joined.error();
-    buffers.value().clear();
+    raw.value().buffers.clear();
     if (auto ok = decodeAllDraco(doc, joined.value(), budget, path); !ok) return ok.error();
     doc.erase("buffers");
     if (!joined.value().empty()) doc["buffers"] = json::array({json{{"byteLength", joined.value().size()}}});
@@ -432,35 +446,7 @@ Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& pa
 Result<RawGltf> readRawGltf(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
                             const Limits& limits) {
     try {
-        const bool glb = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
-        std::string text;
-        std::vector<uint8_t> bin;
-        if (glb) {
-            auto chunks = splitGlb(b);
-            if (!chunks) return Error{ErrorKind::Input, path, 0, chunks.error().message, "the file is damaged or truncated"};
-            text = std::move(chunks.value().json);
-            bin = chunks.value().binCopy();
-        } else {
-            text.assign(b.begin(), b.end());
-        }
-        if (auto depth = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !depth)
-            return depth.error();
-        RawGltf raw;
-        raw.glb = glb;
-        raw.doc = json::parse(text, nullptr, false);
-        if (raw.doc.is_discarded())
-            return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse", "pass a .glb or .gltf file"};
-        auto specs = checkTopLevel(raw.doc, path);
-        if (!specs) return specs.error();
-        auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits);
-        if (!buffers) return buffers.error();
-        std::vector<uint64_t> present;
-        for (const auto& d : buffers.value()) present.push_back(d.size());
-        if (auto ok = checkDocument(raw.doc, specs.value(), present, path); !ok) return ok.error();
-        if (auto ok = checkImageUris(raw.doc, path, limits, diag); !ok) return ok.error();
-        raw.specs = std::move(specs.value());
-        raw.buffers = std::move(buffers.value());
-        return raw;
+        return readChecked(b, path, diag, limits);
     } catch (const nlohmann::json::exception& e) {
         return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
                      "check the file with the Khronos glTF-Validator"};
