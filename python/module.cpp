@@ -165,11 +165,10 @@ py::dict reportDict(const BuildReport& r) {
     return d;
 }
 
-py::tuple buildFiles(const std::string& neutral, const std::vector<std::pair<std::string, std::string>>& targets,
-                     const std::string& output, const std::string& name, const py::dict& options) {
-    BuildFileOptions o;
-    o.neutral = neutral;
-    for (const auto& [n, p] : targets) o.targets.push_back({n, p});
+// The rest of a build, from files or arrays: the options both take, the timeline, the call.
+template <typename Options, typename Build>
+py::tuple runBuild(Options& o, const std::string& output, const std::string& name, const py::dict& options,
+                   Build build) {
     o.output = output;
     o.name = name;
     o.fsync = get<bool>(options, "fsync", false);
@@ -182,9 +181,18 @@ py::tuple buildFiles(const std::string& neutral, const std::vector<std::pair<std
     Result<BuildReport> r = Error{};
     {
         py::gil_scoped_release release;  // the build runs on worker threads and takes no Python objects
-        r = buildFile(o, diag);
+        r = build(o, diag);
     }
     return outcome(r, r ? py::object(reportDict(r.value())) : py::object(py::none()), diag);
+}
+
+py::tuple buildFiles(const std::string& neutral, const std::vector<std::pair<std::string, std::string>>& targets,
+                     const std::string& output, const std::string& name, const py::dict& options) {
+    BuildFileOptions o;
+    o.neutral = neutral;
+    for (const auto& [n, p] : targets) o.targets.push_back({n, p});
+    return runBuild(o, output, name, options,
+                    [](const BuildFileOptions& x, Diagnostics& d) { return buildFile(x, d); });
 }
 
 py::tuple buildArrays(const py::dict& neutral, const py::list& targets, const std::string& output,
@@ -219,21 +227,8 @@ py::tuple buildArrays(const py::dict& neutral, const py::list& targets, const st
         t.normals = vec<float>(td, "normals");
         o.targets.push_back(std::move(t));
     }
-    o.output = output;
-    o.name = name;
-    o.fsync = get<bool>(options, "fsync", false);
-    readOptions(options, o.build, o.clips);
-    Diagnostics diag;
-    std::vector<std::string> names;
-    for (const auto& t : o.targets) names.push_back(t.name);
-    if (auto e = readTimelineText(options, names, o.clips, o.build.limits))
-        return outcome(Result<Unit>(*e), py::none(), diag);
-    Result<BuildReport> r = Error{};
-    {
-        py::gil_scoped_release release;
-        r = buildFromArrays(o, diag);
-    }
-    return outcome(r, r ? py::object(reportDict(r.value())) : py::object(py::none()), diag);
+    return runBuild(o, output, name, options,
+                    [](const BuildArraysOptions& x, Diagnostics& d) { return buildFromArrays(x, d); });
 }
 
 // The keys of `morphkit inspect --json` (tools/cli/cmd_inspect.cpp).
