@@ -8,9 +8,6 @@
 #include "morphkit/edit.hpp"
 
 #include <cstdio>
-#include <filesystem>
-
-namespace fs = std::filesystem;
 
 namespace morphkit::cli {
 namespace {
@@ -28,13 +25,6 @@ struct AnimateArgs {
     Limits limits;
 };
 
-std::vector<std::string> outputsOf(const std::string& output) {
-    std::string ext = fs::path(output).extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".gltf") return {output};
-    return {output, fs::path(output).replace_extension(".bin").string()};
-}
-
 int runAnimate(const CLI::App& cmd, AnimateArgs& args) {
     if (args.timeline.empty() && args.animation.frames == 0 && args.capture.takes.empty())
         return reportError(Error{ErrorKind::Usage, "", 0, "no clips to add",
@@ -49,7 +39,7 @@ int runAnimate(const CLI::App& cmd, AnimateArgs& args) {
     in.clipName = args.capture.clipName;
     std::vector<std::string> inputs{args.input, args.timeline};
     for (const auto& c : captureInputs(in, nullptr)) inputs.push_back(c);
-    if (auto ok = checkOutputsNotInputs(outputsOf(args.output), inputs); !ok) return reportError(ok.error());
+    if (auto ok = checkOutputsNotInputs(plannedOutputs(args.output), inputs); !ok) return reportError(ok.error());
     Diagnostics diag;
     auto names = targetNamesOf(args.input, args.select, diag, args.limits);
     if (!names) {

@@ -113,14 +113,6 @@ std::vector<std::string> namedInputs(const BuildArgs& args, const std::vector<Ta
     return inputs;
 }
 
-// The files `-o` will write: the output, and for .gltf the .bin beside it (gltf_write.cpp's name).
-std::vector<std::string> plannedOutputs(const std::string& output) {
-    std::string ext = fs::path(output).extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".gltf") return {output};
-    return {output, fs::path(output).replace_extension(".bin").string()};
-}
-
 // The command line's checks (which options were given, in which order), then buildFile: the
 // library's build, which the embedding API offers as it is (morphkit/build.hpp).
 int runBuild(const CLI::App& cmd, BuildArgs& args) {

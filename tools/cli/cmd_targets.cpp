@@ -3,12 +3,10 @@
 #include "cli.hpp"
 #include "limit_options.hpp"
 
+#include "morphkit/build.hpp"
 #include "morphkit/edit.hpp"
 
 #include <cstdio>
-#include <filesystem>
-
-namespace fs = std::filesystem;
 
 namespace morphkit::cli {
 namespace {
@@ -60,9 +58,7 @@ int runTargets(TargetsArgs& args) {
     if (e.add.empty() && e.replace.empty() && e.remove.empty() && e.rename.empty() && e.reorder.empty())
         return reportError(Error{ErrorKind::Usage, "", 0, "no edits given",
                                  "pass --add, --replace, --remove, --rename, --rename-map or --reorder"});
-    std::vector<std::string> outputs{args.output};
-    if (fs::path(args.output).extension() == ".gltf") outputs.push_back(fs::path(args.output).replace_extension(".bin").string());
-    if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
+    if (auto ok = checkOutputsNotInputs(plannedOutputs(args.output), inputs); !ok) return reportError(ok.error());
     Diagnostics diag;
     auto report = editTargets(args.input, args.output, args.select, e, diag, args.limits);
     reportWarnings(diag);

@@ -73,6 +73,10 @@ MORPHKIT_API Result<std::vector<Clip>> planClips(const ClipInputs& in, const std
 // and those of `timeline`'s capture clips when given.
 MORPHKIT_API std::vector<std::string> captureInputs(const ClipInputs& in, const Timeline* timeline);
 
+// The files an output path will write: it, and for .gltf (any case) the .bin beside it
+// (gltf_write.cpp's name); none for an empty path. What the input-as-output check compares.
+MORPHKIT_API std::vector<std::string> plannedOutputs(const std::string& output);
+
 // `output` ends in .glb or .gltf (any case) and its folder exists.
 MORPHKIT_API Result<Unit> checkOutputPath(const std::string& output);
 // The whole build. Warnings also go to `diag` as they happen, so a caller sees them when the build

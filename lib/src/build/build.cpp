@@ -21,13 +21,6 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
-// The files an output path will write: it, and for .gltf the .bin beside it (gltf_write.cpp's name).
-std::vector<std::string> plannedOutputs(const std::string& output) {
-    if (output.empty()) return {};
-    if (lowerExtension(output) != ".gltf") return {output};
-    return {output, fs::path(output).replace_extension(".bin").string()};
-}
-
 std::vector<std::string> namesOf(const std::vector<TargetInput>& targets) {
     std::vector<std::string> names;
     for (const auto& t : targets) names.push_back(t.name);
@@ -91,6 +84,12 @@ Result<BuildReport> finish(Asset& asset, const BuildOptions& build, const std::s
 }
 
 }  // namespace
+
+std::vector<std::string> plannedOutputs(const std::string& output) {
+    if (output.empty()) return {};
+    if (lowerExtension(output) != ".gltf") return {output};
+    return {output, fs::path(output).replace_extension(".bin").string()};
+}
 
 Result<Unit> checkOutputPath(const std::string& output) {
     const std::string ext = lowerExtension(output);
