@@ -428,3 +428,50 @@ TEST_CASE("the decimal fast path gives std::from_chars's float, bit for bit", "[
         CHECK_FALSE(obj::parseDecimalFast(s, s + std::strlen(s), x));
     CHECK(x == 7.0f);
 }
+
+TEST_CASE("the eight-digit decimal reader takes what the fast path takes, with the same float", "[obj]") {
+    // parseDecimalAt reads at a position without the token's end; it must accept a subset of what
+    // parseDecimalFast accepts (the rest falls back to it) and give the same bits, whatever follows
+    // the number: a blank, the end of the line with more digits after it, or a non-blank.
+    uint64_t state = 0x2545F4914F6CDD1Dull;
+    auto next = [&] { return state = state * 6364136223846793005ull + 1442695040888963407ull; };
+    size_t taken = 0;
+    for (int i = 0; i < 300000; ++i) {
+        const uint64_t r = next();
+        const int digits = 1 + int((r >> 8) % 10);  // 1..10 digits
+        std::string token = std::to_string((r >> 20) % 10000000000ull);
+        token = token.substr(0, size_t(digits));
+        const int decimals = int((r >> 40) % 12);
+        if (decimals > 0 && decimals < int(token.size())) token.insert(token.size() - size_t(decimals), ".");
+        if ((r >> 63) != 0) token.insert(0, "-");
+        const int after = int((r >> 50) % 4);  // 0: blank, 1: tab, 2: line end then digits, 3: 'x'
+        std::string text = token + (after == 0 ? " 1" : after == 1 ? "\t" : after == 2 ? "12345678" : "x");
+        if ((r >> 54) % 2) text += "0.0000000";  // sometimes more readable bytes than the 8 it needs
+        const char* b = text.data();
+        const char* lineEnd = after == 2 ? b + token.size() : b + text.size();
+        float at = 7.0f, fast = 9.0f;
+        const char* stop = obj::parseDecimalAt(b, lineEnd, b + text.size(), at);
+        const bool fastOk = after != 3 && obj::parseDecimalFast(b, b + token.size(), fast);
+        if (!stop) {
+            CHECK(at == 7.0f);
+            continue;
+        }
+        ++taken;
+        REQUIRE(fastOk);
+        CHECK(stop == b + token.size());
+        uint32_t ab, fb;
+        std::memcpy(&ab, &at, 4);
+        std::memcpy(&fb, &fast, 4);
+        if (ab != fb) FAIL_CHECK(token << ": eight-digit reader " << at << ", fast path " << fast);
+    }
+    CHECK(taken > 100000);
+    float x = 3.0f;
+    const std::string tight = "1.5";  // fewer than 8 readable bytes: left to the other path
+    CHECK(obj::parseDecimalAt(tight.data(), tight.data() + 3, tight.data() + 3, x) == nullptr);
+    for (const char* s : {"-", ".5 ", "1. ", "1e5 ", "inf ", "0x10 ", "1.2.3 ", "--1 ", "+1 ", "1,5 ",
+                          "12345678 ", "1.234567890 "}) {
+        const std::string t = std::string(s) + "        ";
+        CHECK(obj::parseDecimalAt(t.data(), t.data() + std::strlen(s), t.data() + t.size(), x) == nullptr);
+    }
+    CHECK(x == 3.0f);
+}

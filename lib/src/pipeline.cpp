@@ -59,7 +59,21 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
     if (!neutral) return neutral.error();
     auto mesh = buildMesh(neutral.value(), options, diag);
     if (!mesh) return mesh.error();
-    const MorphBasis basis = makeMorphBasis(neutral.value(), mesh.value());
+    // What the targets no longer need of the neutral once the Mesh is made (its positions and face
+    // records stay: deltas and correspondence).
+    std::vector<glm::vec2>().swap(neutral.value().texcoords);
+    std::vector<glm::vec3>().swap(neutral.value().normals);
+    std::vector<int>().swap(neutral.value().faceMaterial);
+    // The smooth-normal basis (per-position triangles and the neutral's smooth normals: 11 MB on a
+    // 200k-vertex grid) only for targets without normals of their own; made by the first that needs it.
+    const MorphBasis none;
+    MorphBasis basis;
+    std::once_flag basisMade;
+    auto basisFor = [&](const TargetView& view) -> const MorphBasis& {
+        if (!needsMorphBasis(neutral.value(), view, mesh.value())) return none;
+        std::call_once(basisMade, [&] { basis = makeMorphBasis(neutral.value(), mesh.value()); });
+        return basis;
+    };
 
     std::vector<TargetSlot> slots(targets.size());
     std::atomic<size_t> next{0};
@@ -76,7 +90,8 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
                 slot.error = read.error();
                 continue;
             }
-            auto t = computeTarget(targets[i].name, neutral.value(), scratch.view(), mesh.value(), basis, options,
+            const TargetView view = scratch.view();
+            auto t = computeTarget(targets[i].name, neutral.value(), view, mesh.value(), basisFor(view), options,
                                    slot.diag);
             if (t) slot.target = std::move(t.value());
             else slot.error = t.error();

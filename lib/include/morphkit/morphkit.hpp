@@ -77,7 +77,13 @@ struct TargetView {
     const std::vector<glm::vec3>& positions;
     const std::vector<glm::vec3>& normals;
     const std::vector<int>& cornerNormal;
+    // cornerNormal is left empty: every corner uses the neutral's `vn` index (the common case; a
+    // worker then holds no per-corner array).
+    bool neutralCornerNormals = false;
 };
+// Whether computeTarget reads `basis` for this target: it has no normals of its own, or the
+// neutral has none. Otherwise an empty MorphBasis will do (importRig makes it only when needed).
+MORPHKIT_API bool needsMorphBasis(const ObjFile& neutral, const TargetView& target, const Mesh& mesh);
 MORPHKIT_API Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const TargetView& target,
                                           const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
                                           Diagnostics& diag);
@@ -90,7 +96,8 @@ struct ObjScratch {
     ObjFile obj;                   // its positions and normals (the fallback: the whole file)
     std::vector<int> cornerNormal;
     bool fullRead = false;         // the last target was read again in full (it differed or failed)
-    TargetView view() const { return TargetView{obj.path, obj.positions, obj.normals, cornerNormal}; }
+    bool neutralCornerNormals = false;  // cornerNormal is empty: the neutral's vn indices (TargetView)
+    TargetView view() const { return TargetView{obj.path, obj.positions, obj.normals, cornerNormal, neutralCornerNormals}; }
 };
 // Reads a target OBJ against the neutral, streaming: faces are checked as they are read and not
 // stored, the text is never held whole. When anything differs or fails, the file is read again in

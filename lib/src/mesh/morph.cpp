@@ -143,6 +143,28 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
                          mesh, basis, options, diag);
 }
 
+namespace {
+
+int normalIndexOf(const ObjFile& neutral, const TargetView& target, size_t corner) {
+    return target.neutralCornerNormals ? neutral.corners[corner].normal : target.cornerNormal[corner];
+}
+
+// Every corner of the target names one of its own `vn` lines.
+bool hasFileNormals(const ObjFile& neutral, const TargetView& target) {
+    if (target.normals.empty()) return false;
+    const size_t corners = target.neutralCornerNormals ? neutral.corners.size() : target.cornerNormal.size();
+    for (size_t c = 0; c < corners; ++c)
+        if (const int n = normalIndexOf(neutral, target, c); n < 0 || size_t(n) >= target.normals.size()) return false;
+    return true;
+}
+
+}  // namespace
+
+bool needsMorphBasis(const ObjFile& neutral, const TargetView& target, const Mesh& mesh) {
+    if (mesh.normalSource == NormalSource::None) return false;
+    return !(mesh.normalSource == NormalSource::File && hasFileNormals(neutral, target));
+}
+
 Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, const TargetView& target,
                              const Mesh& mesh, const MorphBasis& basis, const BuildOptions& options,
                              Diagnostics& diag) {
@@ -176,9 +198,7 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
 
     // Normals from the target file when both files have them per corner; otherwise the change of the
     // smooth normal (computed identically for both) is applied to the neutral's normal.
-    bool targetFileNormals = !target.normals.empty();
-    for (const int n : target.cornerNormal)
-        if (n < 0 || size_t(n) >= target.normals.size()) targetFileNormals = false;
+    const bool targetFileNormals = hasFileNormals(neutral, target);
     const bool neutralFileNormals = mesh.normalSource == NormalSource::File;
     size_t fixed = 0;
     std::vector<glm::vec3> smooth;
@@ -194,7 +214,7 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
             const uint32_t p = prim.objPosition[v];
             glm::vec3 moved;
             if (smooth.empty())
-                moved = unitOr(target.normals[size_t(target.cornerNormal[prim.objCorner[v]])], fixed);
+                moved = unitOr(target.normals[size_t(normalIndexOf(neutral, target, prim.objCorner[v]))], fixed);
             else if (neutralFileNormals)
                 moved = unitOr(prim.normals[v] + smooth[p] - basis.smoothNormals[p], fixed);
             else

@@ -134,6 +134,7 @@ Result<Unit> parseTargetObj(const std::string& path, const ObjFile& neutral, Dia
                                        scratch.cornerNormal, fast);
     if (!same) return same.error();
     scratch.fullRead = !same.value();
+    scratch.neutralCornerNormals = same.value() && scratch.cornerNormal.empty();
     if (same.value()) {
         diag.warnings.insert(diag.warnings.end(), fast.warnings.begin(), fast.warnings.end());
         return Unit{};

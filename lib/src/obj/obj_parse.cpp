@@ -71,6 +71,62 @@ bool parseDecimalFast(const char* b, const char* e, float& x) {
 
 namespace {
 
+// Eight ASCII bytes, the first in the lowest byte: how many leading ones are digits (0..8).
+// A carry out of a non-digit byte only reaches later bytes, so the count is exact.
+int leadingDigits(uint64_t v) {
+    const uint64_t t = ((v & 0xF0F0F0F0F0F0F0F0ull) | (((v + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) ^
+                       0x3333333333333333ull;
+    return t == 0 ? 8 : __builtin_ctzll(t) >> 3;
+}
+
+// The value of the first n (1..8) digits of v (fast_float's parse_eight_digits_unrolled, after
+// shifting the n digits to the top and filling the bottom with '0's).
+uint32_t digitsValue(uint64_t v, int n) {
+    if (n < 8) v = (v << (8 * (8 - n))) | (0x3030303030303030ull >> (8 * n));
+    v -= 0x3030303030303030ull;
+    v = (v * 10) + (v >> 8);
+    v = (((v & 0x000000FF000000FFull) * 0x000F424000000064ull) +
+         (((v >> 16) & 0x000000FF000000FFull) * 0x0000271000000001ull)) >> 32;
+    return uint32_t(v);
+}
+
+uint64_t load8(const char* p) {
+    uint64_t v;
+    std::memcpy(&v, p, 8);
+    return v;
+}
+
+}  // namespace
+
+// parseDecimalFast without finding the token's end first: the digits are taken eight at a time.
+const char* parseDecimalAt(const char* p, const char* end, const char* readable, float& x) {
+    static constexpr float kPow10[10] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f, 1e9f};
+    static constexpr uint32_t kScale[10] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000,
+                                            1000000000};
+    const bool negative = p < end && *p == '-';
+    const char* q = p + negative;
+    if (readable - q < 8) return nullptr;
+    const int whole = std::min<long>(leadingDigits(load8(q)), end - q);
+    if (whole == 0 || whole == 8) return nullptr;
+    uint32_t m = digitsValue(load8(q), whole);
+    const char* r = q + whole;
+    int decimals = 0;
+    if (r < end && *r == '.') {
+        const char* f = r + 1;
+        if (readable - f < 8) return nullptr;
+        decimals = std::min<long>(leadingDigits(load8(f)), end - f);
+        if (decimals == 0 || whole + decimals > 9) return nullptr;
+        m = m * kScale[decimals] + digitsValue(load8(f), decimals);
+        r = f + decimals;
+    }
+    if ((r != end && !isBlank(*r)) || m >= (uint32_t(1) << 24)) return nullptr;
+    const float v = float(m) / kPow10[decimals];
+    x = negative ? -v : v;
+    return r;
+}
+
+namespace {
+
 // A number token's value, parsed as from_chars does (correctly rounded to float) but also taking a
 // leading '+' as tinyobjloader does. Underflow reads as (signed) zero, as tinyobjloader's does.
 enum class NumberStatus { Ok, Malformed, Overflow };
@@ -110,10 +166,15 @@ struct Scanner {
     // stored; only each corner's normal index is kept. At the first difference `diverged` is set and
     // the scan stops: the caller reads the file again in full, for the exact message.
     const ObjFile* against = nullptr;
-    std::vector<int>* cornerNormal = nullptr;
+    std::vector<int>* cornerNormal = nullptr;  // stays empty while every corner has the neutral's vn
+    bool ownNormals = false;                   // some corner's vn differs: cornerNormal holds them all
     size_t face = 0;
     bool diverged = false;
     bool keepFaceText = false;  // neutral mode: ObjFile::faceText is being filled
+    // Bytes may be read (never used) up to here, past the line being scanned: numbers are read
+    // eight digits at a time. The end of the text, or of the block buffer it sits in.
+    const char* readable = nullptr;
+    float maxCoordinate = float(options.maxCoordinate);
 
     bool fail(int line, std::string message, std::string advice) {
         error = Error{ErrorKind::Input, path, line, std::move(message), std::move(advice)};
@@ -125,6 +186,10 @@ struct Scanner {
     bool numbers(const char* p, const char* end, int line, const char* kind, int count, int required, float* x) {
         for (int k = 0; k < count; ++k) {
             p = skipBlanks(p, end);
+            if (const char* r = parseDecimalAt(p, end, readable, x[k]); r && std::abs(x[k]) <= maxCoordinate) {
+                p = r;  // the common case: a plain decimal, finite and within the limit
+                continue;
+            }
             const char* e = tokenEnd(p, end);
             x[k] = 0.0f;
             if (p == e) {
@@ -240,7 +305,7 @@ struct Scanner {
             maxIndex[0] = std::max(maxIndex[0], oc.position);
             maxIndex[1] = std::max(maxIndex[1], oc.texcoord);
             maxIndex[2] = std::max(maxIndex[2], oc.normal);
-            cornerNormal->push_back(oc.normal);
+            if (ownNormals) cornerNormal->push_back(oc.normal);
         }
         ++face;
         return true;
@@ -256,7 +321,13 @@ struct Scanner {
             ObjCorner c;
             if (!corner(p, end, line, c)) return false;
             if (k >= nc || c.position != against->corners[n0 + k].position) return diverge();
-            cornerNormal->push_back(c.normal);
+            if (!ownNormals && c.normal != against->corners[n0 + k].normal) {
+                // The first corner whose vn differs from the neutral's: from here on all are kept.
+                ownNormals = true;
+                cornerNormal->reserve(against->corners.size());
+                for (uint32_t i = 0; i < n0 + k; ++i) cornerNormal->push_back(against->corners[i].normal);
+            }
+            if (ownNormals) cornerNormal->push_back(c.normal);
         }
         if (k != nc) return diverge();  // fewer corners (also a face of fewer than 3, which is dropped)
         ++face;
@@ -435,6 +506,7 @@ Result<ObjScan> scanObj(const char* data, size_t size, const std::string& path, 
                         ObjFile& out, Diagnostics& diag) {
     Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
     sc.startFaces();
+    sc.readable = data + size;
     int number = 1;
     if (!scanLines(sc, data, size, number)) return *sc.error;
     return finishScan(sc, path, out);
@@ -445,7 +517,10 @@ Result<ObjScan> scanObjFile(InputFile& file, const std::string& path, const Scan
     Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
     sc.startFaces();
     int number = 1;
-    auto stop = scanBlocks(file, buffer, [&](const char* data, size_t size) { return scanLines(sc, data, size, number); });
+    auto stop = scanBlocks(file, buffer, [&](const char* data, size_t size) {
+        sc.readable = buffer.data() + buffer.size();
+        return scanLines(sc, data, size, number);
+    });
     if (!stop) return stop.error();
     if (stop.value() == BlockStop::Binary)
         return Error{ErrorKind::Input, path, 0, "is a binary file, not an OBJ text file", "pass a Wavefront OBJ (text) file"};
@@ -458,6 +533,7 @@ Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const O
                                std::vector<int>& cornerNormal, Diagnostics& diag) {
     out.path = path;
     out.positions.clear();
+    out.positions.reserve(neutral.positions.size());  // exactly: no doubled capacity to touch
     out.normals.clear();
     cornerNormal.clear();
     Scanner sc{path, options, out, diag, {}, {}, 0, {-1, -1, -1}};
@@ -465,7 +541,10 @@ Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const O
     sc.cornerNormal = &cornerNormal;
     int number = 1;
     // A difference, an error or a NUL byte: the caller reads the file in full for the message.
-    auto stop = scanBlocks(file, buffer, [&](const char* data, size_t size) { return scanLines(sc, data, size, number); });
+    auto stop = scanBlocks(file, buffer, [&](const char* data, size_t size) {
+        sc.readable = buffer.data() + buffer.size();
+        return scanLines(sc, data, size, number);
+    });
     if (!stop) return stop.error();
     if (stop.value() != BlockStop::Done) return false;
     const size_t counts[3] = {out.positions.size(), sc.texcoordCount, out.normals.size()};

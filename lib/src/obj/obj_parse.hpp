@@ -39,7 +39,8 @@ Result<ObjScan> scanObjFile(InputFile& file, const std::string& path, const Scan
                             std::string& buffer, ObjFile& out, Diagnostics& diag);
 
 // A target, streamed from `file` in blocks through `buffer` (reused), against the neutral: `v` and
-// `vn` lines into out.positions/normals, each corner's `vn` index into cornerNormal, and every face
+// `vn` lines into out.positions/normals, each corner's `vn` index into cornerNormal (left empty when
+// every corner's is the neutral's: TargetView::neutralCornerNormals), and every face
 // compared with the neutral's as it is read (nothing else stored). True when the file has the
 // neutral's vertex count and faces, corner for corner; false at the first difference, the first
 // line that fails to parse, or anything the full reader would warn about: the caller then reads
@@ -56,6 +57,10 @@ Result<ObjFile> parseObjFile(const std::string& path, Diagnostics& diag, ObjRead
 // A plain decimal ([-]digits[.digits], under 2^24 as one integer, at most 10 decimals) as the float
 // std::from_chars gives; false (x untouched) for anything else, which from_chars then reads.
 bool parseDecimalFast(const char* b, const char* e, float& x);
+// The same at p, without knowing the token's end: a plain decimal of at most 9 digits (at most 7
+// before the point) ending at a blank or at `end`. Returns the end of the number, or nullptr (x
+// untouched) for anything else. Bytes up to `readable` (>= end) may be loaded, never used.
+const char* parseDecimalAt(const char* p, const char* end, const char* readable, float& x);
 
 // mtl_read.cpp: every material of the (concatenated) MTL text, as tinyobjloader's LoadMtl reads
 // them, with map_Kd resolved lexically against `textureDir`; `byName`: the first of each name.
