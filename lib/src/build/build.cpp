@@ -4,6 +4,7 @@
 #include "build/build_stages.hpp"
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <set>
 
@@ -20,6 +21,8 @@ std::string lowerExtension(const std::string& path) {
     for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     return ext;
 }
+
+bool isGlb(const std::vector<uint8_t>& bytes) { return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0; }
 
 std::vector<std::string> namesOf(const std::vector<TargetInput>& targets) {
     std::vector<std::string> names;
@@ -68,17 +71,14 @@ Result<BuildReport> finish(Asset& asset, const BuildOptions& build, const std::s
     for (const auto& f : files.value()) report.outputBytes += f.size();
     // The categories come from the GLB's JSON (a .gltf's .bin carries the same views); `bytes` holds
     // at least the JSON chunk, also when the BIN chunk is kept as a tail.
-    for (const auto& f : files.value()) {
-        if (f.bytes.size() < 4 || std::string(f.bytes.begin(), f.bytes.begin() + 4) != "glTF") continue;
-        if (auto sizes = bytesByCategoryOfGlb(f.bytes)) report.bytesByCategory = std::move(sizes.value());
-        break;
+    // Bytes by category from a .glb's JSON (a .gltf's are not counted). The error the encoder measured against the float data, as recorded in the file (one computation).
+    const EncodedFile* primary = &files.value().front();  // the .glb, or the .gltf's JSON (not its .bin)
+    for (const auto& f : files.value())
+        if (lowerExtension(f.path) != ".bin") primary = &f;
+    if (auto summary = glbSummaryOf(primary->bytes)) {
+        if (isGlb(primary->bytes)) report.bytesByCategory = std::move(summary.value().bytesByCategory);
+        report.quantization = summary.value().quantization;
     }
-    // The error the encoder measured against the float data, as recorded in the file (one computation).
-    for (const auto& f : files.value())  // the .glb, or the .gltf's JSON (not its .bin)
-        if (auto q = quantizationRecordOf(f.bytes)) {
-            report.quantization = q;
-            break;
-        }
     report.warnings.assign(diag.warnings.begin() + long(firstWarning), diag.warnings.end());
     return report;
 }

@@ -11,6 +11,14 @@ Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeli
                                            const std::vector<std::string>& targetNames, const Limits& limits,
                                            Diagnostics& diag, std::vector<CaptureSummary>& summaries);
 
+// inspect.cpp: bytesByCategoryOfGlb and quantizationRecordOf from one parse of the file's JSON
+// (a .glb's, or a .gltf's own): the build's size report (a 57-target rig's JSON is 0.3 MB).
+struct GlbSummary {
+    std::map<std::string, size_t> bytesByCategory;
+    std::optional<InspectQuantization> quantization;
+};
+Result<GlbSummary> glbSummaryOf(const std::vector<uint8_t>& fileBytes);
+
 // pipeline.cpp: the option checks importRig makes first (--scale, --delta-epsilon).
 Result<Unit> checkBuildOptions(const BuildOptions& options);
 

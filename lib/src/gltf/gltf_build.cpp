@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <map>
 #include <atomic>
 #include <thread>
@@ -194,6 +195,57 @@ EncodedDelta encodeDelta(Stream d, bool withBounds, SparseMode mode) {
                 acc.minValues[k] = std::min(acc.minValues[k], 0.0);
                 acc.maxValues[k] = std::max(acc.maxValues[k], 0.0);
             }
+    }
+    return out;
+}
+
+// encodeDelta(floatVec3(expandDeltas(d))) for a sparse DeltaArray, without making the dense array:
+// its non-zero elements are d's own (compactDeltas keeps exactly the vectors with a non-zero
+// component, and floatVec3 turns -0 into +0), so the choice and the bytes are the same. Nothing
+// when the dense form is chosen or d is all zeros: the caller then takes the dense path.
+std::optional<EncodedDelta> encodeSparseFloat(const DeltaArray& d, bool withBounds, SparseMode mode) {
+    if (d.dense || d.indices.empty() || mode == SparseMode::Never) return std::nullopt;
+    const size_t n = d.indices.size();
+    const bool wideIndices = d.count > 65535;
+    const size_t sparseBytes = ((n * (wideIndices ? 4 : 2) + 3) & ~size_t(3)) + n * 12;
+    if (mode == SparseMode::Auto && !(sparseBytes < d.count * 12)) return std::nullopt;
+    EncodedDelta out;
+    out.sparse = true;
+    tinygltf::Accessor& acc = out.accessor;
+    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    acc.type = TINYGLTF_TYPE_VEC3;
+    acc.count = d.count;
+    acc.sparse.isSparse = true;
+    acc.sparse.count = int(n);
+    acc.sparse.indices.byteOffset = 0;
+    acc.sparse.values.byteOffset = 0;
+    out.values.resize(n * 12);
+    std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
+    for (size_t j = 0; j < n; ++j) {
+        const float v[3] = {d.values[j].x + 0.0f, d.values[j].y + 0.0f, d.values[j].z + 0.0f};
+        std::memcpy(out.values.data() + j * 12, v, 12);
+        for (size_t k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], double(v[k]));
+            hi[k] = std::max(hi[k], double(v[k]));
+        }
+    }
+    if (wideIndices) {
+        out.indices.resize(n * 4);
+        std::memcpy(out.indices.data(), d.indices.data(), out.indices.size());
+        acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    } else {
+        std::vector<uint16_t> narrow(d.indices.begin(), d.indices.end());
+        out.indices.resize(n * 2);
+        std::memcpy(out.indices.data(), narrow.data(), out.indices.size());
+        acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    }
+    if (withBounds) {  // after substitution: the untouched zeros count too
+        for (size_t k = 0; k < 3 && n < d.count; ++k) {
+            lo[k] = std::min(lo[k], 0.0);
+            hi[k] = std::max(hi[k], 0.0);
+        }
+        acc.minValues = lo;
+        acc.maxValues = hi;
     }
     return out;
 }
@@ -409,12 +461,24 @@ Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& 
     std::vector<EncodedDelta> pos(asset.targets.size()), nrm(normals ? asset.targets.size() : 0);
     parallelFor(asset.targets.size(), threads, [&](size_t t) {
         std::vector<glm::vec3> dense;
-        expandDeltas(asset.targets[t].positionDeltas[p], dense);
-        pos[t] = encodeDelta(enc.positionDeltas(src.positions, dense), true, sparse);
+        const DeltaArray& pd = asset.targets[t].positionDeltas[p];
+        auto fast = enc.quantize ? std::nullopt : encodeSparseFloat(pd, true, sparse);
+        if (fast) {
+            pos[t] = std::move(*fast);
+        } else {
+            expandDeltas(pd, dense);
+            pos[t] = encodeDelta(enc.positionDeltas(src.positions, dense), true, sparse);
+        }
         if (release) (*release)[t].positionDeltas[p] = DeltaArray{};
         if (!normals) return;
-        expandDeltas(asset.targets[t].normalDeltas[p], dense);
-        nrm[t] = encodeDelta(enc.normalDeltas(dense), false, sparse);
+        const DeltaArray& nd = asset.targets[t].normalDeltas[p];
+        fast = enc.quantize ? std::nullopt : encodeSparseFloat(nd, false, sparse);
+        if (fast) {
+            nrm[t] = std::move(*fast);
+        } else {
+            expandDeltas(nd, dense);
+            nrm[t] = encodeDelta(enc.normalDeltas(dense), false, sparse);
+        }
         if (release) (*release)[t].normalDeltas[p] = DeltaArray{};
     });
     std::map<std::string, int> zero;

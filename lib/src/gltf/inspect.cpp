@@ -1,4 +1,5 @@
 // `inspect`: what a glTF file holds, for any valid glTF 2.0 file.
+#include "build/build_stages.hpp"
 #include "gltf/gltf_model.hpp"
 
 #include <nlohmann/json.hpp>
@@ -167,9 +168,8 @@ std::optional<InspectQuantization> quantizationRecord(const nlohmann::json& doc)
 
 // Called after parseModel accepted the same bytes, so every member read here has its type checked;
 // the catch is a backstop that keeps a missed case an empty record rather than an internal error.
-StoredJson storedJson(const std::vector<uint8_t>& bytes) try {
+StoredJson storedJsonOf(const nlohmann::json& doc) try {
     StoredJson out;
-    const auto doc = nlohmann::json::parse(gltfJsonText(bytes), nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return out;
     for (const auto& e : doc.value("extensionsUsed", nlohmann::json::array()))
         if (e.is_string()) out.extensionsUsed.push_back(e.get<std::string>());
@@ -183,15 +183,35 @@ StoredJson storedJson(const std::vector<uint8_t>& bytes) try {
     return StoredJson{};
 }
 
+StoredJson storedJson(const std::vector<uint8_t>& bytes) {
+    return storedJsonOf(nlohmann::json::parse(gltfJsonText(bytes), nullptr, false));
+}
+
+// The categories of bytesByCategoryOfGlb from the parsed JSON.
+std::map<std::string, size_t> categoriesOf(const nlohmann::json& doc, const std::vector<size_t>& stored);
+
 }  // namespace
 
 // The same categories as bytesByCategory, from the JSON alone: the build's size report must not
 // load (and decode) the file it has just written. A view's stored bytes are its byteLength, or a
 // meshopt view's compressed byteLength; Draco's decoded views are not in the JSON at all.
 Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb) {
-    using nlohmann::json;
-    const json doc = json::parse(gltfJsonText(glb), nullptr, false);
+    const nlohmann::json doc = nlohmann::json::parse(gltfJsonText(glb), nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return Error{ErrorKind::Input, "", 0, "not a glTF file", ""};
+    return categoriesOf(doc, storedJsonOf(doc).viewBytes);
+}
+
+Result<GlbSummary> glbSummaryOf(const std::vector<uint8_t>& fileBytes) {
+    const nlohmann::json doc = nlohmann::json::parse(gltfJsonText(fileBytes), nullptr, false);
+    if (doc.is_discarded() || !doc.is_object()) return Error{ErrorKind::Input, "", 0, "not a glTF file", ""};
+    const StoredJson stored = storedJsonOf(doc);
+    return GlbSummary{categoriesOf(doc, stored.viewBytes), stored.quantization};
+}
+
+namespace {
+
+std::map<std::string, size_t> categoriesOf(const nlohmann::json& doc, const std::vector<size_t>& stored) {
+    using nlohmann::json;
     const json views = doc.value("bufferViews", json::array()), accessors = doc.value("accessors", json::array());
     std::vector<std::string> cat(views.size());
     auto markView = [&](const json& v, const char* c) {
@@ -226,11 +246,12 @@ Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uin
         }
     for (const auto& image : images)
         if (image.contains("bufferView")) markView(image["bufferView"], "images");
-    const std::vector<size_t> stored = storedJson(glb).viewBytes;
     std::map<std::string, size_t> bytes{{"geometry", 0}, {"targets", 0}, {"animation", 0}, {"images", 0}, {"other", 0}};
     for (size_t v = 0; v < cat.size() && v < stored.size(); ++v) bytes[cat[v].empty() ? "other" : cat[v]] += stored[v];
     return bytes;
 }
+
+}  // namespace
 
 std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_t>& fileBytes) {
     return storedJson(fileBytes).quantization;
