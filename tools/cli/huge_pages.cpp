@@ -3,7 +3,11 @@
 // its buffers once: 25,800 faults on the 57-target ICT-like rig, a quarter of the CPU time. glibc
 // (2.35+) madvises its heap for huge pages when the tunable glibc.malloc.hugetlb=1 is set, and
 // tunables are read only at process start, so the CLI sets it and re-executes itself once.
-// Measured in docs/benchmarks.md; MORPHKIT_HUGE_PAGES=0 turns it off. The library never does this:
+// One malloc arena (glibc.malloc.arena_max=1) as well: each worker thread otherwise gets its own
+// arena, whose memory is faulted in afresh (ICT-like 57-target rig: 5,900 minor faults and 0.12 s
+// of system time with per-thread arenas, 2,400 and 0.04 s with one); the workers allocate a few
+// times per target, so sharing the lock costs nothing measurable.
+// Measured in docs/benchmarks.md; MORPHKIT_HUGE_PAGES=0 turns both off. The library never does this:
 // an embedding program chooses its own allocator.
 #include "cli.hpp"
 
@@ -22,7 +26,8 @@ void useHugePages(int argc, char** argv) {
     const char* old = std::getenv("GLIBC_TUNABLES");
     const std::string before = old ? old : "";
     if (before.find("glibc.malloc.hugetlb") != std::string::npos) return;  // set by the user, or by us
-    const std::string tunables = before.empty() ? "glibc.malloc.hugetlb=1" : before + ":glibc.malloc.hugetlb=1";
+    const std::string ours = "glibc.malloc.hugetlb=1:glibc.malloc.arena_max=1";
+    const std::string tunables = before.empty() ? ours : before + ":" + ours;
     if (::setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0) return;
     ::execv("/proc/self/exe", argv);
     // Not possible here (no /proc): run as we are, with the environment as it was.

@@ -202,9 +202,17 @@ EncodedDelta encodeDelta(Stream d, bool withBounds, SparseMode mode) {
 // encodeDelta(floatVec3(expandDeltas(d))) for a sparse DeltaArray, without making the dense array:
 // its non-zero elements are d's own (compactDeltas keeps exactly the vectors with a non-zero
 // component, and floatVec3 turns -0 into +0), so the choice and the bytes are the same. Nothing
-// when the dense form is chosen or d is all zeros: the caller then takes the dense path.
+// when the dense form is chosen: the caller then takes the dense path.
 std::optional<EncodedDelta> encodeSparseFloat(const DeltaArray& d, bool withBounds, SparseMode mode) {
-    if (d.dense || d.indices.empty() || mode == SparseMode::Never) return std::nullopt;
+    if (d.dense) return std::nullopt;
+    if (d.indices.empty()) {  // all zeros: the primitive's shared zero accessor (its bytes made once)
+        EncodedDelta out;
+        out.untouched = true;
+        out.dense.count = d.count;
+        out.dense.stride = out.dense.packed = 12;
+        return out;
+    }
+    if (mode == SparseMode::Never) return std::nullopt;
     const size_t n = d.indices.size();
     const bool wideIndices = d.count > 65535;
     const size_t sparseBytes = ((n * (wideIndices ? 4 : 2) + 3) & ~size_t(3)) + n * 12;
