@@ -29,6 +29,60 @@ struct CornerKeyHash {
     }
 };
 
+// The glTF vertex of each (position, texcoord, normal) triple, per primitive. Chained per OBJ
+// position, since a position has one vertex or a few (UV seams): 20 bytes per vertex and 5 per
+// position, no hashing, against about 40 bytes per entry of a node-based hash map (22 MB on a
+// 200k-vertex grid, then the peak of a build without targets). A position past kChain vertices
+// (a hostile file: one position with a million texture coordinates) continues in a hash map, so
+// no chain walk is long.
+class VertexIndex {
+public:
+    explicit VertexIndex(size_t positions) : head_(positions, kNone), length_(positions, 0) {}
+
+    // The vertex for `key` in `prim`; `next` (and added = true) when there is none yet.
+    uint32_t findOrAdd(uint32_t prim, const CornerKey& key, uint32_t next, bool& added) {
+        const size_t p = size_t(key.p);
+        for (uint32_t e = head_[p]; e != kNone; e = entries_[e].next)
+            if (entries_[e].prim == prim && entries_[e].t == key.t && entries_[e].n == key.n) {
+                added = false;
+                return entries_[e].vertex;
+            }
+        if (length_[p] == kChain) {
+            auto [it, fresh] = overflow_.emplace(std::make_pair(prim, key), next);
+            added = fresh;
+            return it->second;
+        }
+        ++length_[p];
+        entries_.push_back({prim, next, key.t, key.n, head_[p]});
+        head_[p] = uint32_t(entries_.size() - 1);
+        added = true;
+        return next;
+    }
+
+private:
+    static constexpr uint32_t kNone = UINT32_MAX;
+    static constexpr uint8_t kChain = 32;
+    struct Entry {
+        uint32_t prim, vertex;
+        int t, n;
+        uint32_t next;
+    };
+    struct OverflowHash {
+        size_t operator()(const std::pair<uint32_t, CornerKey>& k) const {
+            return CornerKeyHash{}(k.second) ^ (size_t(k.first) * 0x9E3779B97F4A7C15ull);
+        }
+    };
+    struct OverflowEq {
+        bool operator()(const std::pair<uint32_t, CornerKey>& a, const std::pair<uint32_t, CornerKey>& b) const {
+            return a.first == b.first && a.second == b.second;
+        }
+    };
+    std::vector<uint32_t> head_;   // per position: its latest entry
+    std::vector<uint8_t> length_;  // per position: entries in its chain, at most kChain
+    std::vector<Entry> entries_;
+    std::unordered_map<std::pair<uint32_t, CornerKey>, uint32_t, OverflowHash, OverflowEq> overflow_;
+};
+
 bool allCornersHave(const ObjFile& obj, int ObjCorner::*field, size_t count) {
     if (count == 0) return false;
     for (const auto& c : obj.corners)
@@ -167,7 +221,7 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
     mesh.sourceFiles = obj.materialLibraries;
     // Primitives in the order their material is first used in the file.
     std::map<int, size_t> primitiveOf;
-    std::vector<std::unordered_map<CornerKey, uint32_t, CornerKeyHash>> vertexOf;
+    VertexIndex vertexOf(obj.positions.size());
     // --drop-unused-texcoords: a primitive whose material has no texture gets no TEXCOORD_0, and its
     // vertices are made from (position, normal) only, so UV-seam duplicates weld.
     std::vector<bool> dropUV;
@@ -192,14 +246,12 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                 mesh.primitives.emplace_back();
                 mesh.primitives.back().material = int(mesh.materials.size());
                 mesh.materials.push_back(std::move(m));
-                vertexOf.emplace_back();
                 dropUV.push_back(options.dropUnusedTexcoords && hasTexcoords && mesh.materials.back().textureBytes.empty());
                 withUV.emplace_back();
             }
         }
         const bool keepUV = hasTexcoords && !dropUV[it->second];
         Primitive& prim = mesh.primitives[it->second];
-        auto& lookup = vertexOf[it->second];
         const uint32_t first = obj.faceStart[f], count = obj.faceStart[f + 1] - first;
         poly.clear();
         for (uint32_t c = 0; c < count; ++c) poly.push_back(obj.positions[size_t(obj.corners[first + c].position)]);
@@ -211,7 +263,9 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                 if (dropUV[it->second])
                     withUV[it->second].emplace(CornerKey{oc.position, oc.texcoord, fileNormals ? oc.normal : -1}, 0);
                 if (options.mergeMaterials) ownKeys[matId].emplace(key, 0);
-                auto [vit, added] = lookup.emplace(key, uint32_t(prim.objPosition.size()));
+                bool added = false;
+                const uint32_t vertex =
+                    vertexOf.findOrAdd(uint32_t(it->second), key, uint32_t(prim.objPosition.size()), added);
                 if (added) {
                     prim.objPosition.push_back(uint32_t(oc.position));
                     prim.objCorner.push_back(corner);
@@ -221,7 +275,7 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
                         prim.texcoords.push_back({uv.x, 1.0f - uv.y});  // OBJ v points up, glTF v down
                     }
                 }
-                prim.indices.push_back(vit->second);
+                prim.indices.push_back(vertex);
             }
         }
     }

@@ -19,7 +19,8 @@ std::vector<glm::vec3> smoothNormals(const std::vector<glm::vec3>& positions,
                                      const std::vector<uint32_t>& triangles, size_t& fixed) {
     // Double accumulation keeps the result independent of float rounding order effects at scale.
     std::vector<glm::dvec3> sum(positions.size(), glm::dvec3(0.0));
-    std::vector<bool> used(positions.size(), false);  // positions no face uses get +Z, uncounted
+    std::vector<uint8_t> used(positions.size(), 0);  // positions no face uses get +Z, uncounted (bytes:
+                                                       // a bit vector's read-modify-write is slower)
     for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
         const uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
         const glm::dvec3 pa(positions[a]), pb(positions[b]), pc(positions[c]);
@@ -27,7 +28,7 @@ std::vector<glm::vec3> smoothNormals(const std::vector<glm::vec3>& positions,
         sum[a] += n;
         sum[b] += n;
         sum[c] += n;
-        used[a] = used[b] = used[c] = true;
+        used[a] = used[b] = used[c] = 1;
     }
     std::vector<glm::vec3> out(positions.size());
     size_t unused = 0;

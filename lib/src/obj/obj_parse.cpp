@@ -72,16 +72,17 @@ bool parseDecimalFast(const char* b, const char* e, float& x) {
 namespace {
 
 // Eight ASCII bytes, the first in the lowest byte: how many leading ones are digits (0..8).
-// A carry out of a non-digit byte only reaches later bytes, so the count is exact.
-int leadingDigits(uint64_t v) {
-    const uint64_t t = ((v & 0xF0F0F0F0F0F0F0F0ull) | (((v + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) ^
-                       0x3333333333333333ull;
-    return t == 0 ? 8 : __builtin_ctzll(t) >> 3;
+// Per byte, b - '0' is below 10 exactly for digits; a borrow or carry out of a non-digit byte only
+// reaches later bytes, so the count is exact.
+inline int leadingDigits(uint64_t v) {
+    const uint64_t t = v - 0x3030303030303030ull;
+    const uint64_t notDigit = (t | (t + 0x7676767676767676ull)) & 0x8080808080808080ull;
+    return notDigit == 0 ? 8 : __builtin_ctzll(notDigit) >> 3;
 }
 
 // The value of the first n (1..8) digits of v (fast_float's parse_eight_digits_unrolled, after
 // shifting the n digits to the top and filling the bottom with '0's).
-uint32_t digitsValue(uint64_t v, int n) {
+inline uint32_t digitsValue(uint64_t v, int n) {
     if (n < 8) v = (v << (8 * (8 - n))) | (0x3030303030303030ull >> (8 * n));
     v -= 0x3030303030303030ull;
     v = (v * 10) + (v >> 8);
@@ -105,11 +106,12 @@ const char* parseDecimalAt(const char* p, const char* end, const char* readable,
                                             1000000000};
     const bool negative = p < end && *p == '-';
     const char* q = p + negative;
-    if (readable - q < 8) return nullptr;
-    const int whole = std::min<long>(leadingDigits(load8(q)), end - q);
+    // The whole part digit by digit (it is short: "-2.482510"), the decimals eight at a time.
+    const char* r = q;
+    uint32_t m = 0;
+    while (r < end && unsigned(*r - '0') < 10 && r - q < 8) m = m * 10 + uint32_t(*r++ - '0');
+    const int whole = int(r - q);
     if (whole == 0 || whole == 8) return nullptr;
-    uint32_t m = digitsValue(load8(q), whole);
-    const char* r = q + whole;
     int decimals = 0;
     if (r < end && *r == '.') {
         const char* f = r + 1;
