@@ -117,6 +117,8 @@ struct ObjFile {
     // most 8 MiB and has no negative (relative) index; otherwise both are empty.
     std::string faceText;
     std::vector<uint32_t> faceTextStart;
+    // With faceText: the largest 0-based position, texcoord and normal index its faces use.
+    int faceTextMaxIndex[3] = {-1, -1, -1};
 };
 
 // ---------------------------------------------------------------------------------------------

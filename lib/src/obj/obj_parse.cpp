@@ -170,6 +170,7 @@ struct Scanner {
     const ObjFile* against = nullptr;
     std::vector<int>* cornerNormal = nullptr;  // stays empty while every corner has the neutral's vn
     bool ownNormals = false;                   // some corner's vn differs: cornerNormal holds them all
+    bool textFaces = false;                    // some face was taken from the neutral's faceText
     size_t face = 0;
     bool diverged = false;
     bool keepFaceText = false;  // neutral mode: ObjFile::faceText is being filled
@@ -302,13 +303,12 @@ struct Scanner {
         if (at.size() != against->faceStart.size() || face + 1 >= at.size()) return false;
         const size_t n = size_t(end - p);
         if (at[face + 1] - at[face] != n || std::memcmp(against->faceText.data() + at[face], p, n) != 0) return false;
-        for (uint32_t c = against->faceStart[face]; c < against->faceStart[face + 1]; ++c) {
-            const ObjCorner& oc = against->corners[c];
-            maxIndex[0] = std::max(maxIndex[0], oc.position);
-            maxIndex[1] = std::max(maxIndex[1], oc.texcoord);
-            maxIndex[2] = std::max(maxIndex[2], oc.normal);
-            if (ownNormals) cornerNormal->push_back(oc.normal);
-        }
+        // Its indices count as the largest of all the neutral's faces (scanTargetAgainst): an upper
+        // bound, and when it reaches past the target's counts the file is read in full anyway.
+        textFaces = true;
+        if (ownNormals)
+            for (uint32_t c = against->faceStart[face]; c < against->faceStart[face + 1]; ++c)
+                cornerNormal->push_back(against->corners[c].normal);
         ++face;
         return true;
     }
@@ -465,6 +465,7 @@ Result<ObjScan> finishScan(Scanner& sc, const std::string& path, const ObjFile& 
                          std::to_string(out.faceLine.size()) + " faces)",
                      "pass a Wavefront OBJ file with vertices and faces"};
     if (!sc.checkRanges()) return *sc.error;
+    if (sc.keepFaceText) std::copy(sc.maxIndex, sc.maxIndex + 3, sc.out.faceTextMaxIndex);
     return std::move(sc.scan);
 }
 
@@ -549,6 +550,8 @@ Result<bool> scanTargetAgainst(InputFile& file, const std::string& path, const O
     });
     if (!stop) return stop.error();
     if (stop.value() != BlockStop::Done) return false;
+    if (sc.textFaces)
+        for (int k = 0; k < 3; ++k) sc.maxIndex[k] = std::max(sc.maxIndex[k], neutral.faceTextMaxIndex[k]);
     const size_t counts[3] = {out.positions.size(), sc.texcoordCount, out.normals.size()};
     for (int k = 0; k < 3; ++k)
         if (sc.maxIndex[k] >= int(counts[k])) return false;  // an index past the end: the full read names it
