@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -46,6 +47,14 @@ Result<BuildReport> finish(Asset& asset, const BuildOptions& build, const std::s
     report.encodeSeconds = since(t);
     if (!files) return files.error();
     t = Clock::now();
+    // The size report reads the file's JSON (bytes by category from a .glb's; the quantization
+    // error the encoder measured, as recorded in the .glb or the .gltf), on its own thread while
+    // the files are written: both are serial, 10-20 ms each on a 57-target rig.
+    const EncodedFile* primary = &files.value().front();
+    for (const auto& f : files.value())
+        if (lowerExtension(f.path) != ".bin") primary = &f;
+    auto glbSummary = std::async(workerCount(build) > 1 ? std::launch::async : std::launch::deferred,
+                                 [primary] { return glbSummaryOf(primary->bytes); });
     if (!output.empty()) {
         std::vector<std::string> outputs;
         for (const auto& f : files.value()) outputs.push_back(f.path);
@@ -69,13 +78,8 @@ Result<BuildReport> finish(Asset& asset, const BuildOptions& build, const std::s
     report.inputBytes = inputBytes;
     for (const auto& m : asset.mesh.materials) report.inputBytes += m.textureBytes.size();
     for (const auto& f : files.value()) report.outputBytes += f.size();
-    // The categories come from the GLB's JSON (a .gltf's .bin carries the same views); `bytes` holds
-    // at least the JSON chunk, also when the BIN chunk is kept as a tail.
-    // Bytes by category from a .glb's JSON (a .gltf's are not counted). The error the encoder measured against the float data, as recorded in the file (one computation).
-    const EncodedFile* primary = &files.value().front();  // the .glb, or the .gltf's JSON (not its .bin)
-    for (const auto& f : files.value())
-        if (lowerExtension(f.path) != ".bin") primary = &f;
-    if (auto summary = glbSummaryOf(primary->bytes)) {
+    auto summary = glbSummary.get();
+    if (summary) {
         if (isGlb(primary->bytes)) report.bytesByCategory = std::move(summary.value().bytesByCategory);
         report.quantization = summary.value().quantization;
     }
