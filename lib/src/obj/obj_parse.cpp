@@ -97,10 +97,10 @@ uint64_t load8(const char* p) {
     return v;
 }
 
-}  // namespace
-
 // parseDecimalFast without finding the token's end first: the digits are taken eight at a time.
-const char* parseDecimalAt(const char* p, const char* end, const char* readable, float& x) {
+// Inlined into the scanner's number loop (once per coordinate); parseDecimalAt is the same, callable.
+inline __attribute__((always_inline)) const char* decimalAt(const char* p, const char* end, const char* readable,
+                                                           float& x) {
     static constexpr float kPow10[10] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f, 1e9f};
     static constexpr uint32_t kScale[10] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000,
                                             1000000000};
@@ -125,6 +125,12 @@ const char* parseDecimalAt(const char* p, const char* end, const char* readable,
     const float v = float(m) / kPow10[decimals];
     x = negative ? -v : v;
     return r;
+}
+
+}  // namespace
+
+const char* parseDecimalAt(const char* p, const char* end, const char* readable, float& x) {
+    return decimalAt(p, end, readable, x);
 }
 
 namespace {
@@ -189,7 +195,7 @@ struct Scanner {
     bool numbers(const char* p, const char* end, int line, const char* kind, int count, int required, float* x) {
         for (int k = 0; k < count; ++k) {
             p = skipBlanks(p, end);
-            if (const char* r = parseDecimalAt(p, end, readable, x[k]); r && std::abs(x[k]) <= maxCoordinate) {
+            if (const char* r = decimalAt(p, end, readable, x[k]); r && std::abs(x[k]) <= maxCoordinate) {
                 p = r;  // the common case: a plain decimal, finite and within the limit
                 continue;
             }
