@@ -174,8 +174,9 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
     const double scale = options.scale;
     const float eps = options.deltaEpsilon;
     auto clean = [eps](glm::vec3 d) {
-        for (int k = 0; k < 3; ++k)
-            if (std::abs(d[k]) < eps) d[k] = 0.0f;
+        if (eps > 0.0f)  // with the default 0 nothing is below it: skip the test per component
+            for (int k = 0; k < 3; ++k)
+                if (std::abs(d[k]) < eps) d[k] = 0.0f;
         return d;
     };
     std::vector<glm::vec3> deltas;  // one primitive's dense deltas, reused
