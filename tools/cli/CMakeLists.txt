@@ -7,6 +7,7 @@ add_executable(morphkit_cli
   capture_options.cpp   # --capture takes, --fit, and the fit report (docs/capture.md)
   compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)
   limit_options.cpp     # --max-* and --allow-outside-paths (docs/limits.md)
+  rig_options.cpp       # --rig, --write-rig and the rig report (docs/rig.md)
   cmd_inspect.cpp
   cmd_sample.cpp        # the spec evaluator of weight animations (docs/timeline.md)
   cmd_view.cpp          # runs tools/viewer/serve.mjs from the source tree (env MORPHKIT_VIEWER overrides)

@@ -3,6 +3,7 @@
 #include "cli.hpp"
 #include "compress_options.hpp"
 #include "limit_options.hpp"
+#include "rig_options.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -27,6 +28,7 @@ struct BuildArgs {
     std::string interpolation;  // --interpolation of --frames clips
     AnimationOptions animation;
     CaptureArgs capture;        // --capture takes and their switches (capture_options.cpp)
+    RigArgs rig;                // --rig, --write-rig (rig_options.cpp)
     int progress = -1;          // --progress 1, --no-progress 0, -1: when stderr is a terminal
     bool timings = false;       // --timings: wall time of each stage on stderr (benchmarks)
     bool fsync = false;         // --fsync: each output flushed to disk before it is renamed into place
@@ -116,6 +118,8 @@ std::vector<std::string> namedInputs(const BuildArgs& args, const std::vector<Ta
 // The command line's checks (which options were given, in which order), then buildFile: the
 // library's build, which the embedding API offers as it is (morphkit/build.hpp).
 int runBuild(const CLI::App& cmd, BuildArgs& args) {
+    auto fromRig = rigBuildOptions(cmd, args.rig, args.output, args.options);
+    if (!fromRig) return reportError(fromRig.error());
     args.options.normals = kNormalsModes.at(args.normals);
     args.options.sparse = kSparseModes.at(args.sparse);
     if (auto ok = checkOutputPath(args.output); !ok) return reportError(ok.error());
@@ -143,6 +147,8 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     build.clips.capture = args.capture.options;
     build.clips.clipName = args.capture.clipName;
     build.fsync = args.fsync;
+    if (fromRig.value()) build = std::move(*fromRig.value());
+    if (auto ok = checkWriteRig(args.rig, build); !ok) return reportError(ok.error());
     ProgressLine line;
     if (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr))))
         build.hooks.progress = [&line](const ImportProgress& p) { line.update(p); };
@@ -161,6 +167,8 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
                 args.output.c_str(), r.vertices, r.triangles, r.primitives, r.targets, r.clips, r.outputBytes);
     printSizeReport(r);
     printCaptureReport(r.captures);
+    printRigReport(r.rig);
+    if (auto ok = writeRig(args.rig, build); !ok) return reportError(ok.error());
     clock.lap("report");
     if (args.timings) clock.print();
     return kOk;
@@ -202,7 +210,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     args->normals = nameOf(kNormalsModes, defaults.normals);
     args->sparse = nameOf(kSparseModes, defaults.sparse);
     CLI::App* cmd = app.add_subcommand("build", "Build a glTF file with one morph target per expression OBJ");
-    cmd->add_option("neutral", args->neutral, "The neutral (rest) OBJ mesh")->required();
+    cmd->add_option("neutral", args->neutral, "The neutral (rest) OBJ mesh (required unless --rig)");
     cmd->add_option("--target", args->targets,
                     "A target OBJ, as NAME=PATH or PATH (the name is then the file stem); repeatable, "
                     "order kept")
@@ -241,6 +249,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     addCompressionOptions(cmd, args->options);
     addAnimationOptions(*cmd, *args);
     addCaptureOptions(cmd, args->capture);
+    addRigOptions(cmd, args->rig);
     addLimitOptions(cmd, args->options.limits, kAllLimits);
     cmd->callback([cmd, args, &exitCode]() { exitCode = runBuild(*cmd, *args); });
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "morphkit/morphkit.hpp"
+#include "morphkit/rig.hpp"
 
 namespace morphkit {
 
@@ -33,6 +34,9 @@ struct BuildFileOptions {
     ClipInputs clips;
     bool fsync = false;                // --fsync
     ImportHooks hooks;                 // progress while targets are read (called from worker threads)
+    // --rig (docs/rig.md): in-betweens (targets named NAME@W), splits, mirrors, correctives. The
+    // timeline then animates the rig's targets; the file gets the derived ones.
+    RigOperations rig;
 };
 
 // What one capture take became.
@@ -59,6 +63,7 @@ struct BuildReport {
     std::map<std::string, size_t> bytesByCategory;   // .glb only: geometry, targets, animation, images, other
     std::optional<InspectQuantization> quantization; // with build.quantize: step and largest errors
     std::vector<CaptureSummary> captures;
+    std::vector<RigOpReport> rig;    // what each rig operation made (docs/rig.md)
     std::vector<Warning> warnings;   // everything this build warned about, in order
     double readSeconds = 0, encodeSeconds = 0, writeSeconds = 0;  // wall time of the stages
 };

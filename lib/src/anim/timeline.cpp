@@ -51,59 +51,8 @@ Error problem(const std::string& path, const std::string& pointer, const json& v
                  advice};
 }
 
-// The first number outside strings that does not fit a double (1e400), as (line, column, text);
-// line 0 when there is none. nlohmann refuses such a number without saying where it is.
-struct NumberAt {
-    int line = 0, column = 0;
-    std::string text;
-};
-NumberAt firstOverflowingNumber(const std::string& text) {
-    int line = 1, column = 1;
-    bool inString = false;
-    for (size_t i = 0; i < text.size(); ++i, ++column) {
-        const char c = text[i];
-        if (c == '\n') {
-            ++line, column = 0;
-            continue;
-        }
-        if (inString) {
-            if (c == '\\') ++i, ++column;
-            else if (c == '"') inString = false;
-            continue;
-        }
-        if (c == '"') inString = true;
-        if (c != '-' && !(c >= '0' && c <= '9')) continue;
-        size_t end = i;
-        auto numeric = [](char x) { return (x >= '0' && x <= '9') || x == '+' || x == '-' || x == '.' || x == 'e' || x == 'E'; };
-        while (end < text.size() && numeric(text[end])) ++end;
-        const std::string number = text.substr(i, end - i);
-        if (!std::isfinite(std::strtod(number.c_str(), nullptr))) return {line, column, number};
-        column += int(end - i) - 1;
-        i = end - 1;
-    }
-    return {};
-}
-
 Result<json> parseJson(const std::string& text, const std::string& path, const Limits& limits) {
-    // nlohmann recurses per nesting level: bound the depth before it sees the text.
-    if (auto ok = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !ok) return ok.error();
-    try {
-        return json::parse(text);
-    } catch (const json::parse_error& e) {
-        const auto [line, column] = lineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
-        std::string what = e.what();
-        if (const size_t at = what.find(": syntax error"); at != std::string::npos) what = what.substr(at + 2);
-        return Error{ErrorKind::Input, path, line, "column " + std::to_string(column) + ": not valid JSON: " + what,
-                     "fix the JSON syntax; " + std::string(kSeeDocs)};
-    } catch (const json::exception& e) {  // out_of_range.406: a number beyond a double
-        const NumberAt at = firstOverflowingNumber(text);
-        if (at.line == 0)
-            return Error{ErrorKind::Input, path, 0, std::string("not valid JSON: ") + e.what(), kSeeDocs};
-        return Error{ErrorKind::Input, path, at.line,
-                     "column " + std::to_string(at.column) + ": the number " + at.text +
-                         " is too large for a double (largest: about 1.8e308)",
-                     "write a number in range; key times, frames and weights are stored as floats in glTF"};
-    }
+    return jsonin::parseText(text, path, limits, kSeeDocs);
 }
 
 // The embedded schema, parsed once (a function-local static: thread-safe initialisation).

@@ -2,6 +2,7 @@
 // bytes out, and a report. The CLI's `build` is buildFile; both run the stages in this order:
 // clips (checked before any mesh is read), import, encode, output checks, write.
 #include "build/build_stages.hpp"
+#include "rig/rig_ops.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -109,18 +110,37 @@ Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag
         if (auto ok = checkOutputPath(options.output); !ok) return ok.error();
     // Every file the build reads that the options name (the .mtl files and textures are known after
     // the import). No input is ever overwritten: refused before any work (docs/limits.md).
-    std::vector<std::string> inputs{options.neutral, options.clips.timelineFile};
+    std::vector<std::string> inputs{options.neutral, options.clips.timelineFile, options.rig.file};
     for (const auto& t : options.targets) inputs.push_back(t.path);
     for (const auto& c : captureInputs(options.clips, nullptr)) inputs.push_back(c);
     if (auto ok = checkOutputsNotInputs(plannedOutputs(options.output), inputs); !ok) return ok.error();
 
     BuildReport report;
     Timeline timeline;
-    auto clips = planClips(options.clips, namesOf(options.targets), options.build.limits, timeline, diag,
-                           report.captures);
+    // A rig (docs/rig.md): the timeline animates its controls; the clips and targets are then mapped
+    // to the exported targets (checked before any mesh is read, like the clips).
+    std::optional<rig::Plan> plan;
+    if (options.rig.enabled) {
+        auto p = rig::makePlan(options.targets, options.rig);
+        if (!p) return p.error();
+        plan = std::move(p.value());
+    }
+    auto clips = planClips(options.clips, plan ? plan->controls : namesOf(options.targets), options.build.limits,
+                           timeline, diag, report.captures);
     if (!clips) return clips.error();
+    if (plan) {
+        auto mapped = rig::applyToClips(std::move(clips.value()), *plan, options.rig, report.rig);
+        if (!mapped) return mapped.error();
+        clips.value() = std::move(mapped.value());
+    }
     const auto t = Clock::now();
     auto asset = importRig(options.neutral, options.targets, options.build, diag, options.hooks);
+    if (asset && plan) {
+        auto targets = rig::applyToTargets(std::move(asset.value().targets), asset.value().mesh, *plan, options.rig,
+                                           diag, report.rig);
+        if (!targets) return targets.error();
+        asset.value().targets = std::move(targets.value());
+    }
     report.readSeconds = since(t);
     if (!asset) return asset.error();
     asset.value().clips = std::move(clips.value());

@@ -2,6 +2,8 @@
 // takes): messages that point at the place, and schema validation with valijson.
 #pragma once
 
+#include "morphkit/morphkit.hpp"
+
 #include <nlohmann/json.hpp>
 #include <valijson/schema.hpp>
 
@@ -11,6 +13,10 @@
 
 namespace morphkit::jsonin {
 
+// JSON text -> DOM: the depth bounded first (limits.maxJsonDepth), a syntax error or a number beyond
+// a double reported with its line and column; `seeDocs` ends the advice.
+Result<nlohmann::json> parseText(const std::string& text, const std::string& path, const Limits& limits,
+                                 const std::string& seeDocs);
 // The value as JSON, cut to a readable length for a one-line message.
 std::string shortDump(const nlohmann::json& v);
 // 1-based line and column of a byte offset (nlohmann reports the byte after the bad token).

@@ -1,0 +1,27 @@
+// `morphkit build --rig RIG.json` and `--write-rig RIG.json` (docs/rig.md), and the rig report.
+#pragma once
+
+#include "morphkit/build.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace morphkit::cli {
+
+struct RigArgs {
+    std::string file;       // --rig: the whole build from a rig file
+    std::string writePath;  // --write-rig: the rig file for this build, written after it succeeds
+};
+
+void addRigOptions(CLI::App* cmd, RigArgs& args);
+// With --rig: the build the rig file holds, the command line's -o, --threads and limits on top.
+// Options the rig file holds are a usage error with --rig. Without it: the neutral is required.
+Result<std::optional<BuildFileOptions>> rigBuildOptions(const CLI::App& cmd, const RigArgs& args,
+                                                        const std::string& output, const BuildOptions& cli);
+// --write-rig names no input of the build nor its output (checked before the build).
+Result<Unit> checkWriteRig(const RigArgs& args, const BuildFileOptions& build);
+// --write-rig after a successful build: the rig file, written atomically (nothing on error).
+Result<Unit> writeRig(const RigArgs& args, const BuildFileOptions& build);
+// One line per rig operation: what it made, keys, the largest weight error.
+void printRigReport(const std::vector<RigOpReport>& reports);
+
+}  // namespace morphkit::cli
