@@ -28,6 +28,8 @@ Hermite segmentCurve(const Clip& c, size_t n, size_t k, size_t i, size_t j) {
     Hermite h{v(k, i), 0, v(k + 1, i), 0};
     if (c.interpolation == Interpolation::CubicSpline)
         h.m0 = td * c.outTangents[k * n + i], h.m1 = td * c.inTangents[(k + 1) * n + i];
+    else if (c.interpolation == Interpolation::Linear)  // a line as a cubic: both end slopes the chord
+        h.m0 = h.m1 = h.v1 - h.v0;
     if (j != i) {
         Hermite o = segmentCurve(c, n, k, j, j);
         h.v0 -= o.v0, h.m0 -= o.m0, h.v1 -= o.v1, h.m1 -= o.m1;
