@@ -34,8 +34,11 @@ nlohmann::json toJson(const InspectReport& r) {
             jm["primitives"].push_back({{"vertices", p.vertices}, {"triangles", p.triangles}, {"mode", p.mode},
                                         {"material", p.material}, {"attributes", p.attributes},
                                         {"compression", p.compression}});
-        for (const auto& t : m.targets)
-            jm["targets"].push_back({{"name", t.name}, {"maxDisplacement", t.maxDisplacement}, {"sparse", t.sparse}});
+        for (const auto& t : m.targets) {
+            nlohmann::json jt{{"name", t.name}, {"maxDisplacement", t.maxDisplacement}, {"sparse", t.sparse}};
+            if (t.origin) jt["derived"] = {{"op", t.origin->op}, {"from", t.origin->from}, {"detail", t.origin->detail}};
+            jm["targets"].push_back(jt);
+        }
         j["meshes"].push_back(jm);
     }
     j["animations"] = nlohmann::json::array();
@@ -69,9 +72,15 @@ void printText(const InspectReport& r) {
                         pr.vertices, pr.triangles, join(pr.attributes, " ").c_str(),
                         pr.compression.empty() ? "" : ", ", join(pr.compression, " ").c_str());
         }
-        for (size_t k = 0; k < m.targets.size(); ++k)
-            std::printf("  target %zu '%s': max displacement %.6g%s\n", k, m.targets[k].name.c_str(),
-                        m.targets[k].maxDisplacement, m.targets[k].sparse ? " (sparse)" : "");
+        for (size_t k = 0; k < m.targets.size(); ++k) {
+            const auto& tg = m.targets[k];
+            std::string derived;  // a rig's derived target (docs/rig.md)
+            if (tg.origin)
+                derived = "; " + tg.origin->op + " of " + join(tg.origin->from, "+") +
+                          (tg.origin->detail.empty() ? "" : " (" + tg.origin->detail + ")");
+            std::printf("  target %zu '%s': max displacement %.6g%s%s\n", k, tg.name.c_str(), tg.maxDisplacement,
+                        tg.sparse ? " (sparse)" : "", derived.c_str());
+        }
     }
     for (size_t i = 0; i < r.animations.size(); ++i) {
         const auto& a = r.animations[i];

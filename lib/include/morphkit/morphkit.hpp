@@ -204,6 +204,7 @@ struct InspectTarget {
     // mesh applied: output units for quantized files (whose node scale is one grid step).
     double maxDisplacement = 0;
     bool sparse = false;         // any of its POSITION accessors sparse
+    std::optional<TargetOrigin> origin;  // mesh.extras.derivedTargets (a rig's derived target)
 };
 struct InspectPrimitive {
     size_t vertices = 0;

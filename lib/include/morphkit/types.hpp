@@ -166,10 +166,18 @@ struct DeltaArray {
     bool allZero() const { return values.empty(); }
 };
 
+// How a rig operation made a target (docs/rig.md); written to mesh.extras.derivedTargets.
+struct TargetOrigin {
+    std::string op;                 // "inbetween", "split", "mirror", "corrective"
+    std::vector<std::string> from;  // its source target, or the corrective's drivers
+    std::string detail;             // e.g. "weight 0.5", "x > 0, falloff 0.02", "product"
+};
+
 // A morph target: deltas over every vertex of every primitive of the Mesh.
 struct Target {
     std::string name;
     std::string sourceFile;
+    std::optional<TargetOrigin> origin;      // made by a rig operation; none for a target file
     std::vector<DeltaArray> positionDeltas;  // [primitive], scaled units
     std::vector<DeltaArray> normalDeltas;    // [primitive]; empty when the mesh has no normals
 };

@@ -546,6 +546,19 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
         for (const auto& t : asset.targets) names.emplace_back(t.name);
         tinygltf::Value::Object extras;
         extras["targetNames"] = tinygltf::Value(names);
+        // Which targets a rig made and how (docs/rig.md); engines ignore it, `inspect` shows it.
+        tinygltf::Value::Object derived;
+        for (const auto& t : asset.targets) {
+            if (!t.origin) continue;
+            tinygltf::Value::Array from;
+            for (const auto& f : t.origin->from) from.emplace_back(f);
+            tinygltf::Value::Object o;
+            o["op"] = tinygltf::Value(t.origin->op);
+            o["from"] = tinygltf::Value(from);
+            if (!t.origin->detail.empty()) o["detail"] = tinygltf::Value(t.origin->detail);
+            derived[t.name] = tinygltf::Value(o);
+        }
+        if (!derived.empty()) extras["derivedTargets"] = tinygltf::Value(derived);
         mesh.extras = tinygltf::Value(extras);
     }
     model.meshes.push_back(std::move(mesh));

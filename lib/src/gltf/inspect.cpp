@@ -75,6 +75,21 @@ std::vector<std::string> targetNames(const tinygltf::Mesh& mesh, size_t count) {
     return names;
 }
 
+// mesh.extras.derivedTargets[name] (docs/rig.md), when the file has it.
+std::optional<TargetOrigin> originOf(const tinygltf::Mesh& mesh, const std::string& name) {
+    if (!mesh.extras.Has("derivedTargets")) return std::nullopt;
+    const auto& all = mesh.extras.Get("derivedTargets");
+    if (!all.IsObject() || !all.Has(name) || !all.Get(name).IsObject()) return std::nullopt;
+    const auto& o = all.Get(name);
+    TargetOrigin out;
+    if (o.Has("op") && o.Get("op").IsString()) out.op = o.Get("op").Get<std::string>();
+    if (o.Has("detail") && o.Get("detail").IsString()) out.detail = o.Get("detail").Get<std::string>();
+    if (o.Has("from") && o.Get("from").IsArray())
+        for (size_t i = 0; i < o.Get("from").ArrayLen(); ++i)
+            if (o.Get("from").Get(int(i)).IsString()) out.from.push_back(o.Get("from").Get(int(i)).Get<std::string>());
+    return out;
+}
+
 // The scale of the first node that uses mesh `index` (1 when none): a quantized file keeps its
 // dequantisation there, so deltas read in grid steps become output units.
 glm::dvec3 nodeScaleOf(const tinygltf::Model& model, size_t index) {
@@ -110,6 +125,7 @@ InspectMesh inspectMesh(const tinygltf::Model& model, const tinygltf::Mesh& mesh
     for (size_t t = 0; t < targets; ++t) {
         InspectTarget it;
         it.name = names[t];
+        it.origin = originOf(mesh, it.name);
         for (const auto& prim : mesh.primitives) {
             if (t >= prim.targets.size()) continue;
             auto pos = prim.targets[t].find("POSITION");

@@ -120,6 +120,38 @@ struct TargetStage {
         reportFor(reports, "split", op.from).targets = {op.into[0], op.into[1]};
     }
 
+    // What extras.derivedTargets records for an exported target; none for a plain target file.
+    std::optional<TargetOrigin> originOf(const Output& o) const {
+        const char* const axes[] = {"x", "y", "z"};
+        switch (o.kind) {
+            case Kind::Plain: return std::nullopt;
+            case Kind::Inbetween:
+            case Kind::Full: {
+                std::string nodes;
+                for (size_t j = 1; j + 1 < o.nodes.size(); ++j) nodes += (nodes.empty() ? "" : ", ") + g(o.nodes[j]);
+                return TargetOrigin{"inbetween", {plan.controls[o.column]},
+                                    "driver weight " + g(o.nodes[o.node]) + "; in-betweens at " + nodes};
+            }
+            case Kind::SplitPart:
+                for (const SplitOp& op : ops.splits)
+                    for (int side = 0; side < 2; ++side)
+                        if (op.into[side] == o.name)
+                            return TargetOrigin{"split", {op.from}, std::string(axes[op.axis]) + (side ? " < " : " > ") +
+                                                                        g(op.center) + ", falloff " + g(op.falloff)};
+                return std::nullopt;
+            case Kind::Mirrored:
+                for (const MirrorOp& op : ops.mirrors)
+                    if (op.to == o.name)
+                        return TargetOrigin{"mirror", {op.from}, std::string("across ") + axes[op.axis] + " = " + g(op.center)};
+                return std::nullopt;
+            case Kind::Corrective: {
+                const CorrectiveOp& op = ops.correctives[o.corrective];
+                return TargetOrigin{"corrective", op.drivers, op.useMin ? "min" : "product"};
+            }
+        }
+        return std::nullopt;
+    }
+
     Result<std::vector<Target>> run() {
         for (const auto& prim : mesh.primitives) {
             positions.insert(positions.end(), prim.positions.begin(), prim.positions.end());
@@ -150,6 +182,7 @@ struct TargetStage {
             }
             if (o.kind == Kind::Inbetween || o.kind == Kind::Full)
                 reportFor(reports, "inbetween", plan.controls[o.column]).targets.push_back(o.name);
+            out.back().origin = originOf(o);
         }
         return out;
     }
