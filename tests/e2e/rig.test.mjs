@@ -232,9 +232,10 @@ test('split and mirror on the symmetric head: halves sum to the source, a mirror
   assert.match(r.stdout, /rig: split smile -> smile_L, smile_R/);
   assertValid(out);
   const R = await loadThree(out), d = deltas(R);
-  assert.deepEqual(R.names, ['happiness', 'smile_L', 'smile_R', 'mirror_R', 'mirror_L']);
+  // A split's halves take its source's place; a mirrored target follows its source.
+  assert.deepEqual(R.names, ['happiness', 'smile_L', 'mirror_R', 'mirror_L', 'smile_R']);
   const sum = d.smile_L.map((x, k) => x + d.smile_R[k]);
-  const both = morphed(R, [0, 1, 1, 0, 0]), whole = morphed(R, [1, 0, 0, 0, 0]);
+  const both = morphed(R, [0, 1, 0, 0, 1]), whole = morphed(R, [1, 0, 0, 0, 0]);
   const moved = d.smile_L.reduce((m, x) => Math.max(m, Math.abs(x)), 0);
   assert.ok(moved > 1e-3, 'the left half moves');
   assert.ok(maxDiff(sum, d.happiness) <= 1e-7, `halves sum off by ${maxDiff(sum, d.happiness)}`);
@@ -251,9 +252,9 @@ test('split and mirror on the symmetric head: halves sum to the source, a mirror
   assert.ok(mirrored <= 1e-4, `the head's halves are symmetric: ${mirrored}`);
   const inspect = morphkit('inspect', out);
   assert.match(inspect.stdout, /target 1 'smile_L': .*; split of smile \(x > 0, falloff 0\.02\)/);
-  assert.match(inspect.stdout, /target 3 'mirror_R': .*; mirror of smile_L \(across x = 0\)/);
+  assert.match(inspect.stdout, /target 2 'mirror_R': .*; mirror of smile_L \(across x = 0\)/);
   const json = JSON.parse(morphkit('inspect', out, '--json').stdout);
-  assert.equal(json.meshes[0].targets[3].derived.op, 'mirror');
+  assert.equal(json.meshes[0].targets[2].derived.op, 'mirror');
 });
 
 test('samples/rigs/head.rig.json: an in-between, a corrective, splits and a mirror; valid, reported, in inspect', () => {
@@ -321,7 +322,7 @@ test('bad rig files: a clear error with the JSON pointer, exit 3 (2 for a comman
   assert.match(z.stderr, /warning: .*have no mirror vertex.*they get no delta/);
   assertValid(path.join(dir, 'zero.glb'));
   // The timeline animates the rig's controls, not the in-between shapes.
-  const tl = writeJson(path.join(dir, 'tl.json'), timeline([{ name: 'c', keys: [key(0, {}), key(10, { 'happiness@0.5': 1 })] }]));
+  const tl = writeJson(path.join(dir, 'tl.json'), timeline([{ name: 'c', interpolation: 'linear', keys: [key(0, {}), key(10, { 'happiness@0.5': 1 })] }]));
   const ib = writeJson(path.join(dir, 'ib.json'), { neutral: NEUTRAL, targets: [happy, { name: 'happiness@0.5', path: au12 }], animation: { timeline: tl } });
   const t = morphkit('build', '--rig', ib, '-o', path.join(dir, 'ib.glb'));
   assert.equal(t.code, 3);
