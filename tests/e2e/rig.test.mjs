@@ -9,7 +9,7 @@ import { existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
 import { AnimationMixer, LoopOnce, Texture, Vector3 } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { ROOT, HEAD, morphkit, build, assertValid, tempDir } from './lib.mjs';
+import { ROOT, HEAD, ICT, ictSkip, morphkit, build, assertValid, tempDir } from './lib.mjs';
 
 const AU = path.join(HEAD, 'au');
 const NEUTRAL = path.join(HEAD, 'neutral.obj');
@@ -334,4 +334,47 @@ test('bad rig files: a clear error with the JSON pointer, exit 3 (2 for a comman
   const none = morphkit('build', '-o', path.join(dir, 'n.glb'));
   assert.equal(none.code, 2);
   assert.match(none.stderr, /needs the neutral OBJ, or --rig/);
+});
+
+test('ICT subset: an in-between and a corrective on the real rig; valid, three.js against the formulas', { skip: ictSkip }, async () => {
+  const dir = tempDir('morphkit-rig-ict-');
+  const neutral = path.join(ICT, 'generic_neutral_mesh.obj'), f = (n) => path.join(ICT, `${n}.obj`);
+  const tl = writeJson(path.join(dir, 'tl.json'), timeline([
+    { name: 'talk', interpolation: 'catmull-rom', keys: [key(0, {}), key(8, { jawOpen: 0.6, mouthSmile_L: 0.3 }),
+      key(16, { jawOpen: 0.2, mouthSmile_L: 1 }), key(24, { jawOpen: 1, mouthSmile_L: 0.5 }), key(36, {})] },
+    { name: 'open', interpolation: 'linear', keys: [key(0, {}), key(12, { jawOpen: 1, mouthSmile_L: 0.8 }), key(24, {})] },
+  ]));
+  // Stand-ins from the subset: mouthFrown_L as jawOpen's in-between, noseSneer_L as the combination sculpt.
+  const targets = [f('jawOpen'), f('mouthSmile_L'), { name: 'jawOpen@0.4', path: f('mouthFrown_L') },
+    { name: 'jawOpen+mouthSmile_L', path: f('noseSneer_L') }];
+  const rig = writeJson(path.join(dir, 'rig.json'), { neutral, targets, options: { scale: 0.01 }, animation: { timeline: tl },
+    operations: [{ corrective: { shape: 'jawOpen+mouthSmile_L', drivers: ['jawOpen', 'mouthSmile_L'] } }] });
+  const out = path.join(dir, 'rig.glb'), plain = path.join(dir, 'plain.glb');
+  const r = build('--rig', rig, '-o', out);
+  assert.match(r.stdout, /rig: inbetween jawOpen -> jawOpen@0\.4, jawOpen; \d+ keys, exact/);
+  build(neutral, '--target', f('jawOpen'), '--target', f('mouthSmile_L'), '--target', `half=${f('mouthFrown_L')}`,
+    '--target', `sculpt=${f('noseSneer_L')}`, '--scale', '0.01', '--timeline', tl, '-o', plain);
+  assertValid(out, plain);
+  const [R, P] = [await loadThree(out), await loadThree(plain)];
+  assert.deepEqual(R.names, ['jawOpen@0.4', 'jawOpen', 'mouthSmile_L', 'jawOpen+mouthSmile_L']);
+  const d = deltas(P), corr = d.sculpt.map((x, k) => x - d.jawOpen[k] - d.mouthSmile_L[k]);
+  let worstIb = 0, worstCorr = 0, worstPos = 0;
+  for (const clip of ['talk', 'open']) {
+    const times = clipTimes(P, clip), wr = weightsAt(R, clip, times), wp = weightsAt(P, clip, times);
+    times.forEach((t, s) => {
+      const [w, smile] = wp[s], nodes = [0, 0.4, 1];
+      const fi = [hat(nodes, 1, w), hat(nodes, 2, w)], c = w * smile;
+      worstIb = Math.max(worstIb, Math.abs(wr[s][0] - fi[0]), Math.abs(wr[s][1] - fi[1]));
+      worstCorr = Math.max(worstCorr, Math.abs(wr[s][3] - c));
+      if (s % 25 === 0) {
+        const expected = combine(d, [[fi[0], d.half], [fi[1], d.jawOpen], [smile, d.mouthSmile_L], [c, corr]]);
+        worstPos = Math.max(worstPos, maxDiff(morphed(R, wr[s]), expected));
+      }
+    });
+  }
+  console.log(`# ICT: in-between weights ${worstIb.toExponential(2)}, corrective weight ${worstCorr.toExponential(2)}, positions ${worstPos.toExponential(2)} m`);
+  assert.ok(worstIb <= 1e-5);
+  assert.ok(worstCorr <= 1e-4 + 1e-6);
+  const corrMax = corr.reduce((m, x) => Math.max(m, Math.abs(x)), 0);
+  assert.ok(worstPos <= 1e-5 + (1e-4 + 1e-6) * corrMax, `positions off by ${worstPos}`);
 });
