@@ -14,6 +14,8 @@ anim=()
 # A second output: the twelve FACS action units as targets (a small FACS rig), a clip each.
 ./build/morphkit build samples/head/neutral.obj --targets-dir samples/head/au --frames 12 --interpolation hermite \
   -o build/demo/facs.glb
+# A third: the sample rig (docs/rig.md): an in-between, a corrective, left/right splits and a mirror.
+./build/morphkit build --rig samples/rigs/head.rig.json -o build/demo/head-rig.glb && node tools/js/validate.mjs build/demo/head-rig.glb
 node tools/js/validate.mjs build/demo/head.glb build/demo/facs.glb
 ./build/morphkit inspect build/demo/head.glb
 cat <<TXT
