@@ -264,6 +264,12 @@ test('samples/rigs/head.rig.json: an in-between, a corrective, splits and a mirr
   for (const op of ['inbetween happiness', 'corrective jawDrop\\+lipCornerPull_L', 'split browRaise', 'mirror lipCornerPull_L'])
     assert.match(r.stdout, new RegExp(`rig: ${op} -> `));
   assertValid(out);
+  // Same inputs, same bytes, whatever the thread count.
+  mkdirSync(path.join(dir, '1')); mkdirSync(path.join(dir, '2'));
+  const one = path.join(dir, '1', 'x.glb'), two = path.join(dir, '2', 'x.glb');  // the stem names the mesh
+  build('--rig', path.join(ROOT, 'samples/rigs/head.rig.json'), '--threads', '1', '-o', one);
+  build('--rig', path.join(ROOT, 'samples/rigs/head.rig.json'), '--threads', '2', '-o', two);
+  assert.ok(readFileSync(one).equals(readFileSync(two)));
   const inspect = morphkit('inspect', out).stdout;
   assert.match(inspect, /'happiness@0\.5': .*; inbetween of happiness/);
   assert.match(inspect, /'jawDrop\+lipCornerPull_L': .*; corrective of jawDrop\+lipCornerPull_L \(product\)/);

@@ -368,8 +368,13 @@ struct ClipStage {
                 insertKeys(c, n, fitted[o.corrective].times);
                 reportFor(reports, "corrective", joined(op.drivers, "+")).fitted = true;
             }
-        for (Clip& f : fitted)
-            if (!f.times.empty()) insertKeys(f, 1, c.times);
+        for (Clip& f : fitted) {
+            if (f.times.empty()) continue;
+            insertKeys(f, 1, c.times);
+            if (f.times != c.times)  // both hold the union of their keys by now
+                return Error{ErrorKind::Input, ops.file, 0, "clip '" + c.name + "': a fitted corrective's keys do not "
+                             "line up with the clip's (a bug: please report it)", ""};
+        }
         Clip out = c;
         const size_t m = plan.outputs.size(), keys = c.times.size();
         const bool cubic = c.interpolation == Interpolation::CubicSpline;
