@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 using namespace morphkit;
@@ -328,4 +329,16 @@ TEST_CASE("rig files: schema errors carry the pointer; a build's rig file reads 
     REQUIRE(again.value().targets[1].name == "smile@0.5");
     REQUIRE(again.value().targets[1].path == "dir/h.obj");
     REQUIRE(rigFileText(again.value(), "dir/rig.json").value() == text.value());
+}
+
+TEST_CASE("the embedded rig schema is schema/rig.schema.json, and the sample rig reads and plans", "[rig]") {
+    const std::filesystem::path root = std::filesystem::path(__FILE__).parent_path().parent_path();
+    auto text = readInputText((root / "schema" / "rig.schema.json").string(), 1 << 20);
+    REQUIRE(text);
+    CHECK(std::string(rigSchemaText()) == text.value());
+    auto rig = loadRigFile((root / "samples" / "rigs" / "head.rig.json").string());
+    REQUIRE(rig);
+    auto plan = makePlan(rig.value().targets, rig.value().rig);
+    REQUIRE(plan);
+    CHECK(plan.value().outputs.size() == 14);
 }

@@ -287,6 +287,17 @@ test('--write-rig writes the rig of a command line; --rig builds the same bytes 
   assert.equal(written.options.quantize, true);
   build('--rig', rigFile, '-o', path.join(dir, 'b', 'x.glb'));
   assert.ok(readFileSync(path.join(dir, 'a', 'x.glb')).equals(readFileSync(path.join(dir, 'b', 'x.glb'))));
+  // What a rig file cannot hold is refused before anything is written; so is overwriting an input.
+  const take = path.join(dir, 'take.csv');
+  writeFileSync(take, 'time,jawOpen\n0,0\n0.5,1\n1,0\n');
+  const refused = morphkit('build', NEUTRAL, '--targets-dir', AU, '--capture', take, '--trim', '0:0.5',
+    '-o', path.join(dir, 'c.glb'), '--write-rig', path.join(dir, 'c.json'));
+  assert.equal(refused.code, 2, refused.stderr);
+  assert.match(refused.stderr, /--write-rig: a rig file cannot hold --capture-format, --trim/);
+  assert.ok(!existsSync(path.join(dir, 'c.glb')) && !existsSync(path.join(dir, 'c.json')));
+  const self = morphkit('build', '--rig', rigFile, '-o', path.join(dir, 'd.glb'), '--write-rig', rigFile);
+  assert.equal(self.code, 2, self.stderr);
+  assert.ok(!existsSync(path.join(dir, 'd.glb')));
 });
 
 test('bad rig files: a clear error with the JSON pointer, exit 3 (2 for a command-line misuse), nothing written', () => {

@@ -62,7 +62,10 @@ Result<Unit> checkWriteRig(const RigArgs& args, const BuildFileOptions& build) {
     for (const auto& t : build.targets) inputs.push_back(t.path);
     for (const auto& c : build.clips.captures) inputs.push_back(c);
     for (const auto& o : plannedOutputs(build.output)) inputs.push_back(o);
-    return checkOutputsNotInputs({args.writePath}, inputs);
+    if (auto ok = checkOutputsNotInputs({args.writePath}, inputs); !ok) return ok;
+    // What a rig file cannot hold is refused now, before the build writes anything.
+    if (auto text = rigFileText(build, args.writePath); !text) return text.error();
+    return Unit{};
 }
 
 Result<Unit> writeRig(const RigArgs& args, const BuildFileOptions& build) {
