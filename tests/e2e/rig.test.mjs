@@ -295,6 +295,28 @@ test('--write-rig writes the rig of a command line; --rig builds the same bytes 
   assert.equal(refused.code, 2, refused.stderr);
   assert.match(refused.stderr, /--write-rig: a rig file cannot hold --capture-format, --trim/);
   assert.ok(!existsSync(path.join(dir, 'c.glb')) && !existsSync(path.join(dir, 'c.json')));
+  // The operations on the command line: the same build as their rig file.
+  mkdirSync(path.join(dir, 'e')); mkdirSync(path.join(dir, 'f'));
+  const ops = ['--target', path.join(HEAD, 'happiness.obj'), '--target', `happiness@0.5=${path.join(AU, 'AU12_lip_corner_pull.obj')}`,
+    '--target', `jaw=${path.join(AU, 'AU26_jaw_drop.obj')}`, '--target', `fix=${path.join(HEAD, 'fear.obj')}`,
+    '--target', `smile=${path.join(HEAD, 'happiness.obj')}`, '--inbetweens', '--split', 'smile=hL,hR,0.02',
+    '--mirror', 'hL=hM,x,2e-5', '--corrective', 'fix=jaw+hL,min', '--frames', '12'];
+  const cli = build(NEUTRAL, ...ops, '-o', path.join(dir, 'e', 'x.glb'), '--write-rig', path.join(dir, 'ops.json'));
+  assert.match(cli.stdout, /rig: corrective jaw\+hL -> fix; \d+ keys, exact/);
+  const opsRig = JSON.parse(readFileSync(path.join(dir, 'ops.json'), 'utf8'));
+  assert.deepEqual(opsRig.operations.map((o) => Object.keys(o)[0]), ['split', 'mirror', 'corrective']);
+  build('--rig', path.join(dir, 'ops.json'), '-o', path.join(dir, 'f', 'x.glb'));
+  assert.ok(readFileSync(path.join(dir, 'e', 'x.glb')).equals(readFileSync(path.join(dir, 'f', 'x.glb'))));
+  assertValid(path.join(dir, 'e', 'x.glb'));
+  const badOp = morphkit('build', NEUTRAL, '--target', path.join(HEAD, 'happiness.obj'), '--split', 'happiness=onlyone',
+    '-o', path.join(dir, 'g.glb'));
+  assert.equal(badOp.code, 2);
+  assert.match(badOp.stderr, /--split 'happiness=onlyone' is not FROM=LEFT,RIGHT/);
+  const badName = morphkit('build', NEUTRAL, '--target', path.join(HEAD, 'happiness.obj'), '--corrective', 'happiness=nope+x',
+    '-o', path.join(dir, 'g.glb'));
+  assert.equal(badName.code, 2);
+  assert.match(badName.stderr, /--corrective happiness=nope\+x\/drivers\/0: unknown target 'nope'/);
+  assert.ok(!existsSync(path.join(dir, 'g.glb')));
   const self = morphkit('build', '--rig', rigFile, '-o', path.join(dir, 'd.glb'), '--write-rig', rigFile);
   assert.equal(self.code, 2, self.stderr);
   assert.ok(!existsSync(path.join(dir, 'd.glb')));

@@ -148,6 +148,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     build.clips.clipName = args.capture.clipName;
     build.fsync = args.fsync;
     if (fromRig.value()) build = std::move(*fromRig.value());
+    else if (auto ok = addCommandLineRig(args.rig, build); !ok) return reportError(ok.error());
     if (auto ok = checkWriteRig(args.rig, build); !ok) return reportError(ok.error());
     ProgressLine line;
     if (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr))))

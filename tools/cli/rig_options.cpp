@@ -1,7 +1,9 @@
 // `morphkit build --rig` / `--write-rig` (docs/rig.md) and the rig lines of the build summary.
 #include "rig_options.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace morphkit::cli {
 namespace {
@@ -12,7 +14,29 @@ const char* const kInRigFile[] = {
     "--quantize", "--position-bits", "--position-error", "--morph-rounding", "--normal-deltas", "--compress",
     "--drop-unused-texcoords", "--merge-materials", "--timeline", "--frames", "--interpolation", "--fps", "--bake",
     "--capture", "--capture-map", "--capture-format", "--clip-name", "--fit", "--fit-tolerance", "--trim",
-    "--timecode-fps", "--strict"};
+    "--timecode-fps", "--strict", "--inbetweens", "--split", "--mirror", "--corrective"};
+
+std::vector<std::string> splitOn(const std::string& s, char sep) {
+    std::vector<std::string> out(1);
+    for (char c : s) {
+        if (c == sep) out.emplace_back();
+        else out.back().push_back(c);
+    }
+    return out;
+}
+
+Error badSpec(const char* option, const std::string& spec, const char* form) {
+    return Error{ErrorKind::Usage, "", 0, std::string(option) + " '" + spec + "' is not " + form, "see docs/rig.md"};
+}
+
+// "x", "y" or "z" -> 0..2; -1 otherwise.
+int axisOf(const std::string& a) { return a == "x" ? 0 : a == "y" ? 1 : a == "z" ? 2 : -1; }
+
+bool numberOf(const std::string& text, double& out) {
+    char* end = nullptr;
+    out = std::strtod(text.c_str(), &end);
+    return !text.empty() && *end == '\0' && std::isfinite(out);
+}
 
 std::string joined(const std::vector<std::string>& names) {
     std::string out;
@@ -27,6 +51,26 @@ void addRigOptions(CLI::App* cmd, RigArgs& args) {
                     "Build what a rig file holds: neutral, targets, options, animation, and in-between, corrective, "
                     "split and mirror operations (docs/rig.md); not with the neutral or the options it holds")
         ->type_name("RIG.json");
+    cmd->add_flag("--inbetweens", args.inbetweens,
+                  "Targets named NAME@W (0 < W < 1) are in-betweens of NAME at driver weight W, as in a rig file");
+    cmd->add_option("--split", args.splits,
+                    "Cut a target in two along a plane: FROM=LEFT,RIGHT[,FALLOFF[,AXIS]] (LEFT: the positive side; "
+                    "FALLOFF in output units, default 0; AXIS x, y or z, default x); repeatable")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->type_name("SPEC");
+    cmd->add_option("--mirror", args.mirrors,
+                    "Make TO from FROM across a plane: FROM=TO[,AXIS[,TOLERANCE[,zero]]] (zero: vertices without a "
+                    "mirror vertex get no delta, with a warning); repeatable")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->type_name("SPEC");
+    cmd->add_option("--corrective", args.correctives,
+                    "A combination shape: SHAPE=A+B[+C...][,min] (the target SHAPE is sculpted with A, B, ... at 1; "
+                    "its weight is their product, or min); repeatable")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->type_name("SPEC");
     cmd->add_option("--write-rig", args.writePath,
                     "After a successful build, write its rig file (paths relative to the file's folder), which "
                     "--rig builds into the same output")
@@ -54,6 +98,50 @@ Result<std::optional<BuildFileOptions>> rigBuildOptions(const CLI::App& cmd, con
     if (cmd.count("--threads") > 0) build.build.threads = cli.threads;
     if (cmd.count("--fsync") > 0) build.fsync = true;
     return std::optional<BuildFileOptions>(std::move(build));
+}
+
+Result<Unit> addCommandLineRig(const RigArgs& args, BuildFileOptions& build) {
+    if (!args.inbetweens && args.splits.empty() && args.mirrors.empty() && args.correctives.empty()) return Unit{};
+    RigOperations& rig = build.rig;
+    rig.enabled = true;
+    for (const auto& spec : args.splits) {
+        const size_t eq = spec.find('=');
+        const auto parts = splitOn(eq == std::string::npos ? "" : spec.substr(eq + 1), ',');
+        SplitOp op;
+        op.pointer = "--split " + spec;
+        if (eq == std::string::npos || eq == 0 || parts.size() < 2 || parts.size() > 4 || parts[0].empty() ||
+            parts[1].empty() || (parts.size() > 2 && !(numberOf(parts[2], op.falloff) && op.falloff >= 0)) ||
+            (parts.size() > 3 && (op.axis = axisOf(parts[3])) < 0))
+            return badSpec("--split", spec, "FROM=LEFT,RIGHT[,FALLOFF[,AXIS]]");
+        op.from = spec.substr(0, eq), op.into[0] = parts[0], op.into[1] = parts[1];
+        rig.splits.push_back(op);
+    }
+    for (const auto& spec : args.mirrors) {
+        const size_t eq = spec.find('=');
+        const auto parts = splitOn(eq == std::string::npos ? "" : spec.substr(eq + 1), ',');
+        MirrorOp op;
+        op.pointer = "--mirror " + spec;
+        if (eq == std::string::npos || eq == 0 || parts.size() > 4 || parts[0].empty() ||
+            (parts.size() > 1 && (op.axis = axisOf(parts[1])) < 0) ||
+            (parts.size() > 2 && !(numberOf(parts[2], op.tolerance) && op.tolerance > 0)) ||
+            (parts.size() > 3 && parts[3] != "zero"))
+            return badSpec("--mirror", spec, "FROM=TO[,AXIS[,TOLERANCE[,zero]]]");
+        op.from = spec.substr(0, eq), op.to = parts[0], op.zeroUnmatched = parts.size() > 3;
+        rig.mirrors.push_back(op);
+    }
+    for (const auto& spec : args.correctives) {
+        const size_t eq = spec.find('=');
+        const auto parts = splitOn(eq == std::string::npos ? "" : spec.substr(eq + 1), ',');
+        CorrectiveOp op;
+        op.pointer = "--corrective " + spec;
+        if (eq == std::string::npos || eq == 0 || parts.size() > 2 || (parts.size() == 2 && parts[1] != "min"))
+            return badSpec("--corrective", spec, "SHAPE=A+B[+C...][,min]");
+        op.shape = spec.substr(0, eq), op.drivers = splitOn(parts[0], '+'), op.useMin = parts.size() == 2;
+        for (const auto& d : op.drivers)
+            if (d.empty()) return badSpec("--corrective", spec, "SHAPE=A+B[+C...][,min]");
+        rig.correctives.push_back(op);
+    }
+    return Unit{};
 }
 
 Result<Unit> checkWriteRig(const RigArgs& args, const BuildFileOptions& build) {

@@ -10,6 +10,11 @@ namespace morphkit::cli {
 struct RigArgs {
     std::string file;       // --rig: the whole build from a rig file
     std::string writePath;  // --write-rig: the rig file for this build, written after it succeeds
+    // The operations on the command line (a rig file's "operations"; docs/rig.md).
+    bool inbetweens = false;               // --inbetweens: targets named NAME@W are in-betweens
+    std::vector<std::string> splits;       // --split FROM=LEFT,RIGHT[,FALLOFF[,AXIS]]
+    std::vector<std::string> mirrors;      // --mirror FROM=TO[,AXIS[,TOLERANCE[,zero]]]
+    std::vector<std::string> correctives;  // --corrective SHAPE=A+B[+C...][,min]
 };
 
 void addRigOptions(CLI::App* cmd, RigArgs& args);
@@ -17,6 +22,8 @@ void addRigOptions(CLI::App* cmd, RigArgs& args);
 // Options the rig file holds are a usage error with --rig. Without it: the neutral is required.
 Result<std::optional<BuildFileOptions>> rigBuildOptions(const CLI::App& cmd, const RigArgs& args,
                                                         const std::string& output, const BuildOptions& cli);
+// The command line's rig operations into build.rig (none given: nothing changes).
+Result<Unit> addCommandLineRig(const RigArgs& args, BuildFileOptions& build);
 // --write-rig names no input of the build nor its output (checked before the build).
 Result<Unit> checkWriteRig(const RigArgs& args, const BuildFileOptions& build);
 // --write-rig after a successful build: the rig file, written atomically (nothing on error).

@@ -14,6 +14,7 @@ namespace morphkit {
 namespace {
 
 using json = nlohmann::json;
+using ojson = nlohmann::ordered_json;
 const char* const kSeeDocs = "see docs/rig.md (the schema is schema/rig.schema.json)";
 
 const valijson::Schema& compiledSchema() {
@@ -209,12 +210,16 @@ Result<std::string> rigFileText(const BuildFileOptions& o, const std::string& ri
         return refuse("--capture-format, --trim, --strict, --timecode-fps or a capture --fps (use a timeline's "
                       "capture clip instead)");
     if (o.clips.animation.bakeTolerance != AnimationOptions{}.bakeTolerance) return refuse("a bake tolerance");
+    if (!o.rig.enabled)
+        for (const auto& t : o.targets)
+            if (t.name.find('@') != std::string::npos)
+                return refuse("the target name '" + t.name + "' without --inbetweens (in a rig file, NAME@W is an in-between)");
     const fs::path dir = fs::u8path(rigPath).parent_path();
-    json doc = json::object();
+    ojson doc = ojson::object();  // members in the order docs/rig.md lists them
     doc["$schema"] = "https://morphkit.dev/schema/rig.schema.json";
     doc["neutral"] = relativeTo(o.neutral, dir);
     if (!o.name.empty()) doc["name"] = o.name;
-    json targets = json::array();
+    ojson targets = ojson::array();
     for (const auto& t : o.targets) {
         const std::string p = relativeTo(t.path, dir);
         if (fs::path(t.path).stem().string() == t.name) targets.push_back(p);
@@ -222,7 +227,7 @@ Result<std::string> rigFileText(const BuildFileOptions& o, const std::string& ri
     }
     if (!targets.empty()) doc["targets"] = targets;
     const BuildOptions d, &b = o.build;
-    json opt = json::object();
+    ojson opt = ojson::object();
     if (b.scale != d.scale) opt["scale"] = b.scale;
     if (b.normals != d.normals) opt["normals"] = b.normals == NormalsMode::None ? "none" : "auto";
     if (b.sparse != d.sparse) opt["sparse"] = b.sparse == SparseMode::Always ? "always" : b.sparse == SparseMode::Never ? "never" : "auto";
@@ -240,7 +245,7 @@ Result<std::string> rigFileText(const BuildFileOptions& o, const std::string& ri
     if (!opt.empty()) doc["options"] = opt;
     const ClipInputs& c = o.clips;
     const AnimationOptions ad;
-    json anim = json::object();
+    ojson anim = ojson::object();
     if (!c.timelineFile.empty()) anim["timeline"] = relativeTo(c.timelineFile, dir);
     if (c.animation.frames > 0) anim["frames"] = c.animation.frames;
     if (c.animation.fps != ad.fps) anim["fps"] = c.animation.fps;
@@ -253,12 +258,12 @@ Result<std::string> rigFileText(const BuildFileOptions& o, const std::string& ri
     if (c.capture.tolerance != capture.tolerance) anim["fitTolerance"] = c.capture.tolerance;
     if (!c.clipName.empty()) anim["clipName"] = c.clipName;
     if (!anim.empty()) doc["animation"] = anim;
-    json ops = json::array();
+    ojson ops = ojson::array();
     for (const auto& s : o.rig.splits)
         ops.push_back({{"split", {{"from", s.from}, {"into", {s.into[0], s.into[1]}}, {"axis", axisName(s.axis)},
                                   {"center", s.center}, {"falloff", s.falloff}}}});
     for (const auto& m : o.rig.mirrors) {
-        json j = {{"from", m.from}, {"to", m.to}, {"axis", axisName(m.axis)}, {"center", m.center}};
+        ojson j = {{"from", m.from}, {"to", m.to}, {"axis", axisName(m.axis)}, {"center", m.center}};
         if (m.tolerance > 0) j["tolerance"] = m.tolerance;
         if (m.zeroUnmatched) j["unmatched"] = "zero";
         ops.push_back({{"mirror", j}});

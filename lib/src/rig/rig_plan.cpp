@@ -42,10 +42,13 @@ struct Planner {
     std::map<std::string, size_t> columnOf;
 
     Error problem(const std::string& pointer, const std::string& what, const std::string& advice = kSeeDocs) const {
-        return Error{ErrorKind::Input, ops.file, 0, (pointer.empty() ? "/" : pointer) + ": " + what, advice};
+        // A rig file's mistake is an input error (exit 3); the command line's (--split ...) a usage one.
+        return Error{ops.file.empty() ? ErrorKind::Usage : ErrorKind::Input, ops.file, 0,
+                     (pointer.empty() ? "/" : pointer) + ": " + what, advice};
     }
     std::string targetPointer(size_t i) const {
-        return i < ops.targetPointers.size() ? ops.targetPointers[i] : "/targets/" + std::to_string(i);
+        if (i < ops.targetPointers.size()) return ops.targetPointers[i];
+        return ops.file.empty() ? "target '" + targets[i].name + "'" : "/targets/" + std::to_string(i);
     }
 
     Result<Unit> define(const std::string& name, Definition d) {
