@@ -272,7 +272,11 @@ test('samples/rigs/head.rig.json: an in-between, a corrective, splits and a mirr
   assert.ok(readFileSync(one).equals(readFileSync(two)));
   const inspect = morphkit('inspect', out).stdout;
   assert.match(inspect, /'happiness@0\.5': .*; inbetween of happiness/);
-  assert.match(inspect, /'jawDrop\+lipCornerPull_L': .*; corrective of jawDrop\+lipCornerPull_L \(product\)/);
+  assert.match(inspect, /'jawDrop\+lipCornerPull_L': .*; corrective of jawDrop\+lipCornerPull_L \(product\), fitted curves, max weight error \d/);
+  assert.match(inspect, /'happiness': .*; inbetween of happiness \(driver weight 1; in-betweens at 0\.5\), exact curves, max weight error/);
+  const extras = JSON.parse(morphkit('inspect', out, '--json').stdout).meshes[0].targets.find((t) => t.name === 'happiness@0.5').derived;
+  assert.equal(extras.fitted, false);
+  assert.ok(extras.maxWeightError < 1e-5, `in-between weight error in the extras: ${extras.maxWeightError}`);
 });
 
 test('--write-rig writes the rig of a command line; --rig builds the same bytes from it', () => {

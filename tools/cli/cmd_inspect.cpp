@@ -36,7 +36,11 @@ nlohmann::json toJson(const InspectReport& r) {
                                         {"compression", p.compression}});
         for (const auto& t : m.targets) {
             nlohmann::json jt{{"name", t.name}, {"maxDisplacement", t.maxDisplacement}, {"sparse", t.sparse}};
-            if (t.origin) jt["derived"] = {{"op", t.origin->op}, {"from", t.origin->from}, {"detail", t.origin->detail}};
+            if (t.origin) {
+                jt["derived"] = {{"op", t.origin->op}, {"from", t.origin->from}, {"detail", t.origin->detail}};
+                if (t.origin->maxWeightError)
+                    jt["derived"]["maxWeightError"] = *t.origin->maxWeightError, jt["derived"]["fitted"] = t.origin->fitted;
+            }
             jm["targets"].push_back(jt);
         }
         j["meshes"].push_back(jm);
@@ -78,6 +82,12 @@ void printText(const InspectReport& r) {
             if (tg.origin)
                 derived = "; " + tg.origin->op + " of " + join(tg.origin->from, "+") +
                           (tg.origin->detail.empty() ? "" : " (" + tg.origin->detail + ")");
+            if (tg.origin && tg.origin->maxWeightError) {
+                char buf[80];
+                std::snprintf(buf, sizeof buf, ", %s curves, max weight error %.3g", tg.origin->fitted ? "fitted" : "exact",
+                              *tg.origin->maxWeightError);
+                derived += buf;
+            }
             std::printf("  target %zu '%s': max displacement %.6g%s%s\n", k, tg.name.c_str(), tg.maxDisplacement,
                         tg.sparse ? " (sparse)" : "", derived.c_str());
         }

@@ -171,6 +171,10 @@ struct TargetOrigin {
     std::string op;                 // "inbetween", "split", "mirror", "corrective"
     std::vector<std::string> from;  // its source target, or the corrective's drivers
     std::string detail;             // e.g. "weight 0.5", "x > 0, falloff 0.02", "product"
+    // In-betweens and correctives with clips: the weight curves' largest error against the rig
+    // formula (measured as `sample` evaluates the file), and whether they had to be fitted.
+    std::optional<double> maxWeightError;
+    bool fitted = false;
 };
 
 // A morph target: deltas over every vertex of every primitive of the Mesh.

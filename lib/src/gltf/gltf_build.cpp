@@ -556,6 +556,10 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
             o["op"] = tinygltf::Value(t.origin->op);
             o["from"] = tinygltf::Value(from);
             if (!t.origin->detail.empty()) o["detail"] = tinygltf::Value(t.origin->detail);
+            if (t.origin->maxWeightError) {
+                o["maxWeightError"] = tinygltf::Value(*t.origin->maxWeightError);
+                o["curve"] = tinygltf::Value(std::string(t.origin->fitted ? "fitted" : "exact"));
+            }
             derived[t.name] = tinygltf::Value(o);
         }
         if (!derived.empty()) extras["derivedTargets"] = tinygltf::Value(derived);

@@ -84,6 +84,9 @@ std::optional<TargetOrigin> originOf(const tinygltf::Mesh& mesh, const std::stri
     TargetOrigin out;
     if (o.Has("op") && o.Get("op").IsString()) out.op = o.Get("op").Get<std::string>();
     if (o.Has("detail") && o.Get("detail").IsString()) out.detail = o.Get("detail").Get<std::string>();
+    if (o.Has("maxWeightError") && o.Get("maxWeightError").IsNumber())
+        out.maxWeightError = o.Get("maxWeightError").GetNumberAsDouble();
+    out.fitted = o.Has("curve") && o.Get("curve").IsString() && o.Get("curve").Get<std::string>() == "fitted";
     if (o.Has("from") && o.Get("from").IsArray())
         for (size_t i = 0; i < o.Get("from").ArrayLen(); ++i)
             if (o.Get("from").Get(int(i)).IsString()) out.from.push_back(o.Get("from").Get(int(i)).Get<std::string>());

@@ -54,6 +54,12 @@ std::string joined(const std::vector<std::string>& names, const char* sep) {
     return out;
 }
 
+TargetOrigin makeOrigin(std::string op, std::vector<std::string> from, std::string detail) {
+    TargetOrigin o;
+    o.op = std::move(op), o.from = std::move(from), o.detail = std::move(detail);
+    return o;
+}
+
 std::string g(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -129,24 +135,24 @@ struct TargetStage {
             case Kind::Full: {
                 std::string nodes;
                 for (size_t j = 1; j + 1 < o.nodes.size(); ++j) nodes += (nodes.empty() ? "" : ", ") + g(o.nodes[j]);
-                return TargetOrigin{"inbetween", {plan.controls[o.column]},
-                                    "driver weight " + g(o.nodes[o.node]) + "; in-betweens at " + nodes};
+                return makeOrigin("inbetween", {plan.controls[o.column]},
+                                    "driver weight " + g(o.nodes[o.node]) + "; in-betweens at " + nodes);
             }
             case Kind::SplitPart:
                 for (const SplitOp& op : ops.splits)
                     for (int side = 0; side < 2; ++side)
                         if (op.into[side] == o.name)
-                            return TargetOrigin{"split", {op.from}, std::string(axes[op.axis]) + (side ? " < " : " > ") +
-                                                                        g(op.center) + ", falloff " + g(op.falloff)};
+                            return makeOrigin("split", {op.from}, std::string(axes[op.axis]) + (side ? " < " : " > ") +
+                                                                        g(op.center) + ", falloff " + g(op.falloff));
                 return std::nullopt;
             case Kind::Mirrored:
                 for (const MirrorOp& op : ops.mirrors)
                     if (op.to == o.name)
-                        return TargetOrigin{"mirror", {op.from}, std::string("across ") + axes[op.axis] + " = " + g(op.center)};
+                        return makeOrigin("mirror", {op.from}, std::string("across ") + axes[op.axis] + " = " + g(op.center));
                 return std::nullopt;
             case Kind::Corrective: {
                 const CorrectiveOp& op = ops.correctives[o.corrective];
-                return TargetOrigin{"corrective", op.drivers, op.useMin ? "min" : "product"};
+                return makeOrigin("corrective", op.drivers, op.useMin ? "min" : "product");
             }
         }
         return std::nullopt;
@@ -183,6 +189,13 @@ struct TargetStage {
             if (o.kind == Kind::Inbetween || o.kind == Kind::Full)
                 reportFor(reports, "inbetween", plan.controls[o.column]).targets.push_back(o.name);
             out.back().origin = originOf(o);
+            // The clips were mapped first: their measured error goes into the file's extras too.
+            if (out.back().origin && (o.kind == Kind::Inbetween || o.kind == Kind::Full || o.kind == Kind::Corrective)) {
+                const RigOpReport& r = o.kind == Kind::Corrective
+                                           ? reportFor(reports, "corrective", joined(ops.correctives[o.corrective].drivers, "+"))
+                                           : reportFor(reports, "inbetween", plan.controls[o.column]);
+                if (r.keys > 0) out.back().origin->maxWeightError = r.maxError, out.back().origin->fitted = r.fitted;
+            }
         }
         return out;
     }
