@@ -288,6 +288,24 @@ export function cases() {
       const t = ctx.file('deep.json', '{"fps": 24, "clips": ' + '['.repeat(100000) + ']'.repeat(100000) + '}');
       return { args: ['--target', r.good, '--timeline', t], protect: [t] };
     }));
+  // Rig files (docs/rig.md): read like a timeline (side-file limit, depth bound, non-regular files refused).
+  const rigCase = (name, why, expect, text, opts = {}) => ({
+    name, why, expect,
+    setup(ctx) {
+      const r = rig(ctx);
+      const file = opts.fifo ? fifo(path.join(ctx.dir, 'rig.json')) : ctx.file('rig.json', text(r));
+      const out = opts.out ? file : r.out;
+      return { args: ['build', '--rig', file, '-o', opts.out ? path.join(ctx.dir, 'rig.json') : r.out],
+        out: opts.out ? undefined : out, protect: opts.fifo ? [r.neutral, r.good] : [file, r.neutral, r.good] };
+    },
+  });
+  add(rigCase('build: rig file with 10^5 nested brackets', 'stack overflow in the JSON parser (as timelines)',
+    INPUT(/rig\.json:1:[^\n]*(nest|deep|depth)/i), () => '{"neutral": "neutral.obj", "targets": ' + '['.repeat(100000) + ']'.repeat(100000) + '}'));
+  add(rigCase('build: rig file FIFO', 'a FIFO as the rig file hung', INPUT(FIFO_RE('rig\\.json')), null, { fifo: true }));
+  add(rigCase('build: -o names the rig file', 'the rig file was silently replaced', { code: 2, error: /rig\.json/ },
+    () => JSON.stringify({ neutral: 'neutral.obj', targets: ['good.obj'] }), { out: true }));
+  add(rigCase('build: rig file with 1e400', 'a number beyond a double in a rig file',
+    INPUT(/rig\.json/), () => '{"neutral": "neutral.obj", "targets": [{"name": "good@0.5", "path": "good.obj"}], "options": {"scale": 1e400}}'));
   add(buildCase('build: timeline with 1e400', 'a number 1e400 in a timeline exited 1',
     INPUT(/huge\.json:3:/), (ctx, r) => {
       const t = ctx.file('huge.json', '{"fps": 24, "clips": [{"name": "c", "interpolation": "linear", "keys": [\n' +
