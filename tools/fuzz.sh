@@ -11,7 +11,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(obj mtl timeline gltf capture)
+[ ${#targets[@]} -gt 0 ] || targets=(obj mtl timeline gltf capture rig)
 build="$root/build-fuzz"
 
 cxx=${FUZZ_CXX:-$(command -v clang++-14 || command -v clang++)}
