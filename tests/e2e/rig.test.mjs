@@ -374,6 +374,11 @@ test('bad rig files: a clear error with the JSON pointer, exit 3 (2 for a comman
   const u = morphkit('build', '--rig', zero, '--scale', '2', '-o', path.join(dir, 'u.glb'));
   assert.equal(u.code, 2);
   assert.match(u.stderr, /--scale is not taken with --rig: the rig file holds it/);
+  // Keys the rig adds count against --max-keys.
+  const keys = morphkit('build', '--rig', path.join(ROOT, 'samples/rigs/head.rig.json'), '--max-keys', '10', '-o', path.join(dir, 'k.glb'));
+  assert.equal(keys.code, 3);
+  assert.match(keys.stderr, /clip 'jaw and smile' has 11 keys with the rig's in-betweens and correctives, more than the limit of 10/);
+  assert.ok(!existsSync(path.join(dir, 'k.glb')));
   const none = morphkit('build', '-o', path.join(dir, 'n.glb'));
   assert.equal(none.code, 2);
   assert.match(none.stderr, /needs the neutral OBJ, or --rig/);

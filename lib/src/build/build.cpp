@@ -132,6 +132,14 @@ Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag
         auto mapped = rig::applyToClips(std::move(clips.value()), *plan, options.rig, report.rig);
         if (!mapped) return mapped.error();
         clips.value() = std::move(mapped.value());
+        // Keys added at crossings and by fits count against the same limit as authored ones.
+        for (const Clip& c : clips.value())
+            if (c.times.size() > options.build.limits.maxKeys)
+                return Error{ErrorKind::Input, options.rig.file, 0,
+                             "clip '" + c.name + "' has " + std::to_string(c.times.size()) +
+                                 " keys with the rig's in-betweens and correctives, more than the limit of " +
+                                 std::to_string(options.build.limits.maxKeys),
+                             "raise it with --max-keys if it is genuine (docs/limits.md)"};
     }
     const auto t = Clock::now();
     auto asset = importRig(options.neutral, options.targets, options.build, diag, options.hooks);
