@@ -7,13 +7,18 @@
 # (for a quick local run; CI runs both, docs/testing.md).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+started=$SECONDS
+echo "test: about 35-45 minutes on 2 cores (on a fresh machine the package installs add 10 or more)"
+echo "test: [1/5] installing Debian packages and npm modules when missing (tools/setup.sh)"
 "$root/tools/setup.sh"
+echo "test: [2/5] building everything (build/)"
 "$root/tools/build.sh"
 status=0
+echo "test: [3/5] every test through ctest ($((SECONDS - started)) s so far)"
 (cd "$root/build" && ctest --output-on-failure -j "$(nproc)" "$@") || status=1
 
 if [ "${MORPHKIT_SANITIZE_RUN:-1}" != 0 ]; then
-  echo "test: ASan+UBSan build (build-asan)"
+  echo "test: [4/5] ASan+UBSan build (build-asan) and its tests ($((SECONDS - started)) s so far)"
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMORPHKIT_SANITIZE=ON >/dev/null
   cmake --build "$root/build-asan" -j "$(nproc)" --target morphkit_tests morphkit_cli
   # Reports are fatal (-fno-sanitize-recover=all); leaks count too.
@@ -27,6 +32,8 @@ if [ "${MORPHKIT_SANITIZE_RUN:-1}" != 0 ]; then
 fi
 
 if [ "${MORPHKIT_FUZZ_SECONDS:-60}" != 0 ]; then
+  echo "test: [5/5] every fuzz target for ${MORPHKIT_FUZZ_SECONDS:-60} s ($((SECONDS - started)) s so far)"
   env -u ASAN_OPTIONS -u UBSAN_OPTIONS "$root/tools/fuzz.sh" "${MORPHKIT_FUZZ_SECONDS:-60}" || status=1
 fi
+echo "test: finished in $((SECONDS - started)) s: $([ $status = 0 ] && echo passed || echo FAILED)"
 exit $status
