@@ -189,7 +189,9 @@ test('meshopt and Draco files of ours, damaged in their extension objects', () =
 function assertReads(file, allowRefusal) {
   for (const verb of ['inspect', 'sample']) {
     const r = morphkit(verb, file);
-    const ok = r.code === 0 || (allowRefusal && r.code === 3 && /^morphkit: error: /m.test(r.stderr));
+    // sample on a file without weights animation is exit 3 by design (README "Exit codes").
+    const still = verb === 'sample' && r.code === 3 && /(no morph weights to sample|nothing to sample)$/m.test(r.stderr);
+    const ok = r.code === 0 || still || (allowRefusal && r.code === 3 && /^morphkit: error: /m.test(r.stderr));
     assert.ok(ok, `${verb} ${file}: exit ${r.code}\n${r.stderr}`);
   }
 }

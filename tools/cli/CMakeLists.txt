@@ -3,16 +3,20 @@ add_executable(morphkit_cli
   main.cpp
   huge_pages.cpp        # build/sample re-run with glibc.malloc.hugetlb=1 (docs/benchmarks.md)
   report.cpp
+  output_options.cpp    # --quiet, --verbose, --warnings-as-errors (README "Output and exit codes")
   cmd_build.cpp
+  build_report.cpp      # build --report FILE.json (schema/build-report.schema.json)
   capture_options.cpp   # --capture takes, --fit, and the fit report (docs/capture.md)
   compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)
   limit_options.cpp     # --max-* and --allow-outside-paths (docs/limits.md)
+  engine_options.cpp    # --target-engine of build and inspect (docs/engines.md)
   cmd_inspect.cpp
   cmd_sample.cpp        # the spec evaluator of weight animations (docs/timeline.md)
   cmd_view.cpp          # runs tools/viewer/serve.mjs from the source tree (env MORPHKIT_VIEWER overrides)
   cmd_extract.cpp       # the editing commands (docs/editing.md)
   cmd_animate.cpp
-  cmd_targets.cpp)
+  cmd_targets.cpp
+  cmd_validate.cpp)     # the pinned Khronos validator, run by node (tools/js/validate.mjs)
 set_target_properties(morphkit_cli PROPERTIES OUTPUT_NAME morphkit RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(morphkit_cli PRIVATE MORPHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(morphkit_cli PRIVATE morphkit::morphkit CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 // `morphkit build` options for capture takes (docs/capture.md) and the fit report.
 #include "capture_options.hpp"
+#include "output_options.hpp"
 
 #include <cstdio>
 #include <set>
@@ -85,11 +86,11 @@ Result<Unit> checkCaptureArgs(const CLI::App& cmd, CaptureArgs& args, double fps
 
 void printCaptureReport(const std::vector<CaptureSummary>& summaries) {
     for (const auto& s : summaries)
-        std::printf("morphkit: capture %s -> clip '%s' (%s, %zu channels -> %zu targets): fit %s, %zu rows -> %zu keys, "
-                    "max error %.3g (tolerance %g) at %.4g s on %s; fitted in %.3f s\n",
-                    s.file.c_str(), s.clip.c_str(), captureFormatName(s.format), s.channels, s.targets,
-                    fitModeName(s.fit.mode), s.fit.rows, s.fit.keys, s.fit.maxError, s.fit.tolerance, s.fit.worstTime,
-                    s.worstTarget.empty() ? "-" : s.worstTarget.c_str(), s.fit.seconds);
+        note("morphkit: capture %s -> clip '%s' (%s, %zu channels -> %zu targets): fit %s, %zu rows -> %zu keys, "
+             "max error %.3g (tolerance %g) at %.4g s on %s; fitted in %.3f s\n",
+             s.file.c_str(), s.clip.c_str(), captureFormatName(s.format), s.channels, s.targets,
+             fitModeName(s.fit.mode), s.fit.rows, s.fit.keys, s.fit.maxError, s.fit.tolerance, s.fit.worstTime,
+             s.worstTarget.empty() ? "-" : s.worstTarget.c_str(), s.fit.seconds);
 }
 
 }  // namespace morphkit::cli

@@ -14,6 +14,8 @@ enum ExitCode : int {
     kUsage = 2,     // bad command line or option values
     kInput = 3,     // an input file is missing, unreadable, malformed or does not correspond
     kOutput = 4,    // the output could not be written
+    kWarnings = 5,  // --warnings-as-errors and at least one warning was printed
+    kMissingTool = 6,  // a tool the command runs is not installed (validate: Node.js, the npm validator)
 };
 
 int exitCodeFor(const Error& e);
@@ -31,5 +33,7 @@ void addViewCommand(CLI::App& app, int& exitCode);
 void addExtractCommand(CLI::App& app, int& exitCode);
 void addAnimateCommand(CLI::App& app, int& exitCode);
 void addTargetsCommand(CLI::App& app, int& exitCode);
+// cmd_validate.cpp: the pinned Khronos glTF-Validator (npm gltf-validator) run by node.
+void addValidateCommand(CLI::App& app, int& exitCode);
 
 }  // namespace morphkit::cli

@@ -1,6 +1,7 @@
 // `morphkit animate`: new weight clips (a timeline, --frames, capture takes) for a mesh of an
 // existing glTF file; every other part of the file is kept as written (docs/editing.md).
 #include "cli.hpp"
+#include "output_options.hpp"
 #include "capture_options.hpp"
 #include "limit_options.hpp"
 
@@ -68,10 +69,10 @@ int runAnimate(const CLI::App& cmd, AnimateArgs& args) {
     for (const auto& f : r.files) bytes += f.size();
     std::string added;
     for (const auto& a : r.added) added += (added.empty() ? "" : ", ") + a;
-    std::printf("morphkit: wrote %s: %zu clips added to mesh %s (%s), %zu bytes\n", args.output.c_str(), r.added.size(),
+    note("morphkit: wrote %s: %zu clips added to mesh %s (%s), %zu bytes\n", args.output.c_str(), r.added.size(),
                 r.mesh.c_str(), added.c_str(), bytes);
     if (r.channelsRemoved)
-        std::printf("morphkit: --replace-clips removed %zu weights channels (%zu animations left empty and dropped)\n",
+        note("morphkit: --replace-clips removed %zu weights channels (%zu animations left empty and dropped)\n",
                     r.channelsRemoved, r.removed.size());
     printCaptureReport(captures);
     return kOk;

@@ -1,8 +1,11 @@
 // `morphkit build`: neutral + targets -> .glb / .gltf.
+#include "build_report.hpp"
 #include "capture_options.hpp"
 #include "cli.hpp"
 #include "compress_options.hpp"
+#include "engine_options.hpp"
 #include "limit_options.hpp"
+#include "output_options.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -30,6 +33,8 @@ struct BuildArgs {
     int progress = -1;          // --progress 1, --no-progress 0, -1: when stderr is a terminal
     bool timings = false;       // --timings: wall time of each stage on stderr (benchmarks)
     bool fsync = false;         // --fsync: each output flushed to disk before it is renamed into place
+    std::string report;         // --report FILE.json, empty for none (build_report.cpp)
+    std::string engine;         // --target-engine NAME, empty for none (engine_options.cpp)
 };
 
 // Wall time of the build's stages, for --timings (tools/bench/speed.sh, docs/benchmarks.md).
@@ -47,10 +52,8 @@ struct StageClock {
         std::snprintf(buf, sizeof buf, "%s%s %.3f s", text.empty() ? "" : ", ", stage, seconds);
         text += buf;
     }
-    void print() const {
-        std::fprintf(stderr, "morphkit: timings: %s; total %.3f s\n", text.c_str(),
-                     std::chrono::duration<double>(Clock::now() - start).count());
-    }
+    double total() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+    void print() const { std::fprintf(stderr, "morphkit: timings: %s; total %.3f s\n", text.c_str(), total()); }
 };
 
 // One line on stderr, rewritten in place after each target: targets read / total and MB/s.
@@ -113,12 +116,23 @@ std::vector<std::string> namedInputs(const BuildArgs& args, const std::vector<Ta
     return inputs;
 }
 
+// --report, on success and failure alike; a report that cannot be written fails the build (exit 4).
+int finishReport(const BuildArgs& args, const StageClock& clock, const BuildReport* r, const Error* e, int code) {
+    if (args.report.empty()) return code;
+    if (auto ok = writeBuildReport(args.report, args.output, r, e, clock.total()); !ok) {
+        const int failed = reportError(ok.error());
+        return code == kOk ? failed : code;
+    }
+    return code;
+}
+
 // The command line's checks (which options were given, in which order), then buildFile: the
 // library's build, which the embedding API offers as it is (morphkit/build.hpp).
 int runBuild(const CLI::App& cmd, BuildArgs& args) {
     args.options.normals = kNormalsModes.at(args.normals);
     args.options.sparse = kSparseModes.at(args.sparse);
     if (auto ok = checkOutputPath(args.output); !ok) return reportError(ok.error());
+    if (auto ok = checkReportPath(args.report, args.output); !ok) return reportError(ok.error());
     warnIgnoredQuantizeOptions(cmd, args.options);
     if (cmd.count("--fps") > 0 && args.animation.frames == 0 && args.capture.takes.empty())
         return reportError(Error{ErrorKind::Usage, "", 0, "--fps applies to --frames clips and --capture takes only",
@@ -143,27 +157,29 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     build.clips.capture = args.capture.options;
     build.clips.clipName = args.capture.clipName;
     build.fsync = args.fsync;
+    if (auto ok = applyEngineOption(args.engine, build.build, build.clips); !ok) return reportError(ok.error());
     ProgressLine line;
-    if (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr))))
+    if (!output().quiet && (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr)))))
         build.hooks.progress = [&line](const ImportProgress& p) { line.update(p); };
     StageClock clock;
     Diagnostics diag;
     auto report = buildFile(build, diag);
     line.finish();
     reportWarnings(diag);
-    if (!report) return reportError(report.error());
+    if (!report) return finishReport(args, clock, nullptr, &report.error(), reportError(report.error()));
     const BuildReport& r = report.value();
+    warnAboutOutput(args.engine, args.output, args.options.limits);
     clock.add("read", r.readSeconds);
     clock.add("encode", r.encodeSeconds);
     clock.add("write", r.writeSeconds);
     clock.last = StageClock::Clock::now();
-    std::printf("morphkit: wrote %s: %zu vertices, %zu triangles, %zu primitives, %zu targets, %zu clips, %zu bytes\n",
+    note("morphkit: wrote %s: %zu vertices, %zu triangles, %zu primitives, %zu targets, %zu clips, %zu bytes\n",
                 args.output.c_str(), r.vertices, r.triangles, r.primitives, r.targets, r.clips, r.outputBytes);
     printSizeReport(r);
     printCaptureReport(r.captures);
     clock.lap("report");
-    if (args.timings) clock.print();
-    return kOk;
+    if (args.timings || output().verbose) clock.print();
+    return finishReport(args, clock, &r, nullptr, kOk);
 }
 
 // Defaults come from AnimationOptions (bound below) and show in --help.
@@ -238,6 +254,17 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
                   "Flush each output to disk (fsync) before renaming it into place, so it also survives a power "
                   "loss; a kill never leaves a partial file either way (docs/limits.md)");
     cmd->add_flag("--timings", args->timings, "Print the wall time of each stage (read, encode, write, report) on stderr");
+    cmd->footer("Examples:\n"
+                "  morphkit build neutral.obj --targets-dir expressions --frames 24 -o face.glb\n"
+                "  morphkit build neutral.obj --targets-dir expressions --timeline clips.json --bake 30 -o face.glb\n"
+                "  morphkit build neutral.obj --targets-dir expressions --quantize --compress meshopt -o face.glb\n"
+                "  morphkit build neutral.obj --targets-dir expressions --quiet --warnings-as-errors \\\n"
+                "      --report build.json -o face.glb   # CI: exit 5 on any warning, the report in build.json");
+    addBuildReportOption(cmd, args->report);
+    addEngineOption(cmd, args->engine,
+                    "Write only what this engine reads correctly (docs/engines.md): blender and assimp get LINEAR "
+                    "keys (--bake 60 unless --bake is given, capture takes --fit linear); an option the engine "
+                    "misreads is refused (blender: --compress; assimp: --quantize, --compress)");
     addCompressionOptions(cmd, args->options);
     addAnimationOptions(*cmd, *args);
     addCaptureOptions(cmd, args->capture);

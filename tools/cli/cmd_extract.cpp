@@ -1,6 +1,7 @@
 // `morphkit extract`: a glTF mesh's base, targets and weight clips as OBJ and timeline files that
 // `build` reads back (docs/editing.md).
 #include "cli.hpp"
+#include "output_options.hpp"
 #include "limit_options.hpp"
 
 #include "morphkit/edit.hpp"
@@ -37,12 +38,12 @@ int runExtract(ExtractArgs& args) {
             return reportError(Error{ErrorKind::Output, parent.string(), 0, "could not create the folder: " + ec.message(), ""});
     }
     if (auto ok = writeFilesAtomically(r.files); !ok) return reportError(ok.error());
-    std::printf("morphkit: extracted mesh %s of %s to %s: %zu primitives, %zu vertices, %zu targets, %zu clips%s\n",
+    note("morphkit: extracted mesh %s of %s to %s: %zu primitives, %zu vertices, %zu targets, %zu clips%s\n",
                 r.mesh.c_str(), args.input.c_str(), args.dir.c_str(), r.primitives, r.vertices, r.targets.size(),
                 r.clipFiles.size(), r.dequantized ? " (positions dequantized with the node's transform)" : "");
     std::string rebuild = "morphkit build " + r.neutralFile + " --targets-dir " + args.dir;
     if (!r.clipFiles.empty()) rebuild += " --timeline " + (fs::path(args.dir) / "clips.json").string();
-    std::printf("morphkit: rebuild with: %s -o OUT.glb\n", rebuild.c_str());
+    note("morphkit: rebuild with: %s -o OUT.glb\n", rebuild.c_str());
     return kOk;
 }
 

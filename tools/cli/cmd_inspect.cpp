@@ -1,5 +1,6 @@
 // `morphkit inspect`: what a glTF file holds, as text or JSON.
 #include "cli.hpp"
+#include "engine_options.hpp"
 #include "limit_options.hpp"
 
 #include <nlohmann/json.hpp>
@@ -42,7 +43,7 @@ nlohmann::json toJson(const InspectReport& r) {
     for (const auto& a : r.animations)
         j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
                                    {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
-                                   {"channels", a.channels}});
+                                   {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight}});
     return j;
 }
 
@@ -96,13 +97,18 @@ void addInspectCommand(CLI::App& app, int& exitCode) {
     auto file = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
     auto limits = std::make_shared<Limits>();
+    auto engine = std::make_shared<std::string>();
     CLI::App* cmd = app.add_subcommand("inspect", "Describe a glTF file: meshes, targets, animations, sizes");
     cmd->add_option("file", *file, "A .glb or .gltf file (from any tool)")->required();
     cmd->add_flag("--json", *json, "Print JSON instead of text");
+    addEngineOption(cmd, *engine,
+                    "Also warn about each feature of the file this engine misreads (docs/engines.md); with "
+                    "--warnings-as-errors, exit 5 when there is one");
     addLimitOptions(cmd, *limits, kMaxInputBytes | kMaxJsonDepth | kAllowOutsidePaths);
-    cmd->callback([file, json, limits, &exitCode]() {
+    cmd->callback([file, json, limits, engine, &exitCode]() {
         Diagnostics diag;
         auto report = inspectFile(*file, diag, *limits);
+        if (report) addEngineWarnings(*engine, report.value(), diag);
         reportWarnings(diag);
         if (!report) {
             exitCode = reportError(report.error());

@@ -72,6 +72,11 @@ void addSampleCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--format", args->format, "csv (header row clip,frame,time,<targets>) or json")
         ->check(CLI::IsMember({"csv", "json"}))
         ->capture_default_str();
+    cmd->footer("Examples:\n"
+                "  morphkit sample face.glb                      # CSV, every clip\n"
+                "  morphkit sample face.glb --clip smile --fps 60 --format json\n"
+                "Unnamed targets are target0, target1, ... (as in inspect). A file without a weights animation "
+                "is an error (exit 3).");
     addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxJsonDepth | kMaxFrames | kMaxKeys | kAllowOutsidePaths);
     cmd->callback([args, &exitCode]() {
         Diagnostics diag;

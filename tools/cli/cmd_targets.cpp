@@ -1,6 +1,7 @@
 // `morphkit targets`: add, replace, remove, rename and reorder a mesh's morph targets in an existing
 // glTF file; clips are remapped so each keeps driving the same shapes (docs/editing.md).
 #include "cli.hpp"
+#include "output_options.hpp"
 #include "limit_options.hpp"
 
 #include "morphkit/build.hpp"
@@ -67,7 +68,7 @@ int runTargets(TargetsArgs& args) {
     const TargetsReport& r = report.value();
     std::string after;
     for (const auto& name : r.after) after += (after.empty() ? "" : ", ") + name;
-    std::printf("morphkit: wrote %s: mesh %s, %zu -> %zu targets (%s), %zu weights samplers remapped\n",
+    note("morphkit: wrote %s: mesh %s, %zu -> %zu targets (%s), %zu weights samplers remapped\n",
                 args.output.c_str(), r.mesh.c_str(), r.before.size(), r.after.size(), after.c_str(), r.clipsRemapped);
     return kOk;
 }

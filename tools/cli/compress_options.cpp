@@ -1,5 +1,6 @@
 // `morphkit build` options for compact output, and the size report printed after a build.
 #include "compress_options.hpp"
+#include "output_options.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -66,23 +67,23 @@ void warnIgnoredQuantizeOptions(const CLI::App& cmd, const BuildOptions& options
     if (options.quantize) return;
     for (const char* name : {"--position-bits", "--position-error", "--morph-rounding", "--normal-deltas"})
         if (cmd.count(name) > 0)
-            std::fprintf(stderr, "morphkit: warning: %s ignored: it only applies with --quantize\n", name);
+            warn({"", 0, std::string(name) + " ignored: it only applies with --quantize"});
 }
 
 void printSizeReport(const BuildReport& report) {
-    std::printf("morphkit: size: input %zu bytes, output %zu bytes", report.inputBytes, report.outputBytes);
+    note("morphkit: size: input %zu bytes, output %zu bytes", report.inputBytes, report.outputBytes);
     if (!report.bytesByCategory.empty()) {  // a .glb's (buildFile reads them from its JSON chunk)
-        std::printf(":");
+        note(":");
         for (const char* k : {"geometry", "targets", "animation", "images", "other"}) {
             auto it = report.bytesByCategory.find(k);
             const size_t n = it == report.bytesByCategory.end() ? 0 : it->second;
-            if (n > 0 || std::string(k) != "other") std::printf(" %s %zu", k, n);
+            if (n > 0 || std::string(k) != "other") note(" %s %zu", k, n);
         }
     }
-    std::printf("\n");
+    note("\n");
     // The error the build measured against the float data, as recorded in the file (one computation).
     if (const auto& q = report.quantization)
-        std::printf("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
+        note("morphkit: quantization: step %.3g, max position error %.3g (base), %.3g (morphed, weight 1)\n",
                     q->step, q->maxBaseError, q->maxMorphedError);
 }
 

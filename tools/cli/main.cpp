@@ -1,5 +1,6 @@
 // morphkit: same-topology OBJ expression meshes -> glTF 2.0 morph targets and weight animation.
 #include "cli.hpp"
+#include "output_options.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -12,8 +13,14 @@ int main(int argc, char** argv) {
                  "morphkit"};
     app.set_version_flag("--version", std::string("morphkit ") + morphkit::kVersion);
     app.require_subcommand(1);
-    app.footer("Run 'morphkit COMMAND --help' for a command's options.\n"
-               "Exit codes: 0 ok, 1 internal error, 2 usage, 3 input, 4 output.");
+    app.footer("Examples:\n"
+               "  morphkit build samples/head/neutral.obj --targets-dir samples/head --frames 24 -o head.glb\n"
+               "  morphkit inspect head.glb\n"
+               "  morphkit sample head.glb --format json\n"
+               "  morphkit validate --warnings-as-errors head.glb\n"
+               "Run 'morphkit COMMAND --help' for a command's options.\n"
+               "Exit codes: 0 ok, 1 internal error, 2 usage, 3 input, 4 output, 5 warnings with "
+               "--warnings-as-errors, 6 a tool the command runs (Node.js) is missing.");
     int exitCode = kOk;
     addBuildCommand(app, exitCode);
     addInspectCommand(app, exitCode);
@@ -22,6 +29,8 @@ int main(int argc, char** argv) {
     addExtractCommand(app, exitCode);
     addAnimateCommand(app, exitCode);
     addTargetsCommand(app, exitCode);
+    addValidateCommand(app, exitCode);
+    addOutputOptions(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -37,5 +46,5 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "morphkit: internal error: %s (please report this)\n", e.what());
         return kInternal;
     }
-    return exitCode;
+    return finalExitCode(exitCode);
 }

@@ -1,4 +1,5 @@
 #include "cli.hpp"
+#include "output_options.hpp"
 
 #include <cstdio>
 
@@ -28,8 +29,7 @@ int reportError(const Error& e) {
 }
 
 void reportWarnings(const Diagnostics& diag) {
-    for (const auto& w : diag.warnings)
-        std::fprintf(stderr, "morphkit: warning: %s%s\n", where(w.file, w.line).c_str(), w.message.c_str());
+    for (const auto& w : diag.warnings) warn(w);
 }
 
 }  // namespace morphkit::cli

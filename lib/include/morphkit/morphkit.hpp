@@ -226,6 +226,9 @@ struct InspectAnimation {
     std::string curve;        // morphkit's authored curve, from extras, when present
     double fps = 0;           // from extras, 0 when absent
     size_t channels = 0;
+    // The lowest and highest weight its weights samplers key (values only, not tangents); both 0
+    // without weights channels. glTF allows any value; some engines clamp (docs/engines.md).
+    double minWeight = 0, maxWeight = 0;
 };
 // What `build --quantize` measured against the float data and recorded in asset.extras.morphkit.
 struct InspectQuantization {

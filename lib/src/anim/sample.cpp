@@ -26,19 +26,6 @@ std::optional<SamplerMode> modeOf(const std::string& interpolation) {
     return std::nullopt;
 }
 
-// mesh.extras.targetNames when it names every target (the three.js / Blender convention), else target<i>.
-std::vector<std::string> targetNames(const tinygltf::Mesh& mesh, size_t n) {
-    std::vector<std::string> names;
-    if (mesh.extras.Has("targetNames") && mesh.extras.Get("targetNames").IsArray() &&
-        mesh.extras.Get("targetNames").ArrayLen() == n)
-        for (size_t i = 0; i < n; ++i) {
-            const auto& v = mesh.extras.Get("targetNames").Get(int(i));
-            names.push_back(v.IsString() ? v.Get<std::string>() : "target" + std::to_string(i));
-        }
-    for (size_t i = names.size(); i < n; ++i) names.push_back("target" + std::to_string(i));
-    return names;
-}
-
 Error fileError(const std::string& path, const std::string& what) {
     return Error{ErrorKind::Input, path, 0, what, "check the file with the Khronos glTF-Validator"};
 }
@@ -58,7 +45,7 @@ Result<WeightTrack> readTrack(const tinygltf::Model& model, const tinygltf::Anim
     if (!mode) return fileError(path, where + "unknown interpolation '" + sampler.interpolation + "'");
     track.mode = *mode;
     track.n = mesh.primitives[0].targets.size();  // the count the validator checks against, too
-    track.names = targetNames(mesh, track.n);
+    track.names = targetNamesOf(mesh, track.n);
     int components = 0;
     auto input = readAccessor(model, sampler.input, components);
     if (!input) return Error{input.error().kind, path, 0, where + input.error().message, input.error().advice};
@@ -193,6 +180,13 @@ Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& op
         return Error{ErrorKind::Usage, path, 0, "no animation named '" + options.clip + "'",
                      names.empty() ? "the file has no animations" : "animations: " + list};
     }
+    // Nothing to print is an answer a script must not mistake for success (exit 3, README "Exit codes").
+    if (report.clips.empty())
+        return Error{ErrorKind::Input, path, 0,
+                     names.empty() ? "the file has no animations: no morph weights to sample"
+                                   : "none of the file's " + std::to_string(names.size()) +
+                                         " animations drives morph weights: nothing to sample",
+                     "add clips with morphkit animate, or build with --frames N or --timeline FILE"};
     return report;
 }
 

@@ -2,6 +2,7 @@
 #include "edit/edit_doc.hpp"
 #include "gltf/glb.hpp"
 #include "gltf/gltf_check.hpp"
+#include "gltf/target_names.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -253,7 +254,7 @@ std::vector<std::string> meshTargetNames(const tinygltf::Model& model, int mesh,
                                                        "the targets are called target0, target1, ..."});
         }
     }
-    for (size_t i = names.size(); i < n; ++i) names.push_back("target" + std::to_string(i));
+    for (size_t i = names.size(); i < n; ++i) names.push_back(unnamedTargetName(i));
     return names;
 }
 

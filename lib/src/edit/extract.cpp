@@ -3,6 +3,7 @@
 // the neutral's face list, and the clips as timelines (docs/editing.md).
 #include "edit/edit_doc.hpp"
 #include "gltf/gltf_check.hpp"
+#include "gltf/target_names.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -310,7 +311,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
     for (const auto& img : images) usedStems.insert(fs::path(img.file).stem().string());
     std::vector<std::string> stems;
     for (size_t t = 0; t < mesh.targetCount; ++t) {
-        const std::string stem = uniqueStem(fileStem(mesh.targetNames[t], "target" + std::to_string(t)), usedStems);
+        const std::string stem = uniqueStem(fileStem(mesh.targetNames[t], unnamedTargetName(t)), usedStems);
         if (stem != mesh.targetNames[t])
             diag.warnings.push_back({path, 0, "target '" + mesh.targetNames[t] + "' is written as " + stem +
                                                   ".obj (a rebuild from the folder names it '" + stem + "')"});

@@ -48,5 +48,8 @@ Result<tinygltf::Model> parseModel(std::vector<uint8_t> bytes, const std::string
 // An accessor's elements as floats (normalized integers mapped per the spec, sparse applied),
 // `components` per element. Errors name the accessor. Safe on any model: bounds are checked first.
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int accessor, int& components);
+// mesh.extras.targetNames when it holds one entry per target (the three.js / Blender convention),
+// else unnamedTargetName(i) for all; a non-string or empty entry is unnamedTargetName(i) too.
+std::vector<std::string> targetNamesOf(const tinygltf::Mesh& mesh, size_t count);
 
 }  // namespace morphkit

@@ -1,5 +1,6 @@
 // Reading any glTF 2.0 file (ours or another tool's) for inspect and sample.
 #include "gltf/gltf_model.hpp"
+#include "gltf/target_names.hpp"
 #include "gltf/glb.hpp"
 #include "gltf/gltf_check.hpp"
 #include "compress/draco_decode.hpp"
@@ -500,6 +501,18 @@ Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int index,
         }
     }
     return std::vector<float>(values.begin(), values.end());
+}
+
+std::vector<std::string> targetNamesOf(const tinygltf::Mesh& mesh, size_t count) {
+    std::vector<std::string> names;
+    const bool listed = mesh.extras.Has("targetNames") && mesh.extras.Get("targetNames").IsArray() &&
+                        mesh.extras.Get("targetNames").ArrayLen() == count;
+    for (size_t i = 0; i < count; ++i) {
+        const tinygltf::Value v = listed ? mesh.extras.Get("targetNames").Get(int(i)) : tinygltf::Value();
+        const bool named = v.IsString() && !v.Get<std::string>().empty();
+        names.push_back(named ? v.Get<std::string>() : unnamedTargetName(i));
+    }
+    return names;
 }
 
 }  // namespace morphkit

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -61,20 +62,6 @@ std::map<std::string, size_t> bytesByCategory(const tinygltf::Model& model, cons
     return bytes;
 }
 
-std::vector<std::string> targetNames(const tinygltf::Mesh& mesh, size_t count) {
-    std::vector<std::string> names;
-    if (mesh.extras.Has("targetNames") && mesh.extras.Get("targetNames").IsArray()) {
-        const auto& arr = mesh.extras.Get("targetNames");
-        for (size_t i = 0; i < arr.ArrayLen(); ++i)
-            names.push_back(arr.Get(int(i)).IsString() ? arr.Get(int(i)).Get<std::string>() : "");
-    }
-    if (names.size() != count) {  // missing or inconsistent: number them, as three.js does
-        names.clear();
-        for (size_t i = 0; i < count; ++i) names.push_back("target " + std::to_string(i));
-    }
-    return names;
-}
-
 // The scale of the first node that uses mesh `index` (1 when none): a quantized file keeps its
 // dequantisation there, so deltas read in grid steps become output units.
 glm::dvec3 nodeScaleOf(const tinygltf::Model& model, size_t index) {
@@ -106,7 +93,7 @@ InspectMesh inspectMesh(const tinygltf::Model& model, const tinygltf::Mesh& mesh
         targets = std::max(targets, prim.targets.size());
         out.primitives.push_back(std::move(p));
     }
-    const auto names = targetNames(mesh, targets);
+    const auto names = targetNamesOf(mesh, targets);
     for (size_t t = 0; t < targets; ++t) {
         InspectTarget it;
         it.name = names[t];
@@ -142,6 +129,25 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
         if (!input.maxValues.empty()) out.duration = std::max(out.duration, input.maxValues[0]);
     }
     out.interpolations.assign(modes.begin(), modes.end());
+    bool first = true;
+    for (const auto& ch : anim.channels) {
+        if (ch.target_path != "weights" || ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size()) continue;
+        const auto& s = anim.samplers[size_t(ch.sampler)];
+        int comps = 0;
+        auto values = readAccessor(model, s.output, comps);
+        if (!values) continue;
+        const size_t keys = size_t(s.input) < model.accessors.size() ? model.accessors[size_t(s.input)].count : 0;
+        const size_t n = keys > 0 ? values.value().size() / keys : 0;
+        const bool cubic = s.interpolation == "CUBICSPLINE";
+        const size_t per = cubic ? n / 3 : n;  // weights per key; CUBICSPLINE: in-tangents, values, out-tangents
+        for (size_t k = 0; k < keys && per > 0; ++k)
+            for (size_t i = 0; i < per; ++i) {
+                const double w = values.value()[k * n + (cubic ? per : 0) + i];
+                out.minWeight = first ? w : std::min(out.minWeight, w);
+                out.maxWeight = first ? w : std::max(out.maxWeight, w);
+                first = false;
+            }
+    }
     if (anim.extras.Has("fps") && anim.extras.Get("fps").IsNumber()) out.fps = anim.extras.Get("fps").GetNumberAsDouble();
     if (anim.extras.Has("curve") && anim.extras.Get("curve").IsString()) out.curve = anim.extras.Get("curve").Get<std::string>();
     return out;

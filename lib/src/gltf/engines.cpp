@@ -1,0 +1,154 @@
+// Engine presets: one table of what each engine misreads (docs/engines.md has the measurements and
+// the tests that made them), used by both the build preset and inspect's warnings.
+#include "morphkit/engines.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace morphkit {
+namespace {
+
+// The features an engine may misread, as they show in a file.
+enum Feature : unsigned {
+    kCubicWeights = 1u << 0,  // CUBICSPLINE weights samplers (--interpolation hermite, catmull-rom, cubic)
+    kQuantized = 1u << 1,     // KHR_mesh_quantization (--quantize)
+    kMeshopt = 1u << 2,       // EXT_meshopt_compression (--compress meshopt)
+    kDraco = 1u << 3,         // KHR_draco_mesh_compression (--compress draco)
+    kSparse = 1u << 4,        // sparse target accessors (--sparse auto/always)
+    kNegativeWeights = 1u << 5,  // weights below 0 (Catmull-Rom and cubic clips undershoot; glTF allows them)
+    kWeightsAboveOne = 1u << 6,  // weights above 1
+};
+
+struct EngineInfo {
+    Engine engine;
+    const char* name;
+    const char* label;
+    unsigned misreads;
+};
+
+// Measured by tests/e2e/engines.test.mjs and blender.test.mjs (docs/engines.md).
+constexpr EngineInfo kEngines[] = {
+    {Engine::Web, "web", "three.js 0.187.0 / Babylon.js 9.33.1", 0},
+    {Engine::Blender, "blender", "Blender 3.4.1", kCubicWeights | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne},
+    {Engine::Assimp, "assimp", "assimp 5.2.5", kCubicWeights | kQuantized | kMeshopt | kDraco | kNegativeWeights},
+};
+
+const EngineInfo& infoOf(Engine engine) {
+    for (const auto& e : kEngines)
+        if (e.engine == engine) return e;
+    return kEngines[0];
+}
+
+// What goes wrong, in the words a user needs to decide.
+const char* effectOf(Feature f, Engine engine) {
+    switch (f) {
+        case kCubicWeights:
+            return engine == Engine::Blender ? "CUBICSPLINE weight curves lose their tangents (flat handles): Hermite "
+                                               "and cubic clips play off by up to 0.28 weight"
+                                             : "CUBICSPLINE weight curves drive the wrong targets";
+        case kQuantized: return "KHR_mesh_quantization positions are read as garbage";
+        case kMeshopt: return "EXT_meshopt_compression files are refused";
+        case kDraco: return "KHR_draco_mesh_compression files are refused";
+        case kSparse: return "sparse target accessors are misread";
+        case kNegativeWeights:
+            return engine == Engine::Blender ? "weights below 0 play as 0 (the importer leaves the shape key's "
+                                               "slider range at [0, 1])"
+                                             : "weights below 0 are read as 0";
+        case kWeightsAboveOne:
+            return "weights above 1 play as 1 (the importer leaves the shape key's slider range at [0, 1])";
+    }
+    return "";
+}
+
+Error conflict(Engine engine, Feature f, const char* option) {
+    const EngineInfo& e = infoOf(engine);
+    return Error{ErrorKind::Usage, "", 0,
+                 std::string("--target-engine ") + e.name + ": " + option + " is misread by " + e.label + " (" +
+                     effectOf(f, engine) + ")",
+                 std::string("drop ") + option + ", or choose another --target-engine (docs/engines.md)"};
+}
+
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return buf;
+}
+
+bool uses(const InspectReport& r, const char* extension) {
+    return std::find(r.extensionsUsed.begin(), r.extensionsUsed.end(), extension) != r.extensionsUsed.end();
+}
+
+}  // namespace
+
+std::optional<Engine> engineFromName(const std::string& name) {
+    for (const auto& e : kEngines)
+        if (name == e.name) return e.engine;
+    return std::nullopt;
+}
+
+const char* engineName(Engine engine) { return infoOf(engine).name; }
+const char* engineLabel(Engine engine) { return infoOf(engine).label; }
+
+std::vector<std::string> engineNames() {
+    std::vector<std::string> out;
+    for (const auto& e : kEngines) out.push_back(e.name);
+    return out;
+}
+
+Result<std::vector<std::string>> applyEnginePreset(Engine engine, BuildOptions& build, ClipInputs& clips) {
+    const unsigned misreads = infoOf(engine).misreads;
+    if ((misreads & kQuantized) && build.quantize) return conflict(engine, kQuantized, "--quantize");
+    if ((misreads & kMeshopt) && build.compress == Compression::Meshopt)
+        return conflict(engine, kMeshopt, "--compress meshopt");
+    if ((misreads & kDraco) && build.compress == Compression::Draco) return conflict(engine, kDraco, "--compress draco");
+    if ((misreads & kSparse) && build.sparse == SparseMode::Always) return conflict(engine, kSparse, "--sparse always");
+    std::vector<std::string> set;
+    if ((misreads & kSparse) && build.sparse != SparseMode::Never) {
+        build.sparse = SparseMode::Never;
+        set.push_back("--sparse never");
+    }
+    if (!(misreads & kCubicWeights)) return set;
+    // --bake without timeline or --frames clips is refused (planClips), so only when there are some.
+    const bool authored = !clips.timelineFile.empty() || clips.timeline || clips.animation.frames > 0;
+    if (authored && clips.animation.bakeFps == 0) {
+        clips.animation.bakeFps = kPresetBakeFps;
+        set.push_back("--bake 60 (timeline and --frames clips as LINEAR keys; STEP clips stay STEP)");
+    }
+    if (!clips.captures.empty() && clips.capture.fit == FitMode::Hermite) {
+        clips.capture.fit = FitMode::Linear;  // --bake leaves fitted takes as they are
+        set.push_back("--fit linear (capture takes as LINEAR keys)");
+    }
+    return set;
+}
+
+std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) {
+    const EngineInfo& e = infoOf(engine);
+    std::vector<Warning> out;
+    auto add = [&](Feature f, const std::string& where, const char* fix) {
+        if (e.misreads & f)
+            out.push_back({report.file, 0, where + ": " + e.label + " misreads it: " + effectOf(f, engine) + "; " + fix});
+    };
+    for (const auto& a : report.animations)
+        if (std::find(a.interpolations.begin(), a.interpolations.end(), "CUBICSPLINE") != a.interpolations.end())
+            add(kCubicWeights, "animation '" + a.name + "' is CUBICSPLINE",
+                "rebuild with --bake FPS (or --target-engine), or bake it in the engine");
+    for (const auto& a : report.animations)
+        if (a.minWeight < 0)
+            add(kNegativeWeights, "animation '" + a.name + "' keys weights down to " + number(a.minWeight),
+                "author the clip within [0, 1] (linear and Hermite keys within [0, 1] stay within it)");
+    for (const auto& a : report.animations)
+        if (a.maxWeight > 1)
+            add(kWeightsAboveOne, "animation '" + a.name + "' keys weights up to " + number(a.maxWeight),
+                "author the clip within [0, 1], or widen the shape key's slider range in the engine");
+    if (uses(report, "KHR_mesh_quantization")) add(kQuantized, "KHR_mesh_quantization", "rebuild without --quantize");
+    if (uses(report, "EXT_meshopt_compression")) add(kMeshopt, "EXT_meshopt_compression", "rebuild without --compress");
+    if (uses(report, "KHR_draco_mesh_compression"))
+        add(kDraco, "KHR_draco_mesh_compression", "rebuild without --compress");
+    bool sparse = false;
+    for (const auto& m : report.meshes)
+        for (const auto& t : m.targets) sparse = sparse || t.sparse;
+    if (sparse) add(kSparse, "sparse target accessors", "rebuild with --sparse never");
+    return out;
+}
+
+}  // namespace morphkit

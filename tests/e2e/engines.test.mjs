@@ -1,0 +1,235 @@
+// Engine presets (docs/engines.md, issue 15): `build --target-engine NAME` writes what that engine
+// reads correctly. For each engine available here, the weights that engine plays from the preset's
+// output are compared with `morphkit sample` of the same file (the spec's evaluation), within 1e-4
+// at every frame of every clip of samples/timelines/curves.json (step, linear, Catmull-Rom, cubic
+// and a cross-fade). The same clips without the preset are measured too, so the table's figures of
+// what goes wrong come from this test. Every output goes through the Khronos validator.
+//   three.js: tools/js/three_load.mjs (GLTFLoader + AnimationMixer in Node)
+//   Blender:  tools/blender/sample_weights.py (its glTF importer; F-curves evaluated)
+//   assimp:   build/morphkit_assimp_weights (tools/assimp; libassimp's keys, interpolated linearly
+//             as an application does: assimp's morph keys carry no interpolation mode)
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { existsSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { ROOT, BIN, HEAD, build, morphkit, tempDir, assertValid, threeLoad } from './lib.mjs';
+
+const TOL = 1e-4;
+const FPS = 24;
+const CURVES = path.join(ROOT, 'samples/timelines/curves.json');
+const HEAD_ARGS = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', CURVES];
+
+const haveBlender = !spawnSync('blender', ['--version'], { encoding: 'utf8' }).error;
+const blenderSkip = haveBlender ? false : 'skipped: blender is not installed (tools/packages.txt)';
+const ASSIMP = path.join(path.dirname(BIN), 'morphkit_assimp_weights');
+const assimpSkip = existsSync(ASSIMP) ? false
+  : `skipped: ${ASSIMP} is absent (built when libassimp-dev from tools/packages.txt is installed)`;
+
+// morphkit sample: { clip: { times, byTarget: { name: [w per frame] } } }.
+function sampled(file) {
+  const r = morphkit('sample', file, '--fps', String(FPS), '--format', 'json');
+  assert.equal(r.code, 0, r.stderr);
+  const out = {};
+  for (const c of JSON.parse(r.stdout).clips) {
+    const byTarget = {};
+    c.targets.forEach((t, i) => { byTarget[t] = c.weights.map((row) => row[i]); });
+    out[c.name] = { times: c.times, byTarget };
+  }
+  return out;
+}
+
+// Largest |engine - sample| over every clip, frame and target; a clip or target the engine lacks fails.
+function maxDiff(want, got, engine, clips = Object.keys(want)) {
+  let worst = 0;
+  for (const clip of clips) {
+    assert.ok(got[clip], `${engine}: no clip ${clip}; has ${Object.keys(got)}`);
+    for (const [name, w] of Object.entries(want[clip].byTarget)) {
+      const g = got[clip][name];
+      assert.ok(g, `${engine} ${clip}: no target ${name}`);
+      assert.equal(g.length, w.length, `${engine} ${clip} ${name}: frames`);
+      for (let k = 0; k < w.length; k++) worst = Math.max(worst, Math.abs(g[k] - w[k]));
+    }
+  }
+  return worst;
+}
+
+// `want` with every weight clamped to [lo, hi]: what an engine that clamps plays.
+function clampedTo(want, clips, lo, hi) {
+  return Object.fromEntries(clips.map((c) => [c, { times: want[c].times,
+    byTarget: Object.fromEntries(Object.entries(want[c].byTarget).map(([n, w]) => [n, w.map((x) => Math.min(hi, Math.max(lo, x)))])) }]));
+}
+
+function buildFor(dir, name, ...extra) {
+  const file = path.join(dir, `${name}.glb`);
+  build(...HEAD_ARGS, ...extra, '-o', file);
+  assertValid(file);
+  return file;
+}
+
+// inspect --target-engine: warnings about the file for that engine (none for a preset's own output).
+function engineWarnings(file, engine) {
+  const r = morphkit('inspect', file, '--target-engine', engine);
+  assert.equal(r.code, 0, r.stderr);
+  return r.stderr.split('\n').filter((l) => l.startsWith('morphkit: warning: '));
+}
+
+// --- three.js -------------------------------------------------------------------------------------
+
+function threeWeights(file) {
+  const r = threeLoad(file, '--sample', '--fps', String(FPS));
+  const names = r.meshes[0].targetNames;
+  const out = {};
+  for (const [clip, frames] of Object.entries(r.samples)) {
+    out[clip] = {};
+    names.forEach((n, i) => { out[clip][n] = frames.map((f) => f[i]); });
+  }
+  return out;
+}
+
+test('web preset: three.js plays every clip as morphkit sample does, quantized and meshopt too', () => {
+  const dir = tempDir('morphkit-engines-');
+  for (const [name, extra] of [['web', []], ['web-compact', ['--quantize', '--compress', 'meshopt']]]) {
+    const file = buildFor(dir, name, '--target-engine', 'web', ...extra);
+    const d = maxDiff(sampled(file), threeWeights(file), `three.js ${name}`);
+    console.log(`# three.js ${name}: largest weight difference to morphkit sample ${d.toExponential(2)}`);
+    assert.ok(d <= TOL, `three.js ${name}: off by ${d}`);
+    assert.deepEqual(engineWarnings(file, 'web'), []);
+  }
+});
+
+// --- Blender --------------------------------------------------------------------------------------
+
+function blenderWeights(file, want, dir) {
+  const times = path.join(dir, `${path.basename(file)}.times.json`);
+  writeFileSync(times, JSON.stringify(Object.fromEntries(Object.entries(want).map(([c, v]) => [c, v.times]))));
+  const r = spawnSync('blender', ['-b', '--factory-startup', '--python', path.join(ROOT, 'tools/blender/sample_weights.py'),
+    '--', file, times], { encoding: 'utf8', timeout: 300000, maxBuffer: 1 << 26 });
+  const line = (r.stdout || '').split('\n').find((l) => l.startsWith('MORPHKIT_RESULT '));
+  assert.ok(line, `no result from Blender for ${file}:\n${r.stdout}\n${r.stderr}`);
+  const result = JSON.parse(line.slice('MORPHKIT_RESULT '.length));
+  assert.equal(result.status, 'loaded', `Blender: ${result.error}`);
+  return result.clips;
+}
+
+test('blender preset: Blender plays every clip within 1e-4 of morphkit sample; without it cubic clips are off', { skip: blenderSkip }, () => {
+  const dir = tempDir('morphkit-engines-blender-');
+  for (const [name, extra] of [['blender', []], ['blender-quantized', ['--quantize']]]) {
+    const file = path.join(dir, `${name}.glb`);
+    const built = build(...HEAD_ARGS, '--target-engine', 'blender', ...extra, '-o', file);
+    assertValid(file);
+    const want = sampled(file), got = blenderWeights(file, want, dir);
+    // Blender 3.4 plays a shape key within its slider range, which its importer leaves at [0, 1]:
+    // the Catmull-Rom clip's undershoot plays as 0. The build warns; that clip matches the sample
+    // clamped to [0, 1], every other clip the sample itself.
+    assert.match(built.stderr, /animation 'wince-catmull-rom' keys weights down to -0\.08889: Blender 3\.4\.1 misreads it: weights below 0 play as 0/);
+    const outside = ['wince-catmull-rom'], exact = Object.keys(want).filter((c) => !outside.includes(c));
+    const d = maxDiff(want, got, `Blender ${name}`, exact);
+    const dc = maxDiff(clampedTo(want, outside, 0, 1), got, `Blender ${name} clamped`);
+    console.log(`# Blender ${name}: largest weight difference to morphkit sample ${d.toExponential(2)} (${exact.join(', ')}); ` +
+      `${outside}: ${maxDiff(want, got, 'Blender', outside).toFixed(4)}, ${dc.toExponential(2)} from the sample clamped to [0, 1]`);
+    assert.ok(d <= TOL, `Blender ${name}: off by ${d}`);
+    assert.ok(dc <= TOL, `Blender ${name} clamped: off by ${dc}`);
+    assert.deepEqual(engineWarnings(file, 'blender').length, 1);
+  }
+  // The same clips as authored (CUBICSPLINE): Blender flattens the tangents.
+  const plain = buildFor(dir, 'plain');
+  const want = sampled(plain), got = blenderWeights(plain, want, dir);
+  for (const clip of Object.keys(want)) {
+    const d = maxDiff(want, got, 'Blender plain', [clip]);
+    console.log(`# Blender without the preset, clip ${clip}: off by ${d.toFixed(4)}`);
+  }
+  assert.ok(maxDiff(want, got, 'Blender plain', ['frown-cubic']) > 0.01, 'Blender read CUBICSPLINE right: revise docs/engines.md');
+  assert.ok(maxDiff(want, got, 'Blender plain', ['blink-step', 'smile-linear']) <= TOL);
+  assert.match(engineWarnings(plain, 'blender').join('\n'), /animation 'frown-cubic' is CUBICSPLINE: Blender 3\.4\.1 misreads it/);
+  // Options Blender misreads are refused, with the reason.
+  const r = morphkit('build', ...HEAD_ARGS, '--target-engine', 'blender', '--compress', 'meshopt', '-o', path.join(dir, 'x.glb'));
+  assert.equal(r.code, 2, r.stderr);
+  assert.match(r.stderr, /--target-engine blender: --compress meshopt is misread by Blender 3\.4\.1 \(EXT_meshopt_compression files are refused\)/);
+  assert.ok(!existsSync(path.join(dir, 'x.glb')));
+});
+
+// --- assimp ---------------------------------------------------------------------------------------
+
+function assimpImport(file) {
+  const r = spawnSync(ASSIMP, [file], { encoding: 'utf8', maxBuffer: 1 << 26 });
+  return JSON.parse(r.stdout);
+}
+
+// assimp's keys for each clip, interpolated linearly at `times` (clamped outside), by target name.
+function assimpWeights(scene, want) {
+  const names = scene.meshes[0].targets.map((t) => t.name);
+  const out = {};
+  for (const anim of scene.animations) {
+    if (!want[anim.name] || anim.channels.length === 0) continue;
+    const keys = anim.channels[0].keys;
+    const weightAt = (key, i) => { const j = key.values.indexOf(i); return j < 0 ? 0 : key.weights[j]; };
+    out[anim.name] = {};
+    names.forEach((n, i) => {
+      out[anim.name][n] = want[anim.name].times.map((t) => {
+        if (t <= keys[0].time) return weightAt(keys[0], i);
+        const k = keys.findIndex((key) => key.time > t);
+        if (k < 0) return weightAt(keys[keys.length - 1], i);
+        const a = keys[k - 1], b = keys[k], s = (t - a.time) / (b.time - a.time);
+        return weightAt(a, i) * (1 - s) + weightAt(b, i) * s;
+      });
+    });
+  }
+  return out;
+}
+
+test('assimp preset: assimp reads the targets and plays every clip within 1e-4 of morphkit sample', { skip: assimpSkip }, () => {
+  const dir = tempDir('morphkit-engines-assimp-');
+  const file = path.join(dir, 'assimp.glb');
+  const built = build(...HEAD_ARGS, '--target-engine', 'assimp', '-o', file);
+  assertValid(file);
+  const scene = assimpImport(file);
+  assert.equal(scene.status, 'loaded', scene.error);
+  // Positions: each target's largest displacement as inspect reads the file.
+  const info = JSON.parse(morphkit('inspect', file, '--json').stdout);
+  const moved = Object.fromEntries(scene.meshes.flatMap((m) => m.targets).map((t) => [t.name, 0]));
+  for (const m of scene.meshes) for (const t of m.targets) moved[t.name] = Math.max(moved[t.name], t.maxDisplacement);
+  for (const t of info.meshes[0].targets)
+    assert.ok(Math.abs(moved[t.name] - t.maxDisplacement) <= 1e-6, `assimp ${t.name}: ${moved[t.name]} vs ${t.maxDisplacement}`);
+  const want = sampled(file), got = assimpWeights(scene, want);
+  // STEP clips are compared at their keys only: assimp's morph keys have no interpolation mode.
+  const smooth = Object.keys(want).filter((c) => c !== 'blink-step');
+  // assimp 5.2 reads a weight below 0 as 0 (its glTF importer clamps): the preset cannot change an
+  // authored undershoot, so the build warns, and those clips match the sample clamped at 0.
+  const undershoot = info.animations.filter((a) => a.minWeight < 0).map((a) => a.name);
+  assert.deepEqual(undershoot, ['wince-catmull-rom']);
+  assert.match(built.stderr, /^morphkit: warning: .*assimp\.glb: animation 'wince-catmull-rom' keys weights down to -0\.08889: assimp 5\.2\.5 misreads it: weights below 0 are read as 0/m);
+  const exact = smooth.filter((c) => !undershoot.includes(c));
+  const d = maxDiff(want, got, 'assimp', exact);
+  console.log(`# assimp preset: largest weight difference to morphkit sample ${d.toExponential(2)} (${exact.join(', ')})`);
+  assert.ok(d <= TOL, `assimp: off by ${d}`);
+  const dc = maxDiff(clampedTo(want, undershoot, 0, Infinity), got, 'assimp clamped');
+  const raw = maxDiff(want, got, 'assimp raw', undershoot);
+  console.log(`# assimp preset, ${undershoot}: off by ${raw.toFixed(4)}, by ${dc.toExponential(2)} from the sample clamped at 0`);
+  assert.ok(dc <= TOL, `assimp clamped: off by ${dc}`);
+  const keysAt = (c) => { const a = scene.animations.find((x) => x.name === c); return a.channels[0].keys; };
+  for (const key of keysAt('blink-step')) {
+    const k = want['blink-step'].times.findIndex((t) => Math.abs(t - key.time) < 1e-6);
+    if (k < 0) continue;
+    Object.values(want['blink-step'].byTarget).forEach((w, i) => assert.ok(Math.abs(key.weights[key.values.indexOf(i)] - w[k]) <= TOL));
+  }
+  assert.deepEqual(engineWarnings(file, 'assimp').map((l) => l.replace(/^.*?: animation/, 'animation')),
+    ["animation 'wince-catmull-rom' keys weights down to -0.08889: assimp 5.2.5 misreads it: weights below 0 are read as 0; author the clip within [0, 1] (linear and Hermite keys within [0, 1] stay within it)"]);
+
+  // Without the preset: CUBICSPLINE clips and quantized positions, measured.
+  const plain = buildFor(dir, 'plain');
+  const pw = sampled(plain), ps = assimpImport(plain);
+  const cubic = maxDiff(pw, assimpWeights(ps, pw), 'assimp plain', ['wince-catmull-rom', 'frown-cubic']);
+  console.log(`# assimp without the preset: CUBICSPLINE clips off by ${cubic.toFixed(4)}`);
+  assert.ok(cubic > 0.01, 'assimp read CUBICSPLINE right: revise docs/engines.md');
+  const quantized = assimpImport(buildFor(dir, 'quantized', '--quantize'));
+  const extent = (s) => Math.max(...s.meshes.map((m) => m.maxAbsCoordinate));
+  console.log(`# assimp --quantize: largest |coordinate| ${extent(quantized).toFixed(1)} (float: ${extent(scene).toFixed(4)})`);
+  assert.ok(extent(quantized) > 10 * extent(scene), 'assimp read KHR_mesh_quantization right: revise docs/engines.md');
+  const meshopt = assimpImport(buildFor(dir, 'meshopt', '--quantize', '--compress', 'meshopt'));
+  console.log(`# assimp --compress meshopt: ${meshopt.status}${meshopt.error ? `: ${meshopt.error}` : ''}`);
+  assert.match(engineWarnings(plain, 'assimp').join('\n'), /CUBICSPLINE: assimp 5\.2\.5 misreads it/);
+  const r = morphkit('build', ...HEAD_ARGS, '--target-engine', 'assimp', '--quantize', '-o', path.join(dir, 'x.glb'));
+  assert.equal(r.code, 2, r.stderr);
+  assert.match(r.stderr, /--quantize is misread by assimp 5\.2\.5/);
+});

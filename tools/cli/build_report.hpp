@@ -1,0 +1,21 @@
+// `build --report FILE.json`: what the build did, machine-readable (schema/build-report.schema.json).
+#pragma once
+
+#include "morphkit/build.hpp"
+#include "morphkit/morphkit.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace morphkit::cli {
+
+void addBuildReportOption(CLI::App* cmd, std::string& reportFile);
+// Before any work: the report's folder exists and it is not the glTF output. `output` as given.
+Result<Unit> checkReportPath(const std::string& reportFile, const std::string& output);
+// Written whether the build succeeded or not (`error` set), replacing the file atomically;
+// `totalSeconds` is the wall time of the whole command so far. Warnings: output().warnings.
+Result<Unit> writeBuildReport(const std::string& reportFile, const std::string& output, const BuildReport* report,
+                              const Error* error, double totalSeconds);
+
+}  // namespace morphkit::cli
