@@ -343,6 +343,31 @@ test('Babylon.js loads the same file: same target names and animation names', { 
   assert.deepEqual(pageErrors, []);
 });
 
+// The web preset's output (docs/engines.md) in Babylon.js: every clip of curves.json (step, linear,
+// Catmull-Rom, cubic, Hermite) played by Babylon's AnimationGroups, each target's influence within
+// 1e-4 of `morphkit sample` at every frame; quantized and meshopt-compressed, as the web preset allows.
+test('Babylon.js plays the web preset\'s clips within 1e-4 of morphkit sample', { skip: headSkip || !haveSample }, async () => {
+  const file = path.join(dir, 'bab-web.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', CURVES, '--target-engine', 'web',
+    '--quantize', '--compress', 'meshopt', '-o', file);
+  const r = morphkit('sample', file, '--fps', '24', '--format', 'json');
+  assert.equal(r.code, 0, r.stderr);
+  const want = JSON.parse(r.stdout).clips;
+  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
+  const bab = await page.evaluate(() => window.babylonResult);
+  assert.equal(bab.status, 'loaded', bab.error);
+  const got = await page.evaluate((t) => window.babylonSample(t), Object.fromEntries(want.map((c) => [c.name, c.times])));
+  let worst = 0;
+  for (const c of want) {
+    assert.ok(got[c.name], `Babylon: no clip ${c.name}`);
+    c.targets.forEach((name, i) => c.weights.forEach((row, k) => { worst = Math.max(worst, Math.abs(got[c.name][name][k] - row[i])); }));
+  }
+  console.log(`# ${bab.engine}, web preset (quantized, meshopt): largest weight difference to morphkit sample ${worst.toExponential(2)}`);
+  assert.ok(worst <= 1e-4, `Babylon off by ${worst}`);
+  assert.deepEqual(pageErrors, []);
+});
+
 // A second engine on the compact outputs: KHR_mesh_quantization (integer positions, BYTE/SHORT
 // deltas, the grid in the node transform), EXT_meshopt_compression and KHR_draco_mesh_compression,
 // with Babylon's decoders served from the pinned node_modules (tools/viewer/babylon.js). Babylon's

@@ -1,7 +1,8 @@
 // Loads ?src=URL with Babylon.js and reports what it sees: morph target names per mesh and the
 // animation group names, and per target the largest world-space displacement it makes (metres for a
 // file in metres, quantized or not: Babylon applies the node transform). window.babylonResult =
-// { status: 'loaded'|'error', targetNames, meshes, animationNames, displacements, error }.
+// { status: 'loaded'|'error', targetNames, meshes, animationNames, displacements, error };
+// window.babylonSample(times) plays the clips (below).
 import { Engine } from '@babylonjs/core/Engines/engine.js';
 import { Scene } from '@babylonjs/core/scene.js';
 import { ArcRotateCamera } from '@babylonjs/core/Cameras/arcRotateCamera.js';
@@ -79,6 +80,28 @@ async function main() {
   await scene.whenReadyAsync();
   scene.render();
   engine.runRenderLoop(() => scene.render());
+  // For tests (tests/e2e/viewer.test.mjs): each animation group played alone, every target's
+  // influence read at `times[group]` (seconds), as { group: { target: [influence per time] } }.
+  window.babylonSample = (times) => {
+    const mtm = scene.meshes.find((m) => m.morphTargetManager)?.morphTargetManager;
+    const out = {};
+    for (const g of scene.animationGroups) {
+      if (!mtm || !times[g.name]) continue;
+      for (const o of scene.animationGroups) o.stop();
+      const fps = g.targetedAnimations[0]?.animation.framePerSecond ?? 60;  // the loader keys frames at this rate
+      g.start(false, 1, g.from, g.to);
+      g.pause();
+      const rows = {};
+      for (let i = 0; i < mtm.numTargets; i++) rows[mtm.getTarget(i).name] = [];
+      for (const t of times[g.name]) {
+        g.goToFrame(Math.min(g.to, t * fps));
+        for (let i = 0; i < mtm.numTargets; i++) rows[mtm.getTarget(i).name].push(mtm.getTarget(i).influence);
+      }
+      g.stop();
+      out[g.name] = rows;
+    }
+    return out;
+  };
   window.babylonResult = {
     status: 'loaded',
     targetNames: meshes[0]?.targetNames ?? [],

@@ -1,0 +1,87 @@
+// Engine presets (lib/src/gltf/engines.cpp): what each preset sets, what it refuses, and what
+// inspect's warnings name, on options and reports built in code. The engines themselves are
+// measured by tests/e2e/engines.test.mjs.
+#include "gltf/target_names.hpp"
+#include "morphkit/engines.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace morphkit;
+
+TEST_CASE("engine names round-trip", "[engines]") {
+    for (const auto& name : engineNames()) REQUIRE(engineName(*engineFromName(name)) == name);
+    CHECK_FALSE(engineFromName("unity"));
+}
+
+TEST_CASE("blender and assimp presets bake authored clips and fit takes linearly; web changes nothing", "[engines]") {
+    BuildOptions build;
+    ClipInputs clips;
+    clips.animation.frames = 12;
+    clips.captures = {"take.csv"};
+    auto web = applyEnginePreset(Engine::Web, build, clips);
+    REQUIRE(web.ok());
+    CHECK(web.value().empty());
+    CHECK(clips.animation.bakeFps == 0);
+    for (Engine e : {Engine::Blender, Engine::Assimp}) {
+        ClipInputs c = clips;
+        auto set = applyEnginePreset(e, build, c);
+        REQUIRE(set.ok());
+        CHECK(set.value().size() == 2);
+        CHECK(c.animation.bakeFps == kPresetBakeFps);
+        CHECK(c.capture.fit == FitMode::Linear);
+    }
+    // A --bake the caller chose stays; without authored clips nothing is baked (--bake would be refused).
+    ClipInputs chosen;
+    chosen.timelineFile = "t.json";
+    chosen.animation.bakeFps = 30;
+    REQUIRE(applyEnginePreset(Engine::Blender, build, chosen).ok());
+    CHECK(chosen.animation.bakeFps == 30);
+    ClipInputs none;
+    REQUIRE(applyEnginePreset(Engine::Assimp, build, none).ok());
+    CHECK(none.animation.bakeFps == 0);
+}
+
+TEST_CASE("a preset refuses the options its engine misreads, naming both", "[engines]") {
+    ClipInputs clips;
+    BuildOptions meshopt;
+    meshopt.compress = Compression::Meshopt;
+    auto blender = applyEnginePreset(Engine::Blender, meshopt, clips);
+    REQUIRE_FALSE(blender.ok());
+    CHECK(blender.error().kind == ErrorKind::Usage);
+    CHECK(blender.error().message.find("--compress meshopt is misread by Blender 3.4.1") != std::string::npos);
+    BuildOptions quantized;
+    quantized.quantize = true;
+    CHECK(applyEnginePreset(Engine::Blender, quantized, clips).ok());
+    auto assimp = applyEnginePreset(Engine::Assimp, quantized, clips);
+    REQUIRE_FALSE(assimp.ok());
+    CHECK(assimp.error().message.find("KHR_mesh_quantization") != std::string::npos);
+    CHECK(applyEnginePreset(Engine::Web, meshopt, clips).ok());
+}
+
+TEST_CASE("engine warnings name each misread feature of a file", "[engines]") {
+    InspectReport r;
+    r.file = "face.glb";
+    r.extensionsUsed = {"KHR_mesh_quantization", "EXT_meshopt_compression"};
+    InspectAnimation cubic;
+    cubic.name = "wince";
+    cubic.interpolations = {"CUBICSPLINE"};
+    cubic.minWeight = -0.25;
+    cubic.maxWeight = 1.5;
+    r.animations = {cubic};
+    CHECK(engineWarnings(r, Engine::Web).empty());
+    const auto blender = engineWarnings(r, Engine::Blender);
+    CHECK(blender.size() == 4);  // CUBICSPLINE, below 0, above 1, meshopt (quantization it reads)
+    const auto assimp = engineWarnings(r, Engine::Assimp);
+    CHECK(assimp.size() == 4);   // CUBICSPLINE, below 0, quantization, meshopt (above 1 it reads)
+    for (const auto& w : assimp) CHECK(w.file == "face.glb");
+    r.animations[0].interpolations = {"LINEAR"};
+    r.animations[0].minWeight = 0;
+    r.animations[0].maxWeight = 1;
+    r.extensionsUsed = {"KHR_mesh_quantization"};
+    CHECK(engineWarnings(r, Engine::Blender).empty());
+}
+
+TEST_CASE("unnamed targets are target0, target1, ...", "[engines][names]") {
+    CHECK(unnamedTargetName(0) == "target0");
+    CHECK(unnamedTargetName(12) == "target12");
+}
