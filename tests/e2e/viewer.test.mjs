@@ -343,6 +343,54 @@ test('Babylon.js loads the same file: same target names and animation names', { 
   assert.deepEqual(pageErrors, []);
 });
 
+// The sample head's eyes (samples/head/eyes.png, map_Kd of the eyes material, written by
+// tools/headgen): iris and pupil pixels must show in three.js (the viewer) and in Babylon.js. The
+// control is the same file with the eyes' baseColorTexture removed: its eyes render plain white, so
+// a texture path that drops the image fails. "Iris pixels": blue above red by 20 or more, green
+// above red (skin is red above blue; the sclera grey).
+async function irisPixels(selector) {
+  return page.evaluate((selector) => {
+    window.morphkitViewer?.renderNow();
+    const c = document.querySelector(selector);
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const ctx = t.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 2] >= d[i] + 20 && d[i + 1] > d[i]) n++;
+    return n;
+  }, selector);
+}
+
+test('the sample head\'s eyes: iris and pupil from samples/head/eyes.png show in three.js and Babylon.js', { skip: headSkip }, async () => {
+  const textured = path.join(dir, 'eyes.glb'), blank = path.join(dir, 'eyes-blank.glb');
+  build(path.join(HEAD, 'neutral.obj'), '-o', textured);
+  const glb = readGlb(textured);
+  const eyes = glb.json.materials.find((m) => m.name === 'eyes');
+  assert.ok(eyes?.pbrMetallicRoughness?.baseColorTexture, 'the eyes material has a base colour texture');
+  const image = glb.json.images[glb.json.textures[eyes.pbrMetallicRoughness.baseColorTexture.index].source];
+  const view = glb.json.bufferViews[image.bufferView];
+  assert.ok(glb.bin.subarray(view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength)
+    .equals(readFileSync(path.join(HEAD, 'eyes.png'))), 'the embedded image is samples/head/eyes.png');
+  delete eyes.pbrMetallicRoughness.baseColorTexture;
+  writeGlb(blank, glb);
+  const counts = {};
+  for (const [name, file] of [['textured', textured], ['blank', blank]]) {
+    const r = await openViewer(srv.addModel(file));
+    assert.equal(r.status, 'loaded', r.error);
+    counts[`three ${name}`] = await irisPixels('canvas');
+    await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+    await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
+    assert.equal(await page.evaluate(() => window.babylonResult.status), 'loaded');
+    counts[`babylon ${name}`] = await irisPixels('#canvas');
+  }
+  console.log(`# iris pixels: ${JSON.stringify(counts)}`);
+  for (const engine of ['three', 'babylon'])
+    assert.ok(counts[`${engine} textured`] >= 20 + 2 * counts[`${engine} blank`], `${engine}: ${JSON.stringify(counts)}`);
+  assert.deepEqual(pageErrors, []);
+});
+
 // The web preset's output (docs/engines.md) in Babylon.js: every clip of curves.json (step, linear,
 // Catmull-Rom, cubic, Hermite) played by Babylon's AnimationGroups, each target's influence within
 // 1e-4 of `morphkit sample` at every frame; quantized and meshopt-compressed, as the web preset allows.

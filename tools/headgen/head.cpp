@@ -352,7 +352,7 @@ void addSphereShell(HeadMesh& m, int nLat, int nLon, Part part, Material mat, Ve
 HeadMesh generateHead() {
     HeadMesh m;
     m.materials = {"skin", "lips", "eyes", "mouth", "teeth"};
-    m.materialColors = {Vec3(0.80, 0.60, 0.50), Vec3(0.72, 0.44, 0.42), Vec3(0.92, 0.92, 0.90),
+    m.materialColors = {Vec3(0.80, 0.60, 0.50), Vec3(0.72, 0.44, 0.42), Vec3(1.00, 1.00, 1.00),
                         Vec3(0.30, 0.08, 0.08), Vec3(0.90, 0.88, 0.80)};
 
     const Grid g = makeGrid();
@@ -818,6 +818,7 @@ std::string toMtl(const HeadMesh& m) {
         out += i == kEyes || i == kLips ? "Ks 0.300 0.300 0.300\nNs 60\n"
                                         : "Ks 0.050 0.050 0.050\nNs 10\n";
         out += "d 1\nillum 2\n";
+        if (i == kEyes) out += std::string("map_Kd ") + kEyeTextureFile + "\n";
     }
     return out;
 }

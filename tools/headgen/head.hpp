@@ -30,6 +30,8 @@ enum class LipSide : std::uint8_t { None, Upper, Lower };
 
 /// Material ids (index into HeadMesh::materials).
 enum Material : std::uint8_t { kSkin = 0, kLips = 1, kEyes = 2, kMouth = 3, kTeeth = 4 };
+/// The eyes material's map_Kd (render.hpp's eyeTexture()), written beside each neutral.mtl.
+inline constexpr const char* kEyeTextureFile = "eyes.png";
 
 struct Corner {
     std::uint32_t p = 0;  ///< position index (also the normal index)

@@ -41,6 +41,14 @@ int writeObjs(const fs::path& dir) {
     }
     const std::string mtl = toMtl(mesh);
     bool ok = writeFile(dir / "neutral.mtl", mtl) && writeFile(dir / "au" / "neutral.mtl", mtl);
+    const Image eyes = eyeTexture();
+    for (const fs::path& d : {dir, dir / "au"}) {
+        const fs::path png = d / kEyeTextureFile;
+        if (ok && !writePng(png.string(), eyes)) {
+            std::fprintf(stderr, "morphkit-headgen: cannot write %s\n", png.string().c_str());
+            ok = false;
+        }
+    }
     ok = ok && writeFile(dir / "neutral.obj", toObj(mesh, mesh.positions, "neutral.mtl"));
     for (const Expression& e : expressions())
         ok = ok && writeFile(dir / (std::string(e.name) + ".obj"),

@@ -184,6 +184,33 @@ void drawText(Image& img, int x, int y, const std::string& text, int scale, std:
     }
 }
 
+Image eyeTexture() {
+    constexpr int kW = 64, kH = 128;   // 32 columns of longitude per eye
+    constexpr double kPupilDeg = 11.0, kIrisDeg = 30.0, kLimbusDeg = 3.0;  // angles from the pupil pole
+    Image img(kW, kH);
+    for (int y = 0; y < kH; ++y) {
+        const double deg = 180.0 * (y + 0.5) / kH;
+        for (int x = 0; x < kW; ++x) {
+            double r = 0.93, g = 0.92, b = 0.89;  // sclera
+            if (deg < kPupilDeg) {
+                r = g = b = 0.04;
+            } else if (deg < kIrisDeg) {
+                // Radial streaks: 12 per eye around the pupil, brighter towards the pupil.
+                const double streak = 0.85 + 0.15 * std::cos(2.0 * kPi * 12.0 * (x % (kW / 2)) / (kW / 2.0));
+                const double inner = 1.15 - 0.35 * (deg - kPupilDeg) / (kIrisDeg - kPupilDeg);
+                const double limbus = deg > kIrisDeg - kLimbusDeg ? 0.45 : 1.0;
+                const double k = streak * inner * limbus;
+                r = 0.22 * k, g = 0.42 * k, b = 0.55 * k;
+            }
+            auto* p = &img.rgb[3 * static_cast<std::size_t>(y * kW + x)];
+            p[0] = static_cast<std::uint8_t>(std::lround(std::min(1.0, r) * 255.0));
+            p[1] = static_cast<std::uint8_t>(std::lround(std::min(1.0, g) * 255.0));
+            p[2] = static_cast<std::uint8_t>(std::lround(std::min(1.0, b) * 255.0));
+        }
+    }
+    return img;
+}
+
 bool writePng(const std::string& path, const Image& img) {
     return stbi_write_png(path.c_str(), img.width, img.height, 3, img.rgb.data(), img.width * 3) != 0;
 }

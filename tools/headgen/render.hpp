@@ -40,4 +40,10 @@ void drawText(Image& img, int x, int y, const std::string& text, int scale,
 
 bool writePng(const std::string& path, const Image& img);
 
+/// The eyes material's diffuse texture (kEyeTextureFile, map_Kd in the MTL): pupil, iris with
+/// radial streaks and a dark limbus, sclera. Each eyeball's texcoords span half the width
+/// (longitude) and the full height (latitude: the pupil pole on the top row), so a row is one
+/// angle from the pupil: row y covers 180 * (y + 0.5) / height degrees. Deterministic.
+Image eyeTexture();
+
 }  // namespace morphkit::headgen
