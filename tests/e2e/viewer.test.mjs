@@ -391,6 +391,157 @@ test('the sample head\'s eyes: iris and pupil from samples/head/eyes.png show in
   assert.deepEqual(pageErrors, []);
 });
 
+// Pixels of the whole canvas, in Node, as a Buffer of RGBA (the page's canvas drawn into a 2D one).
+async function canvasPixels(selector) {
+  const b64 = await page.evaluate((selector) => {
+    window.morphkitViewer?.renderNow();
+    const c = document.querySelector(selector);
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const ctx = t.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let s = '';
+    for (let i = 0; i < d.length; i += 8192) s += String.fromCharCode(...d.subarray(i, i + 8192));
+    return btoa(s);
+  }, selector);
+  return Buffer.from(b64, 'base64');
+}
+function changedFraction(a, b) {
+  let changed = 0;
+  for (let i = 0; i < a.length; i += 4)
+    if (Math.max(Math.abs(a[i] - b[i]), Math.abs(a[i + 1] - b[i + 1]), Math.abs(a[i + 2] - b[i + 2])) > 8) changed++;
+  return changed / (a.length / 4);
+}
+
+// A facecap-like file (three.js's facecap.glb: KTX2/Basis texture, meshopt, quantized targets),
+// made by tools/js/make_facecap_like.mjs with the pinned npm ktx2-encoder. The validator
+// (2.0.0-dev.3.10) does not know KHR_texture_basisu: its only warnings are the KTX2 image's
+// mimeType and format, which the test names; any other warning or error fails.
+test('a facecap-like file (KTX2 texture, meshopt, quantized targets) loads in three.js; pixels follow a weight', { skip: headSkip }, async () => {
+  const plain = path.join(dir, 'fc-plain.glb'), file = path.join(dir, 'facecap-like.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--frames', '12', '--quantize', '--compress', 'meshopt',
+    '-o', plain);
+  const made = spawnSync(process.execPath, [path.join(ROOT, 'tools/js/make_facecap_like.mjs'), plain, file], { encoding: 'utf8' });
+  assert.equal(made.status, 0, made.stderr);
+  const v = spawnSync(process.execPath, [path.join(ROOT, 'tools/js/validate.mjs'), '--json', file], { encoding: 'utf8' });
+  const issues = JSON.parse(v.stdout)[0].issues;
+  assert.equal(issues.numErrors, 0, JSON.stringify(issues.messages));
+  assert.deepEqual(issues.messages.filter((m) => m.severity <= 1).map((m) => `${m.code} ${m.pointer}`).sort(),
+    ['IMAGE_UNRECOGNIZED_FORMAT /images/0', 'VALUE_NOT_IN_LIST /images/0/mimeType']);
+  const r = await openViewer(srv.addModel(file));
+  assert.equal(r.status, 'loaded', r.error);
+  const maps = await page.evaluate(() => window.morphkitViewer.materialMaps());
+  assert.ok(maps.length >= 5 && maps.every((m) => m.compressed && m.width === 64 && m.height === 64), JSON.stringify(maps));
+  const before = await canvasPixels('canvas');
+  await page.evaluate(() => window.morphkitViewer.setWeight('surprise', 1));
+  const after = await canvasPixels('canvas');
+  const d = changedFraction(before, after);
+  console.log(`# facecap-like in three.js: ${maps.length} KTX2 maps; surprise=1 changes ${(d * 100).toFixed(2)}% of the pixels`);
+  assert.ok(d > 0.005, `surprise=1 changed ${d}`);
+  assert.deepEqual(pageErrors, []);
+});
+
+test('Babylon.js: pixels follow a weight on a quantized, meshopt-compressed file', { skip: headSkip }, async () => {
+  const file = path.join(dir, 'fc-plain.glb');
+  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
+  assert.equal(await page.evaluate(() => window.babylonResult.status), 'loaded');
+  await page.evaluate(() => window.babylonSetWeight('surprise', 0));
+  const before = await canvasPixels('#canvas');
+  await page.evaluate(() => window.babylonSetWeight('surprise', 1));
+  const after = await canvasPixels('#canvas');
+  const d = changedFraction(before, after);
+  console.log(`# Babylon.js: surprise=1 changes ${(d * 100).toFixed(2)}% of the pixels`);
+  assert.ok(d > 0.005, `surprise=1 changed ${d}`);
+  assert.deepEqual(pageErrors, []);
+});
+
+test('viewer controls: typed weights (outside [0, 1] too), space plays and pauses, camera presets, PNG screenshot', { skip: headSkip }, async () => {
+  const r = await openViewer(model('animated'));
+  assert.equal(r.status, 'loaded');
+  const names = await page.evaluate(() => window.morphkitViewer.targetNames);
+  const k = names.indexOf('surprise');
+  const box = page.locator('input.weight[data-target="surprise"]');
+  const before = await canvasPixels('canvas');
+  for (const w of ['1.5', '-0.5']) {
+    await box.fill(w);
+    await box.press('Enter');
+    assert.equal((await page.evaluate(() => window.morphkitViewer.influences()))[k], Number(w), `typed ${w}`);
+    const d = changedFraction(before, await canvasPixels('canvas'));
+    assert.ok(d > 0.005, `surprise=${w} changed ${d}`);
+  }
+  await page.evaluate(() => window.morphkitViewer.reset());
+  // Space: play, then pause (focus on the page, not a box).
+  await page.locator('#canvas').click();
+  assert.equal(await page.evaluate(() => window.morphkitViewer.playing), false);
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.morphkitViewer.playing), true);
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.morphkitViewer.playing), false);
+  // Typing a space in a weight box does not toggle playback.
+  await box.focus();
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.morphkitViewer.playing), false);
+  // Camera presets: front looks along -Z, profile from +X, three-quarter between.
+  const pos = {};
+  for (const view of ['front', 'three-quarter', 'profile']) {
+    await page.locator(`[data-view="${view}"]`).click();
+    pos[view] = await page.evaluate(() => window.morphkitViewer.cameraPosition());
+  }
+  const target = await page.evaluate(() => window.morphkitViewer.cameraTarget());
+  const yaw = (p) => Math.atan2(p[0] - target[0], p[2] - target[2]) * 180 / Math.PI;
+  const yaws = Object.fromEntries(Object.entries(pos).map(([v, p]) => [v, yaw(p)]));
+  for (const [view, want] of [['front', 0], ['three-quarter', 35], ['profile', 90]])
+    assert.ok(Math.abs(yaws[view] - want) < 1, `${view}: yaw ${yaws[view]}`);
+  // Screenshot: a PNG of the canvas's size.
+  const url = await page.evaluate(() => window.morphkitViewer.screenshotUrl());
+  const png = Buffer.from(url.replace(/^data:image\/png;base64,/, ''), 'base64');
+  assert.equal(png.subarray(1, 4).toString('latin1'), 'PNG');
+  const [cw, ch] = await page.evaluate(() => [window.morphkitViewer.canvas.width, window.morphkitViewer.canvas.height]);
+  assert.deepEqual([png.readUInt32BE(16), png.readUInt32BE(20)], [cw, ch]);
+  const download = page.waitForEvent('download');
+  await page.locator('#screenshot').click();
+  assert.match((await download).suggestedFilename(), /^animated\.png$/);
+  assert.deepEqual(pageErrors, []);
+});
+
+test('a .gltf dropped with its .bin and image loads; dropped alone, it fails with a message', { skip: headSkip }, async () => {
+  const sub = path.join(dir, 'multi');
+  spawnSync('mkdir', ['-p', sub]);
+  const gltf = path.join(sub, 'split.gltf');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--frames', '6', '-o', gltf);
+  const json = JSON.parse(readFileSync(gltf, 'utf8'));
+  const eyes = json.images.findIndex((i) => i.name === 'eyes');
+  delete json.images[eyes].bufferView;
+  json.images[eyes].uri = 'eyes.png';
+  writeFileSync(gltf, JSON.stringify(json));
+  writeFileSync(path.join(sub, 'eyes.png'), readFileSync(path.join(HEAD, 'eyes.png')));
+  const url = srv.addModel(gltf);
+  const base = url.slice(0, url.lastIndexOf('/') + 1);
+  await openViewer(null);
+  const drop = async (names) => {
+    const before = await page.evaluate(() => window.morphkitViewer.loadCount);
+    await page.evaluate(async ({ base, names }) => {
+      const dt = new DataTransfer();
+      for (const n of names) dt.items.add(new File([await (await fetch(base + n)).arrayBuffer()], n));
+      const target = document.getElementById('canvas');
+      for (const type of ['dragenter', 'dragover', 'drop'])
+        target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, { base, names });
+    return waitLoaded(page, before + 1);
+  };
+  const alone = await drop(['split.gltf']);
+  assert.equal(alone.status, 'error');
+  assert.match(alone.error, /^split\.gltf: /);
+  const all = await drop(['eyes.png', 'split.gltf', 'split.bin']);
+  assert.equal(all.status, 'loaded', all.error);
+  assert.deepEqual(await page.evaluate(() => window.morphkitViewer.targetNames), EKMAN);
+  const maps = await page.evaluate(() => window.morphkitViewer.materialMaps());
+  assert.ok(maps.some((m) => m.material === 'eyes' && m.width === 64 && m.height === 128), JSON.stringify(maps));
+  assert.deepEqual(pageErrors, []);
+});
+
 // The web preset's output (docs/engines.md) in Babylon.js: every clip of curves.json (step, linear,
 // Catmull-Rom, cubic, Hermite) played by Babylon's AnimationGroups, each target's influence within
 // 1e-4 of `morphkit sample` at every frame; quantized and meshopt-compressed, as the web preset allows.

@@ -102,6 +102,18 @@ async function main() {
     }
     return out;
   };
+  // For tests: a target's influence on every morphed mesh, then one frame drawn.
+  window.babylonSetWeight = (name, w) => {
+    for (const g of scene.animationGroups) g.stop();
+    let found = false;
+    for (const m of scene.meshes) {
+      const mtm = m.morphTargetManager;
+      for (let i = 0; mtm && i < mtm.numTargets; i++)
+        if (mtm.getTarget(i).name === name) { mtm.getTarget(i).influence = w; found = true; }
+    }
+    if (!found) throw new Error(`no target "${name}"`);
+    scene.render();
+  };
   window.babylonResult = {
     status: 'loaded',
     targetNames: meshes[0]?.targetNames ?? [],

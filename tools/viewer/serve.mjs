@@ -44,9 +44,11 @@ const PAGES = ['index.html', 'babylon.html'];
 const ASSET_DIRS = ['tools/viewer', 'node_modules/three', 'node_modules/@babylonjs/core', 'node_modules/@babylonjs/loaders'];
 const ASSET_EXTS = new Set(['.html', '.js', '.mjs', '.css', '.wasm']);
 // Loaded by URL at run time (not imported): the Draco decoders three's DRACOLoader (libs/draco/) and
-// babylon.js (libs/draco/gltf/) point at.
+// babylon.js (libs/draco/gltf/) point at, and KTX2Loader's Basis transcoder.
 const FETCHED = ['', 'gltf/'].flatMap((d) => ['draco_decoder.js', 'draco_decoder.wasm', 'draco_wasm_wrapper.js']
-  .map((f) => `node_modules/three/examples/jsm/libs/draco/${d}${f}`));
+  .map((f) => `node_modules/three/examples/jsm/libs/draco/${d}${f}`))
+  // KTX2Loader's Basis Universal transcoder (libs/basis/), fetched by its worker.
+  .concat(['basis_transcoder.js', 'basis_transcoder.wasm'].map((f) => `node_modules/three/examples/jsm/libs/basis/${f}`));
 // import / export ... from / import(...) with a string literal. Over-matching (a specifier-like
 // string in a comment) can only add an existing code file inside ASSET_DIRS.
 const SPECIFIER = /(?:\bimport\s*(?:[\w*{}\s,$]+?\s*from\s*)?|\bexport\s*(?:\*(?:\s+as\s+[\w$]+)?|\{[^}]*\})\s*from\s*|\bimport\s*\(\s*)(['"])([^'"\n]+)\1/g;

@@ -5,6 +5,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
+import { KTX2Loader } from 'three/addons/loaders/KTX2Loader.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 
 const $ = (id) => document.getElementById(id);
@@ -51,13 +52,25 @@ function resize() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Loader: meshopt and Draco decoders from three's addons, served locally.
+// Loader: meshopt, Draco and KTX2/Basis decoders from three's addons, served locally (nothing from
+// a CDN). A multi-file drop maps a .gltf's relative URIs to the dropped files (urlModifier below).
 
-const loader = new GLTFLoader();
+const manager = new THREE.LoadingManager();
+const loader = new GLTFLoader(manager);
 loader.setMeshoptDecoder(MeshoptDecoder);
-const draco = new DRACOLoader();
+const draco = new DRACOLoader(manager);
 draco.setDecoderPath(new URL('libs/draco/', import.meta.resolve('three/addons/')).href);
 loader.setDRACOLoader(draco);
+const ktx2 = new KTX2Loader(manager);
+ktx2.setTranscoderPath(new URL('libs/basis/', import.meta.resolve('three/addons/')).href);
+ktx2.detectSupport(renderer);
+loader.setKTX2Loader(ktx2);
+let droppedFiles = null;  // Map: file name -> blob: URL, for the .gltf being loaded from a drop
+manager.setURLModifier((url) => {
+  if (!droppedFiles || /^(data|blob):/.test(url)) return url;
+  const name = decodeURIComponent(url.split(/[\\/]/).pop());
+  return droppedFiles.get(name) ?? url;
+});
 
 // ---------------------------------------------------------------------------------------------
 // State
@@ -161,6 +174,27 @@ async function loadUrl(url) {
   await loadBuffer(buffer, label, new URL('.', abs).href);
 }
 
+// Several files at once (a .gltf with its .bin and images, or a folder's files): the .glb/.gltf
+// among them loads, its relative URIs resolved to the other files by name.
+async function loadFiles(files) {
+  const list = [...files];
+  const main = list.find((f) => /\.(gltf|glb)$/i.test(f.name));
+  if (!main) {
+    showError(`none of ${list.map((f) => f.name).join(', ')} is a .glb or .gltf file`);
+    state.loadCount++;
+    return;
+  }
+  if (list.length === 1) return loadFile(main);
+  const urls = new Map(list.map((f) => [f.name, URL.createObjectURL(f)]));
+  droppedFiles = urls;
+  try {
+    await loadFile(main);
+  } finally {
+    droppedFiles = null;
+    for (const u of urls.values()) URL.revokeObjectURL(u);
+  }
+}
+
 async function loadFile(file) {
   let buffer;
   try {
@@ -247,11 +281,19 @@ function buildSliders() {
     const input = document.createElement('input');
     Object.assign(input, { type: 'range', id, min: '0', max: '1', step: '0.01', value: '0' });
     input.dataset.target = name;
-    const out = document.createElement('output');
-    out.htmlFor = id;
-    out.textContent = '0.00';
+    // The box takes any weight (glTF allows values outside [0, 1]); the slider covers [0, 1].
+    const box2 = document.createElement('input');
+    Object.assign(box2, { type: 'number', step: '0.01', value: '0' });
+    box2.className = 'weight';
+    box2.setAttribute('aria-label', `${name} weight`);
+    box2.dataset.target = name;
     input.addEventListener('input', () => setWeight(name, Number(input.value)));
-    row.append(label, input, out);
+    box2.addEventListener('change', () => {
+      const w = Number(box2.value);
+      if (box2.value.trim() !== '' && Number.isFinite(w)) setWeight(name, w);
+      else syncSliders();
+    });
+    row.append(label, input, box2);
     box.append(row);
   });
 }
@@ -265,9 +307,9 @@ function syncSliders() {
   const inf = namedInfluences();
   for (const row of $('sliders').children) {
     const w = inf[row.dataset.name] ?? 0;
-    const input = row.querySelector('input');
+    const input = row.querySelector('input[type=range]'), box = row.querySelector('input.weight');
     if (document.activeElement !== input) input.value = String(w);
-    row.querySelector('output').textContent = w.toFixed(2);
+    if (document.activeElement !== box) box.value = String(Math.round(w * 1e4) / 1e4);
   }
 }
 
@@ -444,6 +486,38 @@ function applyWireframe() {
 $('wireframe').addEventListener('change', () => { applyWireframe(); renderNow(); });
 $('frame-model').addEventListener('click', () => frameModel());
 
+// Camera presets: the head faces +Z; three-quarter and profile turn the camera towards +X.
+const VIEWS = { front: 0, 'three-quarter': 35, profile: 90 };
+function setView(name) {
+  if (!(name in VIEWS)) throw new Error(`no view "${name}"`);
+  frameModel({ yaw: VIEWS[name] });
+  renderNow();
+}
+for (const b of document.querySelectorAll('[data-view]')) b.addEventListener('click', () => setView(b.dataset.view));
+
+// Screenshot: the canvas as drawn, as a PNG download named after the file.
+function screenshotUrl() {
+  renderNow();
+  return canvas.toDataURL('image/png');
+}
+$('screenshot').addEventListener('click', () => {
+  const a = document.createElement('a');
+  a.href = screenshotUrl();
+  a.download = `${(state.fileName ?? 'morphkit').replace(/\.(glb|gltf)$/i, '')}.png`;
+  a.click();
+});
+
+// Space plays or pauses the clip (not while typing in a box).
+document.addEventListener('keydown', (e) => {
+  if (e.code !== 'Space' && e.key !== ' ') return;
+  const t = e.target;
+  if (t instanceof HTMLInputElement && t.type !== 'range' && t.type !== 'checkbox') return;
+  if (t instanceof HTMLSelectElement || t instanceof HTMLTextAreaElement || t instanceof HTMLButtonElement) return;
+  if (state.current < 0) return;
+  e.preventDefault();
+  if (state.playing) pause(); else play();
+});
+
 // The model's bounding box projected to the canvas: [x0, y0, x1, y1] in 0..1, y down.
 function screenBounds() {
   if (!state.root) return null;
@@ -487,8 +561,7 @@ window.addEventListener('resize', () => { resize(); if (renderMode) renderNow();
 // Inputs: file picker, drag and drop, ?src=URL
 
 $('file').addEventListener('change', () => {
-  const f = $('file').files[0];
-  if (f) loadFile(f);
+  if ($('file').files.length) loadFiles($('file').files);
 });
 let dragDepth = 0;
 document.addEventListener('dragenter', (e) => { e.preventDefault(); dragDepth++; $('drop-hint').hidden = false; });
@@ -498,8 +571,8 @@ document.addEventListener('drop', (e) => {
   e.preventDefault();
   dragDepth = 0;
   $('drop-hint').hidden = true;
-  const f = e.dataTransfer?.files?.[0];
-  if (f) loadFile(f);
+  const files = e.dataTransfer?.files;
+  if (files?.length) loadFiles(files);
   else showError('the drop held no file');
 });
 
@@ -528,6 +601,23 @@ window.morphkitViewer = {
   namedInfluences,
   loadUrl,
   loadFile,
+  loadFiles,
+  setView,
+  views: Object.keys(VIEWS),
+  screenshotUrl,
+  get playing() { return state.playing; },
+  cameraPosition: () => camera.position.toArray(),
+  cameraTarget: () => controls.target.toArray(),
+  // Per material with a base-colour map: what three made of it (a KTX2 file: a CompressedTexture).
+  materialMaps() {
+    const out = [];
+    state.root?.traverse((o) => {
+      for (const m of [].concat(o.material ?? []))
+        if (m.map) out.push({ material: m.name, compressed: !!m.map.isCompressedTexture,
+                              width: m.map.image?.width ?? 0, height: m.map.image?.height ?? 0 });
+    });
+    return out;
+  },
   setWireframe(on) { $('wireframe').checked = !!on; applyWireframe(); renderNow(); },
   frameModel,
   screenBounds,
