@@ -442,6 +442,24 @@ test('a facecap-like file (KTX2 texture, meshopt, quantized targets) loads in th
   assert.deepEqual(pageErrors, []);
 });
 
+// Babylon's KTX2 decoder is not in node_modules (docs/viewer.md): the Babylon page must refuse the
+// facecap-like file at once with the reason, and never request anything from outside the server.
+test('Babylon.js page: a KTX2 file is refused at once with the reason, nothing fetched from a CDN', { skip: headSkip }, async () => {
+  const file = path.join(dir, 'facecap-like.glb');
+  assert.ok(existsSync(file), 'made by the facecap-like test above');
+  const external = [];
+  const onRequest = (r) => { if (!r.url().startsWith(srv.url) && !r.url().startsWith('blob:') && !r.url().startsWith('data:')) external.push(r.url()); };
+  page.on('request', onRequest);
+  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 20000 });
+  page.off('request', onRequest);
+  const r = await page.evaluate(() => window.babylonResult);
+  assert.equal(r.status, 'error');
+  assert.match(r.error, /KTX2\/Basis textures \(KHR_texture_basisu\): Babylon\.js needs its KTX2 decoder/);
+  assert.deepEqual(external, []);
+  assert.deepEqual(pageErrors, []);
+});
+
 test('Babylon.js: pixels follow a weight on a quantized, meshopt-compressed file', { skip: headSkip }, async () => {
   const file = path.join(dir, 'fc-plain.glb');
   await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);

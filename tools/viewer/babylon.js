@@ -12,6 +12,7 @@ import { LoadAssetContainerAsync } from '@babylonjs/core/Loading/sceneLoader.js'
 import '@babylonjs/loaders/glTF/index.js'; // registers the glTF/GLB loader plugin
 import { MeshoptCompression } from '@babylonjs/core/Meshes/Compression/meshoptCompression.js';
 import { DracoDecoder } from '@babylonjs/core/Meshes/Compression/dracoDecoder.js';
+import { KhronosTextureContainer2 } from '@babylonjs/core/Misc/khronosTextureContainer2.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 
 // Decoders from the pinned node_modules instead of Babylon's CDN (no network here, and the same
@@ -25,6 +26,25 @@ DracoDecoder.DefaultConfiguration = {
   wasmBinaryUrl: `${draco}draco_decoder.wasm`,
   fallbackUrl: `${draco}draco_decoder.js`,
 };
+
+// Babylon's KTX2 decoder (babylon.ktx2Decoder.js and its wasm transcoders) is not an npm package we
+// can pin (@babylonjs/ktx2decoder is not on the registry for 9.33.1), and Babylon would fetch it from
+// its CDN and wait forever offline. So a file with KTX2/Basis textures is refused at once with the
+// reason; the three.js viewer (index.html) reads it with KTX2Loader. The CDN URLs are also pointed
+// at the local server, so nothing is ever fetched from outside.
+const KTX2_LOCAL = new URL('/node_modules/@babylonjs/ktx2decoder/', location.href).href;
+for (const key of Object.keys(KhronosTextureContainer2.URLConfig))
+  KhronosTextureContainer2.URLConfig[key] = KTX2_LOCAL + key;
+function refuseKtx2(bytes) {
+  const isGlb = bytes.length >= 20 && new DataView(bytes.buffer, bytes.byteOffset).getUint32(0, true) === 0x46546c67;
+  const text = new TextDecoder().decode(isGlb ? bytes.subarray(20, 20 + new DataView(bytes.buffer, bytes.byteOffset).getUint32(12, true)) : bytes);
+  let json = null;
+  try { json = JSON.parse(text); } catch { return; }  // the loader reports a broken file itself
+  if ((json.extensionsUsed ?? []).includes('KHR_texture_basisu'))
+    throw new Error('the file has KTX2/Basis textures (KHR_texture_basisu): Babylon.js needs its KTX2 decoder, '
+      + 'which is not in the pinned node_modules and is never fetched from a CDN here; open the file in the '
+      + 'three.js viewer (index.html), which reads it');
+}
 
 const out = document.getElementById('out');
 const canvas = document.getElementById('canvas');
@@ -42,6 +62,7 @@ async function main() {
   if (!res.ok) throw new Error(`HTTP ${res.status} for ${src}`);
   const bytes = new Uint8Array(await res.arrayBuffer());
   const ext = /\.gltf$/i.test(new URL(src, location.href).pathname) ? '.gltf' : '.glb';
+  refuseKtx2(bytes);
   const container = await LoadAssetContainerAsync(bytes, scene, { pluginExtension: ext });
   container.addAllToScene();
   const meshes = [];
