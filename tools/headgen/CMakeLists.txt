@@ -19,11 +19,12 @@ set(MORPHKIT_HEADGEN_SAMPLES ${CMAKE_CURRENT_SOURCE_DIR}/../../samples/head)
 get_filename_component(MORPHKIT_HEADGEN_SAMPLES ${MORPHKIT_HEADGEN_SAMPLES} ABSOLUTE)
 get_filename_component(MORPHKIT_HEADGEN_IMAGES ${CMAKE_CURRENT_SOURCE_DIR}/../../docs/images ABSOLUTE)
 
-# Regenerate the committed samples and renders in the source tree.
+# Regenerate the committed samples in the source tree. The pictures in docs/images come from the
+# viewer (tools/viewer/render.mjs, docs/viewer.md "Pictures"), which draws the eyes' texture; the
+# generator's own rasteriser (morphkit-headgen --render DIR) draws flat material colours only.
 add_custom_target(headgen-update-samples
   COMMAND morphkit-headgen ${MORPHKIT_HEADGEN_SAMPLES}
-  COMMAND morphkit-headgen --render ${MORPHKIT_HEADGEN_IMAGES}
-  COMMENT "Regenerating samples/head and docs/images"
+  COMMENT "Regenerating samples/head"
   VERBATIM)
 
 # Regenerate into the build tree and compare byte-for-byte with samples/head.
