@@ -480,7 +480,7 @@ test('viewer controls: typed weights (outside [0, 1] too), space plays and pause
   assert.equal(r.status, 'loaded');
   const names = await page.evaluate(() => window.morphkitViewer.targetNames);
   const k = names.indexOf('surprise');
-  const box = page.locator('input.weight[data-target="surprise"]');
+  const box = page.locator('input.weight[data-weight-of="surprise"]');
   const before = await canvasPixels('canvas');
   for (const w of ['1.5', '-0.5']) {
     await box.fill(w);

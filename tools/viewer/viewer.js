@@ -286,7 +286,7 @@ function buildSliders() {
     Object.assign(box2, { type: 'number', step: '0.01', value: '0' });
     box2.className = 'weight';
     box2.setAttribute('aria-label', `${name} weight`);
-    box2.dataset.target = name;
+    box2.dataset.weightOf = name;  // not data-target: that names the slider (the tests find it so)
     input.addEventListener('input', () => setWeight(name, Number(input.value)));
     box2.addEventListener('change', () => {
       const w = Number(box2.value);
