@@ -3,7 +3,7 @@ add_executable(morphkit_cli
   main.cpp
   huge_pages.cpp        # build/sample re-run with glibc.malloc.hugetlb=1 (docs/benchmarks.md)
   report.cpp
-  output_options.cpp    # --quiet, --verbose, --warnings-as-errors (README "Output and exit codes")
+  output_options.cpp    # --quiet, --verbose, --warnings-as-errors (README "Output for scripts and CI")
   cmd_build.cpp
   build_report.cpp      # build --report FILE.json (schema/build-report.schema.json)
   capture_options.cpp   # --capture takes, --fit, and the fit report (docs/capture.md)

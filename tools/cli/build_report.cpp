@@ -1,4 +1,4 @@
-// The build report JSON. Its format is schema/build-report.schema.json (docs/ci.md); the e2e test
+// The build report JSON. Its format is schema/build-report.schema.json (README "Output for scripts and CI"); the e2e test
 // validates every report it makes against that schema.
 #include "build_report.hpp"
 

@@ -1,5 +1,5 @@
 // The switches every command takes for scripts and CI: --quiet, --verbose, --warnings-as-errors
-// (README "Output and exit codes"). One process-wide state, set by the parse, read by the commands.
+// (README "Output for scripts and CI"). One process-wide state, set by the parse, read by the commands.
 #pragma once
 
 #include "morphkit/morphkit.hpp"
