@@ -109,6 +109,27 @@ test('build --report: counts, bytes, warnings, timings and quantization error, a
   assert.match(nowhere.stderr, /--report: the folder .*no\/such does not exist/);
 });
 
+test('inspect --target-engine: what the engine misreads, as warnings (exit 5 with --warnings-as-errors)', () => {
+  const dir = tempDir('morphkit-ci-');
+  const cubic = path.join(dir, 'cubic.glb'), baked = path.join(dir, 'baked.glb');
+  build(...HEAD_ARGS, '--frames', '6', '--interpolation', 'hermite', '--quantize', '-o', cubic);
+  build(...HEAD_ARGS, '--frames', '6', '--interpolation', 'hermite', '--quantize', '--target-engine', 'blender', '-o', baked);
+  assertValid(cubic, baked);
+  const web = morphkit('inspect', cubic, '--target-engine', 'web', '--warnings-as-errors');
+  assert.equal(web.code, 0, web.stderr);
+  const blender = morphkit('inspect', cubic, '--target-engine', 'blender', '--warnings-as-errors');
+  assert.equal(blender.code, 5, blender.stderr);
+  assert.match(blender.stderr, /^morphkit: warning: .*cubic\.glb: animation 'anger' is CUBICSPLINE: Blender 3\.4\.1 misreads it/m);
+  assert.match(blender.stdout, /^mesh 0 /m, 'the description is still printed');
+  const assimp = morphkit('inspect', cubic, '--target-engine', 'assimp');
+  assert.equal(assimp.code, 0);
+  assert.match(assimp.stderr, /KHR_mesh_quantization: assimp 5\.2\.5 misreads it: KHR_mesh_quantization positions are read as garbage; rebuild without --quantize/);
+  const fixed = morphkit('inspect', baked, '--target-engine', 'blender', '--warnings-as-errors');
+  assert.equal(fixed.code, 0, fixed.stderr);
+  assert.doesNotMatch(fixed.stderr, /warning/);
+  assert.equal(morphkit('inspect', cubic, '--target-engine', 'unity').code, 2);
+});
+
 test('validate: the pinned Khronos validator with morphkit exit codes', () => {
   const dir = tempDir('morphkit-ci-');
   const good = path.join(dir, 'head.glb');
