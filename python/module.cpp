@@ -261,7 +261,8 @@ py::dict inspectDict(const InspectReport& r) {
         animations.append(py::dict(py::arg("name") = a.name, py::arg("duration") = a.duration, py::arg("keys") = a.keys,
                                    py::arg("interpolations") = a.interpolations, py::arg("curve") = a.curve,
                                    py::arg("fps") = a.fps, py::arg("channels") = a.channels,
-                                   py::arg("minWeight") = a.minWeight, py::arg("maxWeight") = a.maxWeight));
+                                   py::arg("minWeight") = a.minWeight, py::arg("maxWeight") = a.maxWeight,
+                                   py::arg("cubicTangents") = a.cubicTangents));
     j["animations"] = animations;
     return j;
 }

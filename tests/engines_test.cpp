@@ -65,6 +65,7 @@ TEST_CASE("engine warnings name each misread feature of a file", "[engines]") {
     InspectAnimation cubic;
     cubic.name = "wince";
     cubic.interpolations = {"CUBICSPLINE"};
+    cubic.cubicTangents = true;
     cubic.minWeight = -0.25;
     cubic.maxWeight = 1.5;
     r.animations = {cubic};
@@ -74,6 +75,10 @@ TEST_CASE("engine warnings name each misread feature of a file", "[engines]") {
     const auto assimp = engineWarnings(r, Engine::Assimp);
     CHECK(assimp.size() == 4);   // CUBICSPLINE, below 0, quantization, meshopt (above 1 it reads)
     for (const auto& w : assimp) CHECK(w.file == "face.glb");
+    // Zero tangents (--interpolation hermite): Blender plays them right, assimp still misreads them.
+    r.animations[0].cubicTangents = false;
+    CHECK(engineWarnings(r, Engine::Blender).size() == 3);
+    CHECK(engineWarnings(r, Engine::Assimp).size() == 4);
     r.animations[0].interpolations = {"LINEAR"};
     r.animations[0].minWeight = 0;
     r.animations[0].maxWeight = 1;

@@ -111,22 +111,32 @@ test('build --report: counts, bytes, warnings, timings and quantization error, a
 
 test('inspect --target-engine: what the engine misreads, as warnings (exit 5 with --warnings-as-errors)', () => {
   const dir = tempDir('morphkit-ci-');
-  const cubic = path.join(dir, 'cubic.glb'), baked = path.join(dir, 'baked.glb');
-  build(...HEAD_ARGS, '--frames', '6', '--interpolation', 'hermite', '--quantize', '-o', cubic);
-  build(...HEAD_ARGS, '--frames', '6', '--interpolation', 'hermite', '--quantize', '--target-engine', 'blender', '-o', baked);
-  assertValid(cubic, baked);
+  const cubic = path.join(dir, 'cubic.glb'), baked = path.join(dir, 'baked.glb'), hermite = path.join(dir, 'hermite.glb');
+  const curves = path.join(ROOT, 'samples/timelines/curves.json');
+  build(...HEAD_ARGS, '--timeline', curves, '--quantize', '-o', cubic);
+  build(...HEAD_ARGS, '--timeline', curves, '--quantize', '--target-engine', 'blender', '-o', baked);
+  build(...HEAD_ARGS, '--frames', '6', '--interpolation', 'hermite', '-o', hermite);
+  assertValid(cubic, baked, hermite);
+  // Hermite --frames clips have zero tangents at their keys: Blender plays them right (e2e_engines).
+  const flat = morphkit('inspect', hermite, '--target-engine', 'blender', '--warnings-as-errors');
+  assert.equal(flat.code, 0, flat.stderr);
   const web = morphkit('inspect', cubic, '--target-engine', 'web', '--warnings-as-errors');
   assert.equal(web.code, 0, web.stderr);
   const blender = morphkit('inspect', cubic, '--target-engine', 'blender', '--warnings-as-errors');
   assert.equal(blender.code, 5, blender.stderr);
-  assert.match(blender.stderr, /^morphkit: warning: .*cubic\.glb: animation 'anger' is CUBICSPLINE: Blender 3\.4\.1 misreads it/m);
+  assert.match(blender.stderr, /^morphkit: warning: .*cubic\.glb: animation 'frown-cubic' is CUBICSPLINE with tangents: Blender 3\.4\.1 misreads it/m);
+  assert.doesNotMatch(blender.stderr, /'crossfade'/, 'its Hermite keys have zero tangents');
   assert.match(blender.stdout, /^mesh 0 /m, 'the description is still printed');
   const assimp = morphkit('inspect', cubic, '--target-engine', 'assimp');
   assert.equal(assimp.code, 0);
   assert.match(assimp.stderr, /KHR_mesh_quantization: assimp 5\.2\.5 misreads it: KHR_mesh_quantization positions are read as garbage; rebuild without --quantize/);
-  const fixed = morphkit('inspect', baked, '--target-engine', 'blender', '--warnings-as-errors');
+  // The preset's output: no CUBICSPLINE left; the Catmull-Rom clip's undershoot, now keyed, is what
+  // Blender still clamps (its one warning, which the build printed too).
+  const fixed = morphkit('inspect', baked, '--target-engine', 'blender');
   assert.equal(fixed.code, 0, fixed.stderr);
-  assert.doesNotMatch(fixed.stderr, /warning/);
+  assert.deepEqual(fixed.stderr.split('\n').filter((l) => l.includes('warning')).map((l) => l.replace(/^.*?: animation/, 'animation')),
+    ["animation 'wince-catmull-rom' keys weights down to -0.08889: Blender 3.4.1 misreads it: weights below 0 play as 0 " +
+     "(the importer leaves the shape key's slider range at [0, 1]); author the clip within [0, 1] (linear and Hermite keys within [0, 1] stay within it)"]);
   assert.equal(morphkit('inspect', cubic, '--target-engine', 'unity').code, 2);
 });
 

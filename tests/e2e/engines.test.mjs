@@ -141,7 +141,7 @@ test('blender preset: Blender plays every clip within 1e-4 of morphkit sample; w
   }
   assert.ok(maxDiff(want, got, 'Blender plain', ['frown-cubic']) > 0.01, 'Blender read CUBICSPLINE right: revise docs/engines.md');
   assert.ok(maxDiff(want, got, 'Blender plain', ['blink-step', 'smile-linear']) <= TOL);
-  assert.match(engineWarnings(plain, 'blender').join('\n'), /animation 'frown-cubic' is CUBICSPLINE: Blender 3\.4\.1 misreads it/);
+  assert.match(engineWarnings(plain, 'blender').join('\n'), /animation 'frown-cubic' is CUBICSPLINE with tangents: Blender 3\.4\.1 misreads it/);
   // Options Blender misreads are refused, with the reason.
   const r = morphkit('build', ...HEAD_ARGS, '--target-engine', 'blender', '--compress', 'meshopt', '-o', path.join(dir, 'x.glb'));
   assert.equal(r.code, 2, r.stderr);

@@ -43,7 +43,8 @@ nlohmann::json toJson(const InspectReport& r) {
     for (const auto& a : r.animations)
         j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
                                    {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
-                                   {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight}});
+                                   {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight},
+                                   {"cubicTangents", a.cubicTangents}});
     return j;
 }
 

@@ -229,6 +229,9 @@ struct InspectAnimation {
     // The lowest and highest weight its weights samplers key (values only, not tangents); both 0
     // without weights channels. glTF allows any value; some engines clamp (docs/engines.md).
     double minWeight = 0, maxWeight = 0;
+    // A CUBICSPLINE weights sampler with a non-zero tangent: what an importer that drops tangents
+    // (Blender 3.4) plays differently; zero tangents (--interpolation hermite) it plays right.
+    bool cubicTangents = false;
 };
 // What `build --quantize` measured against the float data and recorded in asset.extras.morphkit.
 struct InspectQuantization {

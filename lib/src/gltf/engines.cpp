@@ -17,6 +17,7 @@ enum Feature : unsigned {
     kSparse = 1u << 4,        // sparse target accessors (--sparse auto/always)
     kNegativeWeights = 1u << 5,  // weights below 0 (Catmull-Rom and cubic clips undershoot; glTF allows them)
     kWeightsAboveOne = 1u << 6,  // weights above 1
+    kCubicTangents = 1u << 7,    // CUBICSPLINE weights with non-zero tangents (Blender drops tangents)
 };
 
 struct EngineInfo {
@@ -29,7 +30,7 @@ struct EngineInfo {
 // Measured by tests/e2e/engines.test.mjs and blender.test.mjs (docs/engines.md).
 constexpr EngineInfo kEngines[] = {
     {Engine::Web, "web", "three.js 0.187.0 / Babylon.js 9.33.1", 0},
-    {Engine::Blender, "blender", "Blender 3.4.1", kCubicWeights | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne},
+    {Engine::Blender, "blender", "Blender 3.4.1", kCubicTangents | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne},
     {Engine::Assimp, "assimp", "assimp 5.2.5", kCubicWeights | kQuantized | kMeshopt | kDraco | kNegativeWeights},
 };
 
@@ -42,10 +43,10 @@ const EngineInfo& infoOf(Engine engine) {
 // What goes wrong, in the words a user needs to decide.
 const char* effectOf(Feature f, Engine engine) {
     switch (f) {
-        case kCubicWeights:
-            return engine == Engine::Blender ? "CUBICSPLINE weight curves lose their tangents (flat handles): Hermite "
-                                               "and cubic clips play off by up to 0.28 weight"
-                                             : "CUBICSPLINE weight curves drive the wrong targets";
+        case kCubicWeights: return "CUBICSPLINE weight curves drive the wrong targets";
+        case kCubicTangents:
+            return "CUBICSPLINE weight curves lose their tangents (flat handles): Catmull-Rom and cubic clips play "
+                   "off by up to 0.28 weight";
         case kQuantized: return "KHR_mesh_quantization positions are read as garbage";
         case kMeshopt: return "EXT_meshopt_compression files are refused";
         case kDraco: return "KHR_draco_mesh_compression files are refused";
@@ -107,7 +108,7 @@ Result<std::vector<std::string>> applyEnginePreset(Engine engine, BuildOptions& 
         build.sparse = SparseMode::Never;
         set.push_back("--sparse never");
     }
-    if (!(misreads & kCubicWeights)) return set;
+    if (!(misreads & (kCubicWeights | kCubicTangents))) return set;
     // --bake without timeline or --frames clips is refused (planClips), so only when there are some.
     const bool authored = !clips.timelineFile.empty() || clips.timeline || clips.animation.frames > 0;
     if (authored && clips.animation.bakeFps == 0) {
@@ -130,7 +131,9 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
     };
     for (const auto& a : report.animations)
         if (std::find(a.interpolations.begin(), a.interpolations.end(), "CUBICSPLINE") != a.interpolations.end())
-            add(kCubicWeights, "animation '" + a.name + "' is CUBICSPLINE",
+            // Blender plays zero tangents (--interpolation hermite) right; assimp misreads any CUBICSPLINE.
+            add((e.misreads & kCubicWeights) || !a.cubicTangents ? kCubicWeights : kCubicTangents,
+                "animation '" + a.name + "' is CUBICSPLINE" + (a.cubicTangents ? " with tangents" : ""),
                 "rebuild with --bake FPS (or --target-engine), or bake it in the engine");
     for (const auto& a : report.animations)
         if (a.minWeight < 0)

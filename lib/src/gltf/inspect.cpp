@@ -142,6 +142,8 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
         const size_t per = cubic ? n / 3 : n;  // weights per key; CUBICSPLINE: in-tangents, values, out-tangents
         for (size_t k = 0; k < keys && per > 0; ++k)
             for (size_t i = 0; i < per; ++i) {
+                if (cubic && (values.value()[k * n + i] != 0 || values.value()[k * n + 2 * per + i] != 0))
+                    out.cubicTangents = true;
                 const double w = values.value()[k * n + (cubic ? per : 0) + i];
                 out.minWeight = first ? w : std::min(out.minWeight, w);
                 out.maxWeight = first ? w : std::max(out.maxWeight, w);
