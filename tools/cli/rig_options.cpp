@@ -1,6 +1,8 @@
 // `morphkit build --rig` / `--write-rig` (docs/rig.md) and the rig lines of the build summary.
 #include "rig_options.hpp"
 
+#include "output_options.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -165,16 +167,23 @@ Result<Unit> writeRig(const RigArgs& args, const BuildFileOptions& build) {
 }
 
 void printRigReport(const std::vector<RigOpReport>& reports) {
-    for (const auto& r : reports) {
-        std::printf("morphkit: rig: %s %s -> %s", r.op.c_str(), r.source.c_str(), joined(r.targets).c_str());
+    for (const auto& r : reports) {  // one summary line per operation (note: silent with --quiet)
+        std::string line = "morphkit: rig: " + r.op + " " + r.source + " -> " + joined(r.targets);
+        char buf[128];
         if (r.op == "inbetween" || r.op == "corrective") {
-            if (r.keys > 0)
-                std::printf("; %zu keys, %s, max weight error %.3g", r.keys, r.fitted ? "fitted" : "exact", r.maxError);
-            else
-                std::printf("; no clips");
+            if (r.keys > 0) {
+                std::snprintf(buf, sizeof buf, "; %zu keys, %s, max weight error %.3g", r.keys,
+                              r.fitted ? "fitted" : "exact", r.maxError);
+                line += buf;
+            } else {
+                line += "; no clips";
+            }
         }
-        if (r.op == "mirror" && r.unmatched > 0) std::printf("; %zu vertices unmatched (no delta)", r.unmatched);
-        std::printf("\n");
+        if (r.op == "mirror" && r.unmatched > 0) {
+            std::snprintf(buf, sizeof buf, "; %zu vertices unmatched (no delta)", r.unmatched);
+            line += buf;
+        }
+        note("%s\n", line.c_str());
     }
 }
 
