@@ -1,5 +1,6 @@
 // Curves against the seed's formulas (eq. 1-5), frame by frame, both as the timeline evaluates
 // them and as the exported glTF sampler data evaluates per the spec.
+#include "fixtures.hpp"
 #include "morphkit/morphkit.hpp"
 
 #include <catch2/catch.hpp>
@@ -15,20 +16,8 @@ const std::vector<std::string> kEkman{"anger", "disgust", "fear", "happiness", "
 double seedLinear(double t) { return t; }                            // eq. 2
 double seedHermite(double t) { return -2 * t * t * t + 3 * t * t; }  // eq. 4, f2
 
-SamplerMode modeOf(Interpolation i) {
-    return i == Interpolation::Step ? SamplerMode::Step
-           : i == Interpolation::Linear ? SamplerMode::Linear : SamplerMode::CubicSpline;
-}
-
-// The exported clip as a glTF sampler stores it (CUBICSPLINE: a, v, b per key).
-std::vector<float> samplerOutput(const Clip& c, size_t n) {
-    if (c.interpolation != Interpolation::CubicSpline) return c.values;
-    std::vector<float> out;
-    for (size_t k = 0; k < c.times.size(); ++k)
-        for (const auto* v : {&c.inTangents, &c.values, &c.outTangents})
-            out.insert(out.end(), v->begin() + long(k * n), v->begin() + long((k + 1) * n));
-    return out;
-}
+using fixtures::modeOf;
+using fixtures::samplerOutput;
 
 // Checks target `target` of `clip` against `formula(t)`, t = (frame - first) / (last - first), at every frame.
 void checkSeedFormula(const TimelineClip& clip, size_t target, double first, double last, double (*formula)(double)) {

@@ -9,6 +9,24 @@
 
 namespace fixtures {
 
+// The sampler mode of an exported clip's interpolation.
+inline morphkit::SamplerMode modeOf(morphkit::Interpolation i) {
+    using morphkit::Interpolation;
+    using morphkit::SamplerMode;
+    return i == Interpolation::Step ? SamplerMode::Step
+           : i == Interpolation::Linear ? SamplerMode::Linear : SamplerMode::CubicSpline;
+}
+
+// The exported clip as a glTF sampler stores it (CUBICSPLINE: a, v, b per key).
+inline std::vector<float> samplerOutput(const morphkit::Clip& c, size_t n) {
+    if (c.interpolation != morphkit::Interpolation::CubicSpline) return c.values;
+    std::vector<float> out;
+    for (size_t k = 0; k < c.times.size(); ++k)
+        for (const auto* v : {&c.inTangents, &c.values, &c.outTangents})
+            out.insert(out.end(), v->begin() + long(k * n), v->begin() + long((k + 1) * n));
+    return out;
+}
+
 // A unit quad (4 positions, 4 UVs, one face) or its moved copy.
 inline std::string quad(float lift = 0.0f) {
     return "v 0 0 0\nv 1 0 0\nv 1 1 " + std::to_string(lift) +

@@ -1,5 +1,6 @@
 // Rig operations (docs/rig.md): each one's mathematics on small data built here. Curves are checked
 // as glTF samplers evaluate them (evaluateSampler, the evaluator of `morphkit sample`).
+#include "fixtures.hpp"
 #include "morphkit/build.hpp"
 #include "rig/rig_ops.hpp"
 
@@ -15,19 +16,8 @@ using namespace morphkit::rig;
 
 namespace {
 
-SamplerMode modeOf(Interpolation i) {
-    return i == Interpolation::Step ? SamplerMode::Step
-           : i == Interpolation::Linear ? SamplerMode::Linear : SamplerMode::CubicSpline;
-}
-
-std::vector<float> samplerOutput(const Clip& c, size_t n) {
-    if (c.interpolation != Interpolation::CubicSpline) return c.values;
-    std::vector<float> out;
-    for (size_t k = 0; k < c.times.size(); ++k)
-        for (const auto* v : {&c.inTangents, &c.values, &c.outTangents})
-            out.insert(out.end(), v->begin() + long(k * n), v->begin() + long((k + 1) * n));
-    return out;
-}
+using fixtures::modeOf;
+using fixtures::samplerOutput;
 
 double eval(const Clip& c, size_t n, size_t i, double t) {
     return evaluateSampler(c.times, samplerOutput(c, n), modeOf(c.interpolation), n, i, t);
