@@ -129,7 +129,9 @@ struct Reader {
         const json& list = doc["operations"];
         for (size_t i = 0; i < list.size(); ++i) {
             const std::string base = "/operations/" + std::to_string(i);
-            const auto& [kind, op] = *list[i].items().begin();
+            // Not items(): its proxy is a temporary, and a binding into it dangles (ASan: stack-use-after-scope).
+            const std::string kind = list[i].begin().key();
+            const json& op = list[i].begin().value();
             const std::string pointer = base + "/" + kind;
             if (kind == "split") {
                 SplitOp s;
