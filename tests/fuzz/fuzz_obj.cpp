@@ -33,9 +33,15 @@ void checkTargetReaders(const std::string& path, const ObjFile& neutral) {
     if (streamed.ok() != fullOk) std::abort();
     if (!streamed.ok()) return;
     if (scratch.obj.positions != full.value().positions || scratch.obj.normals != full.value().normals) std::abort();
-    if (scratch.cornerNormal.size() != full.value().corners.size()) std::abort();
-    for (size_t c = 0; c < scratch.cornerNormal.size(); ++c)
-        if (scratch.cornerNormal[c] != full.value().corners[c].normal) std::abort();
+    // Each corner's vn index: the streamed reader's own, or (left empty) the neutral's.
+    const size_t corners = full.value().corners.size();
+    if (scratch.neutralCornerNormals ? !scratch.cornerNormal.empty() || neutral.corners.size() != corners
+                                     : scratch.cornerNormal.size() != corners)
+        std::abort();
+    for (size_t c = 0; c < corners; ++c) {
+        const int n = scratch.neutralCornerNormals ? neutral.corners[c].normal : scratch.cornerNormal[c];
+        if (n != full.value().corners[c].normal) std::abort();
+    }
 }
 
 }  // namespace
