@@ -9,6 +9,10 @@ import { readFileSync, writeFileSync, existsSync, copyFileSync, mkdirSync } from
 import path from 'node:path';
 import { ROOT, BIN, HEAD, build, morphkit, tempDir, assertValid } from './lib.mjs';
 
+// Debian's Python, where tools/setup.sh installs python3-jsonschema; another python3 on PATH (pyenv)
+// may lack the module.
+const PYTHON = existsSync('/usr/bin/python3') ? '/usr/bin/python3' : 'python3';
+
 const NEUTRAL = path.join(HEAD, 'neutral.obj');
 const HEAD_ARGS = [NEUTRAL, '--targets-dir', HEAD];
 
@@ -21,7 +25,7 @@ function run(env, ...args) {
 function assertSchemaValid(reportFile) {
   const code = 'import json,sys,jsonschema\n' +
     'jsonschema.validate(json.load(open(sys.argv[2])), json.load(open(sys.argv[1])))';
-  const r = spawnSync('python3', ['-c', code, path.join(ROOT, 'schema/build-report.schema.json'), reportFile],
+  const r = spawnSync(PYTHON, ['-c', code, path.join(ROOT, 'schema/build-report.schema.json'), reportFile],
     { encoding: 'utf8' });
   assert.equal(r.status, 0, `${reportFile} does not follow schema/build-report.schema.json:\n${r.stderr}`);
 }
