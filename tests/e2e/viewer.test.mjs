@@ -349,18 +349,10 @@ test('Babylon.js loads the same file: same target names and animation names', { 
 // a texture path that drops the image fails. "Iris pixels": blue above red by 20 or more, green
 // above red (skin is red above blue; the sclera grey).
 async function irisPixels(selector) {
-  return page.evaluate((selector) => {
-    window.morphkitViewer?.renderNow();
-    const c = document.querySelector(selector);
-    const t = document.createElement('canvas');
-    t.width = c.width; t.height = c.height;
-    const ctx = t.getContext('2d');
-    ctx.drawImage(c, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i + 2] >= d[i] + 20 && d[i + 1] > d[i]) n++;
-    return n;
-  }, selector);
+  const d = await canvasPixels(selector);  // defined below
+  let n = 0;
+  for (let i = 0; i < d.length; i += 4) if (d[i + 2] >= d[i] + 20 && d[i + 1] > d[i]) n++;
+  return n;
 }
 
 test('the sample head\'s eyes: iris and pupil from samples/head/eyes.png show in three.js and Babylon.js', { skip: headSkip }, async () => {
