@@ -212,7 +212,7 @@ struct Scanner {
             if (st == NumberStatus::Malformed)
                 return fail(line, "'" + std::string(p, e) + "' is not a number",
                             "write plain decimal numbers such as -1.25e-3");
-            if (st == NumberStatus::Overflow || !std::isfinite(x[k]) || std::abs(x[k]) > float(options.maxCoordinate))
+            if (st == NumberStatus::Overflow || !std::isfinite(x[k]) || std::abs(x[k]) > maxCoordinate)
                 return fail(line, "coordinate " + std::string(p, e) + " is not finite or larger than " + limitText(),
                             "fix the exporter's output; coordinates beyond the limit are refused "
                             "(Limits::maxCoordinate, docs/limits.md)");
