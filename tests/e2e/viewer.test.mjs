@@ -434,20 +434,34 @@ test('a facecap-like file (KTX2 texture, meshopt, quantized targets) loads in th
   assert.deepEqual(pageErrors, []);
 });
 
-// Babylon's KTX2 decoder is not in node_modules (docs/viewer.md): the Babylon page must refuse the
-// facecap-like file at once with the reason, and never request anything from outside the server.
-test('Babylon.js page: a KTX2 file is refused at once with the reason, nothing fetched from a CDN', { skip: headSkip }, async () => {
+// Babylon.js reads the same file through babylon_ktx2.js (its KTX2 decoder module, replaced by one
+// on the Basis transcoder three.js vendors, docs/viewer.md): the maps are decoded KTX2, they reach
+// the pixels (drawing without them changes the picture), a weight moves the pixels, and nothing is
+// requested from outside the server.
+test('Babylon.js: the facecap-like KTX2 file loads, its texture shows, pixels follow a weight, nothing from a CDN', { skip: headSkip }, async () => {
   const file = path.join(dir, 'facecap-like.glb');
   assert.ok(existsSync(file), 'made by the facecap-like test above');
   const external = [];
   const onRequest = (r) => { if (!r.url().startsWith(srv.url) && !r.url().startsWith('blob:') && !r.url().startsWith('data:')) external.push(r.url()); };
   page.on('request', onRequest);
   await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
-  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 20000 });
-  page.off('request', onRequest);
+  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
   const r = await page.evaluate(() => window.babylonResult);
-  assert.equal(r.status, 'error');
-  assert.match(r.error, /KTX2\/Basis textures \(KHR_texture_basisu\): Babylon\.js needs its KTX2 decoder/);
+  assert.equal(r.status, 'loaded', r.error);
+  const maps = await page.evaluate(() => window.babylonMaterialMaps());
+  assert.ok(maps.length >= 5 && maps.every((m) => m.ready && m.ktx2 && m.width === 64 && m.height === 64), JSON.stringify(maps));
+  await page.evaluate(() => window.babylonSetWeight('surprise', 0));
+  const before = await canvasPixels('#canvas');
+  await page.evaluate(() => window.babylonSetWeight('surprise', 1));
+  const after = await canvasPixels('#canvas');
+  const moved = changedFraction(before, after);
+  await page.evaluate(() => window.babylonDropTextures());
+  const untextured = changedFraction(after, await canvasPixels('#canvas'));
+  page.off('request', onRequest);
+  console.log(`# facecap-like in Babylon.js: ${maps.length} KTX2 maps; surprise=1 changes ${(moved * 100).toFixed(2)}% of the pixels, `
+    + `drawing without the KTX2 maps ${(untextured * 100).toFixed(2)}%`);
+  assert.ok(moved > 0.005, `surprise=1 changed ${moved}`);
+  assert.ok(untextured > 0.02, `the KTX2 texture changes only ${untextured} of the pixels`);
   assert.deepEqual(external, []);
   assert.deepEqual(pageErrors, []);
 });

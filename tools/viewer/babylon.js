@@ -12,7 +12,6 @@ import { LoadAssetContainerAsync } from '@babylonjs/core/Loading/sceneLoader.js'
 import '@babylonjs/loaders/glTF/index.js'; // registers the glTF/GLB loader plugin
 import { MeshoptCompression } from '@babylonjs/core/Meshes/Compression/meshoptCompression.js';
 import { DracoDecoder } from '@babylonjs/core/Meshes/Compression/dracoDecoder.js';
-import { KhronosTextureContainer2 } from '@babylonjs/core/Misc/khronosTextureContainer2.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 
 // Decoders from the pinned node_modules instead of Babylon's CDN (no network here, and the same
@@ -27,24 +26,9 @@ DracoDecoder.DefaultConfiguration = {
   fallbackUrl: `${draco}draco_decoder.js`,
 };
 
-// Babylon's KTX2 decoder (babylon.ktx2Decoder.js and its wasm transcoders) is not an npm package we
-// can pin (@babylonjs/ktx2decoder is not on the registry for 9.33.1), and Babylon would fetch it from
-// its CDN and wait forever offline. So a file with KTX2/Basis textures is refused at once with the
-// reason; the three.js viewer (index.html) reads it with KTX2Loader. The CDN URLs are also pointed
-// at the local server, so nothing is ever fetched from outside.
-const KTX2_LOCAL = new URL('/node_modules/@babylonjs/ktx2decoder/', location.href).href;
-for (const key of Object.keys(KhronosTextureContainer2.URLConfig))
-  KhronosTextureContainer2.URLConfig[key] = KTX2_LOCAL + key;
-function refuseKtx2(bytes) {
-  const isGlb = bytes.length >= 20 && new DataView(bytes.buffer, bytes.byteOffset).getUint32(0, true) === 0x46546c67;
-  const text = new TextDecoder().decode(isGlb ? bytes.subarray(20, 20 + new DataView(bytes.buffer, bytes.byteOffset).getUint32(12, true)) : bytes);
-  let json = null;
-  try { json = JSON.parse(text); } catch { return; }  // the loader reports a broken file itself
-  if ((json.extensionsUsed ?? []).includes('KHR_texture_basisu'))
-    throw new Error('the file has KTX2/Basis textures (KHR_texture_basisu): Babylon.js needs its KTX2 decoder, '
-      + 'which is not in the pinned node_modules and is never fetched from a CDN here; open the file in the '
-      + 'three.js viewer (index.html), which reads it');
-}
+// KTX2/Basis textures (KHR_texture_basisu): Babylon's decoder module is replaced by a local one
+// (babylon_ktx2.js) built on the Basis transcoder three.js vendors; nothing comes from a CDN.
+import './babylon_ktx2.js';
 
 const out = document.getElementById('out');
 const canvas = document.getElementById('canvas');
@@ -62,7 +46,6 @@ async function main() {
   if (!res.ok) throw new Error(`HTTP ${res.status} for ${src}`);
   const bytes = new Uint8Array(await res.arrayBuffer());
   const ext = /\.gltf$/i.test(new URL(src, location.href).pathname) ? '.gltf' : '.glb';
-  refuseKtx2(bytes);
   const container = await LoadAssetContainerAsync(bytes, scene, { pluginExtension: ext });
   container.addAllToScene();
   const meshes = [];
@@ -133,6 +116,19 @@ async function main() {
         if (mtm.getTarget(i).name === name) { mtm.getTarget(i).influence = w; found = true; }
     }
     if (!found) throw new Error(`no target "${name}"`);
+    scene.render();
+  };
+  // For tests: per material with a base-colour texture, what Babylon made of it (a KTX2 file is
+  // decoded by babylon_ktx2.js), and a way to draw without those textures, so a test can see that
+  // the texture reaches the pixels.
+  const albedoOf = (m) => m.albedoTexture ?? m.diffuseTexture ?? null;
+  window.babylonMaterialMaps = () => scene.materials.filter(albedoOf).map((m) => {
+    const t = albedoOf(m), it = t.getInternalTexture();
+    return { material: m.name, ready: t.isReady(), width: it?.width ?? 0, height: it?.height ?? 0, ktx2: it?._extension === '.ktx2' };
+  });
+  window.babylonDropTextures = async () => {
+    for (const m of scene.materials) { if ('albedoTexture' in m) m.albedoTexture = null; if ('diffuseTexture' in m) m.diffuseTexture = null; }
+    await scene.whenReadyAsync();  // the materials' shaders are rebuilt without the sampler
     scene.render();
   };
   window.babylonResult = {
