@@ -407,9 +407,10 @@ function changedFraction(a, b) {
 }
 
 // A facecap-like file (three.js's facecap.glb: KTX2/Basis texture, meshopt, quantized targets),
-// made by tools/js/make_facecap_like.mjs with the pinned npm ktx2-encoder. The validator
-// (2.0.0-dev.3.10) does not know KHR_texture_basisu: its only warnings are the KTX2 image's
-// mimeType and format, which the test names; any other warning or error fails.
+// made by tools/js/make_facecap_like.mjs with the pinned npm ktx2-encoder. It validates with 0
+// errors and 0 warnings: the KTX2 image is checked by tools/js/basisu_check.mjs, which answers for
+// the two messages the validator (2.0.0-dev.3.10, unaware of KHR_texture_basisu) gives on it
+// (tests/e2e/basisu.test.mjs).
 test('a facecap-like file (KTX2 texture, meshopt, quantized targets) loads in three.js; pixels follow a weight', { skip: headSkip }, async () => {
   const plain = path.join(dir, 'fc-plain.glb'), file = path.join(dir, 'facecap-like.glb');
   build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--frames', '12', '--quantize', '--compress', 'meshopt',
@@ -418,9 +419,8 @@ test('a facecap-like file (KTX2 texture, meshopt, quantized targets) loads in th
   assert.equal(made.status, 0, made.stderr);
   const v = spawnSync(process.execPath, [path.join(ROOT, 'tools/js/validate.mjs'), '--json', file], { encoding: 'utf8' });
   const issues = JSON.parse(v.stdout)[0].issues;
-  assert.equal(issues.numErrors, 0, JSON.stringify(issues.messages));
-  assert.deepEqual(issues.messages.filter((m) => m.severity <= 1).map((m) => `${m.code} ${m.pointer}`).sort(),
-    ['IMAGE_UNRECOGNIZED_FORMAT /images/0', 'VALUE_NOT_IN_LIST /images/0/mimeType']);
+  assert.equal(v.status, 0, v.stdout);
+  assert.deepEqual(issues.messages.filter((m) => m.severity <= 1), []);
   const r = await openViewer(srv.addModel(file));
   assert.equal(r.status, 'loaded', r.error);
   const maps = await page.evaluate(() => window.morphkitViewer.materialMaps());

@@ -116,10 +116,24 @@ bool printReport(const nlohmann::json& report) {
                                                    : std::string();
         const std::string text = (where.empty() ? "" : where + ": ") + m.value("code", std::string()) + ": " +
                                  m.value("message", std::string());
-        if (severity == 0) std::fprintf(stderr, "morphkit: error: %s: %s\n", file.c_str(), text.c_str());
-        else if (severity == 1) warn({file, 0, "glTF-Validator: " + text});
+        // BASISU_* messages come from tools/js/basisu_check.mjs, not from the validator.
+        const bool ours = m.value("code", std::string()).rfind("BASISU_", 0) == 0;
+        if (severity == 0)
+            std::fprintf(stderr, "morphkit: error: %s: %s%s\n", file.c_str(), ours ? "KHR_texture_basisu check: " : "",
+                         text.c_str());
+        else if (severity == 1) warn({file, 0, (ours ? "KHR_texture_basisu check: " : "glTF-Validator: ") + text});
         else detail("morphkit: %s: %s: %s\n", severity == 2 ? "info" : "hint", file.c_str(), text.c_str());
     }
+    // The validator's messages on KTX2 images that basisu_check.mjs answers for (validate.mjs):
+    // out of the counts, said here so they are not lost.
+    const auto replaced = report.value("replacedByBasisuCheck", nlohmann::json::array());
+    if (!replaced.empty())
+        note("morphkit: validate %s: %zu glTF-Validator message(s) on KTX2 images answered by the KHR_texture_basisu "
+             "check (the validator does not know the extension; --verbose lists them)\n",
+             file.c_str(), replaced.size());
+    for (const auto& m : replaced)
+        detail("morphkit: replaced: %s: %s %s: %s\n", file.c_str(), m.value("code", std::string()).c_str(),
+               m.value("pointer", std::string()).c_str(), m.value("message", std::string()).c_str());
     return errors == 0;
 }
 

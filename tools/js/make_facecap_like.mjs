@@ -24,7 +24,8 @@ for (let y = 0; y < H; y++)
     rgba.set([Math.round(225 * shade), Math.round(170 * shade), Math.round(140 * shade), 255], i);
   }
 const ktx2 = Buffer.from(await encodeToKTX2(new Uint8Array(1), {
-  isUASTC: false, generateMipmap: false, imageDecoder: async () => ({ width: W, height: H, data: rgba }),
+  isUASTC: false, generateMipmap: true,  // morphkit's sampler minifies with mipmaps: a full pyramid (KHR_texture_basisu SHOULD)
+  imageDecoder: async () => ({ width: W, height: H, data: rgba }),
 }));
 
 const glb = readGlb(input);

@@ -6,9 +6,15 @@
 // Exit status: 0 if every file has 0 errors and 0 warnings, 1 otherwise,
 // 2 on a usage error or a file that cannot be read.
 // Infos and hints are counted but never fail a file.
+//
+// KHR_texture_basisu (KTX2 textures) is not known to the pinned validator: basisu_check.mjs checks
+// those images against the extension's rules instead, and the validator's two messages on each
+// such image (mimeType not in its list, format not recognised) are moved out of the counts into
+// the report's replacedByBasisuCheck, listed in the text output too.
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import validator from 'gltf-validator';
+import { checkBasisu } from './basisu_check.mjs';
 
 const SEVERITY = ['error', 'warning', 'info', 'hint']; // validator's numeric severities 0..3
 
@@ -30,6 +36,16 @@ if (files.length === 0) usage('no input files');
 function resourceReader(file) {
   const dir = path.dirname(path.resolve(file));
   return async (uri) => new Uint8Array(await readFile(path.resolve(dir, decodeURIComponent(uri))));
+}
+
+async function applyBasisuCheck(report, bytes, readResource) {
+  const basisu = await checkBasisu(bytes, readResource);
+  if (!basisu) return;
+  const is = report.issues;
+  report.replacedByBasisuCheck = is.messages.filter(basisu.answers);
+  is.messages = is.messages.filter((m) => !basisu.answers(m)).concat(basisu.messages);
+  const count = (sev) => is.messages.filter((m) => m.severity === sev).length;
+  [is.numErrors, is.numWarnings, is.numInfos, is.numHints] = [0, 1, 2, 3].map(count);
 }
 
 let status = 0;
@@ -56,12 +72,15 @@ for (const file of files) {
     // empty or garbage file): that is an invalid asset, not a usage error.
     report = { uri: file, rejected: String(e), issues: { numErrors: 1, numWarnings: 0, numInfos: 0, numHints: 0, messages: [] } };
   }
+  if (!report.rejected) await applyBasisuCheck(report, bytes, resourceReader(file));
   reports.push(report);
   const is = report.issues;
   if (is.numErrors > 0 || is.numWarnings > 0) status = Math.max(status, 1);
   if (json) continue;
   console.log(`validate: ${file}: ${is.numErrors} errors, ${is.numWarnings} warnings, ${is.numInfos} infos, ${is.numHints} hints`);
   if (report.rejected) console.log(`  error: validator rejected the file: ${report.rejected}`);
+  for (const m of report.replacedByBasisuCheck ?? [])
+    console.log(`  replaced: ${m.code} ${m.pointer} (the validator does not know KHR_texture_basisu; the image is checked by basisu_check.mjs)`);
   for (const m of is.messages) {
     if (m.severity > 1) continue; // infos/hints: counted above, listed only with --json
     // JSON issues carry a JSON pointer, GLB/binary issues a byte offset instead.
