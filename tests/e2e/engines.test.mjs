@@ -233,3 +233,46 @@ test('assimp preset: assimp reads the targets and plays every clip within 1e-4 o
   assert.equal(r.code, 2, r.stderr);
   assert.match(r.stderr, /--quantize is misread by assimp 5\.2\.5/);
 });
+
+// --- weights outside [0, 1] -------------------------------------------------------------------------
+
+// glTF allows any weight; samples/timelines/exaggerate.json keys happiness to 1.5 and surprise to
+// -0.5 (LINEAR, so every preset writes it as keyed). Measured: three.js plays it as keyed; Blender
+// plays it within the shape keys' slider range [0, 1]; assimp reads weights below 0 as 0 and keeps
+// those above 1. Each build warns about exactly what its engine misreads.
+test('weights outside [0, 1]: three.js as keyed, Blender within [0, 1], assimp clamps at 0 only', () => {
+  const dir = tempDir('morphkit-engines-outside-');
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', path.join(ROOT, 'samples/timelines/exaggerate.json')];
+  const clip = ['exaggerate-linear'];
+  const file = (name) => path.join(dir, `${name}.glb`);
+
+  build(...args, '--target-engine', 'web', '-o', file('web'));
+  assertValid(file('web'));
+  const want = sampled(file('web'));
+  assert.ok(Math.max(...want[clip].byTarget.happiness) >= 1.5 - 1e-6 && Math.min(...want[clip].byTarget.surprise) <= -0.5 + 1e-6);
+  const three = maxDiff(want, threeWeights(file('web')), 'three.js outside');
+  console.log(`# weights outside [0, 1], three.js: off by ${three.toExponential(2)} from morphkit sample`);
+  assert.ok(three <= TOL);
+
+  if (haveBlender) {
+    const built = build(...args, '--target-engine', 'blender', '-o', file('blender'));
+    assertValid(file('blender'));
+    assert.match(built.stderr, /keys weights up to 1\.5: Blender 3\.4\.1 misreads it: weights above 1 play as 1/);
+    assert.match(built.stderr, /keys weights down to -0\.5: Blender 3\.4\.1 misreads it: weights below 0 play as 0/);
+    const w = sampled(file('blender')), got = blenderWeights(file('blender'), w, dir);
+    const raw = maxDiff(w, got, 'Blender outside'), clamped = maxDiff(clampedTo(w, clip, 0, 1), got, 'Blender outside clamped');
+    console.log(`# weights outside [0, 1], Blender: off by ${raw.toFixed(4)} from morphkit sample, ${clamped.toExponential(2)} from it clamped to [0, 1]`);
+    assert.ok(raw > 0.4 && clamped <= TOL, `Blender: ${raw}, ${clamped}`);
+  }
+  if (!assimpSkip) {
+    const built = build(...args, '--target-engine', 'assimp', '-o', file('assimp'));
+    assertValid(file('assimp'));
+    assert.match(built.stderr, /keys weights down to -0\.5: assimp 5\.2\.5 misreads it: weights below 0 are read as 0/);
+    assert.doesNotMatch(built.stderr, /weights up to 1\.5: assimp/);
+    const w = sampled(file('assimp')), got = assimpWeights(assimpImport(file('assimp')), w);
+    const above = maxDiff(clampedTo(w, clip, 0, Infinity), got, 'assimp outside clamped at 0');
+    const both = maxDiff(clampedTo(w, clip, 0, 1), got, 'assimp outside clamped to [0, 1]');
+    console.log(`# weights outside [0, 1], assimp: ${above.toExponential(2)} from morphkit sample clamped at 0; ${both.toFixed(4)} from it clamped to [0, 1]`);
+    assert.ok(above <= TOL && both > 0.4, `assimp: ${above}, ${both}`);
+  }
+});

@@ -449,7 +449,10 @@ test('Babylon.js: the facecap-like KTX2 file loads, its texture shows, pixels fo
   const r = await page.evaluate(() => window.babylonResult);
   assert.equal(r.status, 'loaded', r.error);
   const maps = await page.evaluate(() => window.babylonMaterialMaps());
-  assert.ok(maps.length >= 5 && maps.every((m) => m.ready && m.ktx2 && m.width === 64 && m.height === 64), JSON.stringify(maps));
+  assert.ok(maps.length >= 5 && maps.every((m) => m.ready && m.ktx2), JSON.stringify(maps));
+  // What babylon_ktx2.js decoded: the 64 x 64 image with its full pyramid (7 levels), once per texture.
+  const decoded = await page.evaluate(() => window.babylonKtx2Decoded);
+  assert.ok(decoded.length >= 1 && decoded.every((d) => d.width === 64 && d.height === 64 && d.levels === 7), JSON.stringify(decoded));
   await page.evaluate(() => window.babylonSetWeight('surprise', 0));
   const before = await canvasPixels('#canvas');
   await page.evaluate(() => window.babylonSetWeight('surprise', 1));
@@ -569,25 +572,32 @@ test('a .gltf dropped with its .bin and image loads; dropped alone, it fails wit
 // The web preset's output (docs/engines.md) in Babylon.js: every clip of curves.json (step, linear,
 // Catmull-Rom, cubic, Hermite) played by Babylon's AnimationGroups, each target's influence within
 // 1e-4 of `morphkit sample` at every frame; quantized and meshopt-compressed, as the web preset allows.
-test('Babylon.js plays the web preset\'s clips within 1e-4 of morphkit sample', { skip: headSkip || !haveSample }, async () => {
-  const file = path.join(dir, 'bab-web.glb');
-  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', CURVES, '--target-engine', 'web',
-    '--quantize', '--compress', 'meshopt', '-o', file);
-  const r = morphkit('sample', file, '--fps', '24', '--format', 'json');
-  assert.equal(r.code, 0, r.stderr);
-  const want = JSON.parse(r.stdout).clips;
-  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
-  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
-  const bab = await page.evaluate(() => window.babylonResult);
-  assert.equal(bab.status, 'loaded', bab.error);
-  const got = await page.evaluate((t) => window.babylonSample(t), Object.fromEntries(want.map((c) => [c.name, c.times])));
-  let worst = 0;
-  for (const c of want) {
-    assert.ok(got[c.name], `Babylon: no clip ${c.name}`);
-    c.targets.forEach((name, i) => c.weights.forEach((row, k) => { worst = Math.max(worst, Math.abs(got[c.name][name][k] - row[i])); }));
+test('Babylon.js plays the web preset\'s clips within 1e-4 of morphkit sample, weights outside [0, 1] too', { skip: headSkip || !haveSample }, async () => {
+  for (const [name, timeline] of [['curves', CURVES], ['exaggerate', path.join(ROOT, 'samples/timelines/exaggerate.json')]]) {
+    const file = path.join(dir, `bab-web-${name}.glb`);
+    build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', timeline, '--target-engine', 'web',
+      '--quantize', '--compress', 'meshopt', '-o', file);
+    const r = morphkit('sample', file, '--fps', '24', '--format', 'json');
+    assert.equal(r.code, 0, r.stderr);
+    const want = JSON.parse(r.stdout).clips;
+    await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+    await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
+    const bab = await page.evaluate(() => window.babylonResult);
+    assert.equal(bab.status, 'loaded', bab.error);
+    const got = await page.evaluate((t) => window.babylonSample(t), Object.fromEntries(want.map((c) => [c.name, c.times])));
+    let worst = 0, lo = Infinity, hi = -Infinity;
+    for (const c of want) {
+      assert.ok(got[c.name], `Babylon: no clip ${c.name}`);
+      c.targets.forEach((t, i) => c.weights.forEach((row, k) => {
+        worst = Math.max(worst, Math.abs(got[c.name][t][k] - row[i]));
+        lo = Math.min(lo, got[c.name][t][k]); hi = Math.max(hi, got[c.name][t][k]);
+      }));
+    }
+    console.log(`# ${bab.engine}, web preset (quantized, meshopt), ${name}.json: largest weight difference to morphkit sample `
+      + `${worst.toExponential(2)}; weights played from ${lo.toFixed(4)} to ${hi.toFixed(4)}`);
+    assert.ok(worst <= 1e-4, `Babylon off by ${worst}`);
+    if (name === 'exaggerate') assert.ok(lo <= -0.5 + 1e-4 && hi >= 1.5 - 1e-4, `Babylon played ${lo}..${hi}`);
   }
-  console.log(`# ${bab.engine}, web preset (quantized, meshopt): largest weight difference to morphkit sample ${worst.toExponential(2)}`);
-  assert.ok(worst <= 1e-4, `Babylon off by ${worst}`);
   assert.deepEqual(pageErrors, []);
 });
 

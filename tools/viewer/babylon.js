@@ -123,8 +123,8 @@ async function main() {
   // the texture reaches the pixels.
   const albedoOf = (m) => m.albedoTexture ?? m.diffuseTexture ?? null;
   window.babylonMaterialMaps = () => scene.materials.filter(albedoOf).map((m) => {
-    const t = albedoOf(m), it = t.getInternalTexture();
-    return { material: m.name, ready: t.isReady(), width: it?.width ?? 0, height: it?.height ?? 0, ktx2: it?._extension === '.ktx2' };
+    const t = albedoOf(m);
+    return { material: m.name, ready: t.isReady(), ktx2: t.getInternalTexture()?._extension === '.ktx2' };
   });
   window.babylonDropTextures = async () => {
     for (const m of scene.materials) { if ('albedoTexture' in m) m.albedoTexture = null; if ('diffuseTexture' in m) m.diffuseTexture = null; }

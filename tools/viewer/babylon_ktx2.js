@@ -41,6 +41,11 @@ function loadBasis() {
   return basis;
 }
 
+// Every file decoded, for tests (window.babylonKtx2Decoded): Babylon's upload of uncompressed levels
+// leaves the texture's width and height at the last level's, so they cannot be read back from it.
+const decoded = [];
+window.babylonKtx2Decoded = decoded;
+
 class KTX2Decoder {
   // data: the .ktx2 file's bytes. Returns what KhronosTextureContainer2._createTexture uploads.
   async decode(data) {
@@ -58,6 +63,7 @@ class KTX2Decoder {
           throw new Error(`KTX2: level ${level} could not be transcoded`);
         mipmaps.push({ data: dst, width: info.origWidth, height: info.origHeight });
       }
+      decoded.push({ width: file.getWidth(), height: file.getHeight(), levels: mipmaps.length });
       return {
         width: file.getWidth(),
         height: file.getHeight(),
