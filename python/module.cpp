@@ -238,6 +238,7 @@ py::dict inspectDict(const InspectReport& r) {
     j["fileBytes"] = r.fileBytes;
     j["generator"] = r.generator;
     j["extensionsUsed"] = r.extensionsUsed;
+    j["extensionsRequired"] = r.extensionsRequired;
     j["bytes"] = r.bytesByCategory;
     if (r.quantization)
         j["quantization"] = py::dict(py::arg("step") = r.quantization->step,

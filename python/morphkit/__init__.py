@@ -255,8 +255,8 @@ def build(neutral, targets=(), output=None, *, name=None, **options):
 
 def inspect(path, **limits):
     """What a .glb or .gltf file (from any tool) holds: a dict with the keys of
-    ``morphkit inspect --json`` (file, fileBytes, generator, extensionsUsed, bytes, quantization,
-    meshes (name, primitives, targets), animations). Keyword limits: max_input_bytes,
+    ``morphkit inspect --json`` (file, fileBytes, generator, extensionsUsed, extensionsRequired, bytes,
+    quantization, meshes (name, primitives, targets), animations). Keyword limits: max_input_bytes,
     max_json_depth, allow_outside_paths. Raises InputError for a missing or malformed file."""
     limits = _check_options(dict(limits), _LIMITS)
     return _finish(_morphkit.inspect(os.fspath(path), limits))

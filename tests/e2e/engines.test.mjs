@@ -276,3 +276,50 @@ test('weights outside [0, 1]: three.js as keyed, Blender within [0, 1], assimp c
     assert.ok(above <= TOL && both > 0.4, `assimp: ${above}, ${both}`);
   }
 });
+
+// --- KTX2 textures ----------------------------------------------------------------------------------
+
+// KHR_texture_basisu files from tools/js/make_facecap_like.mjs, on a float build: one that requires
+// the extension (KTX2 only, as three.js's facecap.glb) and one with a PNG fallback (extensionsUsed
+// only). Measured: Blender refuses the first and loads the second; assimp drops the KTX2 textures of
+// the first and keeps the fallback of the second. inspect --target-engine warns about the first only.
+test('KTX2 textures: Blender and assimp misread a file that requires KHR_texture_basisu, read one with a PNG fallback', () => {
+  const dir = tempDir('morphkit-engines-ktx2-');
+  const plain = path.join(dir, 'plain.glb'), required = path.join(dir, 'required.glb'), fallback = path.join(dir, 'fallback.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--frames', '12', '-o', plain);
+  for (const [out, extra] of [[required, []], [fallback, ['--fallback']]]) {
+    const r = spawnSync(process.execPath, [path.join(ROOT, 'tools/js/make_facecap_like.mjs'), ...extra, plain, out], { encoding: 'utf8' });
+    assert.equal(r.status, 0, r.stderr);
+    assertValid(out);  // KTX2 images checked by tools/js/basisu_check.mjs
+  }
+  for (const engine of ['blender', 'assimp']) {
+    assert.match(engineWarnings(required, engine).join('\n'), new RegExp(`KHR_texture_basisu \\(KTX2 textures, required: no PNG or JPEG fallback\\): ${engine === 'blender' ? 'Blender 3\\.4\\.1' : 'assimp 5\\.2\\.5'} misreads it`));
+    assert.deepEqual(engineWarnings(fallback, engine), []);
+  }
+  assert.deepEqual(engineWarnings(required, 'web'), []);
+  const info = JSON.parse(morphkit('inspect', required, '--json').stdout);
+  assert.deepEqual(info.extensionsRequired, ['KHR_texture_basisu']);
+
+  if (haveBlender) {
+    const load = (file) => {
+      const times = path.join(dir, 'times.json');
+      writeFileSync(times, '{}');
+      const r = spawnSync('blender', ['-b', '--factory-startup', '--python', path.join(ROOT, 'tools/blender/sample_weights.py'), '--', file, times],
+        { encoding: 'utf8', timeout: 300000, maxBuffer: 1 << 26 });
+      return JSON.parse((r.stdout || '').split('\n').find((l) => l.startsWith('MORPHKIT_RESULT ')).slice('MORPHKIT_RESULT '.length));
+    };
+    const refused = load(required), loaded = load(fallback);
+    console.log(`# Blender, KTX2 required: ${refused.status}${refused.error ? ` (${refused.error})` : ''}; with a PNG fallback: ${loaded.status}`);
+    assert.equal(refused.status, 'error');
+    assert.match(refused.error, /KHR_texture_basisu is not available/, 'Blender reads KHR_texture_basisu now: revise docs/engines.md');
+    assert.equal(loaded.status, 'loaded', loaded.error);
+  }
+  const assimpInfo = spawnSync('assimp', ['info', required], { encoding: 'utf8' });
+  if (!assimpInfo.error) {
+    const embedded = (file) => Number(/Textures \(embed\.\):\s*(\d+)/.exec(spawnSync('assimp', ['info', file], { encoding: 'utf8' }).stdout)?.[1]);
+    const counts = { plain: embedded(plain), required: embedded(required), fallback: embedded(fallback) };
+    console.log(`# assimp info, embedded textures: ${JSON.stringify(counts)}`);
+    assert.ok(counts.plain >= 1 && counts.fallback === counts.plain, JSON.stringify(counts));
+    assert.equal(counts.required, 0, 'assimp keeps KTX2 textures now: revise docs/engines.md');
+  }
+});

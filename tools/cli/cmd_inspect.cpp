@@ -23,6 +23,7 @@ nlohmann::json toJson(const InspectReport& r) {
     j["fileBytes"] = r.fileBytes;
     j["generator"] = r.generator;
     j["extensionsUsed"] = r.extensionsUsed;
+    j["extensionsRequired"] = r.extensionsRequired;
     j["bytes"] = r.bytesByCategory;
     if (r.quantization)
         j["quantization"] = {{"step", r.quantization->step},
@@ -58,6 +59,7 @@ nlohmann::json toJson(const InspectReport& r) {
 void printText(const InspectReport& r) {
     std::printf("%s: %zu bytes, generator '%s'\n", r.file.c_str(), r.fileBytes, r.generator.c_str());
     if (!r.extensionsUsed.empty()) std::printf("extensions: %s\n", join(r.extensionsUsed, ", ").c_str());
+    if (!r.extensionsRequired.empty()) std::printf("required: %s\n", join(r.extensionsRequired, ", ").c_str());
     if (r.quantization)
         std::printf("quantization: step %.3g; largest per-axis error against the float data, measured by morphkit "
                     "build: %.3g (base), %.3g (morphed, weight 1)\n",

@@ -252,6 +252,7 @@ struct InspectReport {
     std::optional<InspectQuantization> quantization;  // absent when the file has no record
     std::string generator;
     std::vector<std::string> extensionsUsed;
+    std::vector<std::string> extensionsRequired;  // a reader that lacks one must refuse the file
     std::vector<InspectMesh> meshes;
     std::vector<InspectAnimation> animations;
     std::map<std::string, size_t> bytesByCategory;  // geometry, targets, animation, images, other

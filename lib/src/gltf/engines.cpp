@@ -18,6 +18,7 @@ enum Feature : unsigned {
     kNegativeWeights = 1u << 5,  // weights below 0 (Catmull-Rom and cubic clips undershoot; glTF allows them)
     kWeightsAboveOne = 1u << 6,  // weights above 1
     kCubicTangents = 1u << 7,    // CUBICSPLINE weights with non-zero tangents (Blender drops tangents)
+    kKtx2Textures = 1u << 8,     // KTX2 / Basis Universal textures (KHR_texture_basisu)
 };
 
 struct EngineInfo {
@@ -30,8 +31,9 @@ struct EngineInfo {
 // Measured by tests/e2e/engines.test.mjs and blender.test.mjs (docs/engines.md).
 constexpr EngineInfo kEngines[] = {
     {Engine::Web, "web", "three.js 0.187.0 / Babylon.js 9.33.1", 0},
-    {Engine::Blender, "blender", "Blender 3.4.1", kCubicTangents | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne},
-    {Engine::Assimp, "assimp", "assimp 5.2.5", kCubicWeights | kQuantized | kMeshopt | kDraco | kNegativeWeights},
+    {Engine::Blender, "blender", "Blender 3.4.1",
+     kCubicTangents | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne | kKtx2Textures},
+    {Engine::Assimp, "assimp", "assimp 5.2.5", kCubicWeights | kQuantized | kMeshopt | kDraco | kNegativeWeights | kKtx2Textures},
 };
 
 const EngineInfo& infoOf(Engine engine) {
@@ -57,6 +59,11 @@ const char* effectOf(Feature f, Engine engine) {
                                              : "weights below 0 are read as 0";
         case kWeightsAboveOne:
             return "weights above 1 play as 1 (the importer leaves the shape key's slider range at [0, 1])";
+        case kKtx2Textures:
+            return engine == Engine::Blender ? "a file that requires KHR_texture_basisu is refused (\"Extension "
+                                               "KHR_texture_basisu is not available on this addon version\")"
+                                             : "KTX2 textures without a PNG or JPEG fallback are dropped (the materials "
+                                               "load without them)";
     }
     return "";
 }
@@ -77,6 +84,9 @@ std::string number(double v) {
 
 bool uses(const InspectReport& r, const char* extension) {
     return std::find(r.extensionsUsed.begin(), r.extensionsUsed.end(), extension) != r.extensionsUsed.end();
+}
+bool needs(const InspectReport& r, const char* extension) {
+    return std::find(r.extensionsRequired.begin(), r.extensionsRequired.end(), extension) != r.extensionsRequired.end();
 }
 
 }  // namespace
@@ -147,6 +157,11 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
     if (uses(report, "EXT_meshopt_compression")) add(kMeshopt, "EXT_meshopt_compression", "rebuild without --compress");
     if (uses(report, "KHR_draco_mesh_compression"))
         add(kDraco, "KHR_draco_mesh_compression", "rebuild without --compress");
+    // Required means some texture has no PNG/JPEG fallback (the extension's rule): with a fallback
+    // both engines load the file and keep the fallback (measured, docs/engines.md).
+    if (needs(report, "KHR_texture_basisu"))
+        add(kKtx2Textures, "KHR_texture_basisu (KTX2 textures, required: no PNG or JPEG fallback)",
+            "give each texture a PNG or JPEG fallback source and list the extension in extensionsUsed only");
     bool sparse = false;
     for (const auto& m : report.meshes)
         for (const auto& t : m.targets) sparse = sparse || t.sparse;

@@ -179,7 +179,7 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
 // and the extensions it uses (the decoded copy no longer lists EXT_meshopt_compression).
 struct StoredJson {
     std::vector<size_t> viewBytes;
-    std::vector<std::string> extensionsUsed;
+    std::vector<std::string> extensionsUsed, extensionsRequired;
     std::optional<InspectQuantization> quantization;  // asset.extras.morphkit.quantization
 };
 
@@ -200,6 +200,8 @@ StoredJson storedJsonOf(const nlohmann::json& doc) try {
     if (doc.is_discarded() || !doc.is_object()) return out;
     for (const auto& e : doc.value("extensionsUsed", nlohmann::json::array()))
         if (e.is_string()) out.extensionsUsed.push_back(e.get<std::string>());
+    for (const auto& e : doc.value("extensionsRequired", nlohmann::json::array()))
+        if (e.is_string()) out.extensionsRequired.push_back(e.get<std::string>());
     for (const auto& v : doc.value("bufferViews", nlohmann::json::array())) {
         const bool packed = v.contains("extensions") && v["extensions"].contains("EXT_meshopt_compression");
         out.viewBytes.push_back((packed ? v["extensions"]["EXT_meshopt_compression"] : v).value("byteLength", size_t(0)));
@@ -295,6 +297,7 @@ Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, co
     report.file = path;
     report.generator = m.asset.generator;
     report.extensionsUsed = stored.extensionsUsed;
+    report.extensionsRequired = stored.extensionsRequired;
     report.fileBytes = bytes.value().size();
     for (size_t i = 0; i < m.meshes.size(); ++i) report.meshes.push_back(inspectMesh(m, m.meshes[i], nodeScaleOf(m, i)));
     report.quantization = stored.quantization;
