@@ -97,6 +97,9 @@ test('each KHR_texture_basisu rule fails a file that breaks it', { skip }, async
   // One level only while the sampler minifies with mipmaps: a warning (the spec says SHOULD).
   const flat = await encodeToKTX2(new Uint8Array(1), { isUASTC: false, generateMipmap: false, imageDecoder: async () => solid(64, 64) });
   cases.push(['nomips', { ktx2: flat }, 1, 'BASISU_MIP_PYRAMID /images/0']);
+  // Hostile JSON: the image the extension names is not an object, and a bufferView out of range.
+  cases.push(['nullimage', { edit: (j) => { j.images[0] = null; } }, 0, 'BASISU_IMAGE /images/0']);
+  cases.push(['badview', { edit: (j) => { j.images[0].bufferView = 9999; } }, 0, 'BASISU_IMAGE_DATA /images/0']);
   for (const [name, how, severity, expected] of cases) {
     const { status, report } = validate(variant(name, how));
     assert.equal(status, 1, `${name}: ${JSON.stringify(report.issues.messages)}`);

@@ -66,9 +66,9 @@ async function imageBytes(json, bin, index, readResource) {
     if (data) return new Uint8Array(Buffer.from(data[1], 'base64'));
     try { return await readResource(image.uri); } catch (e) { return `cannot read ${image.uri}: ${e.message}`; }
   }
-  const bv = json.bufferViews?.[image.bufferView];
-  const buffer = bv && json.buffers?.[bv.buffer];
-  if (!bv || !buffer) return 'no bufferView';
+  const bv = Number.isInteger(image.bufferView) ? json.bufferViews?.[image.bufferView] : undefined;
+  const buffer = bv && Number.isInteger(bv.buffer) ? json.buffers?.[bv.buffer] : undefined;
+  if (!bv || !buffer || !Number.isInteger(bv.byteLength) || !Number.isInteger(bv.byteOffset ?? 0)) return 'no valid bufferView';
   let data = null;
   if (typeof buffer.uri === 'string') {
     const d = /^data:[^,]*;base64,(.*)$/s.exec(buffer.uri);
@@ -155,6 +155,7 @@ export async function checkBasisu(bytes, readResource) {
   const checked = new Set();
   for (const [index, { kinds, wantsMips }] of [...refs].sort((a, b) => a[0] - b[0])) {
     const at = `/images/${index}`, image = images[index];
+    if (!image || typeof image !== 'object') { say(ERROR, 'IMAGE', `image ${index} is not an object`, at); continue; }
     if (image.mimeType !== undefined && image.mimeType !== 'image/ktx2') {
       say(ERROR, 'MIME_TYPE', `an image referenced by ${EXT} must be image/ktx2, not ${JSON.stringify(image.mimeType)}`, `${at}/mimeType`);
       continue;
@@ -173,7 +174,7 @@ export async function checkBasisu(bytes, readResource) {
   const answers = (m) => {
     const k = /^\/images\/(\d+)(\/mimeType)?$/.exec(m.pointer ?? '');
     if (!k || !checked.has(Number(k[1]))) return false;
-    return (m.code === 'VALUE_NOT_IN_LIST' && k[2] && images[Number(k[1])].mimeType === 'image/ktx2')
+    return (m.code === 'VALUE_NOT_IN_LIST' && k[2] && images[Number(k[1])]?.mimeType === 'image/ktx2')
       || (m.code === 'IMAGE_UNRECOGNIZED_FORMAT' && !k[2]);
   };
   return { messages, answers };

@@ -39,7 +39,13 @@ function resourceReader(file) {
 }
 
 async function applyBasisuCheck(report, bytes, readResource) {
-  const basisu = await checkBasisu(bytes, readResource);
+  let basisu;
+  try {
+    basisu = await checkBasisu(bytes, readResource);
+  } catch (e) {
+    // A fault in the check itself must not hide the validator's verdict: it is one more error.
+    basisu = { messages: [{ code: 'BASISU_CHECK_FAILED', message: `the KHR_texture_basisu check failed: ${e.message}`, severity: 0 }], answers: () => false };
+  }
   if (!basisu) return;
   const is = report.issues;
   report.replacedByBasisuCheck = is.messages.filter(basisu.answers);
