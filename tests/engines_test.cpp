@@ -84,6 +84,15 @@ TEST_CASE("engine warnings name each misread feature of a file", "[engines]") {
     r.animations[0].maxWeight = 1;
     r.extensionsUsed = {"KHR_mesh_quantization"};
     CHECK(engineWarnings(r, Engine::Blender).empty());
+    // KTX2 textures: only a file that requires the extension (no PNG/JPEG fallback) is misread.
+    r.extensionsUsed = {"KHR_texture_basisu"};
+    CHECK(engineWarnings(r, Engine::Blender).empty());
+    r.extensionsRequired = {"KHR_texture_basisu"};
+    CHECK(engineWarnings(r, Engine::Web).empty());
+    const auto ktx2 = engineWarnings(r, Engine::Blender);
+    REQUIRE(ktx2.size() == 1);
+    CHECK(ktx2[0].message.find("a file that requires KHR_texture_basisu is refused") != std::string::npos);
+    CHECK(engineWarnings(r, Engine::Assimp).size() == 1);
 }
 
 TEST_CASE("unnamed targets are target0, target1, ...", "[engines][names]") {
