@@ -3,6 +3,7 @@
 // returns (error, value, warnings): error None or a dict {kind, file, line, message, hint}, so that
 // the wrapper raises the right morphkit.Error subclass and passes warnings to Python's `warnings`.
 #include "morphkit/build.hpp"
+#include "morphkit/rig.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -275,6 +276,28 @@ Limits limitsOf(const py::dict& o) {
     return b.limits;
 }
 
+// A rig file (docs/rig.md) holds the whole build; what it cannot hold comes from `options`, as
+// `morphkit build --rig` takes it: threads, fsync and the limits (the wrapper allows no others).
+py::tuple buildRig(const std::string& rigPath, const std::string& output, const std::string& name,
+                   const py::dict& options) {
+    const Limits limits = limitsOf(options);
+    Diagnostics diag;
+    auto rig = loadRigFile(rigPath, limits);
+    if (!rig) return outcome(Result<Unit>(rig.error()), py::none(), diag);
+    BuildFileOptions o = std::move(rig.value());
+    o.output = output;
+    if (!name.empty()) o.name = name;  // else the rig file's, else the output's stem
+    o.build.limits = limits;
+    if (options.contains("threads") && !options["threads"].is_none()) o.build.threads = options["threads"].cast<unsigned>();
+    o.fsync = get<bool>(options, "fsync", false);
+    Result<BuildReport> r = Error{};
+    {
+        py::gil_scoped_release release;
+        r = buildFile(o, diag);
+    }
+    return outcome(r, r ? py::object(reportDict(r.value())) : py::object(py::none()), diag);
+}
+
 py::tuple inspect(const std::string& path, const py::dict& options) {
     Diagnostics diag;
     auto r = inspectFile(path, diag, limitsOf(options));
@@ -308,6 +331,7 @@ PYBIND11_MODULE(_morphkit, m) {
     m.attr("version") = kVersion;
     m.def("build_files", &buildFiles);
     m.def("build_arrays", &buildArrays);
+    m.def("build_rig", &buildRig);
     m.def("inspect", &inspect);
     m.def("sample", &sample);
 }

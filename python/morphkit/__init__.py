@@ -22,7 +22,7 @@ import numpy as _np
 from . import _morphkit
 
 __version__ = _morphkit.version
-__all__ = ["build", "inspect", "sample", "Error", "UsageError", "InputError", "OutputError", "MorphkitWarning"]
+__all__ = ["build", "build_rig", "inspect", "sample", "Error", "UsageError", "InputError", "OutputError", "MorphkitWarning"]
 
 
 class Error(Exception):
@@ -251,6 +251,26 @@ def build(neutral, targets=(), output=None, *, name=None, **options):
         raise UsageError("neutral must be an OBJ path or a dict of arrays (see help(morphkit.build))")
     arrays = [_target_arrays(str(n), v) for n, v in pairs]
     return _finish(_morphkit.build_arrays(_mesh_arrays(neutral), arrays, output, name, options))
+
+
+def build_rig(rig, output=None, *, name=None, **options):
+    """Build from a rig file (docs/rig.md, schema/rig.schema.json), as ``morphkit build --rig RIG``
+    does: the file holds the neutral, the targets, the options, the animation and the rig
+    operations (in-betweens, correctives, splits, mirrors); paths in it are relative to it.
+
+    output: a .glb or .gltf path, written atomically; None: nothing is written and the report's
+        "glb" holds the .glb file's bytes.
+    name: of the glTF mesh and node (default: the rig file's "name", else the output's stem, else
+        "mesh").
+    Options the rig file cannot hold: threads, fsync and the limits (max_input_bytes, ...); any
+        other option is a UsageError (set it in the rig file).
+
+    Returns the dict build() returns; raises UsageError, InputError or OutputError.
+    """
+    options = _check_options(dict(options), _LIMITS | {"threads", "fsync"})
+    output = "" if output is None else os.fspath(output)
+    name = "" if name is None else str(name)
+    return _finish(_morphkit.build_rig(os.fspath(rig), output, name, options))
 
 
 def inspect(path, **limits):

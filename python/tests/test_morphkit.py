@@ -349,3 +349,34 @@ def test_blender_shape_keys_through_the_in_memory_api(tmp_path):
     # bulge scales the top face's x and y by 1.2: its corners (1, 1) move by 0.2 * sqrt(2).
     assert info["meshes"][0]["targets"][0]["maxDisplacement"] == pytest.approx(0.2 * 2 ** 0.5, rel=1e-6)
     assert "TEXCOORD_0" in info["meshes"][0]["primitives"][0]["attributes"]
+
+
+def test_build_rig_is_the_cli_build_of_the_rig_file(tmp_path):
+    """morphkit.build_rig(RIG) writes the bytes `morphkit build --rig RIG` writes, reports the rig's
+    derived targets, and refuses options the rig file holds, and a broken rig file, as the CLI does."""
+    rig = ROOT / "samples" / "rigs" / "head.rig.json"
+    (tmp_path / "cli").mkdir()
+    (tmp_path / "py").mkdir()
+    cli_glb, py_glb = tmp_path / "cli" / "head-rig.glb", tmp_path / "py" / "head-rig.glb"
+    cli("build", "--rig", rig, "-o", cli_glb)
+    with warnings.catch_warnings(record=True):
+        warnings.simplefilter("always")
+        report = morphkit.build_rig(rig, py_glb, threads=2)
+        in_memory = morphkit.build_rig(rig, name="head-rig")
+    assert py_glb.read_bytes() == cli_glb.read_bytes()
+    assert in_memory["glb"] == cli_glb.read_bytes()
+    assert_valid(py_glb)
+    names = [t["name"] for t in morphkit.inspect(py_glb)["meshes"][0]["targets"]]
+    assert report["targets"] == len(names)
+    assert {"happiness@0.5", "browRaise_L", "browRaise_R", "lipCornerPull_L_mirrored"} <= set(names)
+    with pytest.raises(morphkit.UsageError, match="unknown option quantize"):
+        morphkit.build_rig(rig, quantize=True)
+    bad = tmp_path / "bad.rig.json"
+    bad.write_text(json.dumps({"neutral": str(HEAD / "neutral.obj"), "targets": [str(HEAD / "happiness.obj")],
+                               "operations": [{"split": {"from": "nobody", "into": ["a", "b"]}}]}))
+    r = cli("build", "--rig", bad, "-o", tmp_path / "bad-cli.glb", check=False)
+    assert r.returncode == 3, r.stderr
+    with pytest.raises(morphkit.InputError) as e:
+        morphkit.build_rig(bad, tmp_path / "bad.glb")
+    assert "/operations/0" in str(e.value), str(e.value)
+    assert not (tmp_path / "bad.glb").exists()
