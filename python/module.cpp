@@ -158,6 +158,12 @@ py::dict reportDict(const BuildReport& r) {
         captures.append(cd);
     }
     d["captures"] = captures;
+    py::list rig;  // what each rig operation made (docs/rig.md); empty without a rig
+    for (const auto& op : r.rig)
+        rig.append(py::dict(py::arg("op") = op.op, py::arg("source") = op.source, py::arg("targets") = op.targets,
+                            py::arg("keys") = op.keys, py::arg("max_error") = op.maxError,
+                            py::arg("fitted") = op.fitted, py::arg("unmatched") = op.unmatched));
+    d["rig"] = rig;
     py::list warnings;
     for (const auto& w : r.warnings) warnings.append(py::make_tuple(w.file, w.line, w.message));
     d["warnings"] = warnings;

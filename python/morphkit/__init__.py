@@ -232,7 +232,8 @@ def build(neutral, targets=(), output=None, *, name=None, **options):
 
     Returns a dict: files (written), glb (bytes, without an output), vertices, triangles,
     primitives, targets, clips, input_bytes, output_bytes, bytes_by_category, quantization (None,
-    or step, max_base_error, max_morphed_error), captures, warnings, seconds.
+    or step, max_base_error, max_morphed_error), captures, rig (per rig operation: op, source,
+    targets, keys, max_error, fitted, unmatched; empty without one), warnings, seconds.
 
     Raises UsageError, InputError or OutputError (subclasses of morphkit.Error).
     """

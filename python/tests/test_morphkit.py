@@ -272,7 +272,8 @@ def test_readme_python_example_runs(tmp_path):
                        env={**os.environ, "PYTHONPATH": package, "PYTHONWARNINGS": "error"})
     assert r.returncode == 0, r.stderr
     assert "raise" in r.stdout and "(25, 1)" in r.stdout
-    assert_valid(tmp_path / "square.glb")
+    assert "14 targets; ['inbetween', 'corrective', 'split', 'split', 'mirror']" in r.stdout, r.stdout
+    assert_valid(tmp_path / "square.glb", tmp_path / "head-rig.glb")
 
 
 def test_timeline_as_a_dict_is_the_timeline_file(tmp_path):
@@ -368,6 +369,10 @@ def test_build_rig_is_the_cli_build_of_the_rig_file(tmp_path):
     assert_valid(py_glb)
     names = [t["name"] for t in morphkit.inspect(py_glb)["meshes"][0]["targets"]]
     assert report["targets"] == len(names)
+    # In the order the CLI prints its "rig:" lines (the operations on clips first).
+    assert [(op["op"], op["fitted"]) for op in report["rig"]] == [
+        ("inbetween", False), ("corrective", True), ("split", False), ("split", False), ("mirror", False)]
+    assert 0 < report["rig"][1]["max_error"] <= 1e-4
     assert {"happiness@0.5", "browRaise_L", "browRaise_R", "lipCornerPull_L_mirrored"} <= set(names)
     with pytest.raises(morphkit.UsageError, match="unknown option quantize"):
         morphkit.build_rig(rig, quantize=True)
