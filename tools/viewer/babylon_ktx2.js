@@ -4,8 +4,8 @@
 // installs from), and offline the CDN fetch waits forever. This file is the module instead:
 // Babylon's KhronosTextureContainer2 takes any object with a KTX2Decoder class whose decode()
 // returns the decoded levels, and the decoding itself is Binomial's Basis Universal transcoder,
-// the one three.js vendors (three/examples/jsm/libs/basis), served locally by serve.mjs. The same
-// transcoder Babylon's own module wraps for ETC1S (msc_basis_transcoder), so the pixels match.
+// the one three.js vendors (three/examples/jsm/libs/basis), served locally by serve.mjs: the
+// transcoder Babylon's own module also wraps for ETC1S (msc_basis_transcoder).
 //
 // Every level is transcoded to RGBA8, which every WebGL device can sample; Babylon's module picks
 // a GPU format (BC7, ASTC, ETC) when the device has one, which saves GPU memory but looks the same.
