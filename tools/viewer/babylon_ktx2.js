@@ -8,7 +8,7 @@
 // transcoder Babylon's own module also wraps for ETC1S (msc_basis_transcoder).
 //
 // Every level is transcoded to RGBA8, which every WebGL device can sample; Babylon's module picks
-// a GPU format (BC7, ASTC, ETC) when the device has one, which saves GPU memory but looks the same.
+// a GPU format (BC7, ASTC, ETC) when the device has one, which saves GPU memory (not compared here).
 // Decoding runs on the page's thread (DefaultNumWorkers = 0): a worker would need the module as
 // a script URL, and a face texture decodes in milliseconds.
 import { KhronosTextureContainer2 } from '@babylonjs/core/Misc/khronosTextureContainer2.js';
