@@ -6,7 +6,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import validator from 'gltf-validator';
 import { read as readKtx2, write as writeKtx2 } from 'ktx-parse';
@@ -113,4 +113,25 @@ test('each KHR_texture_basisu rule fails a file that breaks it', { skip }, async
   const { report } = validate(path.join(dir, 'garbage.glb'));
   assert.deepEqual(report.replacedByBasisuCheck, []);
   assert.ok(codes(report, 1).includes('IMAGE_UNRECOGNIZED_FORMAT /images/0'), JSON.stringify(codes(report, 1)));
+});
+
+test('a .gltf with its .bin and an external .ktx2 image: the check reads the image beside the file', { skip }, () => {
+  assert.ok(existsSync(good), 'made by the first test');
+  const { json, bin } = readGlb(good);
+  const image = json.images[0], bv = json.bufferViews[image.bufferView];
+  writeFileSync(path.join(dir, 'skin.ktx2'), bin.subarray(bv.byteOffset, bv.byteOffset + bv.byteLength));
+  writeFileSync(path.join(dir, 'split.bin'), bin);
+  json.buffers[0].uri = 'split.bin';
+  json.images[0] = { uri: 'skin.ktx2', mimeType: 'image/ktx2', name: image.name };  // its bufferView stays, unused
+  const gltf = path.join(dir, 'split.gltf');
+  writeFileSync(gltf, JSON.stringify(json));
+  const { status, report } = validate(gltf);
+  assert.equal(status, 0, JSON.stringify(report.issues.messages.filter((m) => m.severity <= 1)));
+  assert.ok(codes(report, 2).includes('BASISU_CHECKED /images/0'));
+  // The image file missing: the check says so as an error naming the file.
+  writeFileSync(gltf, JSON.stringify({ ...json, images: [{ ...json.images[0], uri: 'gone.ktx2' }] }));
+  const gone = validate(gltf);
+  assert.equal(gone.status, 1);
+  assert.ok(gone.report.issues.messages.some((m) => m.code === 'BASISU_IMAGE_DATA' && /gone\.ktx2/.test(m.message)),
+    JSON.stringify(gone.report.issues.messages));
 });
