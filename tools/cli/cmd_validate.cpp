@@ -118,10 +118,10 @@ bool printReport(const nlohmann::json& report) {
                                  m.value("message", std::string());
         // BASISU_* messages come from tools/js/basisu_check.mjs, not from the validator.
         const bool ours = m.value("code", std::string()).rfind("BASISU_", 0) == 0;
-        if (severity == 0)
-            std::fprintf(stderr, "morphkit: error: %s: %s%s\n", file.c_str(), ours ? "KHR_texture_basisu check: " : "",
-                         text.c_str());
-        else if (severity == 1) warn({file, 0, (ours ? "KHR_texture_basisu check: " : "glTF-Validator: ") + text});
+        const char* source = ours ? "KHR_texture_basisu check: " : "glTF-Validator: ";
+        if (severity == 0)  // the validator's own errors keep the form they always had (no source)
+            std::fprintf(stderr, "morphkit: error: %s: %s%s\n", file.c_str(), ours ? source : "", text.c_str());
+        else if (severity == 1) warn({file, 0, source + text});
         else detail("morphkit: %s: %s: %s\n", severity == 2 ? "info" : "hint", file.c_str(), text.c_str());
     }
     // The validator's messages on KTX2 images that basisu_check.mjs answers for (validate.mjs):
