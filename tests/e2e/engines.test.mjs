@@ -297,6 +297,9 @@ test('KTX2 textures: Blender and assimp misread a file that requires KHR_texture
     assert.deepEqual(engineWarnings(fallback, engine), []);
   }
   assert.deepEqual(engineWarnings(required, 'web'), []);
+  // three.js in Node (no KTX2Loader there) reads the fallback file through its PNG; the KTX2-only
+  // file is read in the browser with KTX2Loader (e2e_viewer).
+  assert.equal(threeLoad(fallback).meshes[0].targetCount, 6);
   const info = JSON.parse(morphkit('inspect', required, '--json').stdout);
   assert.deepEqual(info.extensionsRequired, ['KHR_texture_basisu']);
 

@@ -22,6 +22,9 @@ int exitCodeFor(const Error& e);
 // `morphkit: error: FILE:LINE: message`, then the advice, on stderr. Returns the exit code.
 int reportError(const Error& e);
 void reportWarnings(const Diagnostics& diag);
+// What a path names now (stat, following links): for the commands that look for scripts and files.
+bool isFile(const std::string& path);
+bool isDirectory(const std::string& path);
 
 // huge_pages.cpp: for build and sample, re-executes the process once with glibc's huge-page tunable.
 void useHugePages(int argc, char** argv);

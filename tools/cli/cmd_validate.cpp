@@ -5,7 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,10 +25,6 @@
 namespace morphkit::cli {
 namespace {
 
-bool isFile(const std::string& p) {
-    struct stat st {};
-    return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
 
 // MORPHKIT_VALIDATOR (validate.mjs) overrides the source tree's; the npm module sits in the
 // checkout's node_modules (tools/setup.sh: npm ci).

@@ -18,14 +18,6 @@
 namespace morphkit::cli {
 namespace {
 
-bool isDirectory(const std::string& p) {
-    struct stat st {};
-    return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
-bool isFile(const std::string& p) {
-    struct stat st {};
-    return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
 
 // MORPHKIT_VIEWER (serve.mjs itself, or the folder holding it) overrides; then the installed copy
 // (BIN/../share/morphkit/tools/viewer, `cmake --install`), then the source tree's.

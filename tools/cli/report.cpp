@@ -3,6 +3,8 @@
 
 #include <cstdio>
 
+#include <sys/stat.h>
+
 namespace morphkit::cli {
 namespace {
 
@@ -30,6 +32,16 @@ int reportError(const Error& e) {
 
 void reportWarnings(const Diagnostics& diag) {
     for (const auto& w : diag.warnings) warn(w);
+}
+
+bool isFile(const std::string& path) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool isDirectory(const std::string& path) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
 }  // namespace morphkit::cli
