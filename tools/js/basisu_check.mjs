@@ -7,9 +7,10 @@
 // validate.mjs which of the validator's messages it answers for. validate.mjs keeps those messages
 // in its report (replacedByBasisuCheck), so nothing is hidden.
 import { read as readKtx2 } from 'ktx-parse';
+import { parseGlb } from '../viewer/glb.mjs';
 
 const EXT = 'KHR_texture_basisu';
-const GLB_MAGIC = 0x46546c67, JSON_CHUNK = 0x4e4f534a, BIN_CHUNK = 0x004e4942;
+const GLB_MAGIC = 0x46546c67;
 const ERROR = 0, WARNING = 1, INFO = 2;
 // KTX2 / Khronos Data Format constants (KTX 2.0 specification; ktx-parse's constants.d.ts).
 const SUPERCOMPRESSION = { NONE: 0, BASISLZ: 1, ZSTD: 2 };
@@ -21,20 +22,13 @@ const MIPMAP_MIN_FILTERS = new Set([9984, 9985, 9986, 9987]);  // NEAREST_MIPMAP
 
 // { json, bin } of a .glb or .gltf file's bytes; null when they are neither (the validator says why).
 function containerOf(bytes) {
-  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const b = Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   try {
-    if (bytes.length >= 12 && view.getUint32(0, true) === GLB_MAGIC) {
-      let at = 12, json = null, bin = null;
-      while (at + 8 <= bytes.length) {
-        const len = view.getUint32(at, true), type = view.getUint32(at + 4, true);
-        const data = bytes.subarray(at + 8, Math.min(bytes.length, at + 8 + len));
-        if (type === JSON_CHUNK && json === null) json = JSON.parse(new TextDecoder().decode(data));
-        else if (type === BIN_CHUNK && bin === null) bin = data;
-        at += 8 + len;
-      }
-      return json && typeof json === 'object' ? { json, bin } : null;
+    if (b.length >= 12 && b.readUInt32LE(0) === GLB_MAGIC) {
+      const { json, bin } = parseGlb(b);
+      return json && typeof json === 'object' ? { json, bin: bin.length ? bin : null } : null;
     }
-    const json = JSON.parse(new TextDecoder().decode(bytes));
+    const json = JSON.parse(b.toString('utf8'));
     return json && typeof json === 'object' ? { json, bin: null } : null;
   } catch {
     return null;

@@ -6,7 +6,11 @@ import { readFileSync, writeFileSync } from 'node:fs';
 const GLB_MAGIC = 0x46546c67, JSON_CHUNK = 0x4e4f534a, BIN_CHUNK = 0x004e4942;
 
 export function readGlb(file) {
-  const b = readFileSync(file);
+  return parseGlb(readFileSync(file), file);
+}
+
+// The same from a .glb file's bytes (a Buffer); `file` names it in errors.
+export function parseGlb(b, file = '<glb>') {
   if (b.length < 20 || b.readUInt32LE(0) !== GLB_MAGIC) throw new Error(`${file}: not a GLB file`);
   let at = 12, json = null, bin = Buffer.alloc(0);
   while (at + 8 <= b.length) {
