@@ -3,6 +3,9 @@
 // returns (error, value, warnings): error None or a dict {kind, file, line, message, hint}, so that
 // the wrapper raises the right morphkit.Error subclass and passes warnings to Python's `warnings`.
 #include "morphkit/build.hpp"
+#include "morphkit/commands.hpp"
+#include "morphkit/options.hpp"
+#include "morphkit/reports.hpp"
 #include "morphkit/rig.hpp"
 
 #include <pybind11/numpy.h>
@@ -23,19 +26,27 @@ const char* kindName(ErrorKind kind) {
     return "input";
 }
 
-py::dict errorDict(const Error& e) {
+// Python spells an option by its keyword: position_bits.
+std::string pythonSpelling(const OptionSpec& spec) { return optionPythonName(spec); }
+
+py::dict errorDict(const Error& error) {
+    const Error e = spelledError(error, pythonSpelling);
     py::dict d;
     d["kind"] = kindName(e.kind);
     d["file"] = e.file;
     d["line"] = e.line;
     d["message"] = e.message;
     d["hint"] = e.advice;
+    d["option"] = e.option.empty() ? std::string() : spellKey(e.option, pythonSpelling);
     return d;
 }
 
 py::list warningList(const Diagnostics& diag) {
     py::list out;
-    for (const auto& w : diag.warnings) out.append(py::make_tuple(w.file, w.line, w.message));
+    for (const auto& warning : diag.warnings) {
+        const Warning w = spelledWarning(warning, pythonSpelling);
+        out.append(py::make_tuple(w.file, w.line, w.message));
+    }
     return out;
 }
 
@@ -59,54 +70,85 @@ std::vector<T> vec(const py::dict& d, const char* key) {
     return std::vector<T>(a.data(), a.data() + a.size());
 }
 
-void readOptions(const py::dict& o, BuildOptions& b, ClipInputs& clips) {
-    b.scale = get<float>(o, "scale", b.scale);
-    b.normals = get<std::string>(o, "normals", "auto") == "none" ? NormalsMode::None : NormalsMode::Auto;
-    const std::string sparse = get<std::string>(o, "sparse", "auto");
-    b.sparse = sparse == "always" ? SparseMode::Always : sparse == "never" ? SparseMode::Never : SparseMode::Auto;
-    b.deltaEpsilon = get<float>(o, "delta_epsilon", b.deltaEpsilon);
-    b.threads = get<unsigned>(o, "threads", b.threads);
-    b.quantize = get<bool>(o, "quantize", b.quantize);
-    b.positionBits = get<int>(o, "position_bits", b.positionBits);
-    b.positionError = get<double>(o, "position_error", b.positionError);
-    b.morphRounding = get<std::string>(o, "morph_rounding", "delta") == "position" ? MorphRounding::Position
-                                                                                    : MorphRounding::Delta;
-    b.clampNormalDeltas = get<std::string>(o, "normal_deltas", "clamp") == "clamp";
-    const std::string compress = get<std::string>(o, "compress", "none");
-    b.compress = compress == "meshopt" ? Compression::Meshopt : compress == "draco" ? Compression::Draco
-                                                                                    : Compression::None;
-    b.dropUnusedTexcoords = get<bool>(o, "drop_unused_texcoords", b.dropUnusedTexcoords);
-    b.mergeMaterials = get<bool>(o, "merge_materials", b.mergeMaterials);
-    Limits& l = b.limits;
-    l.maxInputBytes = get<uint64_t>(o, "max_input_bytes", l.maxInputBytes);
-    l.maxSideFileBytes = get<uint64_t>(o, "max_side_file_bytes", l.maxSideFileBytes);
-    l.maxJsonDepth = get<int>(o, "max_json_depth", l.maxJsonDepth);
-    l.maxCoordinate = get<double>(o, "max_coordinate", l.maxCoordinate);
-    l.maxFrames = get<uint64_t>(o, "max_frames", l.maxFrames);
-    l.maxKeys = get<uint64_t>(o, "max_keys", l.maxKeys);
-    l.maxCaptureColumns = get<uint64_t>(o, "max_capture_columns", l.maxCaptureColumns);
-    l.allowOutsidePaths = get<bool>(o, "allow_outside_paths", l.allowOutsidePaths);
+Error typeError(const OptionSpec& spec, const char* what, const py::handle& value) {
+    Error e{ErrorKind::Usage, "", 0,
+            std::string("must be ") + what + ", not " + std::string(py::str(py::type::of(value).attr("__name__"))) +
+                " " + std::string(py::repr(value)),
+            ""};
+    e.option = spec.key;
+    return e;
+}
 
-    clips.timelineFile = get<std::string>(o, "timeline", "");
-    AnimationOptions& a = clips.animation;
-    a.frames = get<int>(o, "frames", a.frames);
-    a.interpolation = curveFromName(get<std::string>(o, "interpolation", "linear")).value_or(Curve::Linear);
-    a.fps = get<double>(o, "fps", a.fps);
-    a.bakeFps = get<double>(o, "bake", a.bakeFps);
-    clips.captures = get<std::vector<std::string>>(o, "captures", {});
-    CaptureOptions& c = clips.capture;
-    c.mapPath = get<std::string>(o, "capture_map", "");
-    c.format = captureFormatFromName(get<std::string>(o, "capture_format", "auto")).value_or(CaptureFormat::Auto);
-    c.fit = fitModeFromName(get<std::string>(o, "fit", "hermite")).value_or(FitMode::Hermite);
-    c.tolerance = get<double>(o, "fit_tolerance", c.tolerance);
-    c.timecodeFps = get<double>(o, "timecode_fps", c.timecodeFps);
-    c.strict = get<bool>(o, "strict", c.strict);
-    if (o.contains("fps") && !o["fps"].is_none()) c.fps = a.fps;  // a generic CSV's frame column, as the CLI
-    if (o.contains("trim") && !o["trim"].is_none()) {
-        auto t = o["trim"].cast<std::pair<double, double>>();
-        c.trim = true, c.trimStart = t.first, c.trimEnd = t.second;
+// A keyword argument's value as the option table takes it; a value of the wrong Python type is a
+// usage error naming the keyword (never a pybind11 cast error). The wrapper has turned paths into str.
+Result<OptionValue> valueOf(const OptionSpec& spec, const py::handle& v) {
+    const bool isBool = py::isinstance<py::bool_>(v), isInt = py::isinstance<py::int_>(v) && !isBool;
+    switch (spec.type) {
+        case OptionType::Flag:
+            if (!isBool) return typeError(spec, "True or False", v);
+            return OptionValue(v.cast<bool>());
+        case OptionType::Integer:
+            if (isInt) {
+                // Beyond int64 is out of every range; as a double it is refused by the range check.
+                try {
+                    return OptionValue(v.cast<int64_t>());
+                } catch (const py::cast_error&) {
+                    return OptionValue(v.cast<double>());
+                }
+            }
+            if (py::isinstance<py::float_>(v)) return OptionValue(v.cast<double>());  // checked to be whole
+            return typeError(spec, "an int", v);
+        case OptionType::Number:
+            if (isInt || py::isinstance<py::float_>(v)) return OptionValue(v.cast<double>());
+            return typeError(spec, "a number", v);
+        case OptionType::PathList: {
+            if (!py::isinstance<py::list>(v)) return typeError(spec, "a list of paths", v);
+            std::vector<std::string> paths;
+            for (const auto& p : v.cast<py::list>()) {
+                if (!py::isinstance<py::str>(p)) return typeError(spec, "a list of paths", v);
+                paths.push_back(p.cast<std::string>());
+            }
+            return OptionValue(paths);
+        }
+        case OptionType::Interval: {
+            if (!py::isinstance<py::tuple>(v) && !py::isinstance<py::list>(v)) return typeError(spec, "(start, end)", v);
+            std::vector<double> t;
+            for (const auto& x : v.cast<py::sequence>()) {
+                if (py::isinstance<py::bool_>(x) || !(py::isinstance<py::int_>(x) || py::isinstance<py::float_>(x)))
+                    return typeError(spec, "(start, end) in seconds", v);
+                t.push_back(x.cast<double>());
+            }
+            return OptionValue(t);
+        }
+        default:
+            if (!py::isinstance<py::str>(v)) return typeError(spec, "a str", v);
+            return OptionValue(v.cast<std::string>());
     }
-    clips.clipName = get<std::string>(o, "clip_name", "");
+}
+
+// The keyword arguments of build() (python names) as table values, in the order given; None means
+// "not given". Unknown keywords were refused by the wrapper (with "did you mean").
+Result<std::vector<std::pair<std::string, OptionValue>>> tableValues(const py::dict& o) {
+    std::vector<std::pair<std::string, OptionValue>> out;
+    for (const auto& spec : buildOptionTable()) {
+        const std::string name = optionPythonName(spec);
+        if (!(spec.scopes & kPython) || !o.contains(name) || o[name.c_str()].is_none()) continue;
+        auto v = valueOf(spec, o[name.c_str()]);
+        if (!v) return v.error();
+        out.emplace_back(spec.key, v.value());
+    }
+    return out;
+}
+
+// The table's values into a request, then the rules between them (warnings into `diag`).
+Result<BuildRequest> requestOf(const py::dict& o, Diagnostics& diag) {
+    auto values = tableValues(o);
+    if (!values) return values.error();
+    BuildRequest request;
+    for (const auto& [key, value] : values.value())
+        if (auto ok = setBuildOption(request, key, value); !ok) return ok.error();
+    if (auto ok = finishBuildRequest(request, diag); !ok) return ok.error();
+    return request;
 }
 
 // A timeline given as a dict (the wrapper passes it as JSON text): parsed and checked as a file's
@@ -120,67 +162,33 @@ std::optional<Error> readTimelineText(const py::dict& o, const std::vector<std::
     return std::nullopt;
 }
 
-py::dict reportDict(const BuildReport& r) {
-    py::dict d;
-    d["files"] = r.files;
-    d["glb"] = r.files.empty() ? py::object(py::bytes(reinterpret_cast<const char*>(r.glb.data()), r.glb.size()))
-                               : py::object(py::none());
-    d["vertices"] = r.vertices;
-    d["triangles"] = r.triangles;
-    d["primitives"] = r.primitives;
-    d["targets"] = r.targets;
-    d["clips"] = r.clips;
-    d["input_bytes"] = r.inputBytes;
-    d["output_bytes"] = r.outputBytes;
-    d["bytes_by_category"] = r.bytesByCategory;
-    if (r.quantization) {
-        py::dict q;
-        q["step"] = r.quantization->step;
-        q["max_base_error"] = r.quantization->maxBaseError;
-        q["max_morphed_error"] = r.quantization->maxMorphedError;
-        d["quantization"] = q;
-    } else {
-        d["quantization"] = py::none();
-    }
-    py::list captures;
-    for (const auto& c : r.captures) {
-        py::dict cd;
-        cd["file"] = c.file;
-        cd["clip"] = c.clip;
-        cd["format"] = captureFormatName(c.format);
-        cd["channels"] = c.channels;
-        cd["targets"] = c.targets;
-        cd["rows"] = c.fit.rows;
-        cd["keys"] = c.fit.keys;
-        cd["max_error"] = c.fit.maxError;
-        cd["worst_target"] = c.worstTarget;
-        cd["worst_time"] = c.fit.worstTime;
-        captures.append(cd);
-    }
-    d["captures"] = captures;
-    py::list rig;  // what each rig operation made (docs/rig.md); empty without a rig
-    for (const auto& op : r.rig)
-        rig.append(py::dict(py::arg("op") = op.op, py::arg("source") = op.source, py::arg("targets") = op.targets,
-                            py::arg("keys") = op.keys, py::arg("max_error") = op.maxError,
-                            py::arg("fitted") = op.fitted, py::arg("unmatched") = op.unmatched));
-    d["rig"] = rig;
-    py::list warnings;
-    for (const auto& w : r.warnings) warnings.append(py::make_tuple(w.file, w.line, w.message));
-    d["warnings"] = warnings;
-    d["seconds"] = py::dict(py::arg("read") = r.readSeconds, py::arg("encode") = r.encodeSeconds,
-                            py::arg("write") = r.writeSeconds);
-    return d;
+// The build report as `morphkit build --report` writes it (one writer: buildReportJson), and the
+// .glb's bytes when nothing was written; the wrapper parses the JSON.
+py::tuple reportOf(const BuildFileOptions& request, const BuildReport& r) {
+    BuildReportInput in;
+    in.output = request.output;
+    in.request = &request;
+    in.report = &r;
+    for (const auto& w : r.warnings) in.warnings.push_back(spelledWarning(w, pythonSpelling));
+    in.totalSeconds = r.readSeconds + r.encodeSeconds + r.writeSeconds;
+    py::object glb = r.files.empty() ? py::object(py::bytes(reinterpret_cast<const char*>(r.glb.data()), r.glb.size()))
+                                     : py::object(py::none());
+    return py::make_tuple(buildReportJson(in), glb);
 }
 
 // The rest of a build, from files or arrays: the options both take, the timeline, the call.
 template <typename Options, typename Build>
 py::tuple runBuild(Options& o, const std::string& output, const std::string& name, const py::dict& options,
                    Build build) {
+    Diagnostics diag;
+    auto request = requestOf(options, diag);
+    if (!request) return outcome(Result<Unit>(request.error()), py::none(), diag);
+    request.value().build.output = output;
     o.output = output;
     o.name = name;
-    o.fsync = get<bool>(options, "fsync", false);
-    readOptions(options, o.build, o.clips);
-    Diagnostics diag;
+    o.fsync = request.value().build.fsync;
+    o.build = request.value().build.build;
+    o.clips = request.value().build.clips;
     std::vector<std::string> names;
     for (const auto& t : o.targets) names.push_back(t.name);
     if (auto e = readTimelineText(options, names, o.clips, o.build.limits))
@@ -190,7 +198,7 @@ py::tuple runBuild(Options& o, const std::string& output, const std::string& nam
         py::gil_scoped_release release;  // the build runs on worker threads and takes no Python objects
         r = build(o, diag);
     }
-    return outcome(r, r ? py::object(reportDict(r.value())) : py::object(py::none()), diag);
+    return outcome(r, r ? py::object(reportOf(request.value().build, r.value())) : py::object(py::none()), diag);
 }
 
 py::tuple buildFiles(const std::string& neutral, const std::vector<std::pair<std::string, std::string>>& targets,
@@ -238,76 +246,42 @@ py::tuple buildArrays(const py::dict& neutral, const py::list& targets, const st
                     [](const BuildArraysOptions& x, Diagnostics& d) { return buildFromArrays(x, d); });
 }
 
-// The keys of `morphkit inspect --json` (tools/cli/cmd_inspect.cpp).
-py::dict inspectDict(const InspectReport& r) {
-    py::dict j;
-    j["file"] = r.file;
-    j["fileBytes"] = r.fileBytes;
-    j["generator"] = r.generator;
-    j["extensionsUsed"] = r.extensionsUsed;
-    j["extensionsRequired"] = r.extensionsRequired;
-    j["bytes"] = r.bytesByCategory;
-    if (r.quantization)
-        j["quantization"] = py::dict(py::arg("step") = r.quantization->step,
-                                     py::arg("maxBaseError") = r.quantization->maxBaseError,
-                                     py::arg("maxMorphedError") = r.quantization->maxMorphedError);
-    py::list meshes;
-    for (const auto& m : r.meshes) {
-        py::list prims, targets;
-        for (const auto& p : m.primitives)
-            prims.append(py::dict(py::arg("vertices") = p.vertices, py::arg("triangles") = p.triangles,
-                                  py::arg("mode") = p.mode, py::arg("material") = p.material,
-                                  py::arg("attributes") = p.attributes, py::arg("compression") = p.compression));
-        for (const auto& t : m.targets)
-            targets.append(py::dict(py::arg("name") = t.name, py::arg("maxDisplacement") = t.maxDisplacement,
-                                    py::arg("sparse") = t.sparse));
-        meshes.append(py::dict(py::arg("name") = m.name, py::arg("primitives") = prims, py::arg("targets") = targets));
-    }
-    j["meshes"] = meshes;
-    py::list animations;
-    for (const auto& a : r.animations)
-        animations.append(py::dict(py::arg("name") = a.name, py::arg("duration") = a.duration, py::arg("keys") = a.keys,
-                                   py::arg("interpolations") = a.interpolations, py::arg("curve") = a.curve,
-                                   py::arg("fps") = a.fps, py::arg("channels") = a.channels,
-                                   py::arg("minWeight") = a.minWeight, py::arg("maxWeight") = a.maxWeight,
-                                   py::arg("cubicTangents") = a.cubicTangents));
-    j["animations"] = animations;
-    return j;
-}
-
-Limits limitsOf(const py::dict& o) {
-    BuildOptions b;
-    ClipInputs unused;
-    readOptions(o, b, unused);
-    return b.limits;
+// The limit keywords of inspect and sample (the wrapper allows only those): the table's limit rows.
+Result<Limits> limitsOf(const py::dict& o) {
+    auto values = tableValues(o);
+    if (!values) return values.error();
+    BuildRequest request;
+    for (const auto& [key, value] : values.value())
+        if (auto ok = setBuildOption(request, key, value); !ok) return ok.error();
+    return request.build.build.limits;
 }
 
 // A rig file (docs/rig.md) holds the whole build; what it cannot hold comes from `options`, as
-// `morphkit build --rig` takes it: threads, fsync and the limits (the wrapper allows no others).
+// `morphkit build --rig` takes it: threads, fsync and the limits (rigBuildRequest refuses others).
 py::tuple buildRig(const std::string& rigPath, const std::string& output, const std::string& name,
                    const py::dict& options) {
-    const Limits limits = limitsOf(options);
     Diagnostics diag;
-    auto rig = loadRigFile(rigPath, limits);
-    if (!rig) return outcome(Result<Unit>(rig.error()), py::none(), diag);
-    BuildFileOptions o = std::move(rig.value());
+    auto values = tableValues(options);
+    if (!values) return outcome(Result<Unit>(values.error()), py::none(), diag);
+    auto request = rigBuildRequest(rigPath, values.value());
+    if (!request) return outcome(Result<Unit>(request.error()), py::none(), diag);
+    BuildFileOptions o = std::move(request.value().build);
     o.output = output;
     if (!name.empty()) o.name = name;  // else the rig file's, else the output's stem
-    o.build.limits = limits;
-    if (options.contains("threads") && !options["threads"].is_none()) o.build.threads = options["threads"].cast<unsigned>();
-    o.fsync = get<bool>(options, "fsync", false);
     Result<BuildReport> r = Error{};
     {
         py::gil_scoped_release release;
         r = buildFile(o, diag);
     }
-    return outcome(r, r ? py::object(reportDict(r.value())) : py::object(py::none()), diag);
+    return outcome(r, r ? py::object(reportOf(o, r.value())) : py::object(py::none()), diag);
 }
 
 py::tuple inspect(const std::string& path, const py::dict& options) {
     Diagnostics diag;
-    auto r = inspectFile(path, diag, limitsOf(options));
-    return outcome(r, r ? py::object(inspectDict(r.value())) : py::object(py::none()), diag);
+    auto limits = limitsOf(options);
+    if (!limits) return outcome(Result<Unit>(limits.error()), py::none(), diag);
+    auto r = inspectFile(path, diag, limits.value());
+    return outcome(r, r ? py::object(py::str(inspectReportJson(r.value()))) : py::object(py::none()), diag);
 }
 
 // Every clip: (name, fps, times, columns, weights (frames, columns)).
@@ -316,7 +290,9 @@ py::tuple sample(const std::string& path, const std::string& clip, double fps, c
     SampleOptions so;
     so.clip = clip;
     so.fps = fps;
-    auto r = sampleFile(path, so, diag, limitsOf(options));
+    auto limits = limitsOf(options);
+    if (!limits) return outcome(Result<Unit>(limits.error()), py::none(), diag);
+    auto r = sampleFile(path, so, diag, limits.value());
     py::list clips;
     if (r)
         for (const auto& c : r.value().clips) {
@@ -332,6 +308,123 @@ py::tuple sample(const std::string& path, const std::string& clip, double fps, c
 
 }  // namespace
 
+py::list filesOf(const std::vector<EncodedFile>& files) {
+    py::list out;
+    for (const auto& f : files) {
+        std::string bytes(f.bytes.begin(), f.bytes.end());
+        for (const auto& part : f.tail) bytes.append(part.begin(), part.end());
+        out.append(py::make_tuple(f.path, py::bytes(bytes)));
+    }
+    return out;
+}
+
+py::tuple extract(const std::string& input, const std::string& dir, const std::string& mesh, double scale,
+                  const py::dict& options) {
+    Diagnostics diag;
+    auto limits = limitsOf(options);
+    if (!limits) return outcome(Result<Unit>(limits.error()), py::none(), diag);
+    ExtractRequest request;
+    request.input = input, request.outputDir = dir, request.options.select.mesh = mesh;
+    request.options.scale = float(scale), request.options.limits = limits.value();
+    auto r = runExtract(request, diag);
+    if (!r) return outcome(r, py::none(), diag);
+    const ExtractReport& e = r.value();
+    py::dict d(py::arg("mesh") = e.mesh, py::arg("primitives") = e.primitives, py::arg("vertices") = e.vertices,
+               py::arg("targets") = e.targets, py::arg("target_files") = e.targetFiles,
+               py::arg("clip_files") = e.clipFiles, py::arg("neutral_file") = e.neutralFile,
+               py::arg("dequantized") = e.dequantized, py::arg("files") = filesOf(e.files));
+    return outcome(r, d, diag);
+}
+
+py::tuple animate(const std::string& input, const std::string& output, const std::string& mesh, bool replace,
+                  const py::dict& options) {
+    Diagnostics diag;
+    auto values = tableValues(options);
+    if (!values) return outcome(Result<Unit>(values.error()), py::none(), diag);
+    AnimateRequest request;
+    request.input = input, request.output = output, request.select.mesh = mesh;
+    request.merge = replace ? ClipMerge::Replace : ClipMerge::Keep;
+    request.options = values.value();
+    Result<AnimateResult> r = Error{};
+    {
+        py::gil_scoped_release release;
+        r = runAnimate(request, diag);
+    }
+    if (!r) return outcome(r, py::none(), diag);
+    const AnimateReport& a = r.value().report;
+    py::dict d(py::arg("mesh") = a.mesh, py::arg("added") = a.added, py::arg("removed") = a.removed,
+               py::arg("channels_removed") = a.channelsRemoved, py::arg("files") = filesOf(a.files));
+    return outcome(r, d, diag);
+}
+
+py::tuple targets(const std::string& input, const std::string& output, const std::string& mesh,
+                  const std::vector<std::string>& add, const std::vector<std::string>& replace,
+                  const std::vector<std::string>& remove, const std::vector<std::string>& rename,
+                  const std::vector<std::string>& renameMaps, const std::string& reorder, double scale,
+                  const py::dict& options) {
+    Diagnostics diag;
+    auto limits = limitsOf(options);
+    if (!limits) return outcome(Result<Unit>(limits.error()), py::none(), diag);
+    TargetsRequest request;
+    request.input = input, request.output = output, request.select.mesh = mesh;
+    request.add = add, request.replace = replace, request.remove = remove, request.rename = rename;
+    request.renameMaps = renameMaps, request.reorder = reorder, request.scale = float(scale);
+    request.limits = limits.value();
+    auto r = runTargets(request, diag);
+    if (!r) return outcome(r, py::none(), diag);
+    const TargetsReport& t = r.value();
+    py::dict d(py::arg("mesh") = t.mesh, py::arg("before") = t.before, py::arg("after") = t.after,
+               py::arg("clips_remapped") = t.clipsRemapped, py::arg("files") = filesOf(t.files));
+    return outcome(r, d, diag);
+}
+
+// The report of a failed build (the same writer as a successful one's): for build(report=...).
+std::string failureReport(const std::string& output, const std::string& kind, const std::string& file, int line,
+                          const std::string& message, const std::string& hint) {
+    Error e{kind == "usage" ? ErrorKind::Usage : kind == "output" ? ErrorKind::Output : ErrorKind::Input, file, line,
+            message, hint};
+    BuildReportInput in;
+    in.output = output;
+    in.error = &e;
+    in.exitCode = exitCodeOf(e.kind);
+    return buildReportJson(in);
+}
+
+py::list targetsInFolder(const std::string& dir, const std::string& neutral) {
+    auto listed = targetsInDir(dir, neutral);
+    py::list out;
+    if (!listed) {
+        out.append(errorDict(listed.error()));
+        return out;
+    }
+    for (const auto& t : listed.value()) out.append(py::make_tuple(t.name, t.path));
+    return out;
+}
+
+// The option table for the wrapper: keyword names, defaults, help (Python's spelling), where allowed.
+py::list optionTable() {
+    py::list rows;
+    for (const auto& spec : buildOptionTable()) {
+        if (!(spec.scopes & kPython)) continue;
+        py::dict d;
+        d["key"] = spec.key;
+        d["name"] = optionPythonName(spec);
+        d["type"] = int(spec.type);
+        d["default"] = std::visit([](const auto& v) { return py::cast(v); }, optionDefault(spec));
+        d["choices"] = spec.choices;
+        d["min"] = spec.min;
+        d["max"] = spec.max;
+        d["help"] = optionHelp(spec, pythonSpelling);
+        d["group"] = spec.group;
+        d["in_rig_file"] = bool(spec.scopes & kRigFile);
+        d["rig_override"] = spec.rigOverride;
+        d["limit"] = spec.group.rfind("Limits", 0) == 0;
+        d["animate"] = bool(spec.commands & kAnimateCommand);
+        rows.append(d);
+    }
+    return rows;
+}
+
 PYBIND11_MODULE(_morphkit, m) {
     m.doc() = "morphkit's C++ core; use the `morphkit` package, not this module.";
     m.attr("version") = kVersion;
@@ -340,4 +433,10 @@ PYBIND11_MODULE(_morphkit, m) {
     m.def("build_rig", &buildRig);
     m.def("inspect", &inspect);
     m.def("sample", &sample);
+    m.def("option_table", &optionTable);
+    m.def("extract", &extract);
+    m.def("animate", &animate);
+    m.def("targets", &targets);
+    m.def("targets_in_dir", &targetsInFolder);
+    m.def("failure_report", &failureReport);
 }

@@ -153,7 +153,7 @@ TEST_CASE("duplicate or empty target names and bad options are usage errors, as 
     o.build.scale = -1;
     e = errorOf(o);
     CHECK(e.kind == ErrorKind::Usage);
-    CHECK_THAT(e.message, Catch::Contains("--scale"));
+    CHECK(e.option == "scale");  // the front end spells it: --scale, scale
     o.build.scale = 1;
     o.output = "x.obj";
     CHECK(errorOf(o).kind == ErrorKind::Usage);

@@ -194,7 +194,7 @@ TEST_CASE("every malformed take is refused with its file, line and column", "[ca
     }
     const Error frames = refused("frame,jawOpen\n0,0\n1,1\n");
     CHECK(frames.kind == ErrorKind::Usage);
-    CHECK(contains(frames.advice, "--fps"));
+    CHECK(contains(frames.advice, "{fps}"));
     // Audio2Face: the pointer names the frame and the pose.
     const auto a2f = [](const std::string& mat) {
         return refused(R"({"exportFps": 30, "numFrames": 2, "facsNames": ["jawOpen", "browInnerUp"], "weightMat": )" +

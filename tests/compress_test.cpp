@@ -115,7 +115,7 @@ TEST_CASE("position error: the coarsest grid that keeps base and morphed positio
     auto fine = positionGridForError(a, 1e-5, MorphRounding::Position);
     REQUIRE_FALSE(fine.ok());
     CHECK(fine.error().message.find("finer than 16-bit storage") != std::string::npos);
-    CHECK(fine.error().advice.find("--position-error") != std::string::npos);
+    CHECK(fine.error().advice.find("{positionError}") != std::string::npos);
     CHECK_FALSE(positionGridForError(a, 0, MorphRounding::Delta).ok());
     BuildOptions options;
     options.positionError = 4e-3;

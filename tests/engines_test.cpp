@@ -48,7 +48,7 @@ TEST_CASE("a preset refuses the options its engine misreads, naming both", "[eng
     auto blender = applyEnginePreset(Engine::Blender, meshopt, clips);
     REQUIRE_FALSE(blender.ok());
     CHECK(blender.error().kind == ErrorKind::Usage);
-    CHECK(blender.error().message.find("--compress meshopt is misread by Blender 3.4.1") != std::string::npos);
+    CHECK(blender.error().message.find("{compress} meshopt is misread by Blender 3.4.1") != std::string::npos);
     BuildOptions quantized;
     quantized.quantize = true;
     CHECK(applyEnginePreset(Engine::Blender, quantized, clips).ok());

@@ -129,7 +129,7 @@ TEST_CASE("keys per clip are bounded by limits.maxKeys, for keys and sequences",
     auto t = parseTimeline(keys, "k.json", kTargets, few);
     REQUIRE_FALSE(t.ok());
     CHECK_THAT(t.error().message, Catch::Contains("'many' has 3 keys") && Catch::Contains("/clips/0/keys"));
-    CHECK_THAT(t.error().advice, Catch::Contains("--max-keys"));
+    CHECK_THAT(t.error().advice, Catch::Contains("{maxKeys}"));
     const std::string seq = "{\"clips\": [{\"name\": \"seq\", \"interpolation\": \"linear\", \"sequence\": ["
                             "{\"to\": \"smile\", \"frames\": 2, \"hold\": 3}]}]}";
     auto s = parseTimeline(seq, "s.json", kTargets, few);
@@ -149,7 +149,7 @@ TEST_CASE("baking at 1e9 fps or a clip lasting 10^12 s is refused before samplin
     REQUIRE_FALSE(r.ok());
     CHECK(r.error().kind == ErrorKind::Usage);
     CHECK_THAT(r.error().message, Catch::Contains("'long'") && Catch::Contains("100000"));
-    CHECK_THAT(r.error().advice, Catch::Contains("--max-frames"));
+    CHECK_THAT(r.error().advice, Catch::Contains("{maxFrames}"));
     options.bakeFps = 30;
     REQUIRE(exportClips(timeline, options).ok());
     timeline.clips[0].keys[1].time = 1e12;
@@ -244,7 +244,7 @@ TEST_CASE("textures outside the input's folder tree are refused unless allowed, 
         CHECK(m.materials[0].textureBytes.empty());
         REQUIRE(diag.warnings.size() == 1);
         CHECK_THAT(diag.warnings[0].message, Catch::Contains("outside the input's folder") &&
-                                                 Catch::Contains("--allow-outside-paths"));
+                                                 Catch::Contains("{allowOutsidePaths}"));
         Diagnostics allowed;
         CHECK(texturedMesh(dir, ref, allowed, true).materials[0].textureMime == "image/png");
         CHECK(allowed.warnings.empty());

@@ -26,11 +26,15 @@ struct TargetSlot {
 }  // namespace
 
 Result<Unit> checkBuildOptions(const BuildOptions& options) {
+    auto bad = [](const char* option, const char* what, const char* advice) {
+        Error e{ErrorKind::Usage, "", 0, what, advice};
+        e.option = option;
+        return e;
+    };
     if (!(options.scale > 0.0f) || !std::isfinite(options.scale))
-        return Error{ErrorKind::Usage, "", 0, "--scale must be a positive number",
-                     "for centimetres to metres use --scale 0.01"};
+        return bad("scale", "must be a positive number", "for centimetres to metres use {scale} 0.01");
     if (!(options.deltaEpsilon >= 0.0f) || !std::isfinite(options.deltaEpsilon))
-        return Error{ErrorKind::Usage, "", 0, "--delta-epsilon must be zero or positive", ""};
+        return bad("deltaEpsilon", "must be zero or positive", "");
     return Unit{};
 }
 
@@ -48,12 +52,12 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
         toUtf8(t.name, latin1);
         if (latin1)
             return Error{ErrorKind::Usage, t.path, 0, "target name '" + t.name + "' is not UTF-8",
-                         "name it with --target NAME=PATH, NAME in UTF-8"};
+                         "name it with {target} NAME=PATH, NAME in UTF-8"};
         if (t.name.empty())
-            return Error{ErrorKind::Usage, t.path, 0, "target has an empty name", "use --target NAME=PATH"};
+            return Error{ErrorKind::Usage, t.path, 0, "target has an empty name", "use {target} NAME=PATH"};
         if (!names.insert(t.name).second)
             return Error{ErrorKind::Usage, t.path, 0, "duplicate target name '" + t.name + "'",
-                         "give each target a unique name with --target NAME=PATH"};
+                         "give each target a unique name with {target} NAME=PATH"};
     }
     auto neutral = obj::parseObjFile(neutralPath, diag, ObjRead::WithMaterials, options.limits, !targets.empty());
     if (!neutral) return neutral.error();
@@ -124,7 +128,7 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
 Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
-        return Error{ErrorKind::Input, dir, 0, "--targets-dir is not a folder", "pass a folder of .obj files"};
+        return Error{ErrorKind::Input, dir, 0, "{targetsDir} is not a folder", "pass a folder of .obj files"};
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         std::string ext = entry.path().extension().string();

@@ -13,25 +13,35 @@ Errors raise subclasses of morphkit.Error (UsageError, InputError, OutputError) 
 morphkit.MorphkitWarning.
 """
 
+import difflib as _difflib
 import json as _json
+import tempfile as _tempfile
 import os
+import pathlib
 import warnings as _warnings
 
-import numpy as _np
+try:
+    import numpy as _np
+except ImportError as _e:  # the arrays API and sample() need it; say how to get it
+    raise ImportError(
+        "morphkit needs numpy: on Debian 12 run 'apt install python3-numpy' and use /usr/bin/python3 "
+        "(a pyenv or venv python3 first on PATH lacks Debian's packages), or 'pip install numpy' in your "
+        "environment") from _e
 
 from . import _morphkit
 
 __version__ = _morphkit.version
-__all__ = ["build", "build_rig", "inspect", "sample", "Error", "UsageError", "InputError", "OutputError", "MorphkitWarning"]
+__all__ = ["build", "build_rig", "inspect", "sample", "extract", "animate", "targets", "Error", "UsageError",
+           "InputError", "OutputError", "MorphkitWarning"]
 
 
 class Error(Exception):
     """A morphkit error: ``file`` (may be empty), ``line`` (0 when not applicable), ``message``
-    (what is wrong) and ``hint`` (what to do, may be empty). ``str()`` reads like the CLI's
+    (what is wrong), ``hint`` (what to do, may be empty) and ``option`` (the keyword at fault, or ""). ``str()`` reads like the CLI's
     ``FILE:LINE: message``."""
 
-    def __init__(self, message, file="", line=0, hint=""):
-        self.message, self.file, self.line, self.hint = message, file, line, hint
+    def __init__(self, message, file="", line=0, hint="", option=""):
+        self.message, self.file, self.line, self.hint, self.option = message, file, line, hint, option
         where = f"{file}:{line}: " if file and line else (f"{file}: " if file else "")
         super().__init__(where + message + (f" (hint: {hint})" if hint else ""))
 
@@ -55,25 +65,24 @@ class MorphkitWarning(UserWarning):
 
 _KINDS = {"usage": UsageError, "input": InputError, "output": OutputError}
 
-# Keyword options of build(): the CLI's option names with "_" for "-", and their allowed values.
-_CHOICES = {
-    "normals": ("auto", "none"),
-    "sparse": ("auto", "always", "never"),
-    "morph_rounding": ("delta", "position"),
-    "normal_deltas": ("clamp", "float"),
-    "compress": ("none", "meshopt", "draco"),
-    "interpolation": ("linear", "hermite"),
-    "capture_format": ("auto", "livelinkface", "csv", "a2f"),
-    "fit": ("hermite", "linear", "none"),
-}
-_OPTIONS = set(_CHOICES) | {
-    "scale", "delta_epsilon", "threads", "quantize", "position_bits", "position_error", "drop_unused_texcoords",
-    "merge_materials", "timeline", "frames", "fps", "bake", "captures", "capture_map", "clip_name", "fit_tolerance",
-    "trim", "timecode_fps", "strict", "fsync", "max_input_bytes", "max_side_file_bytes", "max_json_depth",
-    "max_coordinate", "max_frames", "max_keys", "max_capture_columns", "allow_outside_paths",
-}
-_LIMITS = {"max_input_bytes", "max_side_file_bytes", "max_json_depth", "max_coordinate", "max_keys", "max_frames",
-           "max_capture_columns", "allow_outside_paths"}
+# The library's option table (morphkit/options.hpp): every keyword of build(), its default, its
+# help; the values are checked by the library, not here.
+_TABLE = _morphkit.option_table()
+_OPTIONS = {row["name"] for row in _TABLE}
+_LIMITS = {row["name"] for row in _TABLE if row["limit"]}
+_RIG_OVERRIDES = {row["name"] for row in _TABLE if row["rig_override"]}
+_ANIMATE = {row["name"] for row in _TABLE if row["animate"]}
+
+
+def _options_doc(rows):
+    """The keyword arguments' lines of a docstring, from the option table."""
+    lines = []
+    for row in rows:
+        default = row["default"]
+        shown = "" if default in ("", [], 0.0) and row["type"] != 0 else f" (default {default!r})"
+        choices = f" [{', '.join(row['choices'])}]" if row["choices"] else ""
+        lines.append(f"    {row['name']}{choices}{shown}: {row['help']}")
+    return "\n".join(lines)
 
 
 def _finish(outcome):
@@ -83,39 +92,49 @@ def _finish(outcome):
         where = f"{file}:{line}: " if file and line else (f"{file}: " if file else "")
         _warnings.warn(where + message, MorphkitWarning, stacklevel=3)
     if error is not None:
-        raise _KINDS[error["kind"]](error["message"], error["file"], error["line"], error["hint"])
+        raise _KINDS[error["kind"]](error["message"], error["file"], error["line"], error["hint"], error["option"])
     return value
 
 
-def _check_options(options, allowed):
-    for key, value in options.items():
+def _report(value):
+    """The build report: the JSON `morphkit build --report` writes (schema/build-report.schema.json),
+    parsed, plus "glb": the .glb's bytes when no output was given (else None)."""
+    text, glb = value
+    report = _json.loads(text)
+    report["glb"] = glb
+    report["json"] = text  # build() takes it off (for its report= file)
+    return report
+
+
+def _path(value, what):
+    """A str or os.PathLike as str; a UsageError for anything else or a NUL byte in it."""
+    if not isinstance(value, (str, os.PathLike)):
+        raise UsageError(f"{what} must be a path (str or os.PathLike), not {type(value).__name__} {value!r}", option=what)
+    text = os.fspath(value)
+    if not isinstance(text, str) or "\0" in text:
+        raise UsageError(f"{what} must be a str path without NUL bytes", option=what)
+    return text
+
+
+def _check_options(options, allowed, call="build"):
+    """Unknown keywords are a UsageError with the nearest known ones; the values are the library's to
+    check. Paths become str, a single capture take a list."""
+    for key in options:
         if key not in allowed:
-            raise UsageError(f"unknown option {key}", hint="see help(morphkit.build)")
-        if key in _CHOICES and value is not None and value not in _CHOICES[key]:
-            raise UsageError(f"{key} must be one of {', '.join(_CHOICES[key])}, not {value!r}")
-    bits = options.get("position_bits")
-    if bits is not None and not 8 <= bits <= 16:
-        raise UsageError(f"position_bits must be 8..16, not {bits}")
-    if options.get("position_error") is not None and bits is not None:
-        raise UsageError("position_error and position_bits exclude each other")
-    frames = options.get("frames")
-    if frames is not None and not 1 <= frames <= 1000000:
-        raise UsageError(f"frames must be 1..1000000, not {frames}")
-    if options.get("timeline") is not None and frames is not None:
-        raise UsageError("timeline and frames exclude each other")
-    for key in ("fps", "bake", "timecode_fps"):
-        if options.get(key) is not None and not options[key] > 0:
-            raise UsageError(f"{key} must be a positive number, not {options[key]}")
+            near = _difflib.get_close_matches(key, sorted(allowed), n=3, cutoff=0.6)
+            near += [name for name in sorted(allowed) if name.startswith(key) and name not in near]
+            hint = f"did you mean {' or '.join(near[:3])}?" if near else f"see help(morphkit.{call})"
+            raise UsageError(f"unknown option {key}", hint=hint, option=key)
     captures = options.get("captures")
     if isinstance(captures, (str, os.PathLike)):
         options["captures"] = [captures]
     if isinstance(options.get("timeline"), dict):  # the timeline file's JSON, in memory
         options["timeline_text"] = _json.dumps(options.pop("timeline"))
     for key in ("timeline", "capture_map"):
-        if options.get(key) is not None:
+        if isinstance(options.get(key), os.PathLike):
             options[key] = os.fspath(options[key])
-    if options.get("captures") is not None:
-        options["captures"] = [os.fspath(c) for c in options["captures"]]
+    if isinstance(options.get("captures"), (list, tuple)):
+        options["captures"] = [os.fspath(c) if isinstance(c, os.PathLike) else c for c in options["captures"]]
     return options
 
 
@@ -204,7 +223,7 @@ def _target_arrays(name, value):
     return {"name": name, "positions": _array(value, f"target {name!r} positions", _np.float32, 3)}
 
 
-def build(neutral, targets=(), output=None, *, name=None, **options):
+def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, report=None, **options):
     """Build a glTF file with one morph target per expression, as ``morphkit build`` does.
 
     neutral: the neutral OBJ's path, or a dict of numpy arrays:
@@ -213,45 +232,81 @@ def build(neutral, targets=(), output=None, *, name=None, **options):
         and texcoords (T, 2) (OBJ convention, v up), one per position unless normal_indices /
         texcoord_indices give one index per corner; face_materials (F,) int (-1: none) into
         materials, a list of names or dicts {"name", "color": (r, g, b[, a]), "texture": path}.
-    targets: a dict name -> the target's OBJ path (with a path neutral), or name -> (N, 3) positions,
+    targets: a dict name -> the target's OBJ path (with a path neutral), a list of paths (each named
+        after its file stem, as --target PATH), or name -> (N, 3) positions,
         or name -> {"indices": (K,), "deltas": (K, 3)} (sparse offsets from the neutral) with
         optional "normals" (M, 3) (with an array neutral). A list of (name, value) pairs keeps
         its order too.
     output: a .glb or .gltf path, written atomically; None: nothing is written and the report's
         "glb" holds the .glb file's bytes.
     name: of the glTF mesh and node (default: the output's stem, else "mesh").
+    targets_dir: a folder (or a list of them) whose every .obj but the neutral is a target, in name
+        order, after `targets` (as --targets-dir).
+    report: also write the build report to this JSON file (as --report), on failure too.
 
-    Options (defaults as in ``morphkit build --help``): scale, normals ("auto"/"none"), sparse
-    ("auto"/"always"/"never"), delta_epsilon, threads, quantize, position_bits, position_error,
-    morph_rounding ("delta"/"position"), normal_deltas ("clamp"/"float"), compress
-    ("none"/"meshopt"/"draco"), drop_unused_texcoords, merge_materials; clips: timeline (a
-    file, or a dict holding what such a file holds: docs/timeline.md), frames, interpolation ("linear"/"hermite"), fps, bake; capture takes: captures (a list
-    of files), capture_map, capture_format, clip_name, fit, fit_tolerance, trim ((start, end)
-    seconds), timecode_fps, strict; fsync; limits: max_input_bytes, max_side_file_bytes,
-    max_json_depth, max_coordinate, max_frames, max_keys, max_capture_columns, allow_outside_paths.
+    Options (the library's option table, as ``morphkit build --help`` shows it; ``captures`` is
+    --capture, a list of takes; ``trim`` is (start, end) seconds; ``timeline`` may also be a dict
+    holding what a timeline file holds, docs/timeline.md):
+{options}
 
-    Returns a dict: files (written), glb (bytes, without an output), vertices, triangles,
-    primitives, targets, clips, input_bytes, output_bytes, bytes_by_category, quantization (None,
-    or step, max_base_error, max_morphed_error), captures, rig (per rig operation: op, source,
-    targets, keys, max_error, fitted, unmatched; empty without one), warnings, seconds.
+    Returns the build report, the JSON ``morphkit build --report`` writes
+    (schema/build-report.schema.json) as a dict: ok, exitCode, options (every option as it ran), files,
+    counts (vertices, triangles, primitives, targets, clips), bytes (input, output, byCategory),
+    quantization, captures, rig, warnings, timings; plus glb: the .glb's bytes without an output.
 
     Raises UsageError, InputError or OutputError (subclasses of morphkit.Error).
     """
     options = _check_options(dict(options), _OPTIONS)
-    output = "" if output is None else os.fspath(output)
+    output = "" if output is None else _path(output, "output")
     name = "" if name is None else str(name)
     pairs = list(targets.items()) if isinstance(targets, dict) else list(targets)
-    if isinstance(neutral, (str, os.PathLike)):
-        files = []
-        for target_name, path in pairs:
-            if not isinstance(path, (str, os.PathLike)):
-                raise UsageError(f"target {target_name!r}: a path neutral takes target paths, not arrays")
-            files.append((str(target_name), os.fspath(path)))
-        return _finish(_morphkit.build_files(os.fspath(neutral), files, output, name, options))
-    if not isinstance(neutral, dict):
-        raise UsageError("neutral must be an OBJ path or a dict of arrays (see help(morphkit.build))")
-    arrays = [_target_arrays(str(n), v) for n, v in pairs]
-    return _finish(_morphkit.build_arrays(_mesh_arrays(neutral), arrays, output, name, options))
+    # A list of paths (--target PATH): each named after its file stem.
+    pairs = [(pathlib.PurePath(p).stem, p) if isinstance(p, (str, os.PathLike)) else p for p in pairs]
+    for pair in pairs:
+        if not (isinstance(pair, tuple) and len(pair) == 2):
+            raise UsageError(f"targets: each item must be a path or a (name, value) pair, not {pair!r}",
+                             option="targets", hint="give a dict {name: path}, a list of paths or of (name, path)")
+    try:
+        if isinstance(neutral, (str, os.PathLike)):
+            neutral_path = _path(neutral, "neutral")
+            files = []
+            for target_name, path in pairs:
+                if not isinstance(path, (str, os.PathLike)):
+                    raise UsageError(f"target {target_name!r}: a path neutral takes target paths, not arrays")
+                files.append((str(target_name), _path(path, f"target {target_name!r}")))
+            dirs = [targets_dir] if isinstance(targets_dir, (str, os.PathLike)) else list(targets_dir or [])
+            for folder in dirs:
+                listed = _morphkit.targets_in_dir(_path(folder, "targets_dir"), neutral_path)
+                if listed and isinstance(listed[0], dict):
+                    _finish((listed[0], None, []))
+                files += [tuple(t) for t in listed]
+            result = _report(_finish(_morphkit.build_files(neutral_path, files, output, name, options)))
+        else:
+            if not isinstance(neutral, dict):
+                raise UsageError("neutral must be an OBJ path or a dict of arrays (see help(morphkit.build))")
+            if targets_dir is not None:
+                raise UsageError("targets_dir takes a path neutral (an OBJ), not arrays", option="targets_dir")
+            arrays = [_target_arrays(str(n), v) for n, v in pairs]
+            result = _report(_finish(_morphkit.build_arrays(_mesh_arrays(neutral), arrays, output, name, options)))
+    except Error as e:
+        if report is not None:
+            kind = {UsageError: "usage", InputError: "input", OutputError: "output"}[type(e)]
+            _write_report(report, _morphkit.failure_report(output, kind, e.file, e.line, e.message, e.hint))
+        raise
+    if report is not None:
+        _write_report(report, result.pop("json"))
+    else:
+        result.pop("json")
+    return result
+
+
+def _write_report(path, text):
+    """The library's report text, written next to its name and renamed (never half a file)."""
+    path = _path(path, "report")
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
 
 
 def build_rig(rig, output=None, *, name=None, **options):
@@ -264,40 +319,173 @@ def build_rig(rig, output=None, *, name=None, **options):
     name: of the glTF mesh and node (default: the rig file's "name", else the output's stem, else
         "mesh").
     Options the rig file cannot hold: threads, fsync and the limits (max_input_bytes, ...); any
-        other option is a UsageError (set it in the rig file).
+        other option is a UsageError (set it in the rig file):
+{overrides}
 
-    Returns the dict build() returns; raises UsageError, InputError or OutputError.
+    Returns the report build() returns; raises UsageError, InputError or OutputError.
     """
-    options = _check_options(dict(options), _LIMITS | {"threads", "fsync"})
-    output = "" if output is None else os.fspath(output)
+    options = _check_options(dict(options), _OPTIONS, "build_rig")
+    output = "" if output is None else _path(output, "output")
     name = "" if name is None else str(name)
-    return _finish(_morphkit.build_rig(os.fspath(rig), output, name, options))
+    result = _report(_finish(_morphkit.build_rig(_path(rig, "rig"), output, name, options)))
+    result.pop("json")
+    return result
 
 
-def inspect(path, **limits):
-    """What a .glb or .gltf file (from any tool) holds: a dict with the keys of
-    ``morphkit inspect --json`` (file, fileBytes, generator, extensionsUsed, extensionsRequired, bytes,
-    quantization, meshes (name, primitives, targets), animations). Keyword limits: max_input_bytes,
-    max_json_depth, allow_outside_paths. Raises InputError for a missing or malformed file."""
-    limits = _check_options(dict(limits), _LIMITS)
-    return _finish(_morphkit.inspect(os.fspath(path), limits))
+class _Input:
+    """A path as it is, or bytes (a .glb, or a .gltf with embedded data) in a private temporary file
+    whose name errors show as "<bytes>"."""
+
+    def __init__(self, source):
+        self.source, self.tmp = source, None
+
+    def __enter__(self):
+        if isinstance(self.source, (bytes, bytearray, memoryview)):
+            data = bytes(self.source)
+            suffix = ".glb" if data[:4] == b"glTF" else ".gltf"
+            self.tmp = _tempfile.TemporaryDirectory(prefix="morphkit-")
+            path = os.path.join(self.tmp.name, "input" + suffix)
+            with open(path, "wb") as f:
+                f.write(data)
+            return path
+        if not isinstance(self.source, (str, os.PathLike)):
+            raise UsageError(f"expected a path or bytes, not {type(self.source).__name__}")
+        return os.fspath(self.source)
+
+    def __exit__(self, kind, error, trace):
+        if self.tmp is not None:
+            if isinstance(error, Error) and error.file.startswith(self.tmp.name):
+                error.file = "<bytes>"
+                error.args = (str(error).replace(self.tmp.name + os.sep + "input.glb", "<bytes>")
+                              .replace(self.tmp.name + os.sep + "input.gltf", "<bytes>"),)
+            self.tmp.cleanup()
+        return False
 
 
-def sample(path, clip=None, fps=None, **limits):
-    """The morph weights of one animation of a glTF file every frame, evaluated per the glTF spec
-    (the numbers ``morphkit sample`` prints).
+def inspect(source, **limits):
+    """What a .glb or .gltf file (from any tool) holds: the JSON ``morphkit inspect --json`` prints
+    (schema/inspect-report.schema.json) as a dict: file, fileBytes, generator, extensionsUsed,
+    extensionsRequired, bytes, quantization, meshes (name, primitives, targets with derived),
+    animations. source: a path, or the file's bytes (what build(output=None) returns in "glb").
+    Keyword limits: max_input_bytes, max_json_depth, allow_outside_paths. Raises InputError for a
+    missing or malformed file."""
+    limits = _check_options(dict(limits), _LIMITS, "inspect")
+    with _Input(source) as path:
+        return _json.loads(_finish(_morphkit.inspect(path, limits)))
 
-    clip: the animation's name; None: the file's first animation. fps: frames per second (default:
-    the animation's extras.fps, else 24); frame k is at k / fps seconds.
 
-    Returns (times, names, weights): times a (frames,) float64 array of seconds, names the target
-    names (one per column), weights a (frames, len(names)) float64 array. Raises InputError when
-    the file has no such animation (or none at all)."""
-    limits = _check_options(dict(limits), _LIMITS)
-    if fps is not None and not fps > 0:
-        raise UsageError(f"fps must be a positive number, not {fps}")
-    clips = _finish(_morphkit.sample(os.fspath(path), clip or "", float(fps or 0), limits))
-    if not clips:
-        raise InputError("no animation " + (f"named {clip!r}" if clip else "with morph weights"), os.fspath(path))
-    _name, _fps, times, names, weights = clips[0]
-    return times, list(names), weights
+def sample(source, clip=None, fps=None, **limits):
+    """The morph weights of a glTF file's animations every frame, evaluated per the glTF spec (the
+    numbers ``morphkit sample`` prints).
+
+    source: a path or the file's bytes. clip: an animation's name; None: every animation with
+    morph weights. fps: frames per second (default: each animation's extras.fps, else 24); frame k
+    is at k / fps seconds.
+
+    Returns a dict {clip name: (times, names, weights)}, in the file's order: times a (frames,)
+    float64 array of seconds, names the target names (one per column), weights a (frames,
+    len(names)) float64 array. Raises InputError when the file has no such animation (or none)."""
+    limits = _check_options(dict(limits), _LIMITS, "sample")
+    if fps is not None and (isinstance(fps, bool) or not isinstance(fps, (int, float)) or not fps > 0):
+        raise UsageError(f"fps must be a positive number, not {fps!r}", option="fps")
+    if clip is not None and not isinstance(clip, str):
+        raise UsageError(f"clip must be a str, not {clip!r}", option="clip")
+    with _Input(source) as path:
+        clips = _finish(_morphkit.sample(path, clip or "", float(fps or 0), limits))
+        if not clips:
+            raise InputError("no animation " + (f"named {clip!r}" if clip else "with morph weights"), path)
+    return {name: (times, list(names), weights) for name, _fps, times, names, weights in clips}
+
+
+def _files(value, output):
+    """An edit's result: its dict, the written files' bytes under "files" as {path: bytes}, and with no
+    output the .glb's bytes as "glb" (else None)."""
+    files = {path: data for path, data in value.pop("files")}
+    value["files"] = files
+    value["glb"] = next(iter(files.values())) if not output and files else None
+    return value
+
+
+def extract(source, output_dir=None, *, mesh=None, scale=1.0, **limits):
+    """A glTF mesh's base, targets and weight clips as OBJ and timeline files that build() reads back,
+    as ``morphkit extract`` writes them (docs/editing.md).
+
+    source: a .glb/.gltf path, or its bytes. output_dir: the folder to write into (created when
+    missing); None: nothing is written. mesh: by name or index (default: the only mesh with targets).
+    scale: multiplies the positions and deltas written. Keyword limits: max_input_bytes,
+    max_side_file_bytes, max_json_depth, allow_outside_paths.
+
+    Returns a dict: mesh, primitives, vertices, targets (names in the file's order), target_files,
+    clip_files, neutral_file, dequantized, files ({path: bytes}, written or not)."""
+    limits = _check_options(dict(limits), _LIMITS, "extract")
+    output_dir = "" if output_dir is None else _path(output_dir, "output_dir")
+    with _Input(source) as path:
+        value = _finish(_morphkit.extract(path, output_dir, "" if mesh is None else str(mesh), float(scale), limits))
+    files = {p: data for p, data in value.pop("files")}
+    value["files"] = files
+    return value
+
+
+def animate(source, output=None, *, mesh=None, replace_clips=False, **options):
+    """Add weight clips to a mesh of an existing glTF file (any tool's), as ``morphkit animate`` does;
+    everything else is kept as written (docs/editing.md).
+
+    source: a .glb/.gltf path, or its bytes. output: a .glb or .gltf path; None: nothing is written and
+    "glb" holds the .glb's bytes. mesh: by name or index. replace_clips: remove every weights channel
+    driving the mesh first. Options: build()'s clip options and limits (timeline (a file), frames,
+    fps, interpolation, bake, captures, capture_map, fit, fit_tolerance, clip_name, capture_format,
+    trim, timecode_fps, strict, max_*), checked by the library as build's are.
+
+    Returns a dict: mesh, added, removed, channels_removed, files ({path: bytes}), glb."""
+    if isinstance(options.get("timeline"), dict):
+        raise UsageError("animate takes a timeline file, not a dict", option="timeline", hint="write it to a file")
+    options = _check_options(dict(options), _ANIMATE, "animate")
+    output = "" if output is None else _path(output, "output")
+    if not isinstance(replace_clips, bool):
+        raise UsageError(f"replace_clips must be True or False, not {replace_clips!r}", option="replace_clips")
+    with _Input(source) as path:
+        value = _finish(_morphkit.animate(path, output, "" if mesh is None else str(mesh), replace_clips, options))
+    return _files(value, output)
+
+
+def _pairs(value, what):
+    """{name: value} or [(name, value), ...] -> ["NAME=VALUE", ...] (the library's spec form)."""
+    if value is None:
+        return []
+    items = value.items() if isinstance(value, dict) else value
+    out = []
+    for item in items:
+        if not (isinstance(item, tuple) and len(item) == 2):
+            raise UsageError(f"{what}: expected {{name: value}} or (name, value) pairs, not {item!r}", option=what)
+        name, v = item
+        out.append(f"{name}={os.fspath(v) if isinstance(v, os.PathLike) else v}")
+    return out
+
+
+def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=(), rename=None, rename_maps=(),
+            reorder=None, scale=1.0, **limits):
+    """Edit a mesh's morph targets in an existing glTF file, as ``morphkit targets`` does (in this
+    order: replace, remove, rename, add, reorder); clips are remapped, everything else kept.
+
+    source: a .glb/.gltf path, or its bytes. output: a .glb or .gltf path; None: nothing is written and
+    "glb" holds the .glb's bytes. add, replace: {name: shape OBJ} (extract's neutral topology);
+    remove: names; rename: {old: new}; rename_maps: JSON files {"old": "new"}; reorder: every
+    target's name in the new order; scale: the scale the shapes were extracted with.
+
+    Returns a dict: mesh, before, after, clips_remapped, files ({path: bytes}), glb."""
+    limits = _check_options(dict(limits), _LIMITS, "targets")
+    output = "" if output is None else _path(output, "output")
+    remove = [remove] if isinstance(remove, str) else [str(n) for n in remove]
+    maps = [rename_maps] if isinstance(rename_maps, (str, os.PathLike)) else list(rename_maps)
+    maps = [_path(m, "rename_maps") for m in maps]
+    order = "" if reorder is None else ",".join(str(n) for n in reorder)
+    with _Input(source) as path:
+        value = _finish(_morphkit.targets(path, output, "" if mesh is None else str(mesh), _pairs(add, "add"),
+                                          _pairs(replace, "replace"), remove, _pairs(rename, "rename"), maps, order,
+                                          float(scale), limits))
+    return _files(value, output)
+
+
+build.__doc__ = build.__doc__.replace("{options}", _options_doc(_TABLE))
+build_rig.__doc__ = build_rig.__doc__.replace(
+    "{overrides}", _options_doc([row for row in _TABLE if row["rig_override"]]))

@@ -47,13 +47,21 @@ def test_build_from_files_is_the_cli_build(tmp_path):
     assert (tmp_path / "py" / "head.glb").read_bytes() == (tmp_path / "cli" / "head.glb").read_bytes()
     assert_valid(tmp_path / "py" / "head.glb")
     wrote = re.search(r"(\d+) vertices, (\d+) triangles, (\d+) primitives, (\d+) targets, (\d+) clips, (\d+) bytes", out)
-    assert [report[k] for k in ("vertices", "triangles", "primitives", "targets", "clips", "output_bytes")] == \
-        [int(g) for g in wrote.groups()]
+    assert [report["counts"][k] for k in ("vertices", "triangles", "primitives", "targets", "clips")] + \
+        [report["bytes"]["output"]] == [int(g) for g in wrote.groups()]
+    # The report is the one `morphkit build --report` writes: the same writer, the same keys.
+    cli("build", HEAD / "neutral.obj", "--target", f"happiness={HEAD / 'happiness.obj'}", "--target",
+        f"surprised={HEAD / 'surprise.obj'}", "--quantize", "--frames", 12, "--interpolation", "hermite",
+        "--report", tmp_path / "cli" / "report.json", "-o", tmp_path / "cli" / "head2.glb")
+    written = json.loads((tmp_path / "cli" / "report.json").read_text())
+    assert set(written) == set(report) - {"glb"}
+    assert written["options"] == report["options"] and report["ok"] is True and report["exitCode"] == 0
+    assert report["options"]["quantize"] is True and report["options"]["frames"] == 12
     assert report["files"] == [str(tmp_path / "py" / "head.glb")] and report["glb"] is None
     step = float(re.search(r"quantization: step (\S+),", out).group(1))
     assert report["quantization"]["step"] == pytest.approx(step, rel=1e-2)
-    assert report["quantization"]["max_morphed_error"] <= report["quantization"]["step"]
-    assert set(report["bytes_by_category"]) >= {"geometry", "targets", "animation"}
+    assert report["quantization"]["maxMorphedError"] <= report["quantization"]["step"]
+    assert set(report["bytes"]["byCategory"]) >= {"geometry", "targets", "animation"}
 
 
 def test_build_without_output_returns_the_glb_bytes(tmp_path):
@@ -61,7 +69,10 @@ def test_build_without_output_returns_the_glb_bytes(tmp_path):
     report = morphkit.build(str(HEAD / "neutral.obj"), [("happiness", str(HEAD / "happiness.obj"))], name="head")
     assert report["files"] == []
     assert report["glb"] == (tmp_path / "head.glb").read_bytes()
-    assert report["output_bytes"] == len(report["glb"])
+    assert report["bytes"]["output"] == len(report["glb"])
+    # inspect and sample take the bytes too.
+    assert morphkit.inspect(report["glb"])["meshes"][0]["targets"][0]["name"] == "happiness"
+    assert morphkit.inspect(report["glb"])["fileBytes"] == len(report["glb"])
 
 
 def grid(n=6):
@@ -117,7 +128,7 @@ def test_build_from_numpy_is_the_cli_build_of_the_same_obj(tmp_path):
                             output=tmp_path / "py" / "grid.glb", frames=10, quantize=True)
     assert (tmp_path / "py" / "grid.glb").read_bytes() == (tmp_path / "cli" / "grid.glb").read_bytes()
     assert_valid(tmp_path / "py" / "grid.glb")
-    assert report["targets"] == 2 and report["primitives"] == 2 and report["clips"] == 2
+    assert report["counts"]["targets"] == 2 and report["counts"]["primitives"] == 2 and report["counts"]["clips"] == 2
     # Lists of floats and ints work as well as arrays.
     again = morphkit.build({**neutral, "positions": positions.tolist(), "faces": faces.tolist()},
                            [("lift", lift.tolist()), ("poke", {"indices": moved.tolist(), "deltas": deltas.tolist()})],
@@ -130,7 +141,7 @@ def test_mixed_polygons_with_face_sizes(tmp_path):
     neutral = {"positions": positions, "face_sizes": [4, 4, 3], "indices": [0, 1, 4, 5, 1, 2, 3, 4, 5, 4, 6]}
     up = positions + np.float32([0, 0, 0.5]) * (positions[:, 1:2] > 1.5)
     report = morphkit.build(neutral, {"up": up}, tmp_path / "poly.glb")
-    assert report["triangles"] == 5
+    assert report["counts"]["triangles"] == 5
     assert_valid(tmp_path / "poly.glb")
 
 
@@ -149,13 +160,17 @@ def test_sample_is_the_cli_sample(tmp_path):
     for clip, fps in (("happiness", None), ("surprised", 30)):
         args = ["sample", out, "--clip", clip, "--format", "json"] + (["--fps", fps] if fps else [])
         expected = json.loads(cli(*args).stdout)["clips"][0]
-        times, names, weights = morphkit.sample(out, clip, fps)
+        ((name, (times, names, weights)),) = morphkit.sample(out, clip, fps).items()
+        assert name == clip
         assert names == expected["targets"] == ["happiness", "surprised"]
         assert times.tolist() == expected["times"]
         assert weights.shape == (len(expected["times"]), 2)
         assert weights.tolist() == expected["weights"]
-    times, names, weights = morphkit.sample(out)  # the first clip
+    every = morphkit.sample(out)  # every clip, as the CLI samples them
+    assert list(every) == [c["name"] for c in json.loads(cli("sample", out, "--format", "json").stdout)["clips"]]
+    times, names, weights = every["happiness"]
     assert weights[-1].tolist() == [1.0, 0.0]
+    assert morphkit.sample(out.read_bytes(), "happiness")["happiness"][2].tolist() == weights.tolist()
 
 
 def error_of(call):
@@ -171,12 +186,13 @@ def test_usage_errors(tmp_path):
     assert type(e) is morphkit.UsageError and "duplicate target name 'a'" in e.message and e.hint
     assert e.file == str(HEAD / "surprise.obj")
     e = error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, tmp_path / "x.glb", scale=-1))
-    assert type(e) is morphkit.UsageError and "--scale" in e.message and "0.01" in e.hint
+    assert type(e) is morphkit.UsageError and e.message.startswith("scale ") and e.option == "scale"
+    assert "scale 0.01" in e.hint
     assert type(error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, tmp_path / "x.obj"))) is morphkit.UsageError
     assert type(error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, compress="zip"))) is morphkit.UsageError
     assert type(error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, colour=1))) is morphkit.UsageError
     e = error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, bake=30))
-    assert type(e) is morphkit.UsageError and "--bake needs clips" in e.message
+    assert type(e) is morphkit.UsageError and "bake needs clips" in e.message
     assert not (tmp_path / "x.glb").exists()
 
 
@@ -241,7 +257,7 @@ def test_warnings_go_to_python_warnings():
     normals = np.float32([[0, 0, 1]] * 3)
     with pytest.warns(morphkit.MorphkitWarning, match="target has no normals of its own") as caught:
         report = morphkit.build({**TRIANGLE, "normals": normals}, {"t": TRIANGLE["positions"] * 2})
-    assert report["warnings"] and report["warnings"][0][0] == "<target t>"
+    assert report["warnings"] and report["warnings"][0]["file"] == "<target t>"
     assert str(caught[0].message).startswith("<target t>: ")
 
 
@@ -257,7 +273,7 @@ def test_timeline_and_bake_are_the_cli_options(tmp_path):
 
 def test_help_shows_the_docstrings():
     text = pydoc.render_doc(morphkit, renderer=pydoc.plaintext)
-    for words in ("build(neutral, targets=()", "inspect(path", "sample(path, clip=None, fps=None",
+    for words in ("build(neutral, targets=()", "inspect(source", "sample(source, clip=None, fps=None",
                   "class InputError", "numpy arrays"):
         assert words in text, words
     assert "face_sizes" in morphkit.build.__doc__ and "weights" in morphkit.sample.__doc__
@@ -327,7 +343,7 @@ def test_capture_takes_are_the_cli_options(tmp_path):
     assert_valid(tmp_path / "py" / "face.glb")
     (capture,) = report["captures"]
     keys = int(re.search(r"rows -> (\d+) keys", out).group(1))
-    assert capture["clip"] == "take" and capture["keys"] == keys and capture["max_error"] <= 0.002
+    assert capture["clip"] == "take" and capture["keys"] == keys and capture["maxError"] <= 0.002
 
 
 HAVE_BLENDER = subprocess.run(["sh", "-c", "command -v blender"], capture_output=True).returncode == 0
@@ -368,13 +384,13 @@ def test_build_rig_is_the_cli_build_of_the_rig_file(tmp_path):
     assert in_memory["glb"] == cli_glb.read_bytes()
     assert_valid(py_glb)
     names = [t["name"] for t in morphkit.inspect(py_glb)["meshes"][0]["targets"]]
-    assert report["targets"] == len(names)
+    assert report["counts"]["targets"] == len(names)
     # In the order the CLI prints its "rig:" lines (the operations on clips first).
     assert [(op["op"], op["fitted"]) for op in report["rig"]] == [
         ("inbetween", False), ("corrective", True), ("split", False), ("split", False), ("mirror", False)]
-    assert 0 < report["rig"][1]["max_error"] <= 1e-4
+    assert 0 < report["rig"][1]["maxError"] <= 1e-4
     assert {"happiness@0.5", "browRaise_L", "browRaise_R", "lipCornerPull_L_mirrored"} <= set(names)
-    with pytest.raises(morphkit.UsageError, match="unknown option quantize"):
+    with pytest.raises(morphkit.UsageError, match="quantize is not taken with a rig file: the rig file holds it"):
         morphkit.build_rig(rig, quantize=True)
     bad = tmp_path / "bad.rig.json"
     bad.write_text(json.dumps({"neutral": str(HEAD / "neutral.obj"), "targets": [str(HEAD / "happiness.obj")],
@@ -385,3 +401,93 @@ def test_build_rig_is_the_cli_build_of_the_rig_file(tmp_path):
         morphkit.build_rig(bad, tmp_path / "bad.glb")
     assert "/operations/0" in str(e.value), str(e.value)
     assert not (tmp_path / "bad.glb").exists()
+
+
+def test_new_user_mistakes_give_clear_typed_errors(tmp_path):
+    """The mistakes a new user makes (issue 23) each raise a morphkit error naming the keyword."""
+    neutral = HEAD / "neutral.obj"
+    e = error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, capture="take.csv"))
+    assert type(e) is morphkit.UsageError and e.option == "capture" and "captures" in e.hint
+    e = error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, quantise=True))
+    assert type(e) is morphkit.UsageError and "quantize" in e.hint
+    for kwargs, words in (({"threads": -1}, "threads must be 0..1024, not -1"),
+                          ({"frames": 2.5}, "frames must be a whole number, not 2.5"),
+                          ({"quantize": "yes"}, "quantize must be True or False, not str 'yes'"),
+                          ({"position_error": 0, "quantize": True}, "position_error must be a positive number"),
+                          ({"position_error": float("nan"), "quantize": True}, "position_error must be"),
+                          ({"position_error": -1, "quantize": True}, "position_error must be"),
+                          ({"max_json_depth": 10 ** 6}, "max_json_depth must be 1..10000"),
+                          ({"compress": "zip"}, "compress must be none, meshopt or draco, not 'zip'"),
+                          ({"timeline": "t.json", "frames": 3}, "frames cannot be given with timeline"),
+                          ({"fit": "linear"}, "fit applies with captures only")):
+        e = error_of(lambda: morphkit.build(neutral, HEAD_TARGETS, tmp_path / "x.glb", **kwargs))
+        assert type(e) is morphkit.UsageError and words in e.message, (kwargs, e.message)
+        assert e.option, kwargs
+    e = error_of(lambda: morphkit.build(str(neutral) + "\0x", HEAD_TARGETS, tmp_path / "x.glb"))
+    assert type(e) is morphkit.UsageError and "NUL" in e.message
+    # A list of paths, as --target PATH: each named after its file stem.
+    report = morphkit.build(neutral, [HEAD / "happiness.obj", HEAD / "surprise.obj"], tmp_path / "l.glb")
+    assert [t["name"] for t in morphkit.inspect(tmp_path / "l.glb")["meshes"][0]["targets"]] == ["happiness", "surprise"]
+    assert report["counts"]["targets"] == 2
+    e = error_of(lambda: morphkit.build(neutral, [("a", "b", "c")]))
+    assert type(e) is morphkit.UsageError and e.option == "targets"
+    e = error_of(lambda: morphkit.inspect(12))
+    assert type(e) is morphkit.UsageError
+    assert not (tmp_path / "x.glb").exists()
+
+
+def test_targets_dir_target_engine_and_report_are_the_cli_options(tmp_path):
+    (tmp_path / "cli").mkdir(), (tmp_path / "py").mkdir()
+    cli("build", HEAD / "neutral.obj", "--targets-dir", HEAD, "--frames", 8, "--interpolation", "hermite",
+        "--target-engine", "blender", "--report", tmp_path / "cli" / "r.json", "-o", tmp_path / "cli" / "h.glb")
+    morphkit.build(HEAD / "neutral.obj", targets_dir=HEAD, frames=8, interpolation="hermite", target_engine="blender",
+                   report=tmp_path / "py" / "r.json", output=tmp_path / "py" / "h.glb")
+    assert (tmp_path / "py" / "h.glb").read_bytes() == (tmp_path / "cli" / "h.glb").read_bytes()
+    a = json.loads((tmp_path / "cli" / "r.json").read_text())
+    b = json.loads((tmp_path / "py" / "r.json").read_text())
+    assert a["options"] == b["options"] and a["options"]["bake"] == 60  # the preset's bake, echoed
+    assert_valid(tmp_path / "py" / "h.glb")
+    # A failed build writes its report too, with the exit code the CLI would give.
+    with pytest.raises(morphkit.InputError):
+        morphkit.build(tmp_path / "missing.obj", {}, tmp_path / "py" / "m.glb", report=tmp_path / "py" / "m.json")
+    m = json.loads((tmp_path / "py" / "m.json").read_text())
+    assert m["ok"] is False and m["exitCode"] == 3 and m["error"]["file"] == str(tmp_path / "missing.obj")
+
+
+def test_extract_animate_targets_are_the_cli_commands(tmp_path):
+    """Each editing command gives the CLI's bytes, writes to a path or returns the bytes."""
+    src = tmp_path / "src.glb"
+    morphkit.build(HEAD / "neutral.obj", HEAD_TARGETS, src, frames=6)
+    (tmp_path / "cli").mkdir(), (tmp_path / "py").mkdir()
+    cli("extract", src, "-o", tmp_path / "cli" / "x")
+    r = morphkit.extract(src, tmp_path / "py" / "x")
+    assert r["targets"] == ["happiness", "surprised"]
+    for rel in ("neutral.obj", "happiness.obj", "clips.json"):
+        assert (tmp_path / "py" / "x" / rel).read_bytes() == (tmp_path / "cli" / "x" / rel).read_bytes(), rel
+    assert morphkit.extract(src.read_bytes())["files"].keys() >= {"neutral.obj", "happiness.obj"}
+
+    timeline = ROOT / "samples" / "timelines" / "tour-hermite.json"
+    full = tmp_path / "full.glb"
+    morphkit.build(HEAD / "neutral.obj", {n: HEAD / f"{n}.obj" for n in EKMAN}, full)
+    cli("animate", full, "--timeline", timeline, "-o", tmp_path / "cli" / "a.glb")
+    a = morphkit.animate(full, tmp_path / "py" / "a.glb", timeline=timeline)
+    assert (tmp_path / "py" / "a.glb").read_bytes() == (tmp_path / "cli" / "a.glb").read_bytes()
+    assert a["added"] and a["glb"] is None
+    in_memory = morphkit.animate(full, timeline=timeline)
+    assert in_memory["glb"] == (tmp_path / "cli" / "a.glb").read_bytes()
+    assert_valid(tmp_path / "py" / "a.glb")
+    e = error_of(lambda: morphkit.animate(full, tmp_path / "py" / "b.glb"))
+    assert type(e) is morphkit.UsageError and "no clips to add" in e.message and "timeline" in e.hint
+    e = error_of(lambda: morphkit.animate(full, tmp_path / "py" / "b.glb", timeline=timeline, quantize=True))
+    assert type(e) is morphkit.UsageError and e.option == "quantize"
+
+    cli("targets", src, "--rename", "happiness=smile", "--remove", "surprised", "-o", tmp_path / "cli" / "t.glb")
+    t = morphkit.targets(src, tmp_path / "py" / "t.glb", rename={"happiness": "smile"}, remove=["surprised"])
+    assert (tmp_path / "py" / "t.glb").read_bytes() == (tmp_path / "cli" / "t.glb").read_bytes()
+    assert t["after"] == ["smile"]
+    assert_valid(tmp_path / "py" / "t.glb")
+    e = error_of(lambda: morphkit.targets(src, tmp_path / "py" / "u.glb", rename={"nobody": "x"}))
+    assert type(e) is morphkit.UsageError and "nobody" in e.message
+    e = error_of(lambda: morphkit.targets(src, tmp_path / "py" / "u.glb"))
+    assert type(e) is morphkit.UsageError and "no edits given" in e.message
+    assert not (tmp_path / "py" / "u.glb").exists() and not (tmp_path / "py" / "b.glb").exists()

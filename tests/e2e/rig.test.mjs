@@ -373,7 +373,7 @@ test('bad rig files: a clear error with the JSON pointer, exit 3 (2 for a comman
   // Options the rig file holds are refused on the command line with --rig (usage, exit 2).
   const u = morphkit('build', '--rig', zero, '--scale', '2', '-o', path.join(dir, 'u.glb'));
   assert.equal(u.code, 2);
-  assert.match(u.stderr, /--scale is not taken with --rig: the rig file holds it/);
+  assert.match(u.stderr, /--scale is not taken with a rig file: the rig file holds it/);
   // Keys the rig adds count against --max-keys.
   const keys = morphkit('build', '--rig', path.join(ROOT, 'samples/rigs/head.rig.json'), '--max-keys', '10', '-o', path.join(dir, 'k.glb'));
   assert.equal(keys.code, 3);

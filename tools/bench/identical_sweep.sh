@@ -53,6 +53,13 @@ one ict-float "${I[@]}"
 one ict-quantize-meshopt "${I[@]}" --quantize --compress meshopt
 one ict-quantize "${I[@]}" --quantize --morph-rounding position
 
+# The sample rig file and a capture build (a generated Live Link Face-style take on an ARKit rig).
+one head-rig --rig "$root/samples/rigs/head.rig.json"
+node "$root/tools/bench/make_take.mjs" "$work/take" --seconds 4 >/dev/null
+T=("$work/take/rig/neutral.obj" --targets-dir "$work/take/rig" --capture "$work/take/take.csv")
+one capture-hermite "${T[@]}"
+one capture-linear-quantize "${T[@]}" --fit linear --quantize
+
 if [ $mode = save ]; then echo "saved $(ls "$ref" | wc -l) files in $ref"; exit 0; fi
 [ $fail = 0 ] && echo "all identical" || echo "SOME DIFFER"
 exit $fail

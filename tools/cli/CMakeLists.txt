@@ -6,9 +6,8 @@ add_executable(morphkit_cli
   output_options.cpp    # --quiet, --verbose, --warnings-as-errors (README "Output for scripts and CI")
   cmd_build.cpp
   build_report.cpp      # build --report FILE.json (schema/build-report.schema.json)
-  capture_options.cpp   # --capture takes, --fit, and the fit report (docs/capture.md)
-  compress_options.cpp  # --quantize / --compress and the size report (docs/compression.md)
-  limit_options.cpp     # --max-* and --allow-outside-paths (docs/limits.md)
+  table_options.cpp     # every option of the table (morphkit/options.hpp) as a flag; the limit flags
+  build_summary.cpp     # the size and capture lines after a build
   rig_options.cpp       # --rig, --write-rig and the rig report (docs/rig.md)
   engine_options.cpp    # --target-engine of build and inspect (docs/engines.md)
   cmd_inspect.cpp
@@ -17,7 +16,8 @@ add_executable(morphkit_cli
   cmd_extract.cpp       # the editing commands (docs/editing.md)
   cmd_animate.cpp
   cmd_targets.cpp
-  cmd_validate.cpp)     # the pinned Khronos validator, run by node (tools/js/validate.mjs)
+  cmd_validate.cpp      # the pinned Khronos validator, run by node (tools/js/validate.mjs)
+  cmd_options.cpp)      # the option table as JSON
 set_target_properties(morphkit_cli PROPERTIES OUTPUT_NAME morphkit RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(morphkit_cli PRIVATE MORPHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(morphkit_cli PRIVATE morphkit::morphkit CLI11::CLI11 nlohmann_json::nlohmann_json)

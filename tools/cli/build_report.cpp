@@ -5,7 +5,8 @@
 #include "cli.hpp"
 #include "output_options.hpp"
 
-#include <nlohmann/json.hpp>
+#include "morphkit/reports.hpp"
+#include "table_options.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -14,32 +15,6 @@
 namespace fs = std::filesystem;
 
 namespace morphkit::cli {
-namespace {
-
-// Format version of the report: raise it when a member changes meaning or is removed.
-constexpr int kReportVersion = 1;
-
-nlohmann::json warningsJson() {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto& w : output().warnings) out.push_back({{"file", w.file}, {"line", w.line}, {"message", w.message}});
-    return out;
-}
-
-nlohmann::json resultJson(const BuildReport& r) {
-    nlohmann::json j;
-    j["files"] = r.files;
-    j["counts"] = {{"vertices", r.vertices}, {"triangles", r.triangles}, {"primitives", r.primitives},
-                   {"targets", r.targets}, {"clips", r.clips}};
-    j["bytes"] = {{"input", r.inputBytes}, {"output", r.outputBytes}, {"byCategory", r.bytesByCategory}};
-    j["quantization"] = nullptr;
-    if (r.quantization)
-        j["quantization"] = {{"step", r.quantization->step}, {"maxBaseError", r.quantization->maxBaseError},
-                             {"maxMorphedError", r.quantization->maxMorphedError}};
-    j["timings"] = {{"read", r.readSeconds}, {"encode", r.encodeSeconds}, {"write", r.writeSeconds}};
-    return j;
-}
-
-}  // namespace
 
 void addBuildReportOption(CLI::App* cmd, std::string& reportFile) {
     cmd->add_option("--report", reportFile,
@@ -63,22 +38,24 @@ Result<Unit> checkReportPath(const std::string& reportFile, const std::string& o
     return Unit{};
 }
 
-Result<Unit> writeBuildReport(const std::string& reportFile, const std::string& output, const BuildReport* report,
-                              const Error* error, double totalSeconds) {
-    nlohmann::json j{{"reportVersion", kReportVersion}, {"morphkit", kVersion}, {"output", output},
-                     {"ok", error == nullptr}};
-    if (report) j.update(resultJson(*report));
-    if (error)
-        j["error"] = {{"file", error->file}, {"line", error->line}, {"message", error->message},
-                      {"advice", error->advice}, {"exitCode", exitCodeFor(*error)}};
-    j["warnings"] = warningsJson();
-    if (!j.contains("timings")) j["timings"] = nlohmann::json::object();
-    j["timings"]["total"] = totalSeconds;
+Result<Unit> writeBuildReport(const std::string& reportFile, const std::string& outputPath,
+                              const BuildFileOptions* request, const BuildReport* report, const Error* error,
+                              double totalSeconds, int exitCode) {
+    BuildReportInput in;
+    in.output = outputPath;
+    in.request = request;
+    in.report = report;
+    std::optional<Error> spelled;
+    if (error) spelled = spelledError(*error, cliSpelling), in.error = &*spelled;
+    in.warnings = output().warnings;
+    in.totalSeconds = totalSeconds;
+    in.exitCode = resultingExitCode(exitCode);
+    const std::string text = buildReportJson(in);
     // Written next to its final name and renamed, so a reader never sees half a report.
     const std::string tmp = reportFile + ".tmp";
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << j.dump(2) << "\n";
+        out << text;
         if (!out.flush()) {
             std::error_code ec;
             fs::remove(tmp, ec);

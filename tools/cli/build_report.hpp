@@ -13,9 +13,10 @@ namespace morphkit::cli {
 void addBuildReportOption(CLI::App* cmd, std::string& reportFile);
 // Before any work: the report's folder exists and it is not the glTF output. `output` as given.
 Result<Unit> checkReportPath(const std::string& reportFile, const std::string& output);
-// Written whether the build succeeded or not (`error` set), replacing the file atomically;
-// `totalSeconds` is the wall time of the whole command so far. Warnings: output().warnings.
-Result<Unit> writeBuildReport(const std::string& reportFile, const std::string& output, const BuildReport* report,
-                              const Error* error, double totalSeconds);
+// Written whether the build succeeded or not (`error` set), replacing the file atomically, by the
+// library's writer (buildReportJson); `totalSeconds` is the wall time of the whole command so far,
+// `exitCode` the process's result before --warnings-as-errors. Warnings: output().warnings.
+Result<Unit> writeBuildReport(const std::string& reportFile, const std::string& output, const BuildFileOptions* request,
+                              const BuildReport* report, const Error* error, double totalSeconds, int exitCode);
 
 }  // namespace morphkit::cli

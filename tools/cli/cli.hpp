@@ -38,5 +38,7 @@ void addAnimateCommand(CLI::App& app, int& exitCode);
 void addTargetsCommand(CLI::App& app, int& exitCode);
 // cmd_validate.cpp: the pinned Khronos glTF-Validator (npm gltf-validator) run by node.
 void addValidateCommand(CLI::App& app, int& exitCode);
+// cmd_options.cpp: the option table as JSON.
+void addOptionsCommand(CLI::App& app, int& exitCode);
 
 }  // namespace morphkit::cli

@@ -4,7 +4,7 @@
 #include "output_options.hpp"
 #include "limit_options.hpp"
 
-#include "morphkit/edit.hpp"
+#include "morphkit/commands.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -14,35 +14,17 @@ namespace fs = std::filesystem;
 namespace morphkit::cli {
 namespace {
 
-struct ExtractArgs {
-    std::string input;
-    std::string dir;
-    ExtractOptions options;
-};
-
-int runExtract(ExtractArgs& args) {
+int runExtractCommand(const ExtractRequest& request) {
     Diagnostics diag;
-    auto report = extractGltf(args.input, args.dir, args.options, diag);
+    auto report = runExtract(request, diag);
     reportWarnings(diag);
     if (!report) return reportError(report.error());
-    ExtractReport& r = report.value();
-    std::vector<std::string> outputs;
-    for (const auto& f : r.files) outputs.push_back(f.path);
-    std::vector<std::string> inputs = r.sourceFiles;
-    inputs.push_back(args.input);
-    if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return reportError(ok.error());
-    std::error_code ec;
-    for (const auto& f : r.files) {
-        const fs::path parent = fs::path(f.path).parent_path();
-        if (!parent.empty() && !fs::is_directory(parent, ec) && !fs::create_directories(parent, ec) && ec)
-            return reportError(Error{ErrorKind::Output, parent.string(), 0, "could not create the folder: " + ec.message(), ""});
-    }
-    if (auto ok = writeFilesAtomically(r.files); !ok) return reportError(ok.error());
+    const ExtractReport& r = report.value();
     note("morphkit: extracted mesh %s of %s to %s: %zu primitives, %zu vertices, %zu targets, %zu clips%s\n",
-                r.mesh.c_str(), args.input.c_str(), args.dir.c_str(), r.primitives, r.vertices, r.targets.size(),
-                r.clipFiles.size(), r.dequantized ? " (positions dequantized with the node's transform)" : "");
-    std::string rebuild = "morphkit build " + r.neutralFile + " --targets-dir " + args.dir;
-    if (!r.clipFiles.empty()) rebuild += " --timeline " + (fs::path(args.dir) / "clips.json").string();
+         r.mesh.c_str(), request.input.c_str(), request.outputDir.c_str(), r.primitives, r.vertices, r.targets.size(),
+         r.clipFiles.size(), r.dequantized ? " (positions dequantized with the node's transform)" : "");
+    std::string rebuild = "morphkit build " + r.neutralFile + " --targets-dir " + request.outputDir;
+    if (!r.clipFiles.empty()) rebuild += " --timeline " + (fs::path(request.outputDir) / "clips.json").string();
     note("morphkit: rebuild with: %s -o OUT.glb\n", rebuild.c_str());
     return kOk;
 }
@@ -50,19 +32,18 @@ int runExtract(ExtractArgs& args) {
 }  // namespace
 
 void addExtractCommand(CLI::App& app, int& exitCode) {
-    auto args = std::make_shared<ExtractArgs>();
+    auto args = std::make_shared<ExtractRequest>();
     CLI::App* cmd = app.add_subcommand(
         "extract", "Write a glTF mesh's base as DIR/neutral.obj (+ .mtl, textures), one OBJ per morph target "
                    "and its weight clips as timelines (DIR/clips.json, DIR/clips/NAME.json), for 'build' to read back");
     cmd->add_option("input", args->input, "A .glb or .gltf file (any tool's)")->required();
-    cmd->add_option("-o,--output", args->dir, "Folder to write into (created when missing)")->required();
+    cmd->add_option("-o,--output", args->outputDir, "Folder to write into (created when missing)")->required();
     cmd->add_option("--mesh", args->options.select.mesh,
                     "The mesh, by name or index (default: the only mesh with morph targets)");
     cmd->add_option("--scale", args->options.scale, "Multiplies positions and deltas written")
-        ->check(CLI::PositiveNumber)
         ->capture_default_str();
     addLimitOptions(cmd, args->options.limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kAllowOutsidePaths);
-    cmd->callback([args, &exitCode]() { exitCode = runExtract(*args); });
+    cmd->callback([args, &exitCode]() { exitCode = runExtractCommand(*args); });
 }
 
 }  // namespace morphkit::cli

@@ -3,7 +3,7 @@
 #include "engine_options.hpp"
 #include "limit_options.hpp"
 
-#include <nlohmann/json.hpp>
+#include "morphkit/reports.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -15,45 +15,6 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
     std::string out;
     for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
     return out;
-}
-
-nlohmann::json toJson(const InspectReport& r) {
-    nlohmann::json j;
-    j["file"] = r.file;
-    j["fileBytes"] = r.fileBytes;
-    j["generator"] = r.generator;
-    j["extensionsUsed"] = r.extensionsUsed;
-    j["extensionsRequired"] = r.extensionsRequired;
-    j["bytes"] = r.bytesByCategory;
-    if (r.quantization)
-        j["quantization"] = {{"step", r.quantization->step},
-                             {"maxBaseError", r.quantization->maxBaseError},
-                             {"maxMorphedError", r.quantization->maxMorphedError}};
-    j["meshes"] = nlohmann::json::array();
-    for (const auto& m : r.meshes) {
-        nlohmann::json jm{{"name", m.name}, {"primitives", nlohmann::json::array()}, {"targets", nlohmann::json::array()}};
-        for (const auto& p : m.primitives)
-            jm["primitives"].push_back({{"vertices", p.vertices}, {"triangles", p.triangles}, {"mode", p.mode},
-                                        {"material", p.material}, {"attributes", p.attributes},
-                                        {"compression", p.compression}});
-        for (const auto& t : m.targets) {
-            nlohmann::json jt{{"name", t.name}, {"maxDisplacement", t.maxDisplacement}, {"sparse", t.sparse}};
-            if (t.origin) {
-                jt["derived"] = {{"op", t.origin->op}, {"from", t.origin->from}, {"detail", t.origin->detail}};
-                if (t.origin->maxWeightError)
-                    jt["derived"]["maxWeightError"] = *t.origin->maxWeightError, jt["derived"]["fitted"] = t.origin->fitted;
-            }
-            jm["targets"].push_back(jt);
-        }
-        j["meshes"].push_back(jm);
-    }
-    j["animations"] = nlohmann::json::array();
-    for (const auto& a : r.animations)
-        j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
-                                   {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
-                                   {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight},
-                                   {"cubicTangents", a.cubicTangents}});
-    return j;
 }
 
 void printText(const InspectReport& r) {
@@ -136,7 +97,7 @@ void addInspectCommand(CLI::App& app, int& exitCode) {
             exitCode = reportError(report.error());
             return;
         }
-        if (*json) std::printf("%s\n", toJson(report.value()).dump(2).c_str());
+        if (*json) std::printf("%s\n", inspectReportJson(report.value()).c_str());
         else printText(report.value());
         exitCode = kOk;
     });

@@ -4,79 +4,30 @@
 #include "output_options.hpp"
 #include "limit_options.hpp"
 
-#include "morphkit/build.hpp"
-#include "morphkit/edit.hpp"
+#include "morphkit/commands.hpp"
 
 #include <cstdio>
 
 namespace morphkit::cli {
 namespace {
 
-struct TargetsArgs {
-    std::string input;
-    std::string output;
-    MeshSelector select;
-    std::vector<std::string> add, replace, remove, rename, renameMaps;
-    std::string reorder;
-    TargetEdits edits;
-    Limits limits;
-};
-
-Result<std::pair<std::string, std::string>> splitPair(const std::string& option, const std::string& value) {
-    const size_t eq = value.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == value.size())
-        return Error{ErrorKind::Usage, "", 0, option + " " + value + ": expected NAME=VALUE", ""};
-    return std::make_pair(value.substr(0, eq), value.substr(eq + 1));
-}
-
-int runTargets(TargetsArgs& args) {
-    TargetEdits& e = args.edits;
-    std::vector<std::string> inputs{args.input};
-    for (const auto& [option, values, into] :
-         {std::tuple{"--add", &args.add, &e.add}, std::tuple{"--replace", &args.replace, &e.replace},
-          std::tuple{"--rename", &args.rename, &e.rename}})
-        for (const auto& v : *values) {
-            auto pair = splitPair(option, v);
-            if (!pair) return reportError(pair.error());
-            into->push_back(pair.value());
-            if (into != &e.rename) inputs.push_back(pair.value().second);
-        }
-    for (const auto& map : args.renameMaps) {
-        auto loaded = loadRenameMap(map, args.limits);
-        if (!loaded) return reportError(loaded.error());
-        e.rename.insert(e.rename.end(), loaded.value().begin(), loaded.value().end());
-        inputs.push_back(map);
-    }
-    e.remove = args.remove;
-    if (!args.reorder.empty()) {
-        size_t at = 0;
-        while (at <= args.reorder.size()) {
-            const size_t comma = std::min(args.reorder.find(',', at), args.reorder.size());
-            e.reorder.push_back(args.reorder.substr(at, comma - at));
-            at = comma + 1;
-        }
-    }
-    if (e.add.empty() && e.replace.empty() && e.remove.empty() && e.rename.empty() && e.reorder.empty())
-        return reportError(Error{ErrorKind::Usage, "", 0, "no edits given",
-                                 "pass --add, --replace, --remove, --rename, --rename-map or --reorder"});
-    if (auto ok = checkOutputsNotInputs(plannedOutputs(args.output), inputs); !ok) return reportError(ok.error());
+int runTargetsCommand(const TargetsRequest& request) {
     Diagnostics diag;
-    auto report = editTargets(args.input, args.output, args.select, e, diag, args.limits);
+    auto report = runTargets(request, diag);
     reportWarnings(diag);
     if (!report) return reportError(report.error());
-    if (auto ok = writeFilesAtomically(report.value().files); !ok) return reportError(ok.error());
     const TargetsReport& r = report.value();
     std::string after;
     for (const auto& name : r.after) after += (after.empty() ? "" : ", ") + name;
     note("morphkit: wrote %s: mesh %s, %zu -> %zu targets (%s), %zu weights samplers remapped\n",
-                args.output.c_str(), r.mesh.c_str(), r.before.size(), r.after.size(), after.c_str(), r.clipsRemapped);
+         request.output.c_str(), r.mesh.c_str(), r.before.size(), r.after.size(), after.c_str(), r.clipsRemapped);
     return kOk;
 }
 
 }  // namespace
 
 void addTargetsCommand(CLI::App& app, int& exitCode) {
-    auto args = std::make_shared<TargetsArgs>();
+    auto args = std::make_shared<TargetsRequest>();
     CLI::App* cmd = app.add_subcommand(
         "targets", "Edit a mesh's morph targets in an existing glTF file (in this order: replace, remove, rename, "
                    "add, reorder); clips are remapped, everything else is kept as written");
@@ -89,11 +40,10 @@ void addTargetsCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--rename", args->rename, "OLD=NEW: rename a target (targetNames)");
     cmd->add_option("--rename-map", args->renameMaps, "A JSON object {\"old\": \"new\", ...}, e.g. to ARKit names");
     cmd->add_option("--reorder", args->reorder, "N1,N2,...: every target's name, in the new order");
-    cmd->add_option("--scale", args->edits.scale, "The --scale the shape OBJs were extracted with")
-        ->check(CLI::PositiveNumber)
+    cmd->add_option("--scale", args->scale, "The --scale the shape OBJs were extracted with")
         ->capture_default_str();
     addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kMaxCoordinate | kAllowOutsidePaths);
-    cmd->callback([args, &exitCode]() { exitCode = runTargets(*args); });
+    cmd->callback([args, &exitCode]() { exitCode = runTargetsCommand(*args); });
 }
 
 }  // namespace morphkit::cli

@@ -11,17 +11,6 @@ void addEngineOption(CLI::App* cmd, std::string& name, const char* help) {
     cmd->add_option("--target-engine", name, help)->check(CLI::IsMember(engineNames()))->type_name(names);
 }
 
-Result<Unit> applyEngineOption(const std::string& name, BuildOptions& build, ClipInputs& clips) {
-    if (name.empty()) return Unit{};
-    const Engine engine = *engineFromName(name);  // CLI11 checked the name
-    auto set = applyEnginePreset(engine, build, clips);
-    if (!set) return set.error();
-    if (set.value().empty()) detail("morphkit: --target-engine %s (%s): no option changed\n", name.c_str(), engineLabel(engine));
-    for (const auto& s : set.value())
-        detail("morphkit: --target-engine %s (%s): %s\n", name.c_str(), engineLabel(engine), s.c_str());
-    return Unit{};
-}
-
 void warnAboutOutput(const std::string& name, const std::string& file, const Limits& limits) {
     if (name.empty()) return;
     Diagnostics diag;

@@ -12,8 +12,6 @@ namespace morphkit::cli {
 
 // `name` stays empty when the option is not given.
 void addEngineOption(CLI::App* cmd, std::string& name, const char* help);
-// build: the preset applied to the options (a conflict is a usage error); what it set, with --verbose.
-Result<Unit> applyEngineOption(const std::string& name, BuildOptions& build, ClipInputs& clips);
 // build: what the engine still misreads in the file just written (the preset cannot change the
 // clips themselves: assimp reads weights below 0 as 0), as warnings.
 void warnAboutOutput(const std::string& name, const std::string& file, const Limits& limits);

@@ -1,9 +1,41 @@
 // morphkit: same-topology OBJ expression meshes -> glTF 2.0 morph targets and weight animation.
 #include "cli.hpp"
 #include "output_options.hpp"
+#include "table_options.hpp"
 
 #include <cstdio>
 #include <exception>
+
+namespace {
+
+// The help of the command being parsed: its flags are what a parse error is about.
+std::string commandHelp(const CLI::App& app) {
+    for (const CLI::App* sub : app.get_subcommands())
+        if (sub->parsed()) return "morphkit " + sub->get_name() + " --help";
+    return "morphkit --help";
+}
+
+// Each unknown argument named first, with the table's nearest flags ("did you mean").
+int unknownArguments(const CLI::App& app, const CLI::ExtrasError& e) {
+    std::vector<std::string> extras;
+    for (const CLI::App* sub : app.get_subcommands())
+        if (sub->parsed()) extras = sub->remaining();
+    if (extras.empty()) extras = app.remaining();
+    for (const auto& arg : extras) {
+        std::string near;
+        if (arg.rfind("--", 0) == 0)
+            for (const auto& key : morphkit::similarOptionKeys(arg.substr(0, arg.find('=')), morphkit::kCommandLine,
+                                                               morphkit::cli::cliSpelling))
+                near += (near.empty() ? " (did you mean " : " or ") + morphkit::cli::cliSpelling(*morphkit::findBuildOption(key));
+        std::fprintf(stderr, "morphkit: error: %s %s%s%s\n", arg.rfind("-", 0) == 0 ? "unknown option" : "unexpected argument",
+                     arg.c_str(), near.c_str(), near.empty() ? "" : "?)");
+    }
+    if (extras.empty()) std::fprintf(stderr, "morphkit: error: %s\n", e.what());
+    std::fprintf(stderr, "morphkit: hint: see '%s'\n", commandHelp(app).c_str());
+    return morphkit::cli::kUsage;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace morphkit::cli;
@@ -30,6 +62,7 @@ int main(int argc, char** argv) {
     addAnimateCommand(app, exitCode);
     addTargetsCommand(app, exitCode);
     addValidateCommand(app, exitCode);
+    addOptionsCommand(app, exitCode);
     addOutputOptions(app);
     try {
         app.parse(argc, argv);
@@ -39,8 +72,10 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
+    } catch (const CLI::ExtrasError& e) {
+        return unknownArguments(app, e);
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "morphkit: error: %s\nmorphkit: hint: see 'morphkit --help'\n", e.what());
+        std::fprintf(stderr, "morphkit: error: %s\nmorphkit: hint: see '%s'\n", e.what(), commandHelp(app).c_str());
         return kUsage;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "morphkit: internal error: %s (please report this)\n", e.what());

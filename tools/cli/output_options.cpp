@@ -2,6 +2,7 @@
 #include "output_options.hpp"
 
 #include "cli.hpp"
+#include "table_options.hpp"
 
 #include <cstdarg>
 #include <cstdio>
@@ -45,11 +46,17 @@ void detail(const char* format, ...) {
     va_end(args);
 }
 
-void warn(const Warning& w) {
+void warn(const Warning& warning) {
+    const Warning w = spelledWarning(warning, cliSpelling);  // the option's key as its flag
     std::string where;
     if (!w.file.empty()) where = w.line > 0 ? w.file + ":" + std::to_string(w.line) + ": " : w.file + ": ";
     std::fprintf(stderr, "morphkit: warning: %s%s\n", where.c_str(), w.message.c_str());
     output().warnings.push_back(w);
+}
+
+int resultingExitCode(int code) {
+    const OutputState& s = output();
+    return code == kOk && s.warningsAsErrors && !s.warnings.empty() ? int(kWarnings) : code;
 }
 
 int finalExitCode(int code) {

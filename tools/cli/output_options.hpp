@@ -30,5 +30,7 @@ void detail(const char* format, ...) __attribute__((format(printf, 1, 2)));
 void warn(const Warning& w);
 // `code`, or kWarnings when it is kOk, --warnings-as-errors is on and a warning was printed.
 int finalExitCode(int code);
+// The same code without printing: kWarnings when --warnings-as-errors turns a success into a failure.
+int resultingExitCode(int code);
 
 }  // namespace morphkit::cli

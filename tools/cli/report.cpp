@@ -1,5 +1,8 @@
 #include "cli.hpp"
 #include "output_options.hpp"
+#include "table_options.hpp"
+
+#include "morphkit/reports.hpp"
 
 #include <cstdio>
 
@@ -15,16 +18,10 @@ std::string where(const std::string& file, int line) {
 
 }  // namespace
 
-int exitCodeFor(const Error& e) {
-    switch (e.kind) {
-        case ErrorKind::Usage: return kUsage;
-        case ErrorKind::Input: return kInput;
-        case ErrorKind::Output: return kOutput;
-    }
-    return kInternal;
-}
+int exitCodeFor(const Error& e) { return exitCodeOf(e.kind); }
 
-int reportError(const Error& e) {
+int reportError(const Error& error) {
+    const Error e = spelledError(error, cliSpelling);  // the option's key as its flag
     std::fprintf(stderr, "morphkit: error: %s%s\n", where(e.file, e.line).c_str(), e.message.c_str());
     if (!e.advice.empty()) std::fprintf(stderr, "morphkit: hint: %s\n", e.advice.c_str());
     return exitCodeFor(e);

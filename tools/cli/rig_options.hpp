@@ -18,10 +18,9 @@ struct RigArgs {
 };
 
 void addRigOptions(CLI::App* cmd, RigArgs& args);
-// With --rig: the build the rig file holds, the command line's -o, --threads and limits on top.
-// Options the rig file holds are a usage error with --rig. Without it: the neutral is required.
-Result<std::optional<BuildFileOptions>> rigBuildOptions(const CLI::App& cmd, const RigArgs& args,
-                                                        const std::string& output, const BuildOptions& cli);
+// The arguments given that a rig file holds (the neutral, targets, name, operations): refused with
+// --rig. The table's options are refused by the library (rigBuildRequest).
+std::vector<std::string> rigFileHolds(const CLI::App& cmd);
 // The command line's rig operations into build.rig (none given: nothing changes).
 Result<Unit> addCommandLineRig(const RigArgs& args, BuildFileOptions& build);
 // --write-rig names no input of the build nor its output (checked before the build).

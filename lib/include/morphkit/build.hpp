@@ -37,6 +37,9 @@ struct BuildFileOptions {
     // --rig (docs/rig.md): in-betweens (targets named NAME@W), splits, mirrors, correctives. The
     // timeline then animates the rig's targets; the file gets the derived ones.
     RigOperations rig;
+    // --target-engine (engines.hpp): the preset applied to these options before the build, by
+    // finishBuildRequest (options.hpp) or by buildFile itself; empty for none.
+    std::string targetEngine;
 };
 
 // What one capture take became.

@@ -2,6 +2,8 @@
 // baked into plain glTF targets and weight curves; and the rig file that holds a whole build.
 #pragma once
 
+#include <functional>
+
 #include "morphkit/types.hpp"
 
 #include <string>
@@ -75,5 +77,19 @@ MORPHKIT_API Result<BuildFileOptions> parseRigText(const std::string& text, cons
 // The rig file for a build (paths written relative to `rigPath`'s folder). Options a rig file
 // cannot hold are a usage error naming them (never dropped).
 MORPHKIT_API Result<std::string> rigFileText(const BuildFileOptions& options, const std::string& rigPath);
+
+// Rig operations written as one-line specs (the CLI's --split/--mirror/--corrective, Python's
+// split=/mirror=/corrective=; docs/rig.md): FROM=LEFT,RIGHT[,FALLOFF[,AXIS]],
+// FROM=TO[,AXIS[,TOLERANCE[,zero]]] and SHAPE=A+B[+C...][,min].
+struct RigSpecs {
+    bool inbetweens = false;  // targets named NAME@W are in-betweens
+    std::vector<std::string> splits, mirrors, correctives;
+    bool empty() const { return !inbetweens && splits.empty() && mirrors.empty() && correctives.empty(); }
+};
+// Parses the specs into `rig` (enabling it when any is given). A spec that does not parse is a usage
+// error whose Error::option is "split", "mirror" or "corrective"; `spell` names those in the
+// operations' pointers (what later messages about them start with).
+MORPHKIT_API Result<Unit> addRigSpecs(const RigSpecs& specs, const std::function<std::string(const std::string&)>& spell,
+                                      RigOperations& rig);
 
 }  // namespace morphkit

@@ -32,12 +32,16 @@ struct Error {
     int line = 0;         // 1-based line in `file`, 0 when unknown or not applicable
     std::string message;  // what is wrong
     std::string advice;   // what to do about it, may be empty
+    // The option at fault (its key in morphkit/options.hpp), empty when none. The message then reads
+    // after the option's name, which each front end spells its own way (--scale, scale=, /options/scale).
+    std::string option = {};
 };
 
 struct Warning {
     std::string file;     // the file concerned, may be empty
     int line = 0;         // 1-based, 0 when not applicable
     std::string message;  // names what was ignored or changed, and why
+    std::string option = {};  // as Error::option: the message reads after the option's name when set
 };
 
 // A sink the caller owns; stages append to it.

@@ -65,11 +65,11 @@ Result<Unit> checkBakeFrames(const TimelineClip& clip, double fps, const Limits&
         std::snprintf(buf, sizeof buf, "%.4g", v);
         return std::string(buf);
     };
-    const std::string message = "--bake " + g(fps) + ": clip '" + clip.name + "' (" +
+    const std::string message = "{bake} " + g(fps) + ": clip '" + clip.name + "' (" +
                                 g(clip.keys.back().time - clip.keys.front().time) + " s) would take " + g(count) +
                                 " samples, more than the limit of " + std::to_string(limits.maxFrames);
     return Error{ErrorKind::Usage, "", 0, message,
-                 "bake at a lower rate (30 is plenty for most engines), or raise --max-frames (docs/limits.md)"};
+                 "bake at a lower rate (30 is plenty for most engines), or raise {maxFrames} (docs/limits.md)"};
 }
 
 Clip bakeClip(const TimelineClip& clip, double fps, double tolerance) {

@@ -145,10 +145,10 @@ Result<Unit> checkAnimationOptions(const AnimationOptions& options) {
     auto usage = [](const std::string& what, const std::string& advice) {
         return Error{ErrorKind::Usage, "", 0, what, advice};
     };
-    if (options.frames < 0) return usage("--frames must be 1 or more", "for a one-second run at 24 fps use --frames 24");
-    if (!(options.fps > 0) || !std::isfinite(options.fps)) return usage("--fps must be a positive number", "");
+    if (options.frames < 0) return usage("{frames} must be 1 or more", "for a one-second run at 24 fps use {frames} 24");
+    if (!(options.fps > 0) || !std::isfinite(options.fps)) return usage("{fps} must be a positive number", "");
     if (!(options.bakeFps >= 0) || !std::isfinite(options.bakeFps))
-        return usage("--bake must be a positive frame rate", "for example --bake 30");
+        return usage("{bake} must be a positive frame rate", "for example {bake} 30");
     if (!(options.bakeTolerance >= 0) || !std::isfinite(options.bakeTolerance))
         return usage("the bake tolerance must be zero or positive", "");
     return Unit{};

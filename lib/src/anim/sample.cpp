@@ -92,7 +92,7 @@ Result<Unit> checkFrameCount(const SampledClip& clip, bool fpsGiven, const Limit
                   clip.duration, clip.fps, frames, static_cast<unsigned long long>(limits.maxFrames));
     // An --fps the user chose is a usage problem; the file's own duration and fps are the input's.
     return Error{fpsGiven ? ErrorKind::Usage : ErrorKind::Input, path, 0, "animation '" + clip.name + "'" + what,
-                 "sample at a lower --fps, pick one clip with --clip, or raise --max-frames (docs/limits.md)"};
+                 "sample at a lower {fps}, pick one clip with {clip}, or raise {maxFrames} (docs/limits.md)"};
 }
 
 Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model, const tinygltf::Animation& anim,
@@ -108,7 +108,7 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
             return Error{ErrorKind::Input, path, 0,
                          "animation '" + anim.name + "': a sampler has " + std::to_string(track.value().input.size()) +
                              " keys, more than the limit of " + std::to_string(limits.maxKeys),
-                         "raise the limit with --max-keys if the file is genuine (docs/limits.md)"};
+                         "raise the limit with {maxKeys} if the file is genuine (docs/limits.md)"};
         tracks.push_back(std::move(track.value()));
         const auto& node = model.nodes[size_t(ch.target_node)];
         nodeNames.push_back(node.name.empty() ? "node" + std::to_string(ch.target_node) : node.name);
@@ -160,7 +160,7 @@ double evaluateSampler(const std::vector<float>& input, const std::vector<float>
 Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& options, Diagnostics& diag,
                                 const Limits& limits) {
     if (options.fps < 0 || !std::isfinite(options.fps))
-        return Error{ErrorKind::Usage, "", 0, "--fps must be a positive number", ""};
+        return Error{ErrorKind::Usage, "", 0, "{fps} must be a positive number", ""};
     auto model = loadModel(path, diag, limits);
     if (!model) return model.error();
     SampleReport report;
@@ -186,7 +186,7 @@ Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& op
                      names.empty() ? "the file has no animations: no morph weights to sample"
                                    : "none of the file's " + std::to_string(names.size()) +
                                          " animations drives morph weights: nothing to sample",
-                     "add clips with morphkit animate, or build with --frames N or --timeline FILE"};
+                     "add clips with morphkit animate, or build with {frames} N or {timeline} FILE"};
     return report;
 }
 

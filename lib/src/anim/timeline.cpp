@@ -159,7 +159,7 @@ Result<Unit> checkKeyCount(const Resolver& r, size_t keys, const std::string& po
     return Error{ErrorKind::Input, r.path, 0,
                  pointer + ": clip '" + clip + "' has " + std::to_string(keys) + " keys, more than the limit of " +
                      std::to_string(r.limits.maxKeys),
-                 "split the clip, or raise the limit with --max-keys if it is genuine (docs/limits.md)"};
+                 "split the clip, or raise the limit with {maxKeys} if it is genuine (docs/limits.md)"};
 }
 
 Result<TimelineClip> keysClip(const Resolver& r, const json& clipJson, const std::string& pointer, TimelineClip clip) {

@@ -2,6 +2,7 @@
 // bytes out, and a report. The CLI's `build` is buildFile; both run the stages in this order:
 // clips (checked before any mesh is read), import, encode, output checks, write.
 #include "build/build_stages.hpp"
+#include "morphkit/options.hpp"
 #include "rig/rig_ops.hpp"
 
 #include <chrono>
@@ -109,6 +110,12 @@ Result<Unit> checkOutputPath(const std::string& output) {
 }
 
 Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag) {
+    if (!options.targetEngine.empty()) {  // the preset first, as finishBuildRequest applies it
+        BuildFileOptions preset = options;
+        if (auto applied = applyTargetEngine(preset); !applied) return applied.error();
+        return buildFile(preset, diag);
+    }
+    if (auto ok = checkOptionRanges(options); !ok) return ok.error();
     const size_t firstWarning = diag.warnings.size();
     if (!options.output.empty())
         if (auto ok = checkOutputPath(options.output); !ok) return ok.error();
@@ -143,7 +150,7 @@ Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag
                              "clip '" + c.name + "' has " + std::to_string(c.times.size()) +
                                  " keys with the rig's in-betweens and correctives, more than the limit of " +
                                  std::to_string(options.build.limits.maxKeys),
-                             "raise it with --max-keys if it is genuine (docs/limits.md)"};
+                             "raise it with {maxKeys} if it is genuine (docs/limits.md)"};
     }
     const auto t = Clock::now();
     auto asset = importRig(options.neutral, options.targets, options.build, diag, options.hooks);
@@ -173,6 +180,13 @@ Result<BuildReport> buildFile(const BuildFileOptions& options) {
 }
 
 Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnostics& diag) {
+    {
+        BuildFileOptions ranges;  // the table's rows read a BuildFileOptions
+        ranges.build = options.build;
+        ranges.clips.animation = options.clips.animation;
+        ranges.clips.capture = options.clips.capture;
+        if (auto ok = checkOptionRanges(ranges); !ok) return ok.error();
+    }
     const size_t firstWarning = diag.warnings.size();
     if (!options.output.empty())
         if (auto ok = checkOutputPath(options.output); !ok) return ok.error();

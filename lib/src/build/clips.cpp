@@ -97,12 +97,12 @@ Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeli
         if (!names.insert(c.name).second)
             return usage("two clips are named '" + c.name + "'",
                          "each clip becomes a glTF animation and needs its own name: rename a take, or use "
-                         "--clip-name with a single --capture");
+                         "{clipName} with a single {captures}");
     if (in.animation.bakeFps > 0)
         for (const auto& s : summaries)
             if (s.fit.mode == FitMode::Hermite)
-                diag.warnings.push_back({s.file, 0, "--bake leaves capture clip '" + s.clip +
-                                                        "' as fitted (CUBICSPLINE); fit it with --fit linear for LINEAR keys"});
+                diag.warnings.push_back({s.file, 0, "{bake} leaves capture clip '" + s.clip +
+                                                        "' as fitted (CUBICSPLINE); fit it with {fit} linear for LINEAR keys"});
     return clips;
 }
 
@@ -112,14 +112,14 @@ Result<std::vector<Clip>> planClips(const ClipInputs& in, const std::vector<std:
     if (!in.timelineFile.empty() && in.timeline)
         return usage("clips from a timeline file and a Timeline struct at once", "give one of them");
     if (!in.clipName.empty() && in.captures.size() > 1)
-        return usage("--clip-name names one clip; " + std::to_string(in.captures.size()) + " --capture takes given",
+        return usage("{clipName} names one clip; " + std::to_string(in.captures.size()) + " {captures} takes given",
                      "leave it out: each take's clip is named after its file stem");
     if (!in.captures.empty())
         if (auto ok = checkCaptureOptions(in.capture); !ok) return ok.error();
     const bool bake = in.animation.bakeFps > 0;
     if (in.timelineFile.empty() && !in.timeline && in.animation.frames == 0) {
         if (bake && in.captures.empty())
-            return usage("--bake needs clips to bake", "add --timeline FILE or --frames N");
+            return usage("{bake} needs clips to bake", "add {timeline} FILE or {frames} N");
         return withCaptureClips({}, timeline, in, targetNames, limits, diag, captures);
     }
     if (!in.timelineFile.empty()) {

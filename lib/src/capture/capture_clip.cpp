@@ -11,12 +11,12 @@ Result<Unit> checkCaptureOptions(const CaptureOptions& options) {
         return Error{ErrorKind::Usage, "", 0, what, advice};
     };
     if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance))
-        return usage("--fit-tolerance must be zero or a positive weight", "for example --fit-tolerance 0.001");
+        return usage("{fitTolerance} must be zero or a positive weight", "for example {fitTolerance} 0.001");
     if (!(options.timecodeFps > 0) || !std::isfinite(options.timecodeFps))
-        return usage("--timecode-fps must be a positive frame rate", "Live Link Face records 60 by default");
-    if (options.fps < 0 || !std::isfinite(options.fps)) return usage("--fps must be a positive number", "");
+        return usage("{timecodeFps} must be a positive frame rate", "Live Link Face records 60 by default");
+    if (options.fps < 0 || !std::isfinite(options.fps)) return usage("{fps} must be a positive number", "");
     if (options.trim && !(options.trimStart >= 0 && options.trimEnd > options.trimStart && std::isfinite(options.trimEnd)))
-        return usage("--trim START:END needs 0 <= START < END (seconds from the take's first row)", "for example --trim 1.5:12");
+        return usage("{trim} START:END needs 0 <= START < END (seconds from the take's first row)", "for example {trim} 1.5:12");
     return Unit{};
 }
 

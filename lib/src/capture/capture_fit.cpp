@@ -210,7 +210,7 @@ double clipError(const Clip& clip, const std::vector<double>& times, const std::
 Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& times,
                            const std::vector<std::vector<double>>& curves, FitMode mode, double tolerance, double fps) {
     if (!(tolerance >= 0) || !std::isfinite(tolerance))
-        return Error{ErrorKind::Usage, "", 0, "--fit-tolerance must be zero or a positive weight", "for example 0.001"};
+        return Error{ErrorKind::Usage, "", 0, "{fitTolerance} must be zero or a positive weight", "for example 0.001"};
     if (times.size() < 2) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "' needs at least 2 rows", ""};
     for (size_t i = 0; i < curves.size(); ++i) {
         if (curves[i].size() != times.size()) return Error{ErrorKind::Usage, "", 0, "clip '" + name + "': ragged curves", ""};

@@ -133,7 +133,7 @@ struct Mapper {
                                 "channels '" + take.channels[size_t(driverOf[t])].name + "' and '" +
                                     take.channels[c].name + "' both map to target '" + targets[t] +
                                     "' by the automatic rules",
-                                "say which drives it with --capture-map (docs/capture.md)");
+                                "say which drives it with {captureMap} (docs/capture.md)");
             driverOf[t] = int(c);
             mapping.drives.push_back({c, t, 1.0, false});
         }
@@ -216,17 +216,17 @@ Result<CaptureMapping> mapCapture(const CaptureTake& take, const std::vector<std
         if (!driving[c] && !handled[c]) mapping.unmappedChannels.push_back(take.channels[c].name);
     for (size_t t = 0; t < targetNames.size(); ++t)
         if (!driven[t]) mapping.undrivenTargets.push_back(targetNames[t]);
-    const std::string strictHint = "map them with --capture-map (\"ignore\" drops a channel on purpose), or leave out --strict";
+    const std::string strictHint = "map them with {captureMap} (\"ignore\" drops a channel on purpose), or leave out {strict}";
     if (!mapping.unmappedChannels.empty()) {
         const std::string what = std::to_string(mapping.unmappedChannels.size()) +
                                  " capture channels reach no target: " + list(mapping.unmappedChannels);
-        if (strict) return Error{ErrorKind::Input, take.file, 0, "--strict: " + what, strictHint};
+        if (strict) return Error{ErrorKind::Input, take.file, 0, "{strict}: " + what, strictHint};
         diag.warnings.push_back({take.file, 0, what + " (ignored)"});
     }
     if (!mapping.undrivenTargets.empty()) {
         const std::string what = std::to_string(mapping.undrivenTargets.size()) +
                                  " targets are driven by no channel: " + list(mapping.undrivenTargets);
-        if (strict) return Error{ErrorKind::Input, take.file, 0, "--strict: " + what, strictHint};
+        if (strict) return Error{ErrorKind::Input, take.file, 0, "{strict}: " + what, strictHint};
         diag.warnings.push_back({take.file, 0, what + " (weight 0 in this clip)"});
     }
     return mapping;

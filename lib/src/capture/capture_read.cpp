@@ -211,7 +211,7 @@ Result<CsvLayout> csvLayout(const CaptureTake& take, const std::vector<std::stri
         return inputError(take.file, headerLine,
                           take.format == CaptureFormat::LiveLinkFace ? "no 'Timecode' column in the header"
                                                                      : "no 'time' or 'frame' column in the header",
-                          "a generic CSV needs a 'time' column (seconds) or a 'frame' column with --fps; "
+                          "a generic CSV needs a 'time' column (seconds) or a 'frame' column with {fps}; "
                           "a Live Link Face CSV starts with Timecode,BlendShapeCount");
     return layout;
 }
@@ -225,7 +225,7 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
         return inputError(take.file, first->line,
                           "the header has more than " + std::to_string(limits.maxCaptureColumns) + " columns",
                           "a capture take has one column per channel (Live Link Face: 63); raise "
-                          "--max-capture-columns if yours is genuine (docs/limits.md)");
+                          "{maxCaptureColumns} if yours is genuine (docs/limits.md)");
     const std::vector<std::string>& header = first->fields;
     const int headerLine = first->line;
     auto layout = csvLayout(take, header, headerLine, diag);
@@ -233,7 +233,7 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
     const CsvLayout& l = layout.value();
     if (l.frames && !(options.fps > 0))
         return Error{ErrorKind::Usage, take.file, headerLine, "the take has a 'frame' column but no frame rate",
-                     "give the frames per second with --fps (timeline: \"fps\" on the clip)"};
+                     "give the frames per second with {fps} (timeline: \"fps\" on the clip)"};
     for (size_t c = 0; c < header.size(); ++c) {
         const std::string key = lower(trimmed(header[c]));
         if (take.format == CaptureFormat::LiveLinkFace && kRotationColumns.count(key))
@@ -246,7 +246,7 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
         if (take.times.size() >= limits.maxKeys)
             return inputError(take.file, row.line,
                               "more than " + std::to_string(limits.maxKeys) + " rows, the limit of keys per clip",
-                              "trim the take, or raise --max-keys if it is genuine (docs/limits.md)");
+                              "trim the take, or raise {maxKeys} if it is genuine (docs/limits.md)");
         if (row.fields.size() != header.size()) {
             const size_t at = std::min(row.fields.size(), header.size());
             const std::string column = at < header.size() ? trimmed(header[at]) : "(beyond the header)";
@@ -264,7 +264,7 @@ Result<CaptureTake> parseCsv(const std::string& text, CaptureTake take, const Ca
                               "column '" + timeName + "': '" + shortText(tcell) + "' is not " +
                                   (l.timecode ? "a timecode HH:MM:SS:FF.fff at " + num(options.timecodeFps) + " fps"
                                               : "a finite number"),
-                              l.timecode ? "check --timecode-fps (the FF field must stay below it)" : kSeeDocs);
+                              l.timecode ? "check {timecodeFps} (the FF field must stay below it)" : kSeeDocs);
         take.times.push_back(l.frames ? *t / options.fps : *t);
         take.lines.push_back(row.line);
         for (size_t k = 0; k < l.channelColumns.size(); ++k) {
@@ -342,11 +342,11 @@ Result<CaptureTake> parseA2f(const std::string& text, CaptureTake take, const Li
     if (frames > limits.maxKeys)
         return inputError(take.file, 0, std::to_string(frames) + " frames, more than the limit of " +
                                             std::to_string(limits.maxKeys) + " keys per clip",
-                          "trim the take, or raise --max-keys if it is genuine (docs/limits.md)");
+                          "trim the take, or raise {maxKeys} if it is genuine (docs/limits.md)");
     const json& names = doc["facsNames"];
     if (names.size() > limits.maxCaptureColumns)
         return a2fError(take.file, "/facsNames", std::to_string(names.size()) + " poses, more than the limit of " +
-                                                     std::to_string(limits.maxCaptureColumns) + " (--max-capture-columns)");
+                                                     std::to_string(limits.maxCaptureColumns) + " ({maxCaptureColumns})");
     std::set<std::string> seen;
     for (size_t p = 0; p < names.size(); ++p) {
         const std::string pointer = "/facsNames/" + std::to_string(p);
@@ -423,7 +423,7 @@ Result<CaptureTake> trimCapture(const CaptureTake& take, double start, double en
     }
     if (out.times.size() < 2)
         return Error{ErrorKind::Usage, take.file, 0,
-                     "--trim " + num(start) + ":" + num(end) + " keeps " + std::to_string(out.times.size()) +
+                     "{trim} " + num(start) + ":" + num(end) + " keeps " + std::to_string(out.times.size()) +
                          " rows of the take (0 s to " + num(take.times.back()) + " s); a clip needs at least 2",
                      "trim times are seconds from the take's first row"};
     const double shift = out.times.front();

@@ -19,7 +19,7 @@ namespace {
 
 Error dracoError(const std::string& what) {
     return Error{ErrorKind::Output, "", 0, "Draco compression failed: " + what,
-                 "build without --compress draco, or use --compress meshopt"};
+                 "build without {compress} draco, or use {compress} meshopt"};
 }
 
 template <class V>

@@ -89,11 +89,11 @@ Result<PositionGrid> positionGridForError(const Asset& asset, double maxError, M
     // int16 storage: positions reach h / step; a delta may need one step more (two roundings apart).
     if (r.half / double(s) > kSnorm16 - 1) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "--position-error %.3g is finer than 16-bit storage reaches on this mesh "
+        std::snprintf(buf, sizeof buf, "{positionError} %.3g is finer than 16-bit storage reaches on this mesh "
                       "(largest reach %.4g, output units)", maxError, r.half);
         const double smallestStep = r.half / (kSnorm16 - 1);
         char hint[160];
-        std::snprintf(hint, sizeof hint, "use --position-error %.3g or more, or --position-bits",
+        std::snprintf(hint, sizeof hint, "use {positionError} %.3g or more, or {positionBits}",
                       smallestStep * (maxError / wanted) * 1.0001);
         return Error{ErrorKind::Usage, "", 0, buf, hint};
     }

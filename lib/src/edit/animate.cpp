@@ -90,7 +90,7 @@ Result<AnimateReport> animateChecked(const std::string& path, const std::string&
     for (const Clip& clip : clips) {
         if (names.count(clip.name))
             return Error{ErrorKind::Usage, path, 0, "the file already has an animation named '" + clip.name + "'",
-                         merge == ClipMerge::Keep ? "rename the clip, or pass --replace-clips to drop the mesh's weight clips first"
+                         merge == ClipMerge::Keep ? "rename the clip, or pass {replaceClips} to drop the mesh's weight clips first"
                                                   : "it animates more than this mesh's weights: rename the clip"};
         names.insert(clip.name);
         const size_t keys = clip.times.size();

@@ -220,9 +220,9 @@ Result<int> selectMesh(const tinygltf::Model& model, const MeshSelector& select,
             return 0;  // one mesh without targets yet: extract it, give it its first targets
         if (candidates.empty())
             return Error{ErrorKind::Input, path, 0, "no mesh has morph targets",
-                         "add targets with 'morphkit targets IN --add NAME=SHAPE.obj' (docs/editing.md)"};
+                         "add targets with 'morphkit targets IN {add} NAME=SHAPE.obj' (docs/editing.md)"};
         return Error{ErrorKind::Usage, path, 0, std::to_string(candidates.size()) + " meshes have morph targets",
-                     "choose one with --mesh NAME|INDEX: " + list};
+                     "choose one with {mesh} NAME|INDEX: " + list};
     }
     if (needTargets && targetsOf(size_t(chosen)) == 0)
         return Error{ErrorKind::Usage, path, 0, "mesh " + meshLabel(model, chosen) + " has no morph targets",

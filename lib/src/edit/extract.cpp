@@ -148,7 +148,7 @@ std::string timelineText(double fps, const json& clips) {
 Result<ExtractReport> extractGltf(const std::string& path, const std::string& dirArg, const ExtractOptions& options,
                                   Diagnostics& diag) {
     if (!(options.scale > 0.0f) || !std::isfinite(options.scale))
-        return Error{ErrorKind::Usage, "", 0, "--scale must be a positive number", ""};
+        return Error{ErrorKind::Usage, "", 0, "{scale} must be a positive number", ""};
     auto loaded = loadModel(path, diag, options.limits);
     if (!loaded) return loaded.error();
     const tinygltf::Model& model = loaded.value();

@@ -202,27 +202,27 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
     };
     for (const auto& [name, obj] : edits.replace) {
         const long at = find(slots, name);
-        if (at < 0) return usage("--replace " + name + ": no target of that name", slots);
+        if (at < 0) return usage("{replace} " + name + ": no target of that name", slots);
         auto t = shape(obj);
         if (!t) return t.error();
         slots[size_t(at)].prims = std::move(t.value());
     }
     for (const auto& name : edits.remove) {
         const long at = find(slots, name);
-        if (at < 0) return usage("--remove " + name + ": no target of that name", slots);
+        if (at < 0) return usage("{remove} " + name + ": no target of that name", slots);
         slots.erase(slots.begin() + at);
     }
     for (const auto& [from, to] : edits.rename) {
         const long at = find(slots, from);
-        if (at < 0) return usage("--rename " + from + "=" + to + ": no target named '" + from + "'", slots);
-        if (to.empty()) return usage("--rename " + from + "=: the new name is empty", slots);
+        if (at < 0) return usage("{rename} " + from + "=" + to + ": no target named '" + from + "'", slots);
+        if (to.empty()) return usage("{rename} " + from + "=: the new name is empty", slots);
         const long clash = find(slots, to);
-        if (clash >= 0 && clash != at) return usage("--rename " + from + "=" + to + ": a target is already named '" + to + "'", slots);
+        if (clash >= 0 && clash != at) return usage("{rename} " + from + "=" + to + ": a target is already named '" + to + "'", slots);
         slots[size_t(at)].name = to;
     }
     for (const auto& [name, obj] : edits.add) {
-        if (name.empty()) return usage("--add =" + obj + ": the name is empty", slots);
-        if (find(slots, name) >= 0) return usage("--add " + name + ": a target is already named '" + name + "' (use --replace)", slots);
+        if (name.empty()) return usage("{add} =" + obj + ": the name is empty", slots);
+        if (find(slots, name) >= 0) return usage("{add} " + name + ": a target is already named '" + name + "' (use {replace})", slots);
         auto t = shape(obj);
         if (!t) return t.error();
         slots.push_back(Slot{name, -1, std::move(t.value())});
@@ -230,11 +230,11 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
     if (!edits.reorder.empty()) {
         std::set<std::string> listed(edits.reorder.begin(), edits.reorder.end());
         if (listed.size() != edits.reorder.size() || edits.reorder.size() != slots.size())
-            return usage("--reorder must list every target once (" + std::to_string(slots.size()) + " names)", slots);
+            return usage("{reorder} must list every target once (" + std::to_string(slots.size()) + " names)", slots);
         std::vector<Slot> ordered;
         for (const auto& name : edits.reorder) {
             const long at = find(slots, name);
-            if (at < 0) return usage("--reorder: no target named '" + name + "'", slots);
+            if (at < 0) return usage("{reorder}: no target named '" + name + "'", slots);
             ordered.push_back(slots[size_t(at)]);
         }
         slots = std::move(ordered);
@@ -254,7 +254,7 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
                              "the file uses the extension '" + e.get<std::string>() +
                                  "', which may name morph targets by index or animate their weights as a whole: "
                                  "this edit would change what it points at",
-                             "edit the targets in a tool that knows the extension; --replace, --rename and --add "
+                             "edit the targets in a tool that knows the extension; {replace}, {rename} and {add} "
                              "keep every index and are safe"};
 
     // Write back: targets per primitive, names, default weights, node weights, weight samplers.

@@ -71,9 +71,9 @@ const char* effectOf(Feature f, Engine engine) {
 Error conflict(Engine engine, Feature f, const char* option) {
     const EngineInfo& e = infoOf(engine);
     return Error{ErrorKind::Usage, "", 0,
-                 std::string("--target-engine ") + e.name + ": " + option + " is misread by " + e.label + " (" +
+                 std::string("{targetEngine} ") + e.name + ": " + option + " is misread by " + e.label + " (" +
                      effectOf(f, engine) + ")",
-                 std::string("drop ") + option + ", or choose another --target-engine (docs/engines.md)"};
+                 std::string("drop ") + option + ", or choose another {targetEngine} (docs/engines.md)"};
 }
 
 std::string number(double v) {
@@ -108,26 +108,26 @@ std::vector<std::string> engineNames() {
 
 Result<std::vector<std::string>> applyEnginePreset(Engine engine, BuildOptions& build, ClipInputs& clips) {
     const unsigned misreads = infoOf(engine).misreads;
-    if ((misreads & kQuantized) && build.quantize) return conflict(engine, kQuantized, "--quantize");
+    if ((misreads & kQuantized) && build.quantize) return conflict(engine, kQuantized, "{quantize}");
     if ((misreads & kMeshopt) && build.compress == Compression::Meshopt)
-        return conflict(engine, kMeshopt, "--compress meshopt");
-    if ((misreads & kDraco) && build.compress == Compression::Draco) return conflict(engine, kDraco, "--compress draco");
-    if ((misreads & kSparse) && build.sparse == SparseMode::Always) return conflict(engine, kSparse, "--sparse always");
+        return conflict(engine, kMeshopt, "{compress} meshopt");
+    if ((misreads & kDraco) && build.compress == Compression::Draco) return conflict(engine, kDraco, "{compress} draco");
+    if ((misreads & kSparse) && build.sparse == SparseMode::Always) return conflict(engine, kSparse, "{sparse} always");
     std::vector<std::string> set;
     if ((misreads & kSparse) && build.sparse != SparseMode::Never) {
         build.sparse = SparseMode::Never;
-        set.push_back("--sparse never");
+        set.push_back("{sparse} never");
     }
     if (!(misreads & (kCubicWeights | kCubicTangents))) return set;
     // --bake without timeline or --frames clips is refused (planClips), so only when there are some.
     const bool authored = !clips.timelineFile.empty() || clips.timeline || clips.animation.frames > 0;
     if (authored && clips.animation.bakeFps == 0) {
         clips.animation.bakeFps = kPresetBakeFps;
-        set.push_back("--bake 60 (timeline and --frames clips as LINEAR keys; STEP clips stay STEP)");
+        set.push_back("{bake} 60 (timeline and {frames} clips as LINEAR keys; STEP clips stay STEP)");
     }
     if (!clips.captures.empty() && clips.capture.fit == FitMode::Hermite) {
         clips.capture.fit = FitMode::Linear;  // --bake leaves fitted takes as they are
-        set.push_back("--fit linear (capture takes as LINEAR keys)");
+        set.push_back("{fit} linear (capture takes as LINEAR keys)");
     }
     return set;
 }
@@ -144,7 +144,7 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
             // Blender plays zero tangents (--interpolation hermite) right; assimp misreads any CUBICSPLINE.
             add((e.misreads & kCubicWeights) || !a.cubicTangents ? kCubicWeights : kCubicTangents,
                 "animation '" + a.name + "' is CUBICSPLINE" + (a.cubicTangents ? " with tangents" : ""),
-                "rebuild with --bake FPS (or --target-engine), or bake it in the engine");
+                "rebuild with {bake} FPS (or {targetEngine}), or bake it in the engine");
     for (const auto& a : report.animations)
         if (a.minWeight < 0)
             add(kNegativeWeights, "animation '" + a.name + "' keys weights down to " + number(a.minWeight),
@@ -153,10 +153,10 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
         if (a.maxWeight > 1)
             add(kWeightsAboveOne, "animation '" + a.name + "' keys weights up to " + number(a.maxWeight),
                 "author the clip within [0, 1], or widen the shape key's slider range in the engine");
-    if (uses(report, "KHR_mesh_quantization")) add(kQuantized, "KHR_mesh_quantization", "rebuild without --quantize");
-    if (uses(report, "EXT_meshopt_compression")) add(kMeshopt, "EXT_meshopt_compression", "rebuild without --compress");
+    if (uses(report, "KHR_mesh_quantization")) add(kQuantized, "KHR_mesh_quantization", "rebuild without {quantize}");
+    if (uses(report, "EXT_meshopt_compression")) add(kMeshopt, "EXT_meshopt_compression", "rebuild without {compress}");
     if (uses(report, "KHR_draco_mesh_compression"))
-        add(kDraco, "KHR_draco_mesh_compression", "rebuild without --compress");
+        add(kDraco, "KHR_draco_mesh_compression", "rebuild without {compress}");
     // Required means some texture has no PNG/JPEG fallback (the extension's rule): with a fallback
     // both engines load the file and keep the fallback (measured, docs/engines.md).
     if (needs(report, "KHR_texture_basisu"))
@@ -165,7 +165,7 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
     bool sparse = false;
     for (const auto& m : report.meshes)
         for (const auto& t : m.targets) sparse = sparse || t.sparse;
-    if (sparse) add(kSparse, "sparse target accessors", "rebuild with --sparse never");
+    if (sparse) add(kSparse, "sparse target accessors", "rebuild with {sparse} never");
     return out;
 }
 

@@ -588,8 +588,8 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
                                       std::vector<Target>* releaseInput) {
     // Draco would need integer attributes to match KHR_mesh_quantization's accessor types: not supported.
     if (options.compress == Compression::Draco && options.quantize)
-        return Error{ErrorKind::Usage, "", 0, "--compress draco cannot be combined with --quantize",
-                     "Draco quantises the base mesh itself (docs/compression.md); use --quantize --compress meshopt "
+        return Error{ErrorKind::Usage, "", 0, "{compress} draco cannot be combined with {quantize}",
+                     "Draco quantises the base mesh itself (docs/compression.md); use {quantize} {compress} meshopt "
                      "for the smallest files"};
     // meshopt compresses best, and renders fastest, in vertex cache and fetch order: reorder a copy
     // (base and targets together) before anything is written.

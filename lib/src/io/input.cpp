@@ -43,8 +43,8 @@ Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t m
         return inputError(path, 0,
                           "is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
                               std::to_string(maxBytes),
-                          "if the file is genuine, raise the limit with --max-input-bytes (meshes, glTF) or "
-                          "--max-side-file-bytes (.mtl, textures, timelines); see docs/limits.md");
+                          "if the file is genuine, raise the limit with {maxInputBytes} (meshes, glTF) or "
+                          "{maxSideFileBytes} (.mtl, textures, timelines); see docs/limits.md");
     }
     return std::make_pair(fd, uint64_t(st.st_size));
 }
@@ -125,7 +125,7 @@ Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const s
             if (++depth > maxDepth)
                 return inputError(file, line,
                                   "JSON nested deeper than " + std::to_string(maxDepth) + " arrays/objects",
-                                  "no glTF or timeline file needs this; raise --max-json-depth if yours is "
+                                  "no glTF or timeline file needs this; raise {maxJsonDepth} if yours is "
                                   "genuine (docs/limits.md)");
         } else if (c == ']' || c == '}') {
             --depth;
@@ -152,7 +152,7 @@ Result<std::string> resolveInside(const std::string& ref, const std::string& bas
             return inputError(from, 0,
                               "'" + ref + "' resolves to " + real.string() + ", outside the input's folder " +
                                   top.string(),
-                              "move the file next to the input, or pass --allow-outside-paths if you trust "
+                              "move the file next to the input, or pass {allowOutsidePaths} if you trust "
                               "it (docs/limits.md)");
     return real.string();
 }

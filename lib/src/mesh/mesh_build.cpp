@@ -118,7 +118,7 @@ void loadTexture(const ObjFile& obj, const ObjMaterial& src, const Limits& limit
     };
     const std::string root = fs::path(obj.path).parent_path().string();
     auto real = resolveInside(src.texturePath, "", root, limits.allowOutsidePaths, obj.path);
-    if (!real) return skip(real.error().message + " (pass --allow-outside-paths if you trust it)");
+    if (!real) return skip(real.error().message + " (pass {allowOutsidePaths} if you trust it)");
     auto bytes = readInputFile(real.value(), limits.maxSideFileBytes);
     if (!bytes) return skip(real.value() + " " + bytes.error().message);
     const std::string mime = mimeOfBytes(bytes.value());
@@ -172,8 +172,8 @@ Result<Unit> checkScaledPositions(const ObjFile& obj, float scale, double maxCoo
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             return Error{ErrorKind::Input, obj.path, 0, v + " is not a finite number", "fix the coordinate"};
         return Error{ErrorKind::Usage, obj.path, 0,
-                     "--scale " + g(scale) + " makes " + v + " larger than the coordinate limit " + g(maxCoordinate),
-                     "check --scale: 0.01 turns centimetres into metres (docs/limits.md)"};
+                     "{scale} " + g(scale) + " makes " + v + " larger than the coordinate limit " + g(maxCoordinate),
+                     "check {scale}: 0.01 turns centimetres into metres (docs/limits.md)"};
     }
     return Unit{};
 }
@@ -196,7 +196,7 @@ void warnMerged(const Mesh& mesh, size_t own, const std::string& path, Diagnosti
         what += std::string(what.empty() ? "" : "; ") + from + " into '" + m.name + "'";
     }
     if (!what.empty())
-        diag.warnings.push_back({path, 0, "materials with the same colour and texture merged (--merge-materials): " +
+        diag.warnings.push_back({path, 0, "materials with the same colour and texture merged ({mergeMaterials}): " +
                                               what + "; their names are kept in material.extras.mergedFrom; " +
                                               std::to_string(own - merged) + " vertices they shared welded"});
 }
@@ -292,7 +292,7 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
             diag.warnings.push_back({obj.path, 0, "TEXCOORD_0 dropped from " + std::to_string(dropped) +
                                                       " primitive(s) (material " + names +
                                                       "): their material has no texture "
-                                                      "(--drop-unused-texcoords); " + std::to_string(welded) +
+                                                      "({dropUnusedTexcoords}); " + std::to_string(welded) +
                                                       " vertices that differed only by texture coordinate welded"});
     }
     if (options.mergeMaterials) {

@@ -191,8 +191,8 @@ Result<Target> computeTarget(const std::string& name, const ObjFile& neutral, co
             if (!std::isfinite(deltas[v].x) || !std::isfinite(deltas[v].y) || !std::isfinite(deltas[v].z))
                 return Error{ErrorKind::Usage, target.path, 0,
                              "the delta of vertex " + std::to_string(prim.objPosition[v] + 1) +
-                                 " is not a finite number after --scale " + std::to_string(scale),
-                             "use a smaller --scale, or check the vertex's coordinates"};
+                                 " is not a finite number after {scale} " + std::to_string(scale),
+                             "use a smaller {scale}, or check the vertex's coordinates"};
         out.positionDeltas.push_back(compactDeltas(deltas));
     }
     if (mesh.normalSource == NormalSource::None) return out;

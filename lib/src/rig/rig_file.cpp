@@ -5,6 +5,7 @@
 
 #include "io/json_input.hpp"
 #include "rig_schema.hpp"
+#include "morphkit/options.hpp"
 
 #include <filesystem>
 
@@ -29,6 +30,8 @@ Error problem(const std::string& path, const std::string& pointer, const json& v
                      ")",
                  advice};
 }
+
+std::string rigSpelling(const OptionSpec& spec);
 
 int axisOf(const json& op) {
     const std::string a = op.value("axis", "x");
@@ -74,53 +77,49 @@ struct Reader {
         return Unit{};
     }
 
-    void options() {
-        if (!doc.contains("options")) return;
-        const json& o = doc["options"];
-        BuildOptions& b = out.build;
-        b.scale = o.value("scale", b.scale);
-        if (o.contains("normals")) b.normals = o["normals"] == "none" ? NormalsMode::None : NormalsMode::Auto;
-        if (o.contains("sparse"))
-            b.sparse = o["sparse"] == "always" ? SparseMode::Always : o["sparse"] == "never" ? SparseMode::Never : SparseMode::Auto;
-        b.deltaEpsilon = o.value("deltaEpsilon", b.deltaEpsilon);
-        b.threads = o.value("threads", b.threads);
-        b.quantize = o.value("quantize", b.quantize);
-        b.positionBits = o.value("positionBits", b.positionBits);
-        b.positionError = o.value("positionError", b.positionError);
-        if (o.contains("morphRounding"))
-            b.morphRounding = o["morphRounding"] == "position" ? MorphRounding::Position : MorphRounding::Delta;
-        if (o.contains("normalDeltas")) b.clampNormalDeltas = o["normalDeltas"] == "clamp";
-        if (o.contains("compress"))
-            b.compress = o["compress"] == "meshopt" ? Compression::Meshopt : o["compress"] == "draco" ? Compression::Draco
-                                                                                                      : Compression::None;
-        b.dropUnusedTexcoords = o.value("dropUnusedTexcoords", b.dropUnusedTexcoords);
-        b.mergeMaterials = o.value("mergeMaterials", b.mergeMaterials);
-        out.fsync = o.value("fsync", out.fsync);
+    // A table row's value as the rig file holds it (the schema has checked its JSON type); paths
+    // resolved against the rig file's folder.
+    OptionValue valueOf(const OptionSpec& spec, const json& v) const {
+        switch (spec.type) {
+            case OptionType::Flag: return v.get<bool>();
+            case OptionType::Integer: return v.is_number_integer() ? v.get<int64_t>() : int64_t(v.get<double>());
+            case OptionType::Number: return v.get<double>();
+            case OptionType::Path: return file(v);
+            case OptionType::PathList: {
+                std::vector<std::string> list;
+                for (const auto& p : v) list.push_back(file(p));
+                return list;
+            }
+            default: return v.get<std::string>();
+        }
+    }
+
+    // Every member of `options` and `animation`, through the option table.
+    Result<Unit> tableOptions() {
+        for (const auto& spec : buildOptionTable()) {
+            if (!(spec.scopes & kRigFile) || !doc.contains(spec.rigSection)) continue;
+            const json& section = doc[spec.rigSection];
+            if (!section.contains(spec.key)) continue;
+            const json& v = section[spec.key];
+            auto checked = checkOptionValue(spec, valueOf(spec, v));
+            if (!checked) {
+                return problem(path, "/" + spec.rigSection + "/" + spec.key, v,
+                               spellOptions(checked.error().message, rigSpelling));
+            }
+            spec.set(out, checked.value());
+        }
+        return Unit{};
     }
 
     Result<Unit> animation() {
         if (!doc.contains("animation")) return Unit{};
         const json& a = doc["animation"];
-        ClipInputs& c = out.clips;
-        if (a.contains("timeline")) c.timelineFile = file(a["timeline"]);
-        c.animation.frames = a.value("frames", 0);
         if (a.contains("timeline") && a.contains("frames"))
             return problem(path, "/animation/frames", a["frames"], "\"frames\" makes its own clips: not with \"timeline\"",
                            "keep one of them");
-        c.animation.fps = a.value("fps", c.animation.fps);
-        if (a.contains("interpolation")) {
-            if (!a.contains("frames"))
-                return problem(path, "/animation/interpolation", a["interpolation"],
-                               "\"interpolation\" is the curve of \"frames\" clips", "add \"frames\", or remove it");
-            c.animation.interpolation = *curveFromName(a["interpolation"].get<std::string>());
-        }
-        c.animation.bakeFps = a.value("bake", 0.0);
-        if (a.contains("captures"))
-            for (const auto& take : a["captures"]) c.captures.push_back(file(take));
-        if (a.contains("captureMap")) c.capture.mapPath = file(a["captureMap"]);
-        if (a.contains("fit")) c.capture.fit = *fitModeFromName(a["fit"].get<std::string>());
-        c.capture.tolerance = a.value("fitTolerance", c.capture.tolerance);
-        c.clipName = a.value("clipName", "");
+        if (a.contains("interpolation") && !a.contains("frames"))
+            return problem(path, "/animation/interpolation", a["interpolation"],
+                           "\"interpolation\" is the curve of \"frames\" clips", "add \"frames\", or remove it");
         return Unit{};
     }
 
@@ -166,6 +165,22 @@ std::string relativeTo(const std::string& p, const fs::path& rigDir) {
     return rel.empty() ? abs.string() : rel.generic_string();
 }
 
+// A rig file names an option by its member (the JSON pointer is added where the error is made).
+std::string rigSpelling(const OptionSpec& spec) { return "\"" + spec.key + "\""; }
+
+bool isDefaultValue(const OptionSpec& spec, const BuildFileOptions& o) { return spec.get(o) == optionDefault(spec); }
+
+// A table value as the rig file writes it: paths relative to the rig file's folder.
+ojson rigValue(const OptionValue& v, OptionType type, const fs::path& dir) {
+    if (type == OptionType::Path) return relativeTo(std::get<std::string>(v), dir);
+    if (type == OptionType::PathList) {
+        ojson list = ojson::array();
+        for (const auto& p : std::get<std::vector<std::string>>(v)) list.push_back(relativeTo(p, dir));
+        return list;
+    }
+    return std::visit([](const auto& x) { return ojson(x); }, v);
+}
+
 const char* axisName(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
 
 }  // namespace
@@ -188,8 +203,8 @@ Result<BuildFileOptions> parseRigText(const std::string& text, const std::string
     r.out.rig.enabled = true;
     r.out.rig.file = path;
     if (auto ok = r.targets(); !ok) return ok.error();
-    r.options();
     if (auto ok = r.animation(); !ok) return ok.error();
+    if (auto ok = r.tableOptions(); !ok) return ok.error();
     r.operations();
     return std::move(r.out);
 }
@@ -200,22 +215,29 @@ Result<BuildFileOptions> loadRigFile(const std::string& path, const Limits& limi
     return parseRigText(text.value(), path, limits);
 }
 
-Result<std::string> rigFileText(const BuildFileOptions& o, const std::string& rigPath) {
-    auto refuse = [](const std::string& what) -> Result<std::string> {
-        return Error{ErrorKind::Usage, "", 0, "--write-rig: a rig file cannot hold " + what,
-                     "leave it out, or put it in a timeline file (docs/rig.md lists what a rig file holds)"};
+Result<std::string> rigFileText(const BuildFileOptions& options, const std::string& rigPath) {
+    auto refuse = [](const std::string& what, const std::string& option = "") -> Result<std::string> {
+        Error e{ErrorKind::Usage, "", 0, what,
+                "leave it out, or put it in a timeline file's capture clip (docs/rig.md lists what a rig file holds)"};
+        e.option = option;
+        return e;
     };
-    const CaptureOptions capture;
-    if (o.clips.timeline) return refuse("an in-memory timeline");
-    if (o.clips.capture.format != capture.format || o.clips.capture.trim || o.clips.capture.strict ||
-        o.clips.capture.fps != capture.fps || o.clips.capture.timecodeFps != capture.timecodeFps)
-        return refuse("--capture-format, --trim, --strict, --timecode-fps or a capture --fps (use a timeline's "
-                      "capture clip instead)");
-    if (o.clips.animation.bakeTolerance != AnimationOptions{}.bakeTolerance) return refuse("a bake tolerance");
+    BuildFileOptions preset = options;  // the engine preset's changes are what the rig file records
+    if (auto applied = applyTargetEngine(preset); !applied) return applied.error();
+    const BuildFileOptions& o = preset;
+    if (o.clips.timeline) return refuse("a rig file cannot hold an in-memory timeline");
+    for (const auto& spec : buildOptionTable())
+        if (!(spec.scopes & kRigFile) && !spec.rigOverride && !isDefaultValue(spec, o))
+            return refuse("is set, and a rig file cannot hold it", spec.key);
+    if (o.clips.capture.fps != CaptureOptions{}.fps)
+        return refuse("a rig file cannot hold a capture CSV's frame rate ({fps} with {captures})");
+    if (o.clips.animation.bakeTolerance != AnimationOptions{}.bakeTolerance)
+        return refuse("a rig file cannot hold a bake tolerance");
     if (!o.rig.enabled)
         for (const auto& t : o.targets)
             if (t.name.find('@') != std::string::npos)
-                return refuse("the target name '" + t.name + "' without --inbetweens (in a rig file, NAME@W is an in-between)");
+                return refuse("a rig file cannot hold the target name '" + t.name +
+                              "' without in-betweens (in a rig file, NAME@W is an in-between)");
     const fs::path dir = fs::u8path(rigPath).parent_path();
     ojson doc = ojson::object();  // members in the order docs/rig.md lists them
     doc["$schema"] = "https://morphkit.dev/schema/rig.schema.json";
@@ -228,38 +250,16 @@ Result<std::string> rigFileText(const BuildFileOptions& o, const std::string& ri
         else targets.push_back({{"name", t.name}, {"path", p}});
     }
     if (!targets.empty()) doc["targets"] = targets;
-    const BuildOptions d, &b = o.build;
-    ojson opt = ojson::object();
-    if (b.scale != d.scale) opt["scale"] = b.scale;
-    if (b.normals != d.normals) opt["normals"] = b.normals == NormalsMode::None ? "none" : "auto";
-    if (b.sparse != d.sparse) opt["sparse"] = b.sparse == SparseMode::Always ? "always" : b.sparse == SparseMode::Never ? "never" : "auto";
-    if (b.deltaEpsilon != d.deltaEpsilon) opt["deltaEpsilon"] = b.deltaEpsilon;
-    if (b.threads != d.threads) opt["threads"] = b.threads;
-    if (b.quantize != d.quantize) opt["quantize"] = b.quantize;
-    if (b.positionBits != d.positionBits) opt["positionBits"] = b.positionBits;
-    if (b.positionError != d.positionError) opt["positionError"] = b.positionError;
-    if (b.morphRounding != d.morphRounding) opt["morphRounding"] = b.morphRounding == MorphRounding::Position ? "position" : "delta";
-    if (b.clampNormalDeltas != d.clampNormalDeltas) opt["normalDeltas"] = b.clampNormalDeltas ? "clamp" : "float";
-    if (b.compress != d.compress) opt["compress"] = b.compress == Compression::Meshopt ? "meshopt" : "draco";
-    if (b.dropUnusedTexcoords != d.dropUnusedTexcoords) opt["dropUnusedTexcoords"] = b.dropUnusedTexcoords;
-    if (b.mergeMaterials != d.mergeMaterials) opt["mergeMaterials"] = b.mergeMaterials;
-    if (o.fsync) opt["fsync"] = true;
-    if (!opt.empty()) doc["options"] = opt;
-    const ClipInputs& c = o.clips;
-    const AnimationOptions ad;
-    ojson anim = ojson::object();
-    if (!c.timelineFile.empty()) anim["timeline"] = relativeTo(c.timelineFile, dir);
-    if (c.animation.frames > 0) anim["frames"] = c.animation.frames;
-    if (c.animation.fps != ad.fps) anim["fps"] = c.animation.fps;
-    if (c.animation.frames > 0 && c.animation.interpolation != ad.interpolation)
-        anim["interpolation"] = curveName(c.animation.interpolation);
-    if (c.animation.bakeFps > 0) anim["bake"] = c.animation.bakeFps;
-    for (const auto& take : c.captures) anim["captures"].push_back(relativeTo(take, dir));
-    if (!c.capture.mapPath.empty()) anim["captureMap"] = relativeTo(c.capture.mapPath, dir);
-    if (c.capture.fit != capture.fit) anim["fit"] = fitModeName(c.capture.fit);
-    if (c.capture.tolerance != capture.tolerance) anim["fitTolerance"] = c.capture.tolerance;
-    if (!c.clipName.empty()) anim["clipName"] = c.clipName;
-    if (!anim.empty()) doc["animation"] = anim;
+    for (const char* section : {"options", "animation"}) {
+        ojson members = ojson::object();
+        for (const auto& spec : buildOptionTable()) {
+            if (!(spec.scopes & kRigFile) || spec.rigSection != section || isDefaultValue(spec, o)) continue;
+            // An option that applies with another only is not written without it (as it is not read).
+            if (!spec.needs.empty() && isDefaultValue(*findBuildOption(spec.needs), o)) continue;
+            members[spec.key] = rigValue(spec.get(o), spec.type, dir);
+        }
+        if (!members.empty()) doc[section] = members;
+    }
     ojson ops = ojson::array();
     for (const auto& s : o.rig.splits)
         ops.push_back({{"split", {{"from", s.from}, {"into", {s.into[0], s.into[1]}}, {"axis", axisName(s.axis)},

@@ -1,0 +1,32 @@
+// One JSON writer per report (docs/design.md): the CLI prints these bytes (--report, inspect --json)
+// and Python parses the same bytes, so both front ends see the same keys. Each report's format is a
+// JSON Schema under schema/ (build-report, inspect-report), checked by the tests on every report
+// they make.
+#pragma once
+
+#include "morphkit/build.hpp"
+#include "morphkit/options.hpp"
+
+namespace morphkit {
+
+// What a build report says: the request, the result or the error, and how the process ends.
+struct BuildReportInput {
+    std::string output;                    // the output path as given
+    const BuildFileOptions* request = nullptr;  // echoed as "options" (the table's keys); may be null
+    const BuildReport* report = nullptr;   // on success
+    const Error* error = nullptr;          // on failure (already spelled by the front end)
+    std::vector<Warning> warnings;         // every warning the front end showed, spelled
+    double totalSeconds = 0;               // the whole command up to the report
+    int exitCode = 0;                      // the process result: "ok" is exitCode == 0
+};
+// schema/build-report.schema.json, 2-space indented, with a final newline.
+MORPHKIT_API std::string buildReportJson(const BuildReportInput& input);
+
+// schema/inspect-report.schema.json (what `inspect --json` prints), 2-space indented, no newline.
+MORPHKIT_API std::string inspectReportJson(const InspectReport& report);
+
+// The exit code a front end gives an error of this kind (README, "Exit codes"): 2 usage, 3 input,
+// 4 output.
+MORPHKIT_API int exitCodeOf(ErrorKind kind);
+
+}  // namespace morphkit

@@ -1,0 +1,401 @@
+// The option table's rows (morphkit/options.hpp): one per option of `morphkit build`, in --help order,
+// which is also the order a rig file's members are written in. Each row binds its value to the field
+// of BuildFileOptions that the stages read; the default is whatever that field's initialiser says, so
+// it lives once, in the struct.
+#include "morphkit/options.hpp"
+
+#include "morphkit/engines.hpp"
+
+#include <cfloat>
+#include <cstdint>
+
+namespace morphkit {
+namespace {
+
+using B = BuildFileOptions;
+using V = OptionValue;
+
+constexpr double kFloatMax = FLT_MAX;      // the largest value a float field holds
+constexpr double kInt64Max = 9.2e18;       // below INT64_MAX, exact enough for byte limits
+constexpr double kMaxFps = 1e6;            // frames per second: beyond any capture or playback rate
+constexpr double kMinFps = 1e-3;           // one frame in 1000 s: slower keeps key times meaningless
+
+// Row builders: the binding is a pair of lambdas over the field.
+template <class Get, class Set>
+OptionSpec row(std::string key, OptionType type, unsigned scopes, std::string section, std::string help, Get get,
+               Set set) {
+    OptionSpec s;
+    s.key = std::move(key);
+    s.type = type;
+    s.scopes = scopes;
+    s.rigSection = std::move(section);
+    s.help = std::move(help);
+    s.get = get;
+    s.set = set;
+    return s;
+}
+
+OptionSpec range(OptionSpec s, double min, double max, bool minExclusive = false) {
+    s.min = min, s.max = max, s.minExclusive = minExclusive;
+    return s;
+}
+
+OptionSpec choices(OptionSpec s, std::vector<std::string> names) {
+    s.choices = std::move(names);
+    return s;
+}
+
+OptionSpec needs(OptionSpec s, std::string key, bool isError) {
+    s.needs = std::move(key), s.needsIsError = isError;
+    return s;
+}
+
+OptionSpec grouped(OptionSpec s, std::string group, std::string typeName = "") {
+    s.group = std::move(group), s.typeName = std::move(typeName);
+    return s;
+}
+
+double num(const V& v) { return std::get<double>(v); }
+int64_t whole(const V& v) { return std::get<int64_t>(v); }
+const std::string& text(const V& v) { return std::get<std::string>(v); }
+bool flag(const V& v) { return std::get<bool>(v); }
+
+const char* const kMesh = "Mesh";
+const char* const kCompress = "Compact output (docs/compression.md)";
+const char* const kAnimation = "Animation (docs/timeline.md)";
+const char* const kCapture = "Face capture (docs/capture.md)";
+const char* const kLimits = "Limits on input (docs/limits.md)";
+const char* const kRun = "Running";
+
+std::vector<OptionSpec> meshRows() {
+    const unsigned all = kEveryFrontEnd;
+    return {
+        grouped(range(row("scale", OptionType::Number, all, "options",
+                          "Multiply positions and deltas (0.01: centimetres to metres)",
+                          [](const B& o) -> V { return double(o.build.scale); },
+                          [](B& o, const V& v) { o.build.scale = float(num(v)); }),
+                      0, kFloatMax, true),
+                kMesh),
+        grouped(choices(row("normals", OptionType::Choice, all, "options",
+                            "auto: the neutral's normals, or smooth ones computed for neutral and targets; none: no "
+                            "normals",
+                            [](const B& o) -> V { return std::string(normalsModeName(o.build.normals)); },
+                            [](B& o, const V& v) { o.build.normals = *normalsModeFromName(text(v)); }),
+                        {"auto", "none"}),
+                kMesh),
+        grouped(choices(row("sparse", OptionType::Choice, all, "options",
+                            "Sparse target accessors: auto (when smaller), always, never",
+                            [](const B& o) -> V { return std::string(sparseModeName(o.build.sparse)); },
+                            [](B& o, const V& v) { o.build.sparse = *sparseModeFromName(text(v)); }),
+                        {"auto", "always", "never"}),
+                kMesh),
+        grouped(range(row("deltaEpsilon", OptionType::Number, all, "options",
+                          "Delta components with magnitude below this (output units) count as zero",
+                          [](const B& o) -> V { return double(o.build.deltaEpsilon); },
+                          [](B& o, const V& v) { o.build.deltaEpsilon = float(num(v)); }),
+                      0, kFloatMax),
+                kMesh),
+    };
+}
+
+std::vector<OptionSpec> runRows() {
+    OptionSpec threads = grouped(
+        range(row("threads", OptionType::Integer, kEveryFrontEnd, "options",
+                  "Worker threads for reading targets and encoding (0: one per core); the output is the same "
+                  "whatever the count",
+                  [](const B& o) -> V { return int64_t(o.build.threads); },
+                  [](B& o, const V& v) { o.build.threads = unsigned(whole(v)); }),
+              0, 1024),
+        kRun);
+    threads.rigOverride = true;
+    return {threads};
+}
+
+std::vector<OptionSpec> compressRows() {
+    const unsigned all = kEveryFrontEnd;
+    OptionSpec error = grouped(
+        needs(range(row("positionError", OptionType::Number, all, "options",
+                        "With {quantize}, instead of {positionBits}: the largest per-axis error wanted for base and "
+                        "morphed positions alike, in output units (after {scale}; 2e-5 = 20 um in metres). The grid "
+                        "step is that ({morphRounding} delta) or twice it (position)",
+                        [](const B& o) -> V { return o.build.positionError; },
+                        [](B& o, const V& v) { o.build.positionError = num(v); }),
+                    0, kFloatMax, true),
+              "quantize", false),
+        kCompress);
+    error.excludes = "positionBits";
+    return {
+        grouped(row("quantize", OptionType::Flag, all, "options",
+                    "KHR_mesh_quantization: positions as 16-bit integers on a grid of {positionBits} (node scale = "
+                    "one step; error <= half a step per axis, morphed one step, or half with {morphRounding} "
+                    "position), their deltas on the same grid as 8-bit when they fit in +-127 steps (else 16-bit), "
+                    "normals and normal deltas as 8-bit, texcoords in [0,1] as 16-bit",
+                    [](const B& o) -> V { return o.build.quantize; },
+                    [](B& o, const V& v) { o.build.quantize = flag(v); }),
+                kCompress),
+        grouped(needs(range(row("positionBits", OptionType::Integer, all, "options",
+                                "With {quantize}: grid of 2^N - 1 steps across the largest extent for positions "
+                                "and their deltas (int16 storage; 16 = finest)",
+                                [](const B& o) -> V { return int64_t(o.build.positionBits); },
+                                [](B& o, const V& v) { o.build.positionBits = int(whole(v)); }),
+                            8, 16),
+                      "quantize", false),
+                kCompress, "N"),
+        error,
+        grouped(needs(choices(row("morphRounding", OptionType::Choice, all, "options",
+                                  "With {quantize}: delta (each delta rounded to whole steps: morphed positions "
+                                  "within one step, smallest files at a given step) or position (the target "
+                                  "position rounded: morphed within half a step; ~5% larger at the same step, "
+                                  "smaller at the same {positionError})",
+                                  [](const B& o) -> V { return std::string(morphRoundingName(o.build.morphRounding)); },
+                                  [](B& o, const V& v) { o.build.morphRounding = *morphRoundingFromName(text(v)); }),
+                              {"delta", "position"}),
+                      "quantize", false),
+                kCompress),
+        grouped(needs(choices(row("normalDeltas", OptionType::Choice, all, "options",
+                                  "With {quantize}: clamp (snorm8, components clamped to [-1, 1]) or float (float "
+                                  "for a target whose normal deltas leave [-1, 1])",
+                                  [](const B& o) -> V { return std::string(o.build.clampNormalDeltas ? "clamp" : "float"); },
+                                  [](B& o, const V& v) { o.build.clampNormalDeltas = text(v) == "clamp"; }),
+                              {"clamp", "float"}),
+                      "quantize", false),
+                kCompress),
+        grouped(choices(row("compress", OptionType::Choice, all, "options",
+                            "none; meshopt: EXT_meshopt_compression (targets are written dense); draco: "
+                            "KHR_draco_mesh_compression of the base mesh only, vertex order kept, targets stay plain "
+                            "(not with {quantize})",
+                            [](const B& o) -> V { return std::string(compressionName(o.build.compress)); },
+                            [](B& o, const V& v) { o.build.compress = *compressionFromName(text(v)); }),
+                        {"none", "meshopt", "draco"}),
+                kCompress),
+        grouped(row("dropUnusedTexcoords", OptionType::Flag, all, "options",
+                    "Drop TEXCOORD_0 from primitives whose material has no texture and weld the vertices that then "
+                    "coincide (a warning says what was dropped; gltfpack does this by default)",
+                    [](const B& o) -> V { return o.build.dropUnusedTexcoords; },
+                    [](B& o, const V& v) { o.build.dropUnusedTexcoords = flag(v); }),
+                kCompress),
+        grouped(row("mergeMaterials", OptionType::Flag, all, "options",
+                    "One primitive for all OBJ materials that would be written the same but for their name (colour, "
+                    "texture): fewer draw calls, shared vertices welded; the other names go to "
+                    "material.extras.mergedFrom and a warning lists the merges",
+                    [](const B& o) -> V { return o.build.mergeMaterials; },
+                    [](B& o, const V& v) { o.build.mergeMaterials = flag(v); }),
+                kCompress),
+    };
+}
+
+OptionSpec fsyncRow() {
+    OptionSpec s = grouped(row("fsync", OptionType::Flag, kEveryFrontEnd, "options",
+                               "Flush each output to disk (fsync) before renaming it into place, so it also survives "
+                               "a power loss; a kill never leaves a partial file either way (docs/limits.md)",
+                               [](const B& o) -> V { return o.fsync; }, [](B& o, const V& v) { o.fsync = flag(v); }),
+                           kRun);
+    s.rigOverride = true;
+    return s;
+}
+
+std::vector<OptionSpec> animationRows() {
+    const unsigned all = kEveryFrontEnd;
+    OptionSpec frames = grouped(
+        range(row("frames", OptionType::Integer, all, "animation",
+                  "Without a timeline: one clip per target, named after it, from neutral at frame 0 to the target "
+                  "at weight 1 at frame N",
+                  [](const B& o) -> V { return int64_t(o.clips.animation.frames); },
+                  [](B& o, const V& v) { o.clips.animation.frames = int(whole(v)); }),
+              1, 1000000),
+        kAnimation, "N");
+    frames.excludes = "timeline";
+    return {
+        grouped(row("timeline", OptionType::Path, all, "animation", "Animation clips from a timeline JSON file (docs/timeline.md)",
+                    [](const B& o) -> V { return o.clips.timelineFile; },
+                    [](B& o, const V& v) { o.clips.timelineFile = text(v); }),
+                kAnimation, "FILE.json"),
+        frames,
+        grouped(range(row("fps", OptionType::Number, all, "animation",
+                          "Frames per second of the {frames} clips, and of a {captures} CSV's frame column",
+                          [](const B& o) -> V { return o.clips.animation.fps; },
+                          [](B& o, const V& v) { o.clips.animation.fps = num(v); }),
+                      kMinFps, kMaxFps),
+                kAnimation),
+        grouped(needs(choices(row("interpolation", OptionType::Choice, all, "animation",
+                                  "Curve of the {frames} clips: linear (w = t) or hermite (w = -2t^3 + 3t^2)",
+                                  [](const B& o) -> V { return std::string(curveName(o.clips.animation.interpolation)); },
+                                  [](B& o, const V& v) { o.clips.animation.interpolation = *curveFromName(text(v)); }),
+                              {"linear", "hermite"}),
+                      "frames", true),
+                kAnimation),
+        grouped(range(row("bake", OptionType::Number, all, "animation",
+                          "Export every clip as LINEAR keys sampled at FPS, dropping keys that linear interpolation "
+                          "reproduces within 0.0001 weight (step clips stay STEP)",
+                          [](const B& o) -> V { return o.clips.animation.bakeFps; },
+                          [](B& o, const V& v) { o.clips.animation.bakeFps = num(v); }),
+                      0, kMaxFps, true),
+                kAnimation, "FPS"),
+    };
+}
+
+std::vector<OptionSpec> captureRows() {
+    const unsigned all = kEveryFrontEnd, notRig = kCommandLine | kPython;
+    OptionSpec captures = grouped(
+        row("captures", OptionType::PathList, all, "animation",
+            "A face-capture take (Live Link Face / ARKit CSV, generic CSV, Audio2Face JSON) as one clip named after "
+            "the file stem, fitted to keys (docs/capture.md); repeatable",
+            [](const B& o) -> V { return o.clips.captures; },
+            [](B& o, const V& v) { o.clips.captures = std::get<std::vector<std::string>>(v); }),
+        kCapture, "TAKE");
+    captures.flag = "capture";
+    return {
+        captures,
+        grouped(needs(row("captureMap", OptionType::Path, all, "animation",
+                          "Which capture channels drive which targets, with gains and ignores "
+                          "(schema/capture-map.schema.json); the automatic rules map the rest",
+                          [](const B& o) -> V { return o.clips.capture.mapPath; },
+                          [](B& o, const V& v) { o.clips.capture.mapPath = text(v); }),
+                      "captures", true),
+                kCapture, "MAP.json"),
+        grouped(needs(choices(row("fit", OptionType::Choice, all, "animation",
+                                  "hermite: fewest CUBICSPLINE keys; linear: fewest LINEAR keys; none: every row a "
+                                  "LINEAR key",
+                                  [](const B& o) -> V { return std::string(fitModeName(o.clips.capture.fit)); },
+                                  [](B& o, const V& v) { o.clips.capture.fit = *fitModeFromName(text(v)); }),
+                              {"hermite", "linear", "none"}),
+                      "captures", true),
+                kCapture),
+        grouped(needs(range(row("fitTolerance", OptionType::Number, all, "animation",
+                                "Largest weight error the fitted curve may have at any captured row, every target",
+                                [](const B& o) -> V { return o.clips.capture.tolerance; },
+                                [](B& o, const V& v) { o.clips.capture.tolerance = num(v); }),
+                            0, kFloatMax),
+                      "captures", true),
+                kCapture),
+        grouped(needs(row("clipName", OptionType::Text, all, "animation",
+                          "Name of the {captures} clip (one take only; default: the file stem)",
+                          [](const B& o) -> V { return o.clips.clipName; },
+                          [](B& o, const V& v) { o.clips.clipName = text(v); }),
+                      "captures", true),
+                kCapture),
+        grouped(needs(choices(row("captureFormat", OptionType::Choice, notRig, "",
+                                  "auto (from the header or keys), livelinkface, csv (a time or frame column) or a2f "
+                                  "(Audio2Face JSON)",
+                                  [](const B& o) -> V { return std::string(captureFormatName(o.clips.capture.format)); },
+                                  [](B& o, const V& v) { o.clips.capture.format = *captureFormatFromName(text(v)); }),
+                              {"auto", "livelinkface", "csv", "a2f"}),
+                      "captures", true),
+                kCapture),
+        grouped(needs(row("trim", OptionType::Interval, notRig, "",
+                          "Keep the take's rows from START to END seconds (from its first row)",
+                          [](const B& o) -> V {
+                              if (!o.clips.capture.trim) return std::vector<double>{};
+                              return std::vector<double>{o.clips.capture.trimStart, o.clips.capture.trimEnd};
+                          },
+                          [](B& o, const V& v) {
+                              const auto& t = std::get<std::vector<double>>(v);
+                              o.clips.capture.trim = t.size() == 2;
+                              if (t.size() == 2) o.clips.capture.trimStart = t[0], o.clips.capture.trimEnd = t[1];
+                          }),
+                      "captures", true),
+                kCapture, "START:END"),
+        grouped(needs(range(row("timecodeFps", OptionType::Number, notRig, "",
+                                "Frames per second of a Live Link Face timecode's frame field",
+                                [](const B& o) -> V { return o.clips.capture.timecodeFps; },
+                                [](B& o, const V& v) { o.clips.capture.timecodeFps = num(v); }),
+                            kMinFps, kMaxFps),
+                      "captures", true),
+                kCapture),
+        grouped(needs(row("strict", OptionType::Flag, notRig, "",
+                          "Capture channels that reach no target and targets no channel drives are errors, not "
+                          "warnings",
+                          [](const B& o) -> V { return o.clips.capture.strict; },
+                          [](B& o, const V& v) { o.clips.capture.strict = flag(v); }),
+                      "captures", true),
+                kCapture),
+    };
+}
+
+OptionSpec engineRow() {
+    std::vector<std::string> names = engineNames();
+    return grouped(choices(row("targetEngine", OptionType::Choice, kCommandLine | kPython, "",
+                               "Write only what this engine reads correctly (docs/engines.md): blender and assimp get "
+                               "LINEAR keys ({bake} 60 unless {bake} is given, capture takes {fit} linear); an option "
+                               "the engine misreads is refused (blender: {compress}; assimp: {quantize}, {compress})",
+                               [](const B& o) -> V { return o.targetEngine; },
+                               [](B& o, const V& v) { o.targetEngine = text(v); }),
+                           names),
+                   kRun);
+}
+
+// The limits (types.hpp's Limits); inspect, sample and the edit commands take a subset of them.
+std::vector<OptionSpec> limitRows() {
+    const unsigned scopes = kCommandLine | kPython;
+    auto bytes = [&](const char* key, const char* help, uint64_t Limits::*field) {
+        return grouped(range(row(key, OptionType::Integer, scopes, "", help,
+                                 [field](const B& o) -> V { return int64_t(o.build.limits.*field); },
+                                 [field](B& o, const V& v) { o.build.limits.*field = uint64_t(whole(v)); }),
+                             1, kInt64Max),
+                       kLimits);
+    };
+    std::vector<OptionSpec> rows{
+        bytes("maxInputBytes", "Largest mesh or glTF input file (OBJ, .glb, .gltf, .bin), in bytes",
+              &Limits::maxInputBytes),
+        bytes("maxSideFileBytes", "Largest .mtl, texture image, timeline, capture take or capture map, in bytes",
+              &Limits::maxSideFileBytes),
+        grouped(range(row("maxJsonDepth", OptionType::Integer, scopes, "",
+                          "Deepest nesting of arrays/objects in a JSON input (timeline, glTF)",
+                          [](const B& o) -> V { return int64_t(o.build.limits.maxJsonDepth); },
+                          [](B& o, const V& v) { o.build.limits.maxJsonDepth = int(whole(v)); }),
+                      1, 10000),
+                kLimits),
+        grouped(range(row("maxCoordinate", OptionType::Number, scopes, "",
+                          "Largest |coordinate| accepted in an OBJ (non-finite ones never are)",
+                          [](const B& o) -> V { return o.build.limits.maxCoordinate; },
+                          [](B& o, const V& v) { o.build.limits.maxCoordinate = num(v); }),
+                      0, DBL_MAX, true),
+                kLimits),
+        bytes("maxFrames", "Most frames per clip that sample prints or {bake} samples", &Limits::maxFrames),
+        bytes("maxKeys", "Most keys in one clip (timeline or glTF sampler)", &Limits::maxKeys),
+        bytes("maxCaptureColumns", "Most columns in a capture take (CSV header or Audio2Face facsNames)",
+              &Limits::maxCaptureColumns),
+        grouped(row("allowOutsidePaths", OptionType::Flag, scopes, "",
+                    "Let mtllib, map_Kd and glTF URIs name files outside the input's folder tree (symlinks "
+                    "resolved); off: such files are refused",
+                    [](const B& o) -> V { return o.build.limits.allowOutsidePaths; },
+                    [](B& o, const V& v) { o.build.limits.allowOutsidePaths = flag(v); }),
+                kLimits),
+    };
+    for (auto& r : rows) r.rigOverride = true;
+    return rows;
+}
+
+std::vector<OptionSpec> makeTable() {
+    std::vector<OptionSpec> all;
+    auto add = [&](std::vector<OptionSpec> rows) {
+        for (auto& r : rows) all.push_back(std::move(r));
+    };
+    add(meshRows());
+    add(runRows());
+    add(compressRows());
+    add({fsyncRow()});
+    add(animationRows());
+    add(captureRows());
+    add({engineRow()});
+    add(limitRows());
+    for (auto& r : all) {
+        // The clips and the limits are animate's options too (it adds clips as build makes them).
+        if (r.group == kAnimation || r.group == kCapture || r.group == kLimits) r.commands |= kAnimateCommand;
+        if (!r.flag.empty()) continue;
+        for (char c : r.key) {
+            if (c >= 'A' && c <= 'Z') r.flag += '-', r.flag += char(c - 'A' + 'a');
+            else r.flag += c;
+        }
+    }
+    return all;
+}
+
+}  // namespace
+
+const std::vector<OptionSpec>& buildOptionTable() {
+    static const std::vector<OptionSpec> table = makeTable();
+    return table;
+}
+
+}  // namespace morphkit

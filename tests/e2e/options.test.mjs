@@ -1,0 +1,133 @@
+// The option table (lib/include/morphkit/options.hpp) against every front end: for every option,
+// the CLI flag (with its default in --help), the rig file key (schema/rig.schema.json, read and
+// written), the Python keyword and the build report's echo exist and share one default; and every
+// CLI command has its Python function.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { readFileSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { ROOT, HEAD, BIN, morphkit, build, tempDir, assertValid } from './lib.mjs';
+import { tableSections, SCHEMA } from '../../tools/js/rig_schema_options.mjs';
+
+const table = JSON.parse(morphkit('options').stdout);
+const byKey = Object.fromEntries(table.map((r) => [r.key, r]));
+const help = morphkit('build', '--help').stdout;
+const PY = '/usr/bin/python3';
+const pyPath = path.join(path.dirname(BIN), 'python');
+const pySkip = existsSync(PY) && existsSync(path.join(pyPath, 'morphkit', '__init__.py')) ? false
+  : 'skipped: no Python module in this build (pybind11-dev, python3-dev)';
+const python = (code) => spawnSync(PY, ['-c', code], { encoding: 'utf8', env: { ...process.env, PYTHONPATH: pyPath } });
+
+test('the table has every option once, each key spelled one way per front end', () => {
+  assert.ok(table.length >= 35, `${table.length} rows`);
+  assert.equal(new Set(table.map((r) => r.key)).size, table.length);
+  for (const r of table) {
+    assert.match(r.key, /^[a-z][A-Za-z]*$/, r.key);
+    assert.equal(r.python, r.key.replace(/[A-Z]/g, (c) => '_' + c.toLowerCase()));
+    if (r.rigFile) assert.ok(['options', 'animation'].includes(r.rigSection), r.key);
+    if (r.choices && r.default !== '') assert.ok(r.choices.includes(r.default), `${r.key}'s default is a choice`);
+  }
+});
+
+test('every command-line option is a build flag with the table default in --help', () => {
+  for (const r of table.filter((x) => x.commandLine)) {
+    const line = help.split('\n').find((l) => new RegExp(`^\\s+${r.flag}\\b`).test(l));
+    assert.ok(line, `build --help lacks ${r.flag}`);
+    const shown = { integer: String(r.default), number: String(r.default), choice: r.default }[r.type];
+    const valid = !(r.range && (r.range.minExclusive ? r.default <= r.range.min : r.default < r.range.min));
+    if (shown !== undefined && shown !== '' && valid) {
+      // CLI11 prints the default after '='; numbers as the library's %g text.
+      assert.match(line, /=\S+/, `${r.flag}: no default in: ${line}`);
+    }
+  }
+  // A bad value is refused by the library's check, naming the flag, exit 2, before any file is read.
+  const bad = morphkit('build', path.join(HEAD, 'neutral.obj'), '--position-bits', '20', '-o', '/nonexistent/x.glb');
+  assert.equal(bad.code, 2);
+  assert.match(bad.stderr, /--position-bits must be 8\.\.16, not 20/);
+  assert.match(bad.stderr, /hint: see 'morphkit build --help'/);
+  const near = morphkit('build', path.join(HEAD, 'neutral.obj'), '--quantise', '-o', 'x.glb');
+  assert.equal(near.code, 2);
+  assert.match(near.stderr, /--quantise/);
+});
+
+test('every rig-file option is in schema/rig.schema.json, made from the table (and read back by --rig)', () => {
+  const schema = JSON.parse(readFileSync(SCHEMA, 'utf8'));
+  const want = tableSections(table);
+  for (const section of ['options', 'animation'])
+    assert.deepEqual(schema.properties[section].properties, want[section],
+      `schema/rig.schema.json "${section}" differs from the table: run node tools/js/rig_schema_options.mjs build/morphkit --write`);
+  // Non-default values of every kind written by --write-rig and read by --rig give the same echo.
+  const dir = tempDir('morphkit-options-');
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--scale', '0.5', '--normals', 'none',
+    '--sparse', 'never', '--delta-epsilon', '1e-6', '--threads', '2', '--quantize', '--position-bits', '12',
+    '--morph-rounding', 'position', '--normal-deltas', 'float', '--frames', '6', '--fps', '30',
+    '--interpolation', 'hermite', '--bake', '12', '--drop-unused-texcoords', '--fsync'];
+  build(...args, '--report', path.join(dir, 'a.json'), '--write-rig', path.join(dir, 'a.rig.json'),
+    '-o', path.join(dir, 'a.glb'));
+  build('--rig', path.join(dir, 'a.rig.json'), '--report', path.join(dir, 'b.json'), '-o', path.join(dir, 'b.glb'));
+  assert.ok(readFileSync(path.join(dir, 'a.glb')).equals(readFileSync(path.join(dir, 'b.glb'))));
+  const a = JSON.parse(readFileSync(path.join(dir, 'a.json'), 'utf8')).options;
+  const b = JSON.parse(readFileSync(path.join(dir, 'b.json'), 'utf8')).options;
+  assert.deepEqual(b, a);
+  const rig = JSON.parse(readFileSync(path.join(dir, 'a.rig.json'), 'utf8'));
+  for (const r of table.filter((x) => x.rigFile && a[x.key] !== undefined && JSON.stringify(a[x.key]) !== JSON.stringify(x.default)))
+    assert.ok(rig[r.rigSection] && r.key in rig[r.rigSection], `--write-rig did not write ${r.rigSection}.${r.key}`);
+  assertValid(path.join(dir, 'a.glb'));
+});
+
+test('the build report echoes every option with the table default', () => {
+  const dir = tempDir('morphkit-options-');
+  build(path.join(HEAD, 'neutral.obj'), '--target', path.join(HEAD, 'happiness.obj'), '--report',
+    path.join(dir, 'r.json'), '-o', path.join(dir, 'r.glb'));
+  const report = JSON.parse(readFileSync(path.join(dir, 'r.json'), 'utf8'));
+  assert.deepEqual(Object.keys(report.options).sort(), table.map((r) => r.key).sort());
+  for (const r of table) assert.deepEqual(report.options[r.key], r.default, r.key);
+  assert.equal(report.ok, true);
+  assert.equal(report.exitCode, 0);
+  // ok is the process result: a warning under --warnings-as-errors makes it false, exit 5.
+  const w = morphkit('build', path.join(HEAD, 'neutral.obj'), '--target', path.join(HEAD, 'happiness.obj'),
+    '--position-bits', '12', '--warnings-as-errors', '--report', path.join(dir, 'w.json'), '-o', path.join(dir, 'w.glb'));
+  assert.equal(w.code, 5);
+  const wr = JSON.parse(readFileSync(path.join(dir, 'w.json'), 'utf8'));
+  assert.equal(wr.ok, false);
+  assert.equal(wr.exitCode, 5);
+  assertValid(path.join(dir, 'r.glb'));
+});
+
+test('every Python keyword is a table row, with the same default and a docstring line', { skip: pySkip }, () => {
+  const r = python(`import json, morphkit
+rows = morphkit._morphkit.option_table()
+print(json.dumps({"rows": [[x["name"], x["default"]] for x in rows], "doc": morphkit.build.__doc__}))`);
+  assert.equal(r.status, 0, r.stderr);
+  const { rows, doc } = JSON.parse(r.stdout);
+  const want = table.filter((x) => x.pythonKeyword).map((x) => [x.python, x.default]);
+  assert.deepEqual(rows, want);
+  for (const [name] of rows) assert.match(doc, new RegExp(`\\n\\s+${name}\\b`), `build() docstring lacks ${name}`);
+});
+
+test('every CLI command has its Python function', { skip: pySkip }, () => {
+  const top = morphkit('--help').stdout;
+  const commands = [...top.matchAll(/^\s{2}([a-z]+)\s{2,}/gm)].map((m) => m[1]);
+  assert.ok(commands.includes('build') && commands.includes('targets'), top);
+  // Not functions of a library: view serves pages to a browser, options prints this table (Python
+  // reads it as morphkit._morphkit.option_table()); validate runs node: see docs/library.md.
+  const notPython = { view: 'a browser front end', options: 'the table itself', validate: 'runs node (docs/library.md)' };
+  const r = python(`import json, morphkit; print(json.dumps([n for n in dir(morphkit) if callable(getattr(morphkit, n))]))`);
+  assert.equal(r.status, 0, r.stderr);
+  const have = JSON.parse(r.stdout);
+  for (const c of commands) if (!notPython[c]) assert.ok(have.includes(c), `morphkit.${c} is missing in Python`);
+});
+
+test('README lists every command-line option with the table default', () => {
+  const readme = readFileSync(path.join(ROOT, 'README.md'), 'utf8');
+  for (const r of table.filter((x) => x.commandLine)) {
+    const row = readme.split('\n').find((l) => l.startsWith(`| \`${r.flag}`));
+    assert.ok(row, `README's option table lacks ${r.flag}`);
+    const cell = row.split(/(?<!\\)\|/)[2].trim();
+    if (r.type === 'flag') assert.equal(cell, 'off', `${r.flag}: README default ${cell}`);
+    else if ((r.type === 'integer' || r.type === 'number') && cell !== '')
+      assert.equal(Number(cell), r.default, `${r.flag}: README default ${cell}, table ${r.default}`);
+    else if (r.type === 'choice' && cell !== '') assert.equal(cell, r.default, `${r.flag}: README default ${cell}`);
+  }
+});
