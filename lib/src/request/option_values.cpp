@@ -328,7 +328,8 @@ Result<Unit> finishBuildRequest(BuildRequest& request, Diagnostics& diag) {
         if (o.clips.animation.frames == 0 && o.clips.captures.empty())
             return optionError(*findBuildOption("fps"), "applies to {frames} clips and {captures} takes only",
                                "give {frames} N, or a {captures} take with a frame column");
-        o.clips.capture.fps = o.clips.animation.fps;
+        // Only with takes: a rig file cannot hold a take's frame rate, and without takes it means nothing.
+        if (!o.clips.captures.empty()) o.clips.capture.fps = o.clips.animation.fps;
     }
     if (!o.clips.clipName.empty() && o.clips.captures.size() > 1)
         return optionError(*findBuildOption("clipName"),
