@@ -20,6 +20,12 @@ foreach(file ${E2E_TESTS})
   get_filename_component(stem ${file} NAME_WE)
   morphkit_node_test(e2e_${stem} ${stem}.test.mjs)
 endforeach()
+# The raw-stream codec runner that e2e_meshopt_v1 compares with npm meshoptimizer 1.3.0.
+add_executable(meshopt_v1_tool meshopt_v1_tool.cpp)
+target_link_libraries(meshopt_v1_tool PRIVATE morphkit_internal)
+morphkit_warnings(meshopt_v1_tool)
+set_tests_properties(e2e_meshopt_v1 PROPERTIES ENVIRONMENT
+  "MORPHKIT_BIN=$<TARGET_FILE:morphkit_cli>;MESHOPT_V1_TOOL=$<TARGET_FILE:meshopt_v1_tool>")
 add_test(NAME js_tools COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tools/js/selftest.test.mjs
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 

@@ -1,5 +1,5 @@
 // An independent decoder for compact outputs: reads a .glb with the test-side reader
-// (tools/viewer/glb.mjs: not morphkit's, not three.js's loader), undoes EXT_meshopt_compression with meshoptimizer's reference JS decoder,
+// (tools/viewer/glb.mjs: not morphkit's, not three.js's loader), undoes EXT_/KHR_meshopt_compression with meshoptimizer's reference JS decoder,
 // normalized integers (KHR_mesh_quantization) and sparse substitution, then applies the node's
 // translation and scale. Returns, per primitive, base and morphed (weight 1) positions in world units.
 import { readGlb } from '../../tools/viewer/glb.mjs';
@@ -13,7 +13,7 @@ export async function readCompactGlb(file) {
   await MeshoptDecoder.ready;
   // Each view's decoded bytes.
   const views = json.bufferViews.map((v) => {
-    const ext = v.extensions?.EXT_meshopt_compression;
+    const ext = v.extensions?.EXT_meshopt_compression ?? v.extensions?.KHR_meshopt_compression;
     if (!ext) return Buffer.from(bin.subarray(v.byteOffset || 0, (v.byteOffset || 0) + v.byteLength));
     const out = new Uint8Array(ext.count * ext.byteStride);
     const src = new Uint8Array(bin.buffer, bin.byteOffset + (ext.byteOffset || 0), ext.byteLength);

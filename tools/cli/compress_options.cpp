@@ -52,6 +52,16 @@ void addCompressionOptions(CLI::App* cmd, BuildOptions& options) {
            "of the base mesh only, vertex order kept, targets stay plain (not with --quantize)")
         ->check(CLI::IsMember({"none", "meshopt", "draco"}))
         ->default_str(defaultMode);
+    // TEMPORARY (issue 26 branch): the lead replaces this with the option table's row.
+    cmd->add_option_function<std::string>(
+           "--meshopt-extension",
+           [&options](const std::string& v) {
+               options.meshoptExtension = v == "khr" ? MeshoptExtension::Khr : MeshoptExtension::Ext;
+           },
+           "with --compress meshopt: ext (EXT_meshopt_compression, vertex codec 0) or khr "
+           "(KHR_meshopt_compression, vertex codec 1: smaller; needs a meshoptimizer 1.x decoder)")
+        ->check(CLI::IsMember({"ext", "khr"}))
+        ->default_str(options.meshoptExtension == MeshoptExtension::Khr ? "khr" : "ext");
     cmd->add_flag("--drop-unused-texcoords", options.dropUnusedTexcoords,
                   "drop TEXCOORD_0 from primitives whose material has no texture and weld the vertices that then "
                   "coincide (a warning says what was dropped; gltfpack does this by default)")

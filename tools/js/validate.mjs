@@ -10,11 +10,13 @@
 // KHR_texture_basisu (KTX2 textures) is not known to the pinned validator: basisu_check.mjs checks
 // those images against the extension's rules instead, and the validator's two messages on each
 // such image (mimeType not in its list, format not recognised) are moved out of the counts into
-// the report's replacedByBasisuCheck, listed in the text output too.
+// the report's replacedByBasisuCheck, listed in the text output too. KHR_meshopt_compression files
+// are also validated decoded (applyKhrMeshoptCheck below).
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import validator from 'gltf-validator';
 import { checkBasisu } from './basisu_check.mjs';
+import { decodedKhrMeshopt } from './meshopt_khr_check.mjs';
 
 const SEVERITY = ['error', 'warning', 'info', 'hint']; // validator's numeric severities 0..3
 
@@ -54,6 +56,31 @@ async function applyBasisuCheck(report, bytes, readResource) {
   [is.numErrors, is.numWarnings, is.numInfos, is.numHints] = [0, 1, 2, 3].map(count);
 }
 
+// KHR_meshopt_compression is not known to the pinned validator either (one info,
+// UNSUPPORTED_EXTENSION, and the compressed views' data unchecked): the file's decoded copy
+// (meshopt_khr_check.mjs, npm meshoptimizer 1.3.0's decoder) is validated too, and its errors and
+// warnings count for the file, marked "(decoded copy)".
+async function applyKhrMeshoptCheck(report, bytes, file) {
+  let decoded;
+  try {
+    decoded = await decodedKhrMeshopt(bytes);
+  } catch (e) {
+    decoded = e;
+  }
+  if (decoded === null) return;
+  const is = report.issues;
+  if (decoded instanceof Error) {
+    is.messages.push({ code: 'KHR_MESHOPT_DECODE_FAILED', message: `KHR_meshopt_compression data does not decode: ${decoded.message}`, severity: 0 });
+  } else {
+    const copy = await validator.validateBytes(decoded, { uri: file, maxIssues: 0, writeTimestamp: false });
+    report.khrMeshoptDecodedCopy = { numErrors: copy.issues.numErrors, numWarnings: copy.issues.numWarnings };
+    for (const m of copy.issues.messages)
+      if (m.severity <= 1) is.messages.push({ ...m, message: `(decoded copy) ${m.message}` });
+  }
+  const count = (sev) => is.messages.filter((m) => m.severity === sev).length;
+  [is.numErrors, is.numWarnings, is.numInfos, is.numHints] = [0, 1, 2, 3].map(count);
+}
+
 let status = 0;
 const reports = [];
 for (const file of files) {
@@ -79,6 +106,7 @@ for (const file of files) {
     report = { uri: file, rejected: String(e), issues: { numErrors: 1, numWarnings: 0, numInfos: 0, numHints: 0, messages: [] } };
   }
   if (!report.rejected) await applyBasisuCheck(report, bytes, resourceReader(file));
+  if (!report.rejected) await applyKhrMeshoptCheck(report, bytes, file);
   reports.push(report);
   const is = report.issues;
   if (is.numErrors > 0 || is.numWarnings > 0) status = Math.max(status, 1);
@@ -87,6 +115,8 @@ for (const file of files) {
   if (report.rejected) console.log(`  error: validator rejected the file: ${report.rejected}`);
   for (const m of report.replacedByBasisuCheck ?? [])
     console.log(`  replaced: ${m.code} ${m.pointer} (the validator does not know KHR_texture_basisu; the image is checked by basisu_check.mjs)`);
+  if (report.khrMeshoptDecodedCopy)
+    console.log('  KHR_meshopt_compression: info UNSUPPORTED_EXTENSION (the validator does not know it); the decoded copy was validated too');
   for (const m of is.messages) {
     if (m.severity > 1) continue; // infos/hints: counted above, listed only with --json
     // JSON issues carry a JSON pointer, GLB/binary issues a byte offset instead.

@@ -66,10 +66,13 @@ MORPHKIT_API void reorderForCompression(Asset& asset);
 
 // --- meshopt_encode.cpp ------------------------------------------------------------------------
 // A GLB (as gltf_write.cpp makes it) -> the same GLB with every vertex, index and animation
-// bufferView compressed with EXT_meshopt_compression (required, no fallback data). Views are
-// encoded on `threads` workers; the bytes are the same whatever the count.
-MORPHKIT_API Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb, unsigned threads = 1);
-// The inverse, for readers without the extension: every compressed view decoded into buffer 0.
+// bufferView compressed with EXT_meshopt_compression (vertex codec version 0) or
+// KHR_meshopt_compression (vertex codec version 1), required, no fallback data. Views are encoded
+// on `threads` workers; the bytes are the same whatever the count.
+MORPHKIT_API Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb, unsigned threads = 1,
+                                                             MeshoptExtension extension = MeshoptExtension::Ext);
+// The inverse, for readers without the extension: every compressed view (either extension)
+// decoded into buffer 0.
 MORPHKIT_API Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glb);
 
 // --- draco_encode.cpp -------------------------------------------------------------------------

@@ -212,6 +212,10 @@ enum class NormalsMode { Auto, None };        // auto: use the neutral's normals
 enum class SparseMode { Auto, Always, Never };  // auto: per accessor, sparse when smaller
 // meshopt forces dense targets; draco compresses the base mesh only and refuses --quantize (docs/compression.md)
 enum class Compression { None, Meshopt, Draco };
+// Which meshopt extension --compress meshopt writes (docs/compression.md): EXT_meshopt_compression
+// (vertex codec version 0, read by every engine with a meshopt decoder) or KHR_meshopt_compression
+// (vertex codec version 1: smaller; needs a meshoptimizer 1.x decoder, e.g. three.js r187).
+enum class MeshoptExtension { Ext, Khr };
 // How --quantize rounds a position delta (compress.hpp, quantizeDeltas): delta = round(delta / step),
 // morphed within one step; position = round(target) - round(base), morphed within half a step.
 enum class MorphRounding { Delta, Position };
@@ -235,6 +239,7 @@ struct BuildOptions {
     bool clampNormalDeltas = true;        // normal deltas always snorm8, components clamped to [-1, 1]
                                           // (false: float when any component leaves [-1, 1])
     Compression compress = Compression::None;
+    MeshoptExtension meshoptExtension = MeshoptExtension::Ext;  // with Compression::Meshopt only
     // Drop TEXCOORD_0 from primitives whose material has no texture, welding the vertices that then
     // coincide (same OBJ position and normal); a warning names what was dropped. gltfpack does this.
     bool dropUnusedTexcoords = false;

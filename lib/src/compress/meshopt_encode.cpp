@@ -1,11 +1,13 @@
-// EXT_meshopt_compression over a finished GLB: every vertex, index and animation bufferView is
-// encoded with meshoptimizer 0.18's codecs into buffer 0; the decoded views live in buffer 1, which
+// EXT_meshopt_compression or KHR_meshopt_compression over a finished GLB: every vertex, index and
+// animation bufferView is encoded into buffer 0 (index views and EXT's vertex views with
+// meshoptimizer 0.18's codecs, KHR's vertex views with the version 1 codec, meshopt_v1_encode.cpp); the decoded views live in buffer 1, which
 // has no data ("fallback": the extension is required). Working on the GLB's JSON keeps the rest of
 // the pipeline unaware of compression. The decoder is here too, for `inspect`.
 #include "morphkit/compress.hpp"
 #include "gltf/glb.hpp"
 #include "gltf/gltf_check.hpp"
 #include "compress/meshopt_decode.hpp"
+#include "compress/meshopt_v1.hpp"
 
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
@@ -13,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <thread>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <string>
@@ -23,12 +26,13 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kExt = "EXT_meshopt_compression";
+constexpr const char* kKhr = "KHR_meshopt_compression";
 
-void addExtension(json& doc, const char* list) {
+void addExtension(json& doc, const char* list, const char* name) {
     if (!doc.contains(list)) doc[list] = json::array();
     for (const auto& e : doc[list])
-        if (e == kExt) return;
-    doc[list].push_back(kExt);
+        if (e == name) return;
+    doc[list].push_back(name);
 }
 
 void align4(std::vector<uint8_t>& b) { b.resize((b.size() + 3) & ~size_t(3), 0); }
@@ -159,7 +163,10 @@ void mergeViewsByRole(json& doc, std::vector<uint8_t>& bin) {
 
 }  // namespace
 
-Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbBytes, unsigned threads) {
+Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbBytes, unsigned threads,
+                                                MeshoptExtension extension) {
+    const bool khr = extension == MeshoptExtension::Khr;
+    const char* name = khr ? kKhr : kExt;
     auto parsed = parseGlb(glbBytes);
     if (!parsed) return parsed.error();
     json& doc = parsed.value().doc;
@@ -270,8 +277,12 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
                     data = filtered.data();
                     e.octahedral = true;
                 }
-                e.bytes.resize(meshopt_encodeVertexBufferBound(count, stride));
-                e.bytes.resize(meshopt_encodeVertexBuffer(e.bytes.data(), e.bytes.size(), data, count, stride));
+                if (khr) {
+                    e.bytes = encodeVertexStreamV1(data, count, stride);
+                } else {
+                    e.bytes.resize(meshopt_encodeVertexBufferBound(count, stride));
+                    e.bytes.resize(meshopt_encodeVertexBuffer(e.bytes.data(), e.bytes.size(), data, count, stride));
+                }
                 e.kind = Encoded::Attributes;
                 e.count = count;
                 e.stride = stride;
@@ -313,21 +324,62 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
         view["buffer"] = 1;
         view["byteOffset"] = fallbackBytes;
         fallbackBytes += lengthOf[v];
-        view["extensions"][kExt] = ext;
+        view["extensions"][name] = ext;
     }
     align4(out);
     doc["buffers"] = json::array({json{{"byteLength", out.size()}},
-                                  json{{"byteLength", fallbackBytes}, {"extensions", {{kExt, {{"fallback", true}}}}}}});
-    addExtension(doc, "extensionsUsed");
-    addExtension(doc, "extensionsRequired");
+                                  json{{"byteLength", fallbackBytes}, {"extensions", {{name, {{"fallback", true}}}}}}});
+    addExtension(doc, "extensionsUsed", name);
+    addExtension(doc, "extensionsRequired", name);
     return writeGlb(doc, std::move(out));
 }
 
+const char* meshoptExtensionOf(const json& object) {
+    auto it = object.find("extensions");
+    if (it == object.end() || !it->is_object()) return nullptr;
+    return it->contains(kKhr) ? kKhr : it->contains(kExt) ? kExt : nullptr;
+}
+
+namespace {
+
+// KHR_meshopt_compression: the vertex codec in both versions is ours (meshopt_v1_decode.cpp); the
+// index codecs are EXT's version 1, whose header byte is the only one KHR allows.
+Result<Unit> decodeKhrView(uint8_t* out, size_t n, size_t s, const std::string& mode, const std::string& filter,
+                           const uint8_t* src, size_t srcBytes) {
+    auto fail = [](const std::string& m) { return Error{ErrorKind::Input, "", 0, m, ""}; };
+    if (mode == "ATTRIBUTES") {
+        auto rc = decodeVertexStream(out, n, s, src, srcBytes);
+        if (!rc) return rc;
+        if (filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out, n, s);
+        if (filter == "QUATERNION") meshopt_decodeFilterQuat(out, n, s);
+        if (filter == "EXPONENTIAL") meshopt_decodeFilterExp(out, n, s);
+        if (filter == "COLOR") decodeFilterColor(out, n, s);
+        return Unit{};
+    }
+    const unsigned header = mode == "TRIANGLES" ? 0xe1 : 0xd1;
+    if (srcBytes == 0 || src[0] != header) {
+        char got[8];
+        std::snprintf(got, sizeof got, "0x%02x", srcBytes ? unsigned(src[0]) : 0u);
+        return fail("the " + mode + " stream's header byte is " + (srcBytes ? std::string(got) : "missing") +
+                    ", not " + (header == 0xe1 ? "0xe1" : "0xd1"));
+    }
+    const int rc = mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(out, n, s, src, srcBytes)
+                                       : meshopt_decodeIndexSequence(out, n, s, src, srcBytes);
+    if (rc != 0)
+        return fail("the " + mode + " stream does not decode (meshoptimizer error " + std::to_string(rc) +
+                    "): it is truncated, has bytes left over, or count does not match it");
+    return Unit{};
+}
+
+}  // namespace
+
 Result<Unit> meshoptDecodeView(uint8_t* out, uint64_t count, uint64_t stride, const std::string& mode,
-                               const std::string& filter, const uint8_t* src, size_t srcBytes) {
+                               const std::string& filter, const uint8_t* src, size_t srcBytes,
+                               MeshoptExtension extension) {
     // Only ever called on a view gltf_check.cpp accepted: meshoptimizer asserts (aborts) on a stride
     // its codec or filter cannot take, so those are refused there, before we get here.
     const size_t n = size_t(count), s = size_t(stride);
+    if (extension == MeshoptExtension::Khr) return decodeKhrView(out, n, s, mode, filter, src, srcBytes);
     int rc = -1;
     if (mode == "ATTRIBUTES") {
         rc = meshopt_decodeVertexBuffer(out, n, s, src, srcBytes);
@@ -370,8 +422,9 @@ Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& gl
     size_t v = 0;
     for (json& view : doc["bufferViews"]) {
         const std::string ptr = "/bufferViews/" + std::to_string(v++);
-        const bool compressed = view.contains("extensions") && view["extensions"].contains(kExt);
-        const json& src = compressed ? view["extensions"][kExt] : view;
+        const char* ext = meshoptExtensionOf(view);
+        const bool compressed = ext != nullptr;
+        const json& src = compressed ? view["extensions"][ext] : view;
         const size_t offset = src.value("byteOffset", size_t(0)), length = src["byteLength"].get<size_t>();
         align4(out);
         const size_t at = out.size();
@@ -381,7 +434,8 @@ Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& gl
             const uint64_t stride = src["byteStride"].get<uint64_t>(), count = src["count"].get<uint64_t>();
             out.resize(at + size_t(stride * count));  // checked: equals the view's byteLength
             auto rc = meshoptDecodeView(out.data() + at, count, stride, src["mode"].get<std::string>(),
-                                        src.value("filter", "NONE"), bin.data() + offset, length);
+                                        src.value("filter", "NONE"), bin.data() + offset, length,
+                                        ext == std::string(kKhr) ? MeshoptExtension::Khr : MeshoptExtension::Ext);
             if (!rc) return pointerError("", ptr, rc.error().message);
             view.erase("extensions");
         }
@@ -394,7 +448,7 @@ Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& gl
         if (doc.contains(list)) {
             json kept = json::array();
             for (const auto& e : doc[list])
-                if (e != kExt) kept.push_back(e);
+                if (e != kExt && e != kKhr) kept.push_back(e);
             doc[list] = kept;
         }
     return writeGlb(doc, std::move(out));

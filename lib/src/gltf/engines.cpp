@@ -12,7 +12,7 @@ namespace {
 enum Feature : unsigned {
     kCubicWeights = 1u << 0,  // CUBICSPLINE weights samplers (--interpolation hermite, catmull-rom, cubic)
     kQuantized = 1u << 1,     // KHR_mesh_quantization (--quantize)
-    kMeshopt = 1u << 2,       // EXT_meshopt_compression (--compress meshopt)
+    kMeshopt = 1u << 2,       // EXT_ or KHR_meshopt_compression (--compress meshopt)
     kDraco = 1u << 3,         // KHR_draco_mesh_compression (--compress draco)
     kSparse = 1u << 4,        // sparse target accessors (--sparse auto/always)
     kNegativeWeights = 1u << 5,  // weights below 0 (Catmull-Rom and cubic clips undershoot; glTF allows them)
@@ -155,6 +155,7 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
                 "author the clip within [0, 1], or widen the shape key's slider range in the engine");
     if (uses(report, "KHR_mesh_quantization")) add(kQuantized, "KHR_mesh_quantization", "rebuild without --quantize");
     if (uses(report, "EXT_meshopt_compression")) add(kMeshopt, "EXT_meshopt_compression", "rebuild without --compress");
+    if (uses(report, "KHR_meshopt_compression")) add(kMeshopt, "KHR_meshopt_compression", "rebuild without --compress");
     if (uses(report, "KHR_draco_mesh_compression"))
         add(kDraco, "KHR_draco_mesh_compression", "rebuild without --compress");
     // Required means some texture has no PNG/JPEG fallback (the extension's rule): with a fallback

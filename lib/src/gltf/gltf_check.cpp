@@ -1,7 +1,7 @@
 // The bounds-checked glTF reading layer, part 1: every member the reader, tinygltf or a decoder will
 // use is checked for its JSON type, its legal values and its byte range before anything reads data.
-// Written from the glTF 2.0 specification (accessors, buffers, sparse), EXT_meshopt_compression and
-// KHR_draco_mesh_compression; sizes in bytes, all arithmetic in uint64 with overflow checks.
+// Written from the glTF 2.0 specification (accessors, buffers, sparse), EXT_meshopt_compression,
+// KHR_meshopt_compression and KHR_draco_mesh_compression; sizes in bytes, all arithmetic in uint64 with overflow checks.
 #include "gltf/gltf_check.hpp"
 
 #include <cmath>
@@ -123,12 +123,13 @@ const json& arrayOf(const json& doc, const char* key) {
 }
 
 
-// The legal byteStride values of a meshopt view for its mode and filter (EXT_meshopt_compression;
-// meshoptimizer 0.18 asserts on anything else).
+// The legal byteStride values of a meshopt view for its mode and filter (EXT_ and
+// KHR_meshopt_compression; meshoptimizer 0.18 asserts on anything else).
 std::string meshoptStrideProblem(const std::string& mode, const std::string& filter, uint64_t stride, uint64_t count) {
     if (mode == "ATTRIBUTES") {
         if (stride == 0 || stride % 4 != 0 || stride > 256) return "byteStride must be a multiple of 4 in 4..256 for ATTRIBUTES";
         if (filter == "OCTAHEDRAL" && stride != 4 && stride != 8) return "byteStride must be 4 or 8 for the OCTAHEDRAL filter";
+        if (filter == "COLOR" && stride != 4 && stride != 8) return "byteStride must be 4 or 8 for the COLOR filter";
         if (filter == "QUATERNION" && stride != 8) return "byteStride must be 8 for the QUATERNION filter";
         return {};
     }
@@ -143,7 +144,9 @@ struct DocChecker : Checker {
     const std::vector<BufferSpec>& buffers;
     const std::vector<uint64_t>& present;
 
-    Result<Unit> meshopt(const json& ext, const std::string& ptr, uint64_t viewLength) const {
+    // One EXT_ or KHR_meshopt_compression object of a bufferView (`khr`: the KHR one, which also
+    // has the COLOR filter).
+    Result<Unit> meshopt(const json& ext, const std::string& ptr, uint64_t viewLength, bool khr) const {
         MK_TRY(buffer, index(ext, "buffer", ptr, buffers.size(), "buffer", true));
         if (buffers[buffer].fallback) return error(ptr + "/buffer", "names the fallback buffer, which holds no data");
         MK_TRY(offset, uint(ext, "byteOffset", ptr, 0));
@@ -154,8 +157,10 @@ struct DocChecker : Checker {
         MK_TRY(filter, string(ext, "filter", ptr, "NONE"));
         if (mode != "ATTRIBUTES" && mode != "TRIANGLES" && mode != "INDICES")
             return error(ptr + "/mode", "'" + mode + "' is not ATTRIBUTES, TRIANGLES or INDICES");
-        if (filter != "NONE" && filter != "OCTAHEDRAL" && filter != "QUATERNION" && filter != "EXPONENTIAL")
-            return error(ptr + "/filter", "'" + filter + "' is not NONE, OCTAHEDRAL, QUATERNION or EXPONENTIAL");
+        if (filter != "NONE" && filter != "OCTAHEDRAL" && filter != "QUATERNION" && filter != "EXPONENTIAL" &&
+            !(khr && filter == "COLOR"))
+            return error(ptr + "/filter", "'" + filter + "' is not NONE, OCTAHEDRAL, QUATERNION, EXPONENTIAL" +
+                                              (khr ? " or COLOR" : " (COLOR is KHR_meshopt_compression's only)"));
         const std::string problem = meshoptStrideProblem(mode, filter, stride, count);
         if (!problem.empty()) return error(ptr + "/byteStride", std::to_string(stride) + ": " + problem);
         uint64_t end = 0;
@@ -182,13 +187,19 @@ struct DocChecker : Checker {
             return error(ptr, "bytes " + std::to_string(offset) + "+" + std::to_string(length) + " reach past the " +
                                   std::to_string(buffers[buffer].byteLength) + " bytes of buffer " + std::to_string(buffer));
         MK_TRY(exts, object(view, "extensions", ptr, false));
-        if (exts && exts->contains("EXT_meshopt_compression")) {
-            MK_TRY(ext, object(*exts, "EXT_meshopt_compression", ptr + "/extensions", true));
-            return meshopt(*ext, ptr + "/extensions/EXT_meshopt_compression", length);
+        const bool hasExt = exts && exts->contains("EXT_meshopt_compression");
+        const bool hasKhr = exts && exts->contains("KHR_meshopt_compression");
+        if (hasExt && hasKhr)
+            return error(ptr + "/extensions", "has both EXT_meshopt_compression and KHR_meshopt_compression, which "
+                                              "KHR_meshopt_compression forbids");
+        if (hasExt || hasKhr) {
+            const char* name = hasKhr ? "KHR_meshopt_compression" : "EXT_meshopt_compression";
+            MK_TRY(ext, object(*exts, name, ptr + "/extensions", true));
+            return meshopt(*ext, ptr + "/extensions/" + name, length, hasKhr);
         }
         if (buffers[buffer].fallback)
             return error(ptr + "/buffer", "names a meshopt fallback buffer, which holds no data, without "
-                                          "EXT_meshopt_compression");
+                                          "EXT_meshopt_compression or KHR_meshopt_compression");
         return Unit{};
     }
 
@@ -424,11 +435,12 @@ Result<std::vector<BufferSpec>> checkTopLevel(const json& doc, const std::string
         MK_TRY(uri, c.string(buffers[i], "uri", ptr, ""));
         spec.uri = uri;
         MK_TRY(exts, c.object(buffers[i], "extensions", ptr, false));
-        if (exts && exts->contains("EXT_meshopt_compression")) {
-            MK_TRY(ext, c.object(*exts, "EXT_meshopt_compression", ptr + "/extensions", true));
-            MK_TRY(fallback, c.boolean(*ext, "fallback", ptr + "/extensions/EXT_meshopt_compression"));
-            spec.fallback = fallback;
-        }
+        for (const char* name : {"EXT_meshopt_compression", "KHR_meshopt_compression"})
+            if (exts && exts->contains(name)) {
+                MK_TRY(ext, c.object(*exts, name, ptr + "/extensions", true));
+                MK_TRY(fallback, c.boolean(*ext, "fallback", ptr + "/extensions/" + name));
+                spec.fallback = spec.fallback || fallback;
+            }
         out.push_back(spec);
     }
     return out;

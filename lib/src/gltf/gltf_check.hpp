@@ -21,7 +21,7 @@ struct BufferSpec {
     uint64_t byteLength = 0;
     std::string uri;        // empty: the GLB BIN chunk, or none
     bool hasUri = false;
-    bool fallback = false;  // EXT_meshopt_compression fallback buffer: holds no data
+    bool fallback = false;  // EXT_/KHR_meshopt_compression fallback buffer: holds no data
 };
 
 // An Input error about the member at `pointer` of `file`.

@@ -214,14 +214,16 @@ Result<std::vector<uint8_t>> joinBuffers(json& doc, const std::vector<std::vecto
     if (!doc.contains("bufferViews")) return bin;
     for (size_t v = 0; v < doc["bufferViews"].size(); ++v) {
         json& view = doc["bufferViews"][v];
-        const std::string ptr = "/bufferViews/" + std::to_string(v) + "/extensions/EXT_meshopt_compression";
-        const bool compressed = view.contains("extensions") && view["extensions"].contains("EXT_meshopt_compression");
-        if (!compressed) {
+        const char* name = meshoptExtensionOf(view);  // EXT_ or KHR_meshopt_compression, checked: gltf_check.cpp
+        const std::string ptr = "/bufferViews/" + std::to_string(v) + "/extensions/" + (name ? name : "");
+        if (!name) {
             view["byteOffset"] = base[view["buffer"].get<size_t>()] + view.value("byteOffset", uint64_t(0));
             view["buffer"] = 0;
             continue;
         }
-        const json& ext = view["extensions"]["EXT_meshopt_compression"];  // checked: gltf_check.cpp
+        const json& ext = view["extensions"][name];
+        const MeshoptExtension which =
+            std::string(name) == "KHR_meshopt_compression" ? MeshoptExtension::Khr : MeshoptExtension::Ext;
         const uint64_t count = ext["count"].get<uint64_t>(), stride = ext["byteStride"].get<uint64_t>();
         const uint64_t bytes = count * stride;  // checked: no overflow, equals the view's byteLength
         if (bytes > budget)
@@ -231,13 +233,14 @@ Result<std::vector<uint8_t>> joinBuffers(json& doc, const std::vector<std::vecto
         const size_t src = size_t(base[ext["buffer"].get<size_t>()] + ext.value("byteOffset", uint64_t(0)));
         std::vector<uint8_t> out(static_cast<size_t>(bytes));
         auto rc = meshoptDecodeView(out.data(), count, stride, ext["mode"].get<std::string>(),
-                                    ext.value("filter", "NONE"), bin.data() + src, ext["byteLength"].get<size_t>());
+                                    ext.value("filter", "NONE"), bin.data() + src, ext["byteLength"].get<size_t>(),
+                                    which);
         if (!rc) return pointerError(path, ptr, rc.error().message);
         align4(bin);
         view["buffer"] = 0;
         view["byteOffset"] = bin.size();
         bin.insert(bin.end(), out.begin(), out.end());
-        view["extensions"].erase("EXT_meshopt_compression");
+        view["extensions"].erase(name);
         if (view["extensions"].empty()) view.erase("extensions");
     }
     return bin;
@@ -419,7 +422,7 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
         if (doc.contains(list)) {
             json kept = json::array();
             for (const auto& e : doc[list])
-                if (e != "EXT_meshopt_compression") kept.push_back(e);
+                if (e != "EXT_meshopt_compression" && e != "KHR_meshopt_compression") kept.push_back(e);
             doc[list] = kept;
         }
     auto model = loadWithTinygltf(writeGlb(doc, std::move(joined.value())), path, diag);

@@ -152,7 +152,7 @@ Result<std::vector<EncodedFile>> encode(const Asset& asset, std::vector<Target>*
     auto glb = serializeGlb(model.value(), bin);
     if (!glb) return glb.error();
     if (options.compress == Compression::Meshopt) {  // a pass over the finished GLB (meshopt_encode.cpp)
-        glb = meshoptCompressGlb(glb.value(), workerCount(options));
+        glb = meshoptCompressGlb(glb.value(), workerCount(options), options.meshoptExtension);
         if (!glb) return glb.error();
     }
     if (ext == ".glb") {  // not an initializer list: its elements are const, so the bytes would be copied

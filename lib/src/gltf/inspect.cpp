@@ -1,5 +1,6 @@
 // `inspect`: what a glTF file holds, for any valid glTF 2.0 file.
 #include "build/build_stages.hpp"
+#include "compress/meshopt_decode.hpp"
 #include "gltf/gltf_model.hpp"
 
 #include <nlohmann/json.hpp>
@@ -176,7 +177,7 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
 }
 
 // The file's own JSON: per bufferView the bytes it stores (a meshopt view: its compressed bytes),
-// and the extensions it uses (the decoded copy no longer lists EXT_meshopt_compression).
+// and the extensions it uses (the decoded copy no longer lists EXT_/KHR_meshopt_compression).
 struct StoredJson {
     std::vector<size_t> viewBytes;
     std::vector<std::string> extensionsUsed, extensionsRequired;
@@ -203,8 +204,8 @@ StoredJson storedJsonOf(const nlohmann::json& doc) try {
     for (const auto& e : doc.value("extensionsRequired", nlohmann::json::array()))
         if (e.is_string()) out.extensionsRequired.push_back(e.get<std::string>());
     for (const auto& v : doc.value("bufferViews", nlohmann::json::array())) {
-        const bool packed = v.contains("extensions") && v["extensions"].contains("EXT_meshopt_compression");
-        out.viewBytes.push_back((packed ? v["extensions"]["EXT_meshopt_compression"] : v).value("byteLength", size_t(0)));
+        const char* packed = meshoptExtensionOf(v);  // EXT_ or KHR_meshopt_compression
+        out.viewBytes.push_back((packed ? v["extensions"][packed] : v).value("byteLength", size_t(0)));
     }
     out.quantization = quantizationRecord(doc);
     return out;

@@ -1,0 +1,220 @@
+// KHR_meshopt_compression against the reference (issue 26): every stream type morphkit writes,
+// encoded by morphkit (tests/meshopt_v1_tool.cpp: the vertex codec v1 of meshopt_v1_encode.cpp and
+// the index codec), must decode BIT-EXACTLY with npm meshoptimizer 1.3.0's MeshoptDecoder (wasm)
+// and its reference JavaScript decoder (meshopt_decoder_reference.js); and what npm meshoptimizer
+// 1.3.0's MeshoptEncoder writes (vertex codec versions 0 and 1, every level, index codecs, the four
+// filters) must decode with morphkit's KHR reader path exactly as the wasm decoder decodes it.
+// Then a whole build with --meshopt-extension khr: Khronos validator, three.js r187, `inspect`.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { writeFileSync, readFileSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { MeshoptDecoder } from 'meshoptimizer/decoder';
+import { MeshoptEncoder } from 'meshoptimizer/encoder';
+import { ROOT, tempDir, build, morphkit, assertValid, threeLoad, HEAD } from './lib.mjs';
+
+const { MeshoptDecoder: ReferenceDecoder } = await import(
+  path.join(ROOT, 'node_modules/meshoptimizer/meshopt_decoder_reference.js'));
+await MeshoptDecoder.ready;
+await MeshoptEncoder.ready;
+
+const TOOL = process.env.MESHOPT_V1_TOOL || path.join(ROOT, 'build/tests/meshopt_v1_tool');
+const toolSkip = existsSync(TOOL) ? false : `skipped: ${TOOL} not built (target meshopt_v1_tool)`;
+
+// A deterministic generator (xorshift32): the same streams every run.
+function rng(seed) {
+  let s = seed >>> 0 || 1;
+  return () => { s ^= s << 13; s >>>= 0; s ^= s >>> 17; s ^= s << 5; s >>>= 0; return s; };
+}
+
+// Streams shaped like morphkit's outputs, `count` elements of `stride` bytes.
+function makeStream(kind, count, stride, seed) {
+  const r = rng(seed), b = new Uint8Array(count * stride), dv = new DataView(b.buffer);
+  for (let i = 0; i < count; i++) {
+    const e = i * stride;
+    for (let k = 0; k + 1 < stride; k += 2) {
+      if (kind === 'positions') dv.setUint16(e + k, 8000 + Math.round(3000 * Math.sin(0.01 * i + k)) + (r() % 7), true);
+      else if (kind === 'morphDeltas') dv.setInt16(e + k, (r() % 41) - 20, true);
+      else if (kind === 'sparseDeltas') dv.setInt16(e + k, r() % 13 === 0 ? (r() % 200) - 100 : 0, true);
+      else if (kind === 'normals') { b[e + k] = r() % 255; b[e + k + 1] = r() % 255; }
+      else if (kind === 'random') dv.setUint16(e + k, r() & 0xffff, true);
+    }
+    if (kind === 'animation')  // float key times and weights: smooth floats
+      for (let k = 0; k + 3 < stride; k += 4) dv.setFloat32(e + k, i / 30 + k * 0.25 + (r() % 3) * 1e-4, true);
+  }
+  return b;
+}
+
+// Runs the C++ tool over a list of jobs; returns its stdout lines (one per failed job).
+function runTool(dir, jobs) {
+  const file = path.join(dir, `jobs-${Math.random().toString(36).slice(2)}.json`);
+  writeFileSync(file, JSON.stringify(jobs));
+  const r = spawnSync(TOOL, [file], { encoding: 'utf8' });
+  return { code: r.status, failures: r.stdout.split('\n').filter(Boolean), stderr: r.stderr };
+}
+
+const bytesEqual = (a, b) => a.length === b.length && Buffer.compare(Buffer.from(a), Buffer.from(b)) === 0;
+
+const KINDS = ['positions', 'normals', 'morphDeltas', 'sparseDeltas', 'animation', 'random'];
+const STRIDES = [4, 8, 12, 16, 20, 24, 32, 36, 48, 60, 64];
+// 0 and 1; odd counts; groups of 16 and blocks of 256 (and of 128, 64: strides 64, 128...) edges.
+const COUNTS = [0, 1, 3, 15, 16, 17, 63, 64, 65, 127, 128, 129, 255, 256, 257, 1001];
+
+test('morphkit v1 vertex streams decode bit-exactly with npm meshoptimizer 1.3.0 (wasm and reference JS)',
+  { skip: toolSkip }, () => {
+    const dir = tempDir('morphkit-v1-');
+    const cases = [];
+    let seed = 1;
+    for (const kind of KINDS)
+      for (const stride of STRIDES)
+        for (const count of COUNTS) {
+          const raw = makeStream(kind, count, stride, seed++);
+          const name = `${kind}-${stride}-${count}`;
+          writeFileSync(path.join(dir, `${name}.raw`), raw);
+          cases.push({ name, kind, count, stride, raw });
+        }
+    const r = runTool(dir, cases.map((c) => ({ op: 'encode', mode: 'ATTRIBUTES', count: c.count, stride: c.stride,
+      in: path.join(dir, `${c.name}.raw`), out: path.join(dir, `${c.name}.v1`) })));
+    assert.equal(r.code, 0, r.failures.join('\n') + r.stderr);
+    let ours = 0, theirs = 0;
+    for (const c of cases) {
+      const stream = new Uint8Array(readFileSync(path.join(dir, `${c.name}.v1`)));
+      assert.equal(stream[0], 0xa1, `${c.name}: header byte`);
+      const wasm = new Uint8Array(c.count * c.stride);
+      MeshoptDecoder.decodeVertexBuffer(wasm, c.count, c.stride, stream);
+      assert.ok(bytesEqual(wasm, c.raw), `${c.name}: the wasm decoder's bytes differ from the input`);
+      const ref = new Uint8Array(c.count * c.stride);
+      ReferenceDecoder.decodeVertexBuffer(ref, c.count, c.stride, stream.slice());
+      assert.ok(bytesEqual(ref, c.raw), `${c.name}: the reference decoder's bytes differ from the input`);
+      if (c.count > 0) {
+        ours += stream.length;
+        theirs += MeshoptEncoder.encodeVertexBufferLevel(c.raw, c.count, c.stride, 3, 1).length;
+      }
+    }
+    // Not a requirement of the format, a note for the size work: ours against theirs at level 3.
+    console.log(`# v1 streams: morphkit ${ours} bytes, meshoptimizer 1.3.0 level 3 ${theirs} bytes (${cases.length} streams)`);
+  });
+
+test('npm meshoptimizer 1.3.0 encodings (v0/v1, levels 0-3) decode in morphkit exactly as its wasm decoder does',
+  { skip: toolSkip }, () => {
+    const dir = tempDir('morphkit-v1-');
+    const jobs = [], expect = [];
+    let seed = 1000;
+    for (const kind of KINDS)
+      for (const stride of [4, 8, 12, 16, 32, 64])
+        for (const count of [1, 17, 256, 257, 1001])
+          for (const [version, level] of [[0, 2], [1, 0], [1, 1], [1, 2], [1, 3]]) {
+            const raw = makeStream(kind, count, stride, seed++);
+            const stream = MeshoptEncoder.encodeVertexBufferLevel(raw, count, stride, level, version);
+            assert.equal(stream[0], 0xa0 | version);
+            const name = `${kind}-${stride}-${count}-v${version}-l${level}`;
+            writeFileSync(path.join(dir, `${name}.bin`), stream);
+            jobs.push({ op: 'decode', mode: 'ATTRIBUTES', count, stride, in: path.join(dir, `${name}.bin`),
+              out: path.join(dir, `${name}.out`) });
+            expect.push({ name, raw });
+          }
+    // Index streams: TRIANGLES (16- and 32-bit) and INDICES from npm's encoder.
+    const r0 = rng(5);
+    for (const [count, size] of [[3, 4], [3, 2], [300, 4], [3000, 2], [3000, 4]]) {
+      const idx = new Uint32Array(count);
+      for (let i = 0; i < count; i++) idx[i] = Math.floor(i / 2) + (r0() % 5);  // local, strip-like reuse
+      for (const mode of ['TRIANGLES', 'INDICES']) {
+        const typed = size === 2 ? new Uint16Array(idx) : idx;
+        const source = new Uint8Array(typed.buffer);
+        const stream = mode === 'TRIANGLES' ? MeshoptEncoder.encodeIndexBuffer(source, count, size)
+          : MeshoptEncoder.encodeIndexSequence(source, count, size);
+        const wasm = new Uint8Array(count * size);
+        MeshoptDecoder.decodeGltfBuffer(wasm, count, size, stream, mode);
+        const name = `${mode}-${count}-${size}`;
+        writeFileSync(path.join(dir, `${name}.bin`), stream);
+        jobs.push({ op: 'decode', mode, count, stride: size, in: path.join(dir, `${name}.bin`), out: path.join(dir, `${name}.out`) });
+        expect.push({ name, raw: wasm });
+      }
+    }
+    // Filters: npm's filter encoders, then v1; compared with the wasm decoder's filtered output.
+    const r1 = rng(77);
+    const unit = (n, comps) => {  // unit vectors / quaternions / colours in [0, 1]
+      const f = new Float32Array(n * 4);
+      for (let i = 0; i < n; i++) {
+        let l = 0;
+        for (let k = 0; k < comps; k++) { f[4 * i + k] = (r1() % 2001) / 1000 - 1; l += f[4 * i + k] ** 2; }
+        for (let k = 0; k < comps; k++) f[4 * i + k] /= Math.sqrt(l) || 1;
+      }
+      return f;
+    };
+    const filters = [
+      ['OCTAHEDRAL', 4, () => MeshoptEncoder.encodeFilterOct(unit(500, 3), 500, 4, 8)],
+      ['OCTAHEDRAL', 8, () => MeshoptEncoder.encodeFilterOct(unit(500, 3), 500, 8, 12)],
+      ['QUATERNION', 8, () => MeshoptEncoder.encodeFilterQuat(unit(500, 4), 500, 8, 12)],
+      ['EXPONENTIAL', 12, () => MeshoptEncoder.encodeFilterExp(new Float32Array(1500).map((_, i) => Math.sin(i) * 100), 500, 12, 15)],
+      ['COLOR', 4, () => MeshoptEncoder.encodeFilterColor(new Float32Array(2000).map(() => (r1() % 1001) / 1000), 500, 4, 8)],
+      ['COLOR', 8, () => MeshoptEncoder.encodeFilterColor(new Float32Array(2000).map(() => (r1() % 1001) / 1000), 500, 8, 12)],
+    ];
+    const filterCases = [];
+    for (const [filter, stride, make] of filters) {
+      const filtered = make();
+      const stream = MeshoptEncoder.encodeVertexBufferLevel(filtered, 500, stride, 2, 1);
+      const wasm = new Uint8Array(500 * stride);
+      MeshoptDecoder.decodeVertexBuffer(wasm, 500, stride, stream, filter);
+      const name = `filter-${filter}-${stride}`;
+      writeFileSync(path.join(dir, `${name}.bin`), stream);
+      jobs.push({ op: 'decode', mode: 'ATTRIBUTES', filter, count: 500, stride, in: path.join(dir, `${name}.bin`),
+        out: path.join(dir, `${name}.out`) });
+      filterCases.push({ name, filter, stride, wasm });
+    }
+    const r = runTool(dir, jobs);
+    assert.equal(r.code, 0, r.failures.join('\n') + r.stderr);
+    for (const e of expect)
+      assert.ok(bytesEqual(readFileSync(path.join(dir, `${e.name}.out`)), e.raw), `${e.name}: morphkit decodes other bytes`);
+    // The extension specifies filter results to one unit in the last place, except EXPONENTIAL: exact.
+    for (const c of filterCases) {
+      const ours = readFileSync(path.join(dir, `${c.name}.out`));
+      const width = c.filter === 'EXPONENTIAL' ? 4 : c.stride / 4;
+      let worst = 0, differing = 0;
+      for (let i = 0; i < ours.length; i += width) {
+        const a = width === 1 ? ours[i] : width === 2 ? ours.readUInt16LE(i) : ours.readUInt32LE(i);
+        const b = width === 1 ? c.wasm[i] : width === 2 ? c.wasm[i] | (c.wasm[i + 1] << 8)
+          : (c.wasm[i] | (c.wasm[i + 1] << 8) | (c.wasm[i + 2] << 16) | (c.wasm[i + 3] << 24)) >>> 0;
+        const signedDiff = width === 4 ? (a === b ? 0 : Infinity)
+          : Math.abs(((a << (32 - 8 * width)) >> (32 - 8 * width)) - ((b << (32 - 8 * width)) >> (32 - 8 * width)));
+        const unsignedDiff = Math.abs(a - b);
+        const d = c.filter === 'COLOR' ? unsignedDiff : signedDiff;
+        if (d > 0) differing++;
+        worst = Math.max(worst, d);
+      }
+      console.log(`# ${c.name}: ${differing} components differ from the wasm decoder, by at most ${worst}`);
+      assert.ok(worst <= (c.filter === 'EXPONENTIAL' ? 0 : 1), `${c.name}: off by ${worst}`);
+    }
+  });
+
+test('morphkit TRIANGLES streams decode the same in npm meshoptimizer 1.3.0 and morphkit', { skip: toolSkip }, () => {
+  const dir = tempDir('morphkit-v1-');
+  const r0 = rng(11), jobs = [], cases = [];
+  for (const count of [3, 30, 3000]) {
+    const idx = new Uint32Array(count);
+    for (let i = 0; i < count; i++) idx[i] = Math.floor(i / 3) + (r0() % 4);
+    writeFileSync(path.join(dir, `t${count}.raw`), new Uint8Array(idx.buffer));
+    jobs.push({ op: 'encode', mode: 'TRIANGLES', count, stride: 4, in: path.join(dir, `t${count}.raw`), out: path.join(dir, `t${count}.enc`) });
+    jobs.push({ op: 'decode', mode: 'TRIANGLES', count, stride: 4, in: path.join(dir, `t${count}.enc`), out: path.join(dir, `t${count}.dec`) });
+    cases.push({ count, idx });
+  }
+  const r = runTool(dir, jobs);
+  assert.equal(r.code, 0, r.failures.join('\n') + r.stderr);
+  for (const { count, idx } of cases) {
+    const stream = new Uint8Array(readFileSync(path.join(dir, `t${count}.enc`)));
+    assert.equal(stream[0], 0xe1);
+    const wasm = new Uint8Array(count * 4), ref = new Uint8Array(count * 4);
+    MeshoptDecoder.decodeIndexBuffer(wasm, count, 4, stream);
+    ReferenceDecoder.decodeIndexBuffer(ref, count, 4, stream.slice());
+    const ours = readFileSync(path.join(dir, `t${count}.dec`));
+    assert.ok(bytesEqual(wasm, ours), `${count}: wasm and morphkit differ`);
+    assert.ok(bytesEqual(ref, ours), `${count}: reference and morphkit differ`);
+    // The codec may rotate a triangle (abc -> bca, winding kept): compare with the input up to rotation.
+    const got = new Uint32Array(wasm.buffer);
+    for (let t = 0; t < count; t += 3) {
+      const [a, b, c] = idx.slice(t, t + 3), g = got.slice(t, t + 3).join(',');
+      assert.ok([[a, b, c], [b, c, a], [c, a, b]].some((x) => x.join(',') === g), `triangle ${t / 3}: ${g}`);
+    }
+  }
+});

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Bytes and position error of meshopt outputs, EXT (vertex codec 0) against KHR_meshopt_compression
+# (vertex codec 1): morphkit --meshopt-extension ext|khr, Debian's gltfpack 0.18 (-cc, EXT only)
+# and npm gltfpack 1.3.0 (-cc = EXT, -cz = KHR v1), the gltfpacks fed morphkit's dense float
+# output of the same rig. Not a test: prints a table (docs/compression.md, issue 26).
+# Errors: tools/bench/position_error.mjs against morphkit's float build (metres; vertices matched by
+# position): the largest 3D error of morphed positions (base + each target at weight 1, all
+# targets), also relative to the bounding-box diagonal of the base mesh.
+#   tools/bench/meshopt_v1_bench.sh [RIG_DIR] [-- EXTRA MORPHKIT BUILD OPTIONS]
+#   (default ../shared/data/ict-facekit; MORPHKIT_BIN overrides the binary)
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+RIG=$ROOT/../shared/data/ict-facekit
+if [ $# -gt 0 ] && [ "$1" != "--" ]; then RIG=$1; shift; fi
+[ "${1:-}" = "--" ] && shift
+EXTRA=("$@")
+BIN=${MORPHKIT_BIN:-$ROOT/build/morphkit}
+ERR=$ROOT/tools/bench/position_error.mjs
+GLTFPACK13=$ROOT/node_modules/gltfpack/cli.js
+NEUTRAL=$(ls "$RIG"/generic_neutral_mesh.obj "$RIG"/neutral.obj 2>/dev/null | head -1 || true)
+[ -n "$NEUTRAL" ] || { echo "meshopt_v1_bench: no generic_neutral_mesh.obj or neutral.obj in $RIG" >&2; exit 2; }
+[ -f "$GLTFPACK13" ] || { echo "meshopt_v1_bench: $GLTFPACK13 is absent (npm ci)" >&2; exit 2; }
+OUT=$(mktemp -d)
+trap 'rm -rf "$OUT"' EXIT
+SCALE=${SCALE:-0.01}  # ICT units are centimetres
+
+REF=$OUT/float.glb
+"$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale "$SCALE" --sparse never -o "$REF" >/dev/null
+# The base mesh's bounding-box diagonal (metres), from the reference's POSITION min/max.
+DIAG=$(node -e '
+  const b=require("fs").readFileSync(process.argv[1]);const n=b.readUInt32LE(12);const j=JSON.parse(b.subarray(20,20+n));
+  let lo=[1/0,1/0,1/0],hi=[-1/0,-1/0,-1/0];
+  for(const m of j.meshes)for(const p of m.primitives){const a=j.accessors[p.attributes.POSITION];
+    for(let k=0;k<3;k++){lo[k]=Math.min(lo[k],a.min[k]);hi[k]=Math.max(hi[k],a.max[k]);}}
+  const s=(j.nodes.find(x=>x.mesh!==undefined)||{}).scale||[1,1,1];
+  console.log(Math.hypot(...[0,1,2].map(k=>(hi[k]-lo[k])*s[k])));' "$REF")
+
+row() { printf '%-58s %10s %11s %10s\n' "$@"; }
+measure() {  # label file
+  local r
+  r=$(node "$ERR" "$REF" "$2" --json 2>/dev/null || true)
+  if [ -z "$r" ]; then row "$1" "$(stat -c %s "$2")" n/a n/a; return; fi
+  read -r abs rel < <(echo "$r" | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);
+    if(r.unmatched){console.log("unmatched -");return;}const e=Math.max(r.base.max,r.morphed.max);
+    console.log(e.toExponential(3)+" "+(e/Number(process.argv[1])).toExponential(2))})' "$DIAG")
+  row "$1" "$(stat -c %s "$2")" "$abs" "$rel"
+}
+echo "rig: $RIG (diagonal $DIAG m)"
+row file bytes "max err m" "err/diag"
+ours() {  # label, options...
+  local label=$1; shift
+  local f
+  f="$OUT/ours-$(echo "$label" | tr -c 'a-z0-9' '-').glb"
+  "$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale "$SCALE" --quantize --compress meshopt "$@" "${EXTRA[@]}" \
+    -o "$f" >/dev/null 2>&1
+  measure "$label" "$f"
+}
+for e in ext khr; do
+  ours "morphkit --meshopt-extension $e" --meshopt-extension "$e" --drop-unused-texcoords --merge-materials
+done
+for E in 2.5e-5 3.54e-5; do  # metres (issue 26's 2.5e-3 / 3.54e-3 at cm scale x 0.01)
+  for e in ext khr; do
+    ours "morphkit $e --position-error $E" --meshopt-extension "$e" --drop-unused-texcoords --merge-materials \
+      --position-error "$E"
+  done
+done
+if command -v gltfpack >/dev/null; then
+  gltfpack -cc -i "$REF" -o "$OUT/gp018-cc.glb" >/dev/null
+  measure "gltfpack 0.18 -cc (EXT)" "$OUT/gp018-cc.glb"
+fi
+node "$GLTFPACK13" -cc -i "$REF" -o "$OUT/gp13-cc.glb" >/dev/null
+measure "gltfpack 1.3.0 -cc (EXT)" "$OUT/gp13-cc.glb"
+node "$GLTFPACK13" -cz -i "$REF" -o "$OUT/gp13-cz.glb" >/dev/null
+measure "gltfpack 1.3.0 -cz (KHR, v1)" "$OUT/gp13-cz.glb"
