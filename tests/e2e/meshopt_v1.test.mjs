@@ -218,3 +218,85 @@ test('morphkit TRIANGLES streams decode the same in npm meshoptimizer 1.3.0 and 
     }
   }
 });
+
+// A whole build with --meshopt-extension khr (the flag is the library's BuildOptions::meshoptExtension).
+const haveKhrFlag = /--meshopt-extension/.test(morphkit('build', '--help').stdout || '');
+const buildSkip = !haveKhrFlag ? 'skipped: this morphkit has no --meshopt-extension'
+  : existsSync(path.join(HEAD, 'neutral.obj')) ? false : 'samples/head not generated yet';
+
+test('--meshopt-extension khr: valid, loads in three.js r187 with the weights of `morphkit sample`, reads back',
+  { skip: buildSkip }, () => {
+    const dir = tempDir('morphkit-khr-');
+    const timeline = path.join(HEAD, '..', 'timelines', 'demo.json');
+    const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', timeline, '--name', 'head',
+      '--quantize', '--compress', 'meshopt'];
+    const ext = path.join(dir, 'ext.glb'), khr = path.join(dir, 'khr.glb'), khr2 = path.join(dir, 'khr2.glb');
+    build(...args, '-o', ext);
+    build(...args, '--meshopt-extension', 'khr', '--threads', '1', '-o', khr);
+    build(...args, '--meshopt-extension', 'khr', '--threads', '2', '-o', khr2);
+    assert.ok(readFileSync(khr).equals(readFileSync(khr2)), '--threads 1 and 2 differ');
+    assertValid(khr);
+    const json = JSON.parse(readFileSync(khr).subarray(20, 20 + readFileSync(khr).readUInt32LE(12)));
+    assert.ok(json.extensionsRequired.includes('KHR_meshopt_compression'));
+    assert.ok(!JSON.stringify(json).includes('EXT_meshopt_compression'));
+    assert.ok(json.bufferViews.some((v) => v.extensions?.KHR_meshopt_compression?.mode === 'ATTRIBUTES'));
+    const sizes = [ext, khr].map((f) => readFileSync(f).length);
+    console.log(`# samples/head + demo timeline: EXT ${sizes[0]} bytes, KHR ${sizes[1]} bytes`);
+    assert.ok(sizes[1] < sizes[0], `KHR (${sizes[1]}) is not smaller than EXT (${sizes[0]})`);
+    // morphkit reads its own KHR file as it reads the EXT one.
+    const sample = (f) => morphkit('sample', f, '--format', 'json');
+    const [se, sk] = [ext, khr].map(sample);
+    assert.equal(sk.code, 0, sk.stderr);
+    assert.equal(sk.stdout, se.stdout, 'sampled weights of the KHR file differ from the EXT file');
+    const inspect = JSON.parse(morphkit('inspect', khr, '--json').stdout);
+    assert.ok(inspect.extensionsUsed.includes('KHR_meshopt_compression'));
+    // three.js r187 (its bundled meshopt decoder) against `morphkit sample`, within 1e-5.
+    const fps = 24;
+    const three = threeLoad(khr, '--sample', '--fps', String(fps));
+    const expected = Object.fromEntries(JSON.parse(morphkit('sample', khr, '--format', 'json', '--fps', String(fps)).stdout)
+      .clips.map((c) => [c.name, c.weights]));
+    let worst = 0;
+    for (const [clip, frames] of Object.entries(expected)) {
+      assert.ok(three.samples[clip], `clip ${clip} missing in three.js`);
+      assert.equal(three.samples[clip].length, frames.length, `clip ${clip}: frame count`);
+      frames.forEach((w, k) => w.forEach((v, i) => { worst = Math.max(worst, Math.abs(three.samples[clip][k][i] - v)); }));
+    }
+    console.log(`# three.js vs morphkit sample on the KHR file: largest weight difference ${worst}`);
+    assert.ok(worst <= 1e-5, `three.js weights off by ${worst}`);
+    assert.equal(three.meshes[0].targetNames.length, inspect.meshes[0].targets.length);
+  });
+
+test('corrupt KHR_meshopt_compression streams: exit 3 naming the bufferView, no crash', { skip: buildSkip }, async () => {
+  const { readGlb, writeGlb } = await import('../../tools/viewer/glb.mjs');
+  const dir = tempDir('morphkit-khr-');
+  const good = path.join(dir, 'good.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--quantize', '--compress', 'meshopt',
+    '--meshopt-extension', 'khr', '-o', good);
+  const glb = readGlb(good);
+  const v = glb.json.bufferViews.findIndex((x) => x.extensions?.KHR_meshopt_compression?.mode === 'ATTRIBUTES');
+  const ext = glb.json.bufferViews[v].extensions.KHR_meshopt_compression;
+  const at = ext.byteOffset ?? 0;
+  const cases = {
+    header: (g) => { g.bin[at] = 0xa5; },
+    channelMode: (g) => { g.bin[at + ext.byteLength - 1] = 0x07; },
+    truncated: (g) => { g.json.bufferViews[v].extensions.KHR_meshopt_compression.byteLength = ext.byteLength - 40; },
+    countLies: (g) => {
+      const e = g.json.bufferViews[v].extensions.KHR_meshopt_compression;
+      e.count += 64;
+      g.json.bufferViews[v].byteLength = e.count * e.byteStride;
+      const fb = g.json.buffers[g.json.bufferViews[v].buffer];
+      fb.byteLength += 64 * e.byteStride;
+    },
+  };
+  for (const [name, corrupt] of Object.entries(cases)) {
+    const g = readGlb(good);
+    corrupt(g);
+    const file = path.join(dir, `${name}.glb`);
+    writeGlb(file, g);
+    for (const cmd of ['inspect', 'sample']) {
+      const r = morphkit(cmd, file);
+      assert.equal(r.code, 3, `${name} ${cmd}: exit ${r.code}\n${r.stderr}`);
+      assert.match(r.stderr, new RegExp(`/bufferViews/${v}/extensions/KHR_meshopt_compression`), `${name}: ${r.stderr}`);
+    }
+  }
+});
