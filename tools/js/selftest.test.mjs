@@ -152,3 +152,35 @@ test('three.js warnings are captured in JSON, not lost or mixed into stdout', ()
   assert.equal(out.warnings.length, 1);
   assert.match(out.warnings[0], /Invalid extras\.targetNames length/);
 });
+
+test('KHR_meshopt_compression: the validator\'s info only, and the decoded copy is validated too', async () => {
+  const { readGlb, writeGlb } = await import('../viewer/glb.mjs');
+  const khr = path.join(dir, 'khr.glb');
+  const gp = spawnSync(process.execPath, [path.join(here, '../../node_modules/gltfpack/cli.js'), '-cz', '-i', glb, '-o', khr],
+    { encoding: 'utf8' });
+  assert.equal(gp.status, 0, gp.stderr);
+  let r = run('validate.mjs', khr);
+  assert.equal(r.status, 0, r.stdout + r.stderr);
+  assert.match(r.stdout, /khr\.glb: 0 errors, 0 warnings, 1 infos/);
+  assert.match(r.stdout, /the decoded copy was validated too/);
+  const messages = JSON.parse(run('validate.mjs', '--json', khr).stdout)[0].issues.messages;
+  assert.deepEqual(messages.map((m) => m.code), ['UNSUPPORTED_EXTENSION']);
+  // A wrong accessor max is only visible in the decoded data: the check must catch it.
+  const g = readGlb(khr);
+  const a = g.json.accessors.findIndex((x) => x.max && g.json.bufferViews[x.bufferView]?.extensions?.KHR_meshopt_compression);
+  g.json.accessors[a].max = g.json.accessors[a].max.map((x) => x + 100);
+  const bad = path.join(dir, 'khr-bad-max.glb');
+  writeGlb(bad, g);
+  r = run('validate.mjs', bad);
+  assert.equal(r.status, 1);
+  assert.match(r.stdout, new RegExp(`error: ACCESSOR_MAX_MISMATCH /accessors/${a}/max/0: \\(decoded copy\\)`));
+  // A stream that does not decode is an error of the file.
+  const h = readGlb(khr);
+  const v = h.json.bufferViews.find((x) => x.extensions?.KHR_meshopt_compression?.mode === 'ATTRIBUTES');
+  h.bin[v.extensions.KHR_meshopt_compression.byteOffset ?? 0] = 0x55;
+  const broken = path.join(dir, 'khr-broken.glb');
+  writeGlb(broken, h);
+  r = run('validate.mjs', broken);
+  assert.equal(r.status, 1);
+  assert.match(r.stdout, /KHR_MESHOPT_DECODE_FAILED/);
+});
