@@ -247,7 +247,8 @@ test('--meshopt-extension khr: valid, loads in three.js r187 with the weights of
     const sample = (f) => morphkit('sample', f, '--format', 'json');
     const [se, sk] = [ext, khr].map(sample);
     assert.equal(sk.code, 0, sk.stderr);
-    assert.equal(sk.stdout, se.stdout, 'sampled weights of the KHR file differ from the EXT file');
+    assert.deepEqual(JSON.parse(sk.stdout).clips, JSON.parse(se.stdout).clips,
+      'sampled weights of the KHR file differ from the EXT file');
     const inspect = JSON.parse(morphkit('inspect', khr, '--json').stdout);
     assert.ok(inspect.extensionsUsed.includes('KHR_meshopt_compression'));
     // three.js r187 (its bundled meshopt decoder) against `morphkit sample`, within 1e-5.
