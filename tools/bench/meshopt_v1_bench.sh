@@ -7,10 +7,11 @@
 # position): the largest 3D error of morphed positions (base + each target at weight 1, all
 # targets), also relative to the bounding-box diagonal of the base mesh.
 #   tools/bench/meshopt_v1_bench.sh [RIG_DIR] [-- EXTRA MORPHKIT BUILD OPTIONS]
-#   (default ../shared/data/ict-facekit; MORPHKIT_BIN overrides the binary)
+#   (default $MORPHKIT_SHARED/data/ict-facekit, MORPHKIT_SHARED defaulting to ../shared as in the
+#   e2e tests; MORPHKIT_BIN overrides the binary)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
-RIG=$ROOT/../shared/data/ict-facekit
+RIG=${MORPHKIT_SHARED:-$ROOT/../shared}/data/ict-facekit
 if [ $# -gt 0 ] && [ "$1" != "--" ]; then RIG=$1; shift; fi
 [ "${1:-}" = "--" ] && shift
 EXTRA=("$@")
