@@ -408,8 +408,10 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
     json& doc = raw.value().doc;
     uint64_t presentTotal = b.size();
     for (const auto& d : raw.value().buffers) presentTotal += d.size();
-    // Decoders may expand data: at most kMaxExpansion times the bytes the file brings (meshopt's
-    // codecs cannot beat about 64:1), and never beyond the input size limit.
+    // Decoders may expand data: at most kMaxExpansion times the bytes the file brings, and never
+    // beyond the input size limit. meshopt's version 0 codec cannot beat about 64:1; version 1
+    // (KHR_meshopt_compression) reaches 1024:1 on an all-zero stride-4 stream, but a whole file
+    // stays far below 128:1 (the ICT rig with KHR: 6.9:1).
     constexpr uint64_t kMaxExpansion = 128, kSlack = uint64_t(1) << 20;
     uint64_t budget = std::min<uint64_t>(limits.maxInputBytes, presentTotal * kMaxExpansion + kSlack);
     auto joined = joinBuffers(doc, raw.value().buffers, budget, path);
