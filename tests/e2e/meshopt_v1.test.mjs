@@ -301,3 +301,22 @@ test('corrupt KHR_meshopt_compression streams: exit 3 naming the bufferView, no 
     }
   }
 });
+
+test('edit commands read KHR files: animate, targets and extract; outputs valid', { skip: buildSkip }, () => {
+  const dir = tempDir('morphkit-khr-');
+  const khr = path.join(dir, 'khr.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--name', 'head', '--quantize', '--compress', 'meshopt',
+    '--meshopt-extension', 'khr', '-o', khr);
+  const animated = path.join(dir, 'animated.glb');
+  let r = morphkit('animate', khr, '-o', animated, '--timeline', path.join(HEAD, '..', 'timelines', 'demo.json'));
+  assert.equal(r.code, 0, r.stderr);
+  const renamed = path.join(dir, 'renamed.glb');
+  r = morphkit('targets', khr, '-o', renamed, '--rename', 'anger=rage');
+  assert.equal(r.code, 0, r.stderr);
+  assertValid(animated, renamed);
+  assert.ok(JSON.parse(morphkit('inspect', renamed, '--json').stdout).meshes[0].targets.some((t) => t.name === 'rage'));
+  const out = path.join(dir, 'extracted');
+  r = morphkit('extract', khr, '-o', out);
+  assert.equal(r.code, 0, r.stderr);
+  assert.ok(existsSync(path.join(out, 'anger.obj')), r.stdout + r.stderr);
+});

@@ -1,5 +1,6 @@
 // A glTF file opened for editing: read through the checked layer, edited by appending, written back.
 #include "edit/edit_doc.hpp"
+#include "compress/meshopt_decode.hpp"
 #include "gltf/glb.hpp"
 #include "gltf/gltf_check.hpp"
 #include "gltf/target_names.hpp"
@@ -174,8 +175,8 @@ Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Li
             const size_t b = view["buffer"].get<size_t>();  // checked: an existing buffer
             if (!r.specs[b].fallback) view["byteOffset"] = base[b] + view.value("byteOffset", uint64_t(0));
             view["buffer"] = d.bufferMap[b];
-            if (view.contains("extensions") && view["extensions"].contains("EXT_meshopt_compression")) {
-                json& ext = view["extensions"]["EXT_meshopt_compression"];
+            if (const char* name = meshoptExtensionOf(view)) {  // EXT_ or KHR_meshopt_compression
+                json& ext = view["extensions"][name];
                 const size_t from = ext["buffer"].get<size_t>();
                 ext["byteOffset"] = base[from] + ext.value("byteOffset", uint64_t(0));
                 ext["buffer"] = d.bufferMap[from];

@@ -123,7 +123,8 @@ Result<std::vector<json>> shapeTarget(EditDoc& d, int mesh, const Neutral& neutr
 // KHR_animation_pointer's "/meshes/0/weights/2"): moving or removing targets would silently change
 // what they point at, so such a file only takes edits that keep every index (replace, rename, add).
 bool keepsTargetIndices(const std::string& ext) {
-    static const char* const kSafe[] = {"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_draco_mesh_compression",
+    static const char* const kSafe[] = {"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_meshopt_compression",
+                                        "KHR_draco_mesh_compression",
                                         "KHR_lights_punctual", "EXT_lights_image_based", "EXT_mesh_gpu_instancing",
                                         "KHR_materials_variants", "KHR_xmp_json_ld", "EXT_texture_webp", "EXT_texture_avif"};
     if (ext.rfind("KHR_materials_", 0) == 0 || ext.rfind("KHR_texture_", 0) == 0) return true;
