@@ -139,5 +139,7 @@ MORPHKIT_API const char* compressionName(Compression mode);
 MORPHKIT_API std::optional<Compression> compressionFromName(const std::string& name);
 MORPHKIT_API const char* morphRoundingName(MorphRounding mode);
 MORPHKIT_API std::optional<MorphRounding> morphRoundingFromName(const std::string& name);
+MORPHKIT_API const char* meshoptExtensionName(MeshoptExtension extension);
+MORPHKIT_API std::optional<MeshoptExtension> meshoptExtensionFromName(const std::string& name);
 
 }  // namespace morphkit

@@ -168,6 +168,17 @@ std::vector<OptionSpec> compressRows() {
                             [](B& o, const V& v) { o.build.compress = *compressionFromName(text(v)); }),
                         {"none", "meshopt", "draco"}),
                 kCompress),
+        // The first option added through the table (issue 26): this row, its name pair
+        // (option_values.cpp) and the code that reads BuildOptions::meshoptExtension.
+        grouped(needs(choices(row("meshoptExtension", OptionType::Choice, all, "options",
+                                  "With {compress} meshopt: ext (EXT_meshopt_compression, vertex codec 0) or khr "
+                                  "(KHR_meshopt_compression, vertex codec 1: smaller; needs a meshoptimizer 1.x "
+                                  "decoder, docs/compression.md)",
+                                  [](const B& o) -> V { return std::string(meshoptExtensionName(o.build.meshoptExtension)); },
+                                  [](B& o, const V& v) { o.build.meshoptExtension = *meshoptExtensionFromName(text(v)); }),
+                              {"ext", "khr"}),
+                      "compress", false),
+                kCompress),
         grouped(row("dropUnusedTexcoords", OptionType::Flag, all, "options",
                     "Drop TEXCOORD_0 from primitives whose material has no texture and weld the vertices that then "
                     "coincide (a warning says what was dropped; gltfpack does this by default)",

@@ -33,6 +33,7 @@ const Names<SparseMode> kSparse{{{SparseMode::Auto, "auto"}, {SparseMode::Always
 const Names<Compression> kCompression{
     {{Compression::None, "none"}, {Compression::Meshopt, "meshopt"}, {Compression::Draco, "draco"}}};
 const Names<MorphRounding> kRounding{{{MorphRounding::Delta, "delta"}, {MorphRounding::Position, "position"}}};
+const Names<MeshoptExtension> kMeshoptExtension{{{MeshoptExtension::Ext, "ext"}, {MeshoptExtension::Khr, "khr"}}};
 
 Error optionError(const OptionSpec& spec, std::string message, std::string advice = "") {
     Error e{ErrorKind::Usage, "", 0, std::move(message), std::move(advice)};
@@ -112,6 +113,8 @@ const char* compressionName(Compression m) { return kCompression.name(m); }
 std::optional<Compression> compressionFromName(const std::string& n) { return kCompression.parse(n); }
 const char* morphRoundingName(MorphRounding m) { return kRounding.name(m); }
 std::optional<MorphRounding> morphRoundingFromName(const std::string& n) { return kRounding.parse(n); }
+const char* meshoptExtensionName(MeshoptExtension m) { return kMeshoptExtension.name(m); }
+std::optional<MeshoptExtension> meshoptExtensionFromName(const std::string& n) { return kMeshoptExtension.parse(n); }
 
 const OptionSpec* findBuildOption(const std::string& key) {
     for (const auto& s : buildOptionTable())
