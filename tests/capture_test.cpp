@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -329,6 +330,58 @@ TEST_CASE("fit none keeps every row exactly; overshoot and steps are never clamp
     auto huge = fitClip("c", times, curves, FitMode::Hermite, 1e-3, 10);
     REQUIRE_FALSE(huge.ok());
     CHECK(contains(huge.error().message, "row 4 is beyond float range"));
+}
+
+// The fitted clip's largest excursion, at `between` points strictly between each pair of rows,
+// outside the two rows' range (0 when the played curve stays within every pair of neighbours).
+double betweenRowsExcess(const Clip& clip, const std::vector<double>& times,
+                         const std::vector<std::vector<double>>& curves, int between) {
+    const size_t n = curves.size();
+    std::vector<float> output;
+    for (size_t k = 0; k < clip.times.size(); ++k) {
+        output.insert(output.end(), clip.inTangents.begin() + long(k * n), clip.inTangents.begin() + long((k + 1) * n));
+        output.insert(output.end(), clip.values.begin() + long(k * n), clip.values.begin() + long((k + 1) * n));
+        output.insert(output.end(), clip.outTangents.begin() + long(k * n), clip.outTangents.begin() + long((k + 1) * n));
+    }
+    double worst = 0;
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = 0; j + 1 < times.size(); ++j)
+            for (int m = 1; m < between; ++m) {
+                const double t = times[j] + (times[j + 1] - times[j]) * m / between;
+                const double v = evaluateSampler(clip.times, output, SamplerMode::CubicSpline, n, i, t);
+                const double lo = std::min(curves[i][j], curves[i][j + 1]), hi = std::max(curves[i][j], curves[i][j + 1]);
+                worst = std::max({worst, lo - v, v - hi});
+            }
+    return worst;
+}
+
+TEST_CASE("fit hermite: between rows the curve stays within the neighbouring rows' range (blinks from rest)",
+          "[capture]") {
+    // A lid at rest (exactly 0), closing in 3 rows, held, opening in 10; and the same blink on a
+    // raised base (monotone rises and falls between plateaus), 60 rows per second.
+    std::vector<double> times;
+    std::vector<std::vector<double>> curves(2);
+    for (int k = 0; k <= 240; ++k) {
+        const double t = k / 60.0;
+        double v = 0;
+        for (double b : {0.4, 1.3, 1.75, 2.9, 3.4}) {
+            const double u = t - b;
+            if (u > 0 && u < 0.05) v = 1 - std::cos(u / 0.05 * M_PI / 2);
+            else if (u >= 0.05 && u < 0.1) v = 1;
+            else if (u >= 0.1 && u < 0.27) v = std::pow(std::cos((u - 0.1) / 0.17 * M_PI / 2), 2);
+        }
+        times.push_back(t);
+        curves[0].push_back(std::round(v * 1e4) / 1e4);
+        curves[1].push_back(std::round((0.31 + 0.6 * v) * 1e4) / 1e4);
+    }
+    for (double tol : {1e-3, 1e-2}) {
+        INFO("tolerance " << tol);
+        auto fit = fitClip("c", times, curves, FitMode::Hermite, tol, 60);
+        REQUIRE(fit.ok());
+        CHECK(fit.value().report.maxError <= tol);
+        CHECK(betweenRowsExcess(fit.value().clip, times, curves, 16) <= tol + 1e-6);
+        CHECK(fit.value().report.keys < times.size() / 2);
+    }
 }
 
 TEST_CASE("fit speed: a minute of 60 fps, 52-channel capture well under a second (informative)", "[capture][speed]") {

@@ -129,7 +129,31 @@ function maxError(weights, targets, take, expected) {
 
 const autoExpected = (name, t) => arkitValue(EXPECTED_SOURCE[name], t);
 
+// Between rows: `morphkit sample` at BETWEEN times the take's rate plays BETWEEN - 1 points strictly
+// between each pair of rows; none may leave the two rows' range by more than the tolerance (a
+// Hermite segment that overshoots shows values the performer never made). Returns the largest excess.
+const BETWEEN = 5;
+function overshoot(file, clip, take, expected, tol) {
+  const s = sampled(file, clip, take.fps * BETWEEN);
+  assert.ok(s.weights.length >= (take.times.length - 1) * BETWEEN + 1, `${clip}: ${s.weights.length} frames`);
+  let worst = { excess: 0 };
+  for (let k = 0; k + 1 < take.times.length; k++) {
+    s.targets.forEach((name, i) => {
+      const a = expected(name, take.times[k]), b = expected(name, take.times[k + 1]);
+      for (let m = 1; m < BETWEEN; m++) {
+        const w = s.weights[k * BETWEEN + m][i];
+        const excess = Math.max(Math.min(a, b) - w, w - Math.max(a, b), 0);
+        if (excess > worst.excess) worst = { excess, name, at: (k * BETWEEN + m) / (take.fps * BETWEEN), w, rows: [a, b] };
+      }
+    });
+  }
+  assert.ok(worst.excess <= tol + EVAL_SLACK,
+    `${clip}: ${worst.name} plays ${worst.w} at ${worst.at} s, outside its rows' [${worst.rows}] by ${worst.excess} (tolerance ${tol})`);
+  return worst.excess;
+}
+
 function checkPlayers(file, clip, take, expected, tol, key) {
+  const between = overshoot(file, clip, take, expected, tol);
   const s = sampled(file, clip, take.fps);
   assert.deepEqual([...s.targets].sort(), Object.keys(EXPECTED_SOURCE).sort());
   const sampleErr = maxError(s.weights, s.targets, take, expected);
@@ -137,7 +161,7 @@ function checkPlayers(file, clip, take, expected, tol, key) {
   const threeErr = maxError(three.samples[clip], three.meshes[0].targetNames, take, expected);
   assert.ok(sampleErr <= tol + EVAL_SLACK, `${clip}: morphkit sample off by ${sampleErr} (tolerance ${tol})`);
   assert.ok(threeErr <= tol + EVAL_SLACK, `${clip}: three.js off by ${threeErr} (tolerance ${tol})`);
-  figures[key] = { sample: sampleErr, three: threeErr };
+  figures[key] = { sample: sampleErr, three: threeErr, overshoot: between };
   return s;
 }
 
@@ -174,6 +198,49 @@ test('Live Link Face take: hermite, linear and none fits within tolerance in sam
   assert.ok(counts.hermite * 4 < take.times.length, `hermite: ${counts.hermite} keys for ${take.times.length} rows`);
   assert.ok(counts.hermite < counts.linear, `hermite ${counts.hermite} vs linear ${counts.linear} keys`);
   figures.llfKeys = { rows: take.times.length, ...counts };
+});
+
+// Blinks as Live Link Face records them: the lids rest at exactly 0, close in 3 rows, hold, open
+// in 10 (values to 4 decimals, as the app writes them). The rest-then-rise corners are where
+// least-squares tangents dipped below 0 between rows (issue 25: eyeBlink_L at -0.063 on a real take).
+function blinkValue(t) {
+  const starts = [0.4, 1.3, 1.75, 2.9, 3.4];
+  for (const b of starts) {
+    const u = t - b;
+    if (u > 0 && u < 0.05) return 1 - Math.cos((u / 0.05) * Math.PI / 2);
+    if (u >= 0.05 && u < 0.1) return 1;
+    if (u >= 0.1 && u < 0.27) return Math.cos(((u - 0.1) / 0.17) * Math.PI / 2) ** 2;
+  }
+  return 0;
+}
+const blinkExpected = (name, t) => (name.startsWith('eyeBlink') ? Number((name === 'eyeBlink_L' ? blinkValue(t)
+  : 0.31 + 0.6 * blinkValue(t - 0.03)).toFixed(4)) : autoExpected(name, t));
+function blinkTake(seconds, fps = 60) {
+  const take = liveLinkTake(seconds, fps);
+  const header = take.text.split('\r\n')[0].split(',');
+  const cl = header.indexOf('EyeBlinkLeft'), cr = header.indexOf('EyeBlinkRight');
+  const lines = take.text.trim().split('\r\n').map((line, k) => {
+    if (k === 0) return line;
+    const f = line.split(','), t = take.times[k - 1];
+    f[cl] = String(blinkExpected('eyeBlink_L', t));
+    f[cr] = String(blinkExpected('eyeBlink_R', t));
+    return f.join(',');
+  });
+  return { ...take, text: lines.join('\r\n') + '\r\n' };
+}
+
+test('blinks: the hermite fit plays within the neighbouring rows between rows, within tolerance at rows', { skip: ictSkip }, () => {
+  const take = blinkTake(4);
+  const csv = write('blinks.csv', take);
+  const r = buildCapture('blinks.glb', '--capture', csv, '--fit', 'hermite');
+  const rep = keysOf(r.stdout, 'blinks');
+  assert.ok(rep.maxError <= TOL, `reported max error ${rep.maxError}`);
+  checkPlayers(r.file, 'blinks', take, blinkExpected, TOL, 'blinks-hermite');
+  // The rests stay at rest: no played value below 0 for eyeBlink_L, at any of the points played.
+  const s = sampled(r.file, 'blinks', take.fps * BETWEEN), i = s.targets.indexOf('eyeBlink_L');
+  const lowest = Math.min(...s.weights.map((w) => w[i]));
+  assert.ok(lowest >= -TOL - EVAL_SLACK, `eyeBlink_L plays ${lowest}`);
+  figures.blinks = { rows: take.times.length, keys: rep.keys, lowestEyeBlinkL: lowest };
 });
 
 test('generic CSV (time and frame columns), Audio2Face JSON: one clip per --capture, named after the file', { skip: ictSkip }, () => {

@@ -121,7 +121,7 @@ test('--replace-clips drops the mesh\'s weights channels only; a clashing name n
   assert.ok(!existsSync(path.join(dir, 'no.glb')));
   const out = path.join(dir, 'replaced.glb');
   const r = animate(input, '-o', out, '--mesh', 'Face', '--timeline', clash, '--replace-clips');
-  assert.match(r.stdout, /removed 2 weights channels \(1 animations left empty and dropped\)/);
+  assert.match(r.stdout, /removed 2 weights channels \(1 animation left empty and dropped\)/);
   assertValid(out);
   const b = readGlb(out).json;
   assert.deepEqual(b.animations.map((x) => x.name), ['talk', 'wave', 'hatbob', 'blink']);

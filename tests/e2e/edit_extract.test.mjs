@@ -6,7 +6,8 @@ import assert from 'node:assert/strict';
 import { readFileSync, readdirSync, existsSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
-import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip } from './lib.mjs';
+import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ICT, ictSkip, ROOT as ROOT_DIR } from './lib.mjs';
+import { readGlb as readGlbFile, writeGlb as writeGlbFile, readAccessor as readGlbAccessor } from '../../tools/viewer/glb.mjs';
 import { readGlb, readObj, checkTarget } from './objcheck.mjs';
 import { readCompactGlb, readAccessor, decodeWorld, positionError } from './glbdecode.mjs';
 import { writeSkinnedFixture, PNG, FACE_TARGETS } from './edit_fixture.mjs';
@@ -158,7 +159,7 @@ test('a file morphkit did not make: two primitives, sparse targets, CUBICSPLINE 
   const many = morphkit('extract', input, '-o', x);
   assert.equal(many.code, 2, many.stderr);
   assert.match(many.stderr, /2 meshes have morph targets/);
-  assert.match(many.stderr, /0 'Face' \(3 targets\), 1 'Hat' \(1 targets\)/);
+  assert.match(many.stderr, /0 'Face' \(3 targets\), 1 'Hat' \(1 target\)/);
   const r = extract(input, x, '--mesh', 'Face');
   assert.match(r.stdout, /2 primitives, 13 vertices, 3 targets, 2 clips/);
   assert.ok(readFileSync(path.join(x, 'skin.png')).equals(PNG), 'texture bytes as stored');
@@ -181,7 +182,7 @@ test('a file morphkit did not make: two primitives, sparse targets, CUBICSPLINE 
   })));
   // The Hat by index.
   const h = extract(input, path.join(dir, 'hat'), '--mesh', '1');
-  assert.match(h.stdout, /1 targets, 1 clips/);
+  assert.match(h.stdout, /1 target, 1 clip\b/);
 });
 
 test('extract errors: not glTF (3), no such mesh (2)', () => {
@@ -227,4 +228,87 @@ test('gltfpack files (-c: meshopt, quantized, vertices merged and reordered) ext
     assert.ok(e.base.maxAxis <= tol && e.morphed.maxAxis <= tol, `${flags}: base ${e.base.maxAxis}, morphed ${e.morphed.maxAxis}`);
     assertClipsEqual(packed, b);
   }
+});
+
+// A file as gltfpack and three.js's facecap.glb write them: UVs stored as unsigned shorts that the
+// base colour's KHR_texture_transform dequantizes (KHR_mesh_quantization), an image named
+// 'uv_texture.png', and targets out of name order. Then the same with a KTX2-only texture
+// (tools/js/make_facecap_like.mjs). extract must write the dequantized UVs (within 1e-6), the
+// texture under its own name (KTX2 as .ktx2, with a warning), and a rebuild command that keeps
+// the file's target order.
+test('facecap-like: dequantized UVs, textures by their names (KTX2 too), rebuild command in the file\'s target order', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const plain = path.join(dir, 'plain.glb'), shuffled = path.join(dir, 'shuffled.glb'), input = path.join(dir, 'fc.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', CURVES, '-o', plain);
+  const order = ['surprise', 'anger', 'sadness', 'disgust', 'happiness', 'fear'];
+  assert.equal(morphkit('targets', plain, '-o', shuffled, '--reorder', order.join(',')).code, 0);
+  const glb = readGlbFile(shuffled);
+  const { json } = glb;
+  const S = 4096, offset = [-0.125, -0.25];  // raw = (uv - offset) * S stays positive for UVs in [0, 1]
+  let bin = glb.bin, uvs = [];
+  const textured = (prim) => json.materials?.[prim.material]?.pbrMetallicRoughness?.baseColorTexture;
+  for (const prim of json.meshes[0].primitives) {
+    const acc = prim.attributes.TEXCOORD_0;
+    const uv = readGlbAccessor(glb, acc);
+    if (!textured(prim)) {  // no texture, no transform: its float UVs stay
+      uvs.push(Array.from(uv));
+      continue;
+    }
+    // raw = round((uv - offset) * S): what the transform (scale 1/S, then offset) maps back.
+    const raw = new Uint16Array(uv.length);
+    for (let i = 0; i < uv.length; i++) raw[i] = Math.round((uv[i] - offset[i % 2]) * S);
+    const pad = (4 - (bin.length % 4)) % 4;
+    const at = bin.length + pad;
+    bin = Buffer.concat([bin, Buffer.alloc(pad), Buffer.from(raw.buffer)]);
+    json.bufferViews.push({ buffer: 0, byteOffset: at, byteLength: raw.byteLength, target: 34962 });
+    json.accessors.push({ bufferView: json.bufferViews.length - 1, componentType: 5123, count: uv.length / 2, type: 'VEC2' });
+    prim.attributes.TEXCOORD_0 = json.accessors.length - 1;
+    uvs.push(Array.from(raw, (r, i) => Math.fround(r) * Math.fround(1 / S) + Math.fround(offset[i % 2])));
+  }
+  assert.ok(json.meshes[0].primitives.some(textured), 'the head has a textured primitive');
+  json.buffers[0].byteLength = bin.length;
+  for (const m of json.materials) {
+    if (!m.pbrMetallicRoughness?.baseColorTexture) continue;
+    m.pbrMetallicRoughness.baseColorTexture.extensions = { KHR_texture_transform: { offset, scale: [1 / S, 1 / S] } };
+  }
+  json.images[0].name = 'uv_texture.png';
+  json.extensionsUsed = [...new Set([...(json.extensionsUsed ?? []), 'KHR_texture_transform', 'KHR_mesh_quantization'])];
+  json.extensionsRequired = [...new Set([...(json.extensionsRequired ?? []), 'KHR_mesh_quantization'])];
+  writeGlbFile(input, { json, bin });
+  assertValid(input);
+
+  const x = path.join(dir, 'x');
+  const r = extract(input, x);
+  // The UVs: the transform applied (then v flipped to OBJ's convention), within 1e-6.
+  const vt = readFileSync(path.join(x, 'neutral.obj'), 'utf8').split('\n').filter((l) => l.startsWith('vt ')).map((l) => l.split(' ').slice(1).map(Number));
+  const want = uvs.flat();
+  assert.equal(vt.length * 2, want.length);
+  let uvErr = 0;
+  vt.forEach(([u, v], i) => { uvErr = Math.max(uvErr, Math.abs(u - want[2 * i]), Math.abs(1 - v - want[2 * i + 1])); });
+  console.log(`# facecap-like extract: ${vt.length} vt within ${uvErr.toExponential(2)} of the dequantized UVs`);
+  assert.ok(uvErr <= 1e-6, `vt off by ${uvErr}`);
+  // The texture under its own name, once.
+  assert.ok(existsSync(path.join(x, 'uv_texture.png')), readdirSync(x).join(' '));
+  assert.match(readFileSync(path.join(x, 'neutral.mtl'), 'utf8'), /map_Kd uv_texture\.png\n/);
+  // The rebuild command keeps the file's order: one --target per file.
+  const cmd = /rebuild with: morphkit build (.*) -o OUT\.glb/.exec(r.stdout);
+  assert.ok(cmd, r.stdout);
+  assert.doesNotMatch(cmd[1], /--targets-dir/);
+  const rebuilt = path.join(dir, 'rebuilt.glb');
+  build(...cmd[1].split(' '), '-o', rebuilt);
+  assertValid(rebuilt);
+  assert.deepEqual(threeLoad(rebuilt).meshes[0].targetNames, order);
+  // A file whose targets are in name order gets --targets-dir.
+  const y = path.join(dir, 'y');
+  assert.match(extract(plain, y).stdout, /rebuild with: morphkit build \S+ --targets-dir \S+ --timeline/);
+
+  // KTX2 only (KHR_texture_basisu, required): written as .ktx2, named in the .mtl, with a warning.
+  const ktx = path.join(dir, 'ktx.glb');
+  const made = spawnSync(process.execPath, [path.join(ROOT_DIR, 'tools/js/make_facecap_like.mjs'), input, ktx], { encoding: 'utf8' });
+  assert.equal(made.status, 0, made.stderr);
+  const z = path.join(dir, 'z');
+  const k = extract(ktx, z);
+  assert.match(k.stderr, /image 0 of material \S+ is KTX2 \(Basis Universal\): written as skin-ktx2\.ktx2/);
+  assert.equal(readFileSync(path.join(z, 'skin-ktx2.ktx2')).subarray(0, 12).toString('latin1'), '\u00abKTX 20\u00bb\r\n\u001a\n');
+  assert.match(readFileSync(path.join(z, 'neutral.mtl'), 'utf8'), /map_Kd skin-ktx2\.ktx2\n/);
 });

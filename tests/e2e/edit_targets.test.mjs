@@ -3,9 +3,10 @@
 // the same shapes; outputs valid; correspondence errors name the OBJ and face; nothing written.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, existsSync } from 'node:fs';
+import { readFileSync, writeFileSync, existsSync, statSync } from 'node:fs';
+import { spawnSync } from 'node:child_process';
 import path from 'node:path';
-import { build, assertValid, threeLoad, tempDir, morphkit, HEAD } from './lib.mjs';
+import { build, assertValid, threeLoad, tempDir, morphkit, HEAD, ROOT } from './lib.mjs';
 import { readGlb, readObj, checkTarget } from './objcheck.mjs';
 import { readCompactGlb, readAccessor } from './glbdecode.mjs';
 import { writeSkinnedFixture, writeTriangle, PNG, FACE_TARGETS } from './edit_fixture.mjs';
@@ -202,7 +203,7 @@ test('a file with one mesh and no targets: extract its neutral, sculpt, --add it
   const dir = tempDir();
   const input = path.join(dir, 'tri.glb'), x = path.join(dir, 'x');
   writeTriangle(input);
-  assert.match(run('extract', input, '-o', x).stdout, /1 primitives, 3 vertices, 0 targets, 0 clips/);
+  assert.match(run('extract', input, '-o', x).stdout, /1 primitive, 3 vertices, 0 targets, 0 clips/);
   const up = sculpt(path.join(x, 'neutral.obj'), path.join(dir, 'up.obj'), (i, p) => [p[0], p[1], p[2] + (i === 2 ? 0.5 : 0)]);
   const out = path.join(dir, 'out.glb');
   run('targets', input, '-o', out, '--add', `up=${up}`);
@@ -214,4 +215,31 @@ test('a file with one mesh and no targets: extract its neutral, sculpt, --add it
   const animated = path.join(dir, 'anim.glb');
   run('animate', out, '-o', animated, '--frames', '6');
   assertValid(animated);
+});
+
+// A facecap-like file (quantized, meshopt, a KTX2 texture: tools/js/make_facecap_like.mjs), every
+// target renamed by --rename-map: the edit keeps every index, so the file keeps its size (within
+// 1 %: only names change) and its weights samplers keep their accessors and encoding.
+test('--rename-map on a facecap-like file: size within 1 %, weights samplers as they were, clips unchanged', { skip: headSkip }, () => {
+  const dir = tempDir();
+  const q = path.join(dir, 'q.glb'), input = path.join(dir, 'facecap.glb'), out = path.join(dir, 'renamed.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', path.join(HEAD, '..', 'timelines', 'curves.json'),
+    '--quantize', '--compress', 'meshopt', '-o', q);
+  const made = spawnSync(process.execPath, [path.join(ROOT, 'tools/js/make_facecap_like.mjs'), q, input], { encoding: 'utf8' });
+  assert.equal(made.status, 0, made.stderr);
+  const map = path.join(dir, 'arkit.json');
+  const names = { anger: 'browDown_L', disgust: 'noseSneer_L', fear: 'eyeWide_L', happiness: 'mouthSmile_L',
+    sadness: 'mouthFrown_L', surprise: 'browInnerUp' };
+  writeFileSync(map, JSON.stringify(names));
+  run('targets', input, '-o', out, '--rename-map', map);
+  assertValid(out);
+  const [a, b] = [statSync(input).size, statSync(out).size];
+  console.log(`# targets --rename-map on a facecap-like file: ${a} -> ${b} bytes (${((b / a - 1) * 100).toFixed(2)} %)`);
+  assert.ok(Math.abs(b - a) <= 0.01 * a, `${a} -> ${b} bytes`);
+  const ja = readGlb(input).json, jb = readGlb(out).json;
+  assert.deepEqual(jb.animations.map((x) => x.samplers), ja.animations.map((x) => x.samplers), 'the same sampler accessors');
+  assert.equal(jb.accessors.length, ja.accessors.length, 'no accessor appended');
+  const before = weightsByName(input), after = weightsByName(out);
+  for (const clip of Object.keys(before))
+    for (const [from, to] of Object.entries(names)) assert.deepEqual(after[clip][to], before[clip][from], `${clip}/${to}`);
 });

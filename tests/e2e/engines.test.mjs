@@ -149,6 +149,48 @@ test('blender preset: Blender plays every clip within 1e-4 of morphkit sample; w
   assert.ok(!existsSync(path.join(dir, 'x.glb')));
 });
 
+// Hermite keys (zero tangents) in Blender: its importer drops the tangents and gives each key an
+// automatic clamped handle, flat at a peak, a trough or beside a plateau, sloped at a key between
+// its neighbours. 'rise-hermite' (0 -> 0.5 -> 1: frame 20 samples 0.6296) has such a key;
+// 'hold-hermite' (0 -> 1 -> 1 -> 0.2, uneven intervals) has none. inspect --target-engine blender
+// must warn about the first only, and the preset's output must play both within 1e-4.
+const HERMITE = { fps: 24, clips: [
+  { name: 'rise-hermite', interpolation: 'hermite', keys: [{ frame: 0, weights: {} },
+    { frame: 12, weights: { happiness: 0.5 } }, { frame: 36, weights: { happiness: 1 } }] },
+  { name: 'hold-hermite', interpolation: 'hermite', keys: [{ frame: 0, weights: {} },
+    { frame: 5, weights: { surprise: 1 } }, { frame: 14, weights: { surprise: 1 } }, { frame: 24, weights: { surprise: 0.2 } }] },
+] };
+
+test('Blender and Hermite keys: a key between its neighbours plays off (inspect fails); peaks and plateaus play right; the preset plays both', { skip: blenderSkip }, () => {
+  const dir = tempDir('morphkit-engines-hermite-');
+  const timeline = path.join(dir, 'hermite.json');
+  writeFileSync(timeline, JSON.stringify(HERMITE));
+  const args = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', timeline];
+  const plain = path.join(dir, 'hermite.glb');
+  build(...args, '-o', plain);
+  assertValid(plain);
+  const want = sampled(plain), got = blenderWeights(plain, want, dir);
+  const rise = maxDiff(want, got, 'Blender', ['rise-hermite']), hold = maxDiff(want, got, 'Blender', ['hold-hermite']);
+  const f20 = { sample: want['rise-hermite'].byTarget.happiness[20], blender: got['rise-hermite'].happiness[20] };
+  console.log(`# Blender, Hermite keys: rise-hermite (a key between its neighbours) off by ${rise.toFixed(4)} ` +
+    `(frame 20: ${f20.blender.toFixed(4)} against the sample's ${f20.sample.toFixed(4)}); hold-hermite (peaks and plateaus) ${hold.toExponential(2)}`);
+  assert.ok(rise > TOL, 'Blender plays Hermite keys between their neighbours right: revise engines.cpp and docs/engines.md');
+  assert.ok(hold <= TOL, `Blender hold-hermite: off by ${hold}`);
+  const r = morphkit('inspect', plain, '--target-engine', 'blender', '--warnings-as-errors');
+  assert.equal(r.code, 5, r.stderr);
+  assert.match(r.stderr, /animation 'rise-hermite' is CUBICSPLINE with keys between their neighbours: Blender 3\.4\.1 misreads it/);
+  assert.doesNotMatch(r.stderr, /hold-hermite/);
+  // The preset bakes both to LINEAR keys: Blender plays them as the sample does.
+  const preset = path.join(dir, 'hermite-blender.glb');
+  build(...args, '--target-engine', 'blender', '-o', preset);
+  assertValid(preset);
+  const pw = sampled(preset), pd = maxDiff(pw, blenderWeights(preset, pw, dir), 'Blender preset');
+  const againstPlain = maxDiff(want, blenderWeights(preset, pw, dir), 'Blender preset vs the Hermite sample');
+  console.log(`# Blender preset, Hermite clips: off by ${pd.toExponential(2)} from its sample, ${againstPlain.toExponential(2)} from the Hermite file's sample`);
+  assert.ok(pd <= TOL && againstPlain <= TOL, `Blender preset: ${pd}, ${againstPlain}`);
+  assert.deepEqual(engineWarnings(preset, 'blender'), []);
+});
+
 // --- assimp ---------------------------------------------------------------------------------------
 
 function assimpImport(file) {
@@ -192,8 +234,10 @@ test('assimp preset: assimp reads the targets and plays every clip within 1e-4 o
   for (const t of info.meshes[0].targets)
     assert.ok(Math.abs(moved[t.name] - t.maxDisplacement) <= 1e-6, `assimp ${t.name}: ${moved[t.name]} vs ${t.maxDisplacement}`);
   const want = sampled(file), got = assimpWeights(scene, want);
-  // STEP clips are compared at their keys only: assimp's morph keys have no interpolation mode.
-  const smooth = Object.keys(want).filter((c) => c !== 'blink-step');
+  // STEP clips are LINEAR holds in the preset's output (assimp's morph keys have no interpolation
+  // mode), so every clip is compared at every frame.
+  assert.deepEqual(info.animations.find((a) => a.name === 'blink-step').interpolations, ['LINEAR']);
+  const smooth = Object.keys(want);
   // assimp 5.2 reads a weight below 0 as 0 (its glTF importer clamps): the preset cannot change an
   // authored undershoot, so the build warns, and those clips match the sample clamped at 0.
   const undershoot = info.animations.filter((a) => a.minWeight < 0).map((a) => a.name);
@@ -207,12 +251,6 @@ test('assimp preset: assimp reads the targets and plays every clip within 1e-4 o
   const raw = maxDiff(want, got, 'assimp raw', undershoot);
   console.log(`# assimp preset, ${undershoot}: off by ${raw.toFixed(4)}, by ${dc.toExponential(2)} from the sample clamped at 0`);
   assert.ok(dc <= TOL, `assimp clamped: off by ${dc}`);
-  const keysAt = (c) => { const a = scene.animations.find((x) => x.name === c); return a.channels[0].keys; };
-  for (const key of keysAt('blink-step')) {
-    const k = want['blink-step'].times.findIndex((t) => Math.abs(t - key.time) < 1e-6);
-    if (k < 0) continue;
-    Object.values(want['blink-step'].byTarget).forEach((w, i) => assert.ok(Math.abs(key.weights[key.values.indexOf(i)] - w[k]) <= TOL));
-  }
   assert.deepEqual(engineWarnings(file, 'assimp').map((l) => l.replace(/^.*?: animation/, 'animation')),
     ["animation 'wince-catmull-rom' keys weights down to -0.08889: assimp 5.2.5 misreads it: weights below 0 are read as 0; author the clip within [0, 1] (linear and Hermite keys within [0, 1] stay within it)"]);
 
@@ -220,8 +258,11 @@ test('assimp preset: assimp reads the targets and plays every clip within 1e-4 o
   const plain = buildFor(dir, 'plain');
   const pw = sampled(plain), ps = assimpImport(plain);
   const cubic = maxDiff(pw, assimpWeights(ps, pw), 'assimp plain', ['wince-catmull-rom', 'frown-cubic']);
-  console.log(`# assimp without the preset: CUBICSPLINE clips off by ${cubic.toFixed(4)}`);
+  const step = maxDiff(pw, assimpWeights(ps, pw), 'assimp plain', ['blink-step']);
+  console.log(`# assimp without the preset: CUBICSPLINE clips off by ${cubic.toFixed(4)}; blink-step (STEP keys interpolated linearly) by ${step.toFixed(4)}`);
   assert.ok(cubic > 0.01, 'assimp read CUBICSPLINE right: revise docs/engines.md');
+  assert.ok(step > 0.1, 'assimp STEP keys played as steps: revise docs/engines.md');
+  assert.match(engineWarnings(plain, 'assimp').join('\n'), /animation 'blink-step' is STEP: assimp 5\.2\.5 misreads it/);
   const quantized = assimpImport(buildFor(dir, 'quantized', '--quantize'));
   const extent = (s) => Math.max(...s.meshes.map((m) => m.maxAbsCoordinate));
   console.log(`# assimp --quantize: largest |coordinate| ${extent(quantized).toFixed(1)} (float: ${extent(scene).toFixed(4)})`);
@@ -232,6 +273,32 @@ test('assimp preset: assimp reads the targets and plays every clip within 1e-4 o
   const r = morphkit('build', ...HEAD_ARGS, '--target-engine', 'assimp', '--quantize', '-o', path.join(dir, 'x.glb'));
   assert.equal(r.code, 2, r.stderr);
   assert.match(r.stderr, /--quantize is misread by assimp 5\.2\.5/);
+
+  // Draco: Debian's libassimp5 links libdraco, so the preset allows it. Geometry against inspect of
+  // the same file (which decodes it) and against the float build; weights against the sample.
+  const dracoFile = path.join(dir, 'draco.glb');
+  const dracoBuilt = build(...HEAD_ARGS, '--target-engine', 'assimp', '--compress', 'draco', '-o', dracoFile);
+  assertValid(dracoFile);
+  assert.doesNotMatch(dracoBuilt.stderr, /draco/i);
+  assert.deepEqual(engineWarnings(dracoFile, 'assimp').map((l) => l.replace(/^.*?: animation/, 'animation')),
+    engineWarnings(file, 'assimp').map((l) => l.replace(/^.*?: animation/, 'animation')));
+  const ds = assimpImport(dracoFile);
+  assert.equal(ds.status, 'loaded', ds.error);
+  const dinfo = JSON.parse(morphkit('inspect', dracoFile, '--json').stdout);
+  const dmoved = {};
+  for (const m of ds.meshes) for (const t of m.targets) dmoved[t.name] = Math.max(dmoved[t.name] ?? 0, t.maxDisplacement);
+  let dgeom = 0, dfloat = 0;
+  for (const t of dinfo.meshes[0].targets) {
+    dgeom = Math.max(dgeom, Math.abs(dmoved[t.name] - t.maxDisplacement));
+    dfloat = Math.max(dfloat, Math.abs(dmoved[t.name] - info.meshes[0].targets.find((x) => x.name === t.name).maxDisplacement));
+  }
+  const dw = sampled(dracoFile), dgot = assimpWeights(ds, dw);
+  const dweights = maxDiff(dw, dgot, 'assimp draco', exact);
+  const dclamped = maxDiff(clampedTo(dw, undershoot, 0, Infinity), dgot, 'assimp draco clamped', undershoot);
+  console.log(`# assimp --compress draco: target displacements within ${dgeom.toExponential(2)} of inspect of the file ` +
+    `(${dfloat.toExponential(2)} of the float build); weights ${dweights.toExponential(2)} from morphkit sample (${undershoot}: ${dclamped.toExponential(2)} from it clamped at 0)`);
+  assert.ok(dgeom <= 1e-6, `assimp draco geometry: ${dgeom}`);
+  assert.ok(dweights <= TOL && dclamped <= TOL, `assimp draco weights: ${dweights}, ${dclamped}`);
 });
 
 // --- weights outside [0, 1] -------------------------------------------------------------------------

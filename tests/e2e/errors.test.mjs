@@ -32,7 +32,7 @@ function assertFails(s, args, code, pattern) {
 test('a target with fewer positions names the file and both counts (exit 3)', () => {
   const s = setup();
   const fewer = s.file('fewer.obj', 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n');
-  assertFails(s, ['--target', fewer], 3, /fewer\.obj: has 4 vertices, the neutral neutral\.obj has 6/);
+  assertFails(s, ['--target', fewer], 3, /fewer\.obj: has 4 vertices; the neutral, neutral\.obj, has 6/);
 });
 
 test('a different face structure names the target line and the face (exit 3)', () => {

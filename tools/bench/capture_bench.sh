@@ -4,7 +4,9 @@
 # and gltfpack's output of the --fit none file beside them. Not a test: prints a table.
 # Per file: build seconds (best of 3, the whole command), the fit's own seconds (its report), keys,
 # animation bytes (`morphkit inspect`), and the largest error against the take at every row and
-# channel, measured by `morphkit sample` (tools/bench/take_error.mjs), not by the fit's own report.
+# channel, measured by `morphkit sample` (tools/bench/take_error.mjs), not by the fit's own report;
+# and the largest overshoot between rows: at 4 points between each pair of rows (sampled at 5x the
+# take's rate), how far the played weight leaves the two rows' range.
 #   tools/bench/capture_bench.sh [SECONDS] [FPS] [NOISE]   (defaults 120 60 0.0002; MORPHKIT_BIN overrides)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -26,23 +28,25 @@ best_of_3() {  # seconds of the fastest of three runs of "$@"
 anim_bytes() { "$BIN" inspect "$1" | sed -n 's/.*animation \([0-9]*\).*/\1/p' | tail -1; }
 keys_of() { "$BIN" inspect "$1" | sed -n "s/^animation 0 .*s, \([0-9]*\) keys, \([A-Z]*\).*/\1 \2/p"; }
 error_of() { node "$ROOT/tools/bench/take_error.mjs" "$TAKE" "$1" --fps "$FPS" |
-  node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);console.log(`${r.maxError.toExponential(2)} (${r.channel} at ${r.at.toFixed(2)} s)`)})'; }
-row() { printf '%-26s %8s %8s %17s %11s  %s\n' "$@"; }
+  node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);console.log(`${r.maxError.toExponential(2)} (${r.channel} at ${r.at.toFixed(2)} s)|${r.maxOvershoot.toExponential(2)}${r.maxOvershoot>0?` (${r.overshootChannel} at ${r.overshootAt.toFixed(3)} s)`:""}`)})'; }
+row() { printf '%-26s %8s %8s %17s %11s  %-36s %s\n' "$@"; }
 fit_seconds() { "$@" 2>/dev/null | sed -n 's/.*fitted in \([0-9.]*\) s/\1/p'; }
 echo "take: $(($(wc -l <"$TAKE") - 1)) rows x 52 channels at $FPS fps, noise +-$NOISE; $(du -h "$TAKE" | cut -f1) of CSV"
-row file build-s fit-s keys anim-bytes max-error-vs-take
+row file build-s fit-s keys anim-bytes max-error-vs-take max-overshoot-between-rows
 for fit in hermite linear none; do
   f=$OUT/$fit.glb
   cmd=("$BIN" build "$OUT/rig/neutral.obj" --targets-dir "$OUT/rig" --capture "$TAKE" --fit "$fit" -o "$f")
   s=$(best_of_3 "${cmd[@]}")
   fs=$(fit_seconds "${cmd[@]}")
-  row "morphkit --fit $fit" "$s" "$fs" "$(keys_of "$f")" "$(anim_bytes "$f")" "$(error_of "$f")"
+  IFS='|' read -r err over <<<"$(error_of "$f")"
+  row "morphkit --fit $fit" "$s" "$fs" "$(keys_of "$f")" "$(anim_bytes "$f")" "$err" "$over"
 done
 if command -v gltfpack >/dev/null; then
   g=$OUT/gltfpack.glb
   s=$(best_of_3 gltfpack -i "$OUT/none.glb" -o "$g")
   gltfpack -i "$OUT/none.glb" -o "$g" >/dev/null 2>&1
-  row "gltfpack (of --fit none)" "$s" "-" "$(keys_of "$g")" "$(anim_bytes "$g")" "$(error_of "$g")"
+  IFS='|' read -r err over <<<"$(error_of "$g")"
+  row "gltfpack (of --fit none)" "$s" "-" "$(keys_of "$g")" "$(anim_bytes "$g")" "$err" "$over"
 else
   echo "gltfpack not installed: its row skipped"
 fi

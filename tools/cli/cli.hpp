@@ -25,6 +25,8 @@ void reportWarnings(const Diagnostics& diag);
 // What a path names now (stat, following links): for the commands that look for scripts and files.
 bool isFile(const std::string& path);
 bool isDirectory(const std::string& path);
+// "1 clip", "3 clips": a count and its noun in the number it needs (`many` defaults to one + "s").
+std::string counted(size_t n, const std::string& one, const std::string& many = "");
 
 // huge_pages.cpp: for build and sample, re-executes the process once with glibc's huge-page tunable.
 void useHugePages(int argc, char** argv);

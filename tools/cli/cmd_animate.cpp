@@ -69,11 +69,11 @@ int runAnimate(const CLI::App& cmd, AnimateArgs& args) {
     for (const auto& f : r.files) bytes += f.size();
     std::string added;
     for (const auto& a : r.added) added += (added.empty() ? "" : ", ") + a;
-    note("morphkit: wrote %s: %zu clips added to mesh %s (%s), %zu bytes\n", args.output.c_str(), r.added.size(),
-                r.mesh.c_str(), added.c_str(), bytes);
+    note("morphkit: wrote %s: %s added to mesh %s (%s), %zu bytes\n", args.output.c_str(),
+         counted(r.added.size(), "clip").c_str(), r.mesh.c_str(), added.c_str(), bytes);
     if (r.channelsRemoved)
-        note("morphkit: --replace-clips removed %zu weights channels (%zu animations left empty and dropped)\n",
-                    r.channelsRemoved, r.removed.size());
+        note("morphkit: --replace-clips removed %s (%s left empty and dropped)\n",
+             counted(r.channelsRemoved, "weights channel").c_str(), counted(r.removed.size(), "animation").c_str());
     printCaptureReport(captures);
     return kOk;
 }

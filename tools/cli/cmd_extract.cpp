@@ -6,6 +6,7 @@
 
 #include "morphkit/edit.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -38,10 +39,19 @@ int runExtract(ExtractArgs& args) {
             return reportError(Error{ErrorKind::Output, parent.string(), 0, "could not create the folder: " + ec.message(), ""});
     }
     if (auto ok = writeFilesAtomically(r.files); !ok) return reportError(ok.error());
-    note("morphkit: extracted mesh %s of %s to %s: %zu primitives, %zu vertices, %zu targets, %zu clips%s\n",
-                r.mesh.c_str(), args.input.c_str(), args.dir.c_str(), r.primitives, r.vertices, r.targets.size(),
-                r.clipFiles.size(), r.dequantized ? " (positions dequantized with the node's transform)" : "");
-    std::string rebuild = "morphkit build " + r.neutralFile + " --targets-dir " + args.dir;
+    note("morphkit: extracted mesh %s of %s to %s: %s, %s, %s, %s%s\n", r.mesh.c_str(), args.input.c_str(),
+         args.dir.c_str(), counted(r.primitives, "primitive").c_str(), counted(r.vertices, "vertex", "vertices").c_str(),
+         counted(r.targets.size(), "target").c_str(), counted(r.clipFiles.size(), "clip").c_str(),
+         r.dequantized ? " (positions dequantized with the node's transform)" : "");
+    // --targets-dir adds a folder's OBJs in name order; where that is not the file's order, one
+    // --target per file keeps it (code indexing morphTargetInfluences by position keeps working).
+    std::vector<fs::path> byName(r.targetFiles.begin(), r.targetFiles.end());
+    std::sort(byName.begin(), byName.end());
+    const bool nameOrder = std::equal(byName.begin(), byName.end(), r.targetFiles.begin(), r.targetFiles.end(),
+                                      [](const fs::path& a, const std::string& b) { return a == fs::path(b); });
+    std::string rebuild = "morphkit build " + r.neutralFile;
+    if (nameOrder) rebuild += " --targets-dir " + args.dir;
+    for (size_t t = 0; t < r.targetFiles.size() && !nameOrder; ++t) rebuild += " --target " + r.targetFiles[t];
     if (!r.clipFiles.empty()) rebuild += " --timeline " + (fs::path(args.dir) / "clips.json").string();
     note("morphkit: rebuild with: %s -o OUT.glb\n", rebuild.c_str());
     return kOk;

@@ -17,6 +17,12 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
     return out;
 }
 
+std::string shortNumber(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
 nlohmann::json toJson(const InspectReport& r) {
     nlohmann::json j;
     j["file"] = r.file;
@@ -32,6 +38,9 @@ nlohmann::json toJson(const InspectReport& r) {
     j["meshes"] = nlohmann::json::array();
     for (const auto& m : r.meshes) {
         nlohmann::json jm{{"name", m.name}, {"primitives", nlohmann::json::array()}, {"targets", nlohmann::json::array()}};
+        // maxDisplacement includes this node's scale (null: the mesh's own units)
+        jm["displacementScaleNode"] = m.scaleNode >= 0 ? nlohmann::json(m.scaleNode) : nlohmann::json(nullptr);
+        jm["displacementScale"] = {m.scale[0], m.scale[1], m.scale[2]};
         for (const auto& p : m.primitives)
             jm["primitives"].push_back({{"vertices", p.vertices}, {"triangles", p.triangles}, {"mode", p.mode},
                                         {"material", p.material}, {"attributes", p.attributes},
@@ -52,7 +61,7 @@ nlohmann::json toJson(const InspectReport& r) {
         j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
                                    {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
                                    {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight},
-                                   {"cubicTangents", a.cubicTangents}});
+                                   {"cubicTangents", a.cubicTangents}, {"cubicSlopedKeys", a.cubicSlopedKeys}});
     return j;
 }
 
@@ -72,8 +81,16 @@ void printText(const InspectReport& r) {
         const auto& m = r.meshes[i];
         size_t v = 0, t = 0;
         for (const auto& p : m.primitives) v += p.vertices, t += p.triangles;
-        std::printf("mesh %zu '%s': %zu primitives, %zu vertices, %zu triangles, %zu targets\n", i, m.name.c_str(),
-                    m.primitives.size(), v, t, m.targets.size());
+        std::printf("mesh %zu '%s': %s, %s, %s, %s\n", i, m.name.c_str(), counted(m.primitives.size(), "primitive").c_str(),
+                    counted(v, "vertex", "vertices").c_str(), counted(t, "triangle").c_str(),
+                    counted(m.targets.size(), "target").c_str());
+        if (!m.targets.empty())
+            std::printf("  max displacement: %s\n",
+                        m.scaleNode < 0 ? "POSITION deltas in the mesh's own units (no node scale)"
+                                        : ("POSITION deltas times node " + std::to_string(m.scaleNode) + "'s scale (" +
+                                           shortNumber(m.scale[0]) + ", " + shortNumber(m.scale[1]) + ", " +
+                                           shortNumber(m.scale[2]) + ")")
+                                              .c_str());
         for (size_t p = 0; p < m.primitives.size(); ++p) {
             const auto& pr = m.primitives[p];
             std::printf("  primitive %zu: material '%s', %zu vertices, %zu triangles, %s%s%s\n", p, pr.material.c_str(),

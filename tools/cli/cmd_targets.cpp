@@ -68,8 +68,21 @@ int runTargets(TargetsArgs& args) {
     const TargetsReport& r = report.value();
     std::string after;
     for (const auto& name : r.after) after += (after.empty() ? "" : ", ") + name;
-    note("morphkit: wrote %s: mesh %s, %zu -> %zu targets (%s), %zu weights samplers remapped\n",
-                args.output.c_str(), r.mesh.c_str(), r.before.size(), r.after.size(), after.c_str(), r.clipsRemapped);
+    const std::string counts = "mesh " + r.mesh + ", " + std::to_string(r.before.size()) + " -> " +
+                               counted(r.after.size(), "target");
+    const std::string remapped = counted(r.clipsRemapped, "weights sampler") + " remapped";
+    if (after.size() <= 60) {
+        note("morphkit: wrote %s: %s (%s), %s\n", args.output.c_str(), counts.c_str(), after.c_str(), remapped.c_str());
+    } else {  // a rig's 50-odd names: wrapped under the summary, in order
+        note("morphkit: wrote %s: %s, %s; in order:\n", args.output.c_str(), counts.c_str(), remapped.c_str());
+        std::string line = " ";
+        for (size_t t = 0; t < r.after.size(); ++t) {
+            const std::string item = " " + r.after[t] + (t + 1 < r.after.size() ? "," : "");
+            if (line.size() + item.size() > 100) note("%s\n", line.c_str()), line = " ";
+            line += item;
+        }
+        note("%s\n", line.c_str());
+    }
     return kOk;
 }
 

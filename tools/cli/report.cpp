@@ -34,6 +34,10 @@ void reportWarnings(const Diagnostics& diag) {
     for (const auto& w : diag.warnings) warn(w);
 }
 
+std::string counted(size_t n, const std::string& one, const std::string& many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many.empty() ? one + "s" : many);
+}
+
 bool isFile(const std::string& path) {
     struct stat st {};
     return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);

@@ -26,6 +26,10 @@ struct AnimationOptions {
     double fps = 24.0;                     // frames per second of --frames clips (timelines carry their own)
     double bakeFps = 0.0;                  // --bake FPS: resample every clip as LINEAR keys; 0 = keep curves
     double bakeTolerance = 1e-4;           // weight: a baked key linear interpolation reproduces this well is dropped
+    // STEP clips as LINEAR keys that hold each value until one float step before the next key: for
+    // importers whose keys carry no interpolation mode (assimp 5.2, docs/engines.md). Set by
+    // --target-engine assimp; false keeps STEP samplers.
+    bool stepHolds = false;
 };
 
 // "step", "linear", "hermite", "catmull-rom", "cubic"; nullopt for anything else.
@@ -109,6 +113,10 @@ MORPHKIT_API float keyTime(double seconds);
 // those that linear interpolation of the kept keys reproduces within `tolerance` (weight) at every
 // sampled instant. Step clips stay STEP: they are already plain keys, and a ramp could only approximate a jump.
 MORPHKIT_API Clip bakeClip(const TimelineClip& clip, double fps, double tolerance);
+// A STEP clip as LINEAR keys: each key, then its values again one float step before the next key's
+// time, so linear interpolation holds every value until the jump (AnimationOptions::stepHolds).
+// Any other clip is returned as it is.
+MORPHKIT_API Clip stepAsLinearHolds(const Clip& clip);
 // The number of grid instants bakeClip samples `clip` at (computed in double, so 1e9 fps or a
 // 10^12 s clip is just a large number); checked against limits.maxFrames before baking.
 MORPHKIT_API double bakeSampleCount(const TimelineClip& clip, double fps);

@@ -223,6 +223,10 @@ struct InspectPrimitive {
 };
 struct InspectMesh {
     std::string name;
+    // The node whose scale maxDisplacement includes (the first node using the mesh; -1 when none
+    // or when it has no scale), and that scale: a quantized file's dequantisation lives there.
+    int scaleNode = -1;
+    double scale[3] = {1, 1, 1};
     std::vector<InspectPrimitive> primitives;
     std::vector<InspectTarget> targets;
 };
@@ -240,6 +244,10 @@ struct InspectAnimation {
     // A CUBICSPLINE weights sampler with a non-zero tangent: what an importer that drops tangents
     // (Blender 3.4) plays differently; zero tangents (--interpolation hermite) it plays right.
     bool cubicTangents = false;
+    // A CUBICSPLINE weights sampler with a middle key strictly between its neighbours (rising or
+    // falling through it) for some target: Blender 3.4's importer drops the tangents and gives
+    // such a key a sloped automatic handle, so even zero tangents play differently there.
+    bool cubicSlopedKeys = false;
 };
 // What `build --quantize` measured against the float data and recorded in asset.extras.morphkit.
 struct InspectQuantization {

@@ -72,6 +72,28 @@ Result<Unit> checkBakeFrames(const TimelineClip& clip, double fps, const Limits&
                  "bake at a lower rate (30 is plenty for most engines), or raise --max-frames (docs/limits.md)"};
 }
 
+Clip stepAsLinearHolds(const Clip& clip) {
+    if (clip.interpolation != Interpolation::Step || clip.times.empty()) return clip;
+    const size_t n = clip.values.size() / clip.times.size();
+    Clip c = clip;
+    c.interpolation = Interpolation::Linear;
+    c.times.clear(), c.values.clear();
+    for (size_t k = 0; k < clip.times.size(); ++k) {
+        const auto key = clip.values.begin() + long(k * n);
+        c.times.push_back(clip.times[k]);
+        c.values.insert(c.values.end(), key, key + long(n));
+        if (k + 1 == clip.times.size()) break;
+        // The hold: the largest float time below the next key (a player at frame / fps is never
+        // inside the ramp: keyTime rounds key times toward zero, so the frame is at or after it).
+        const float hold = std::nextafter(clip.times[k + 1], -INFINITY);
+        if (hold > clip.times[k]) {
+            c.times.push_back(hold);
+            c.values.insert(c.values.end(), key, key + long(n));
+        }
+    }
+    return c;
+}
+
 Clip bakeClip(const TimelineClip& clip, double fps, double tolerance) {
     if (clip.curve == Curve::Step || clip.keys.size() < 2) return exportClip(clip);
     const std::vector<double> times = sampleTimes(clip, fps);

@@ -161,8 +161,10 @@ Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationO
         for (const auto& clip : timeline.clips)
             if (auto ok = checkBakeFrames(clip, options.bakeFps, limits); !ok) return ok.error();
     std::vector<Clip> clips;
-    for (const auto& clip : timeline.clips)
-        clips.push_back(options.bakeFps > 0 ? bakeClip(clip, options.bakeFps, options.bakeTolerance) : exportClip(clip));
+    for (const auto& clip : timeline.clips) {
+        Clip c = options.bakeFps > 0 ? bakeClip(clip, options.bakeFps, options.bakeTolerance) : exportClip(clip);
+        clips.push_back(options.stepHolds ? stepAsLinearHolds(c) : std::move(c));
+    }
     return clips;
 }
 

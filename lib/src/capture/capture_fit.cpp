@@ -4,8 +4,12 @@
 // covers, for every target, from the float data the file will hold and with the spec's evaluation
 // (glTF 2.0 Appendix C). Hermite segments are independent: key a's out-tangent and key b's in-tangent
 // are a per-target least-squares fit of the rows between them, in weight per second (the spec
-// multiplies them by the key interval td). A final pass through evaluateSampler, the evaluator of
-// `morphkit sample`, measures the largest error that goes in the report.
+// multiplies them by the key interval td). Between rows a Hermite segment must also stay within the
+// two neighbouring rows' range widened by the tolerance (no overshoot: a player at any rate shows no
+// value the performer never made); where the target's rows are monotone and the least-squares
+// tangents overshoot, they are limited as Fritsch and Carlson do (monotone cubic). A final pass
+// through evaluateSampler, the evaluator of `morphkit sample`, measures the largest error that goes
+// in the report.
 #include "morphkit/morphkit.hpp"
 #include "io/name_table.hpp"
 
@@ -70,26 +74,81 @@ struct Fitter {
         return seg;
     }
 
-    // Whether the segment a -> b reproduces rows a .. b-1 within the tolerance (row b belongs to the
-    // next segment). Evaluated as evaluateSampler does, from the float values and tangents.
-    bool covers(size_t a, size_t b, const Segment* seg) const {
-        const double d = td(a, b);
-        for (size_t i = 0; i < curves.size(); ++i) {
-            const double va = stored[i][a], vb = stored[i][b];
-            for (size_t j = a; j < b; ++j) {
-                const double s = sOf(a, b, j);
-                double v;
-                if (!seg) {
-                    v = va * (1 - s) + vb * s;
-                } else {
-                    const double s2 = s * s, s3 = s2 * s;
-                    v = (2 * s3 - 3 * s2 + 1) * va + d * (s3 - 2 * s2 + s) * double(seg->out[i]) +
-                        (-2 * s3 + 3 * s2) * vb + d * (s3 - s2) * double(seg->in[i]);
-                }
-                if (!(std::abs(v - curves[i][j]) <= tolerance)) return false;
+    // Whether target i's segment a -> b reproduces rows a .. b-1 within the tolerance (row b belongs
+    // to the next segment). Evaluated as evaluateSampler does, from the float values and tangents.
+    bool rowsWithin(size_t i, size_t a, size_t b, const Segment* seg) const {
+        const double d = td(a, b), va = stored[i][a], vb = stored[i][b];
+        for (size_t j = a; j < b; ++j) {
+            const double s = sOf(a, b, j);
+            double v;
+            if (!seg) {
+                v = va * (1 - s) + vb * s;
+            } else {
+                const double s2 = s * s, s3 = s2 * s;
+                v = (2 * s3 - 3 * s2 + 1) * va + d * (s3 - 2 * s2 + s) * double(seg->out[i]) +
+                    (-2 * s3 + 3 * s2) * vb + d * (s3 - s2) * double(seg->in[i]);
             }
+            if (!(std::abs(v - curves[i][j]) <= tolerance)) return false;
         }
         return true;
+    }
+
+    // Whether target i's Hermite segment a -> b stays, between each pair of rows it spans, within
+    // the two rows' captured range widened by the tolerance. A cubic's extremes on an interval are
+    // its ends or the roots of its derivative; the ends are rows (rowsWithin checks them), so only
+    // the turning points inside the segment need a look. Exact, not sampled.
+    bool staysBetween(size_t i, size_t a, size_t b, const Segment& seg) const {
+        // The segment as c0 + c1 s + c2 s^2 + c3 s^3 in s = (t - t_a) / td, weights.
+        const double d = td(a, b), va = stored[i][a], vb = stored[i][b];
+        const double m0 = d * double(seg.out[i]), m1 = d * double(seg.in[i]);
+        const double c1 = m0, c2 = -3 * va - 2 * m0 + 3 * vb - m1, c3 = 2 * va + m0 - 2 * vb + m1;
+        const double A = 3 * c3, B = 2 * c2, C = c1;  // derivative A s^2 + B s + C
+        std::array<double, 2> roots{-1, -1};
+        if (A == 0) {
+            if (B != 0) roots[0] = -C / B;
+        } else {
+            const double disc = B * B - 4 * A * C;
+            if (disc < 0) return true;  // no turning point: monotone over the segment
+            const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));  // the stable quadratic formula
+            roots[0] = q / A;
+            if (q != 0) roots[1] = C / q;
+        }
+        for (double s : roots) {
+            if (!(s > 0 && s < 1)) continue;
+            // The rows j, j + 1 around the turning point's time.
+            const double t = double(keyTimes[a]) + s * d;
+            const auto after = std::upper_bound(times.begin() + long(a) + 1, times.begin() + long(b), t);
+            const size_t j = size_t(after - times.begin()) - 1;
+            const double v = va + s * (c1 + s * (c2 + s * c3));
+            const double lo = std::min(curves[i][j], curves[i][j + 1]), hi = std::max(curves[i][j], curves[i][j + 1]);
+            if (!(v >= lo - tolerance && v <= hi + tolerance)) return false;
+        }
+        return true;
+    }
+
+    // Whether target i's rows a .. b never change direction (plateaus allowed).
+    bool monotone(size_t i, size_t a, size_t b) const {
+        bool up = false, down = false;
+        for (size_t j = a; j < b; ++j) up = up || curves[i][j + 1] > curves[i][j], down = down || curves[i][j + 1] < curves[i][j];
+        return !(up && down);
+    }
+
+    // Fritsch-Carlson limiting: tangents of the chord's sign whose ratios to the chord slope
+    // (alpha, beta) lie within the circle of radius 3 make the cubic monotone between the keys.
+    void limitMonotone(size_t i, size_t a, size_t b, Segment& seg) const {
+        const double chord = (double(stored[i][b]) - double(stored[i][a])) / td(a, b);
+        if (chord == 0) {
+            seg.out[i] = seg.in[i] = 0.0f;
+            return;
+        }
+        double alpha = std::max(0.0, double(seg.out[i]) / chord), beta = std::max(0.0, double(seg.in[i]) / chord);
+        const double r2 = alpha * alpha + beta * beta;
+        if (r2 > 9) alpha *= 3 / std::sqrt(r2), beta *= 3 / std::sqrt(r2);
+        seg.out[i] = finiteOrZero(float(alpha * chord)), seg.in[i] = finiteOrZero(float(beta * chord));
+    }
+
+    bool pieceFits(size_t i, size_t a, size_t b, const Segment& seg) const {
+        return rowsWithin(i, a, b, &seg) && staysBetween(i, a, b, seg);
     }
 
     // Target i's largest error over the inner rows with tangents (out, in), in double.
@@ -139,13 +198,25 @@ struct Fitter {
             seg.out[i] = finiteOrZero(float(out)), seg.in[i] = finiteOrZero(float(in));
     }
 
+    // Whether a -> b can be one segment for every target. A LINEAR segment lies between its rows'
+    // values by construction; a Hermite one tries least squares, then Lawson's refinement where a
+    // row is missed, then Fritsch-Carlson limiting where the rows are monotone and it overshoots.
     bool fits(size_t a, size_t b, Segment& seg) const {
-        if (mode == FitMode::Linear) return covers(a, b, nullptr);
+        if (mode == FitMode::Linear) {
+            for (size_t i = 0; i < curves.size(); ++i)
+                if (!rowsWithin(i, a, b, nullptr)) return false;
+            return true;
+        }
         seg = tangents(a, b);
-        if (covers(a, b, &seg)) return true;
-        for (size_t i = 0; i < curves.size(); ++i)
+        for (size_t i = 0; i < curves.size(); ++i) {
+            if (pieceFits(i, a, b, seg)) continue;
             if (innerError(i, a, b, seg.out[i], seg.in[i], nullptr) > tolerance) refine(i, a, b, seg);
-        return covers(a, b, &seg);
+            if (pieceFits(i, a, b, seg)) continue;
+            if (!monotone(i, a, b)) return false;
+            limitMonotone(i, a, b, seg);
+            if (!pieceFits(i, a, b, seg)) return false;
+        }
+        return true;
     }
 
     // The furthest key b after a that fits: doubling the reach until it fails, then bisecting.

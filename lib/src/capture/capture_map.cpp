@@ -218,14 +218,16 @@ Result<CaptureMapping> mapCapture(const CaptureTake& take, const std::vector<std
         if (!driven[t]) mapping.undrivenTargets.push_back(targetNames[t]);
     const std::string strictHint = "map them with --capture-map (\"ignore\" drops a channel on purpose), or leave out --strict";
     if (!mapping.unmappedChannels.empty()) {
-        const std::string what = std::to_string(mapping.unmappedChannels.size()) +
-                                 " capture channels reach no target: " + list(mapping.unmappedChannels);
+        const size_t n = mapping.unmappedChannels.size();
+        const std::string what = std::to_string(n) + (n == 1 ? " capture channel reaches" : " capture channels reach") +
+                                 " no target: " + list(mapping.unmappedChannels);
         if (strict) return Error{ErrorKind::Input, take.file, 0, "--strict: " + what, strictHint};
         diag.warnings.push_back({take.file, 0, what + " (ignored)"});
     }
     if (!mapping.undrivenTargets.empty()) {
-        const std::string what = std::to_string(mapping.undrivenTargets.size()) +
-                                 " targets are driven by no channel: " + list(mapping.undrivenTargets);
+        const size_t n = mapping.undrivenTargets.size();
+        const std::string what = std::to_string(n) + (n == 1 ? " target is" : " targets are") +
+                                 " driven by no channel: " + list(mapping.undrivenTargets);
         if (strict) return Error{ErrorKind::Input, take.file, 0, "--strict: " + what, strictHint};
         diag.warnings.push_back({take.file, 0, what + " (weight 0 in this clip)"});
     }

@@ -202,7 +202,7 @@ Result<int> selectMesh(const tinygltf::Model& model, const MeshSelector& select,
         if (targetsOf(m) > 0) {
             candidates.push_back(int(m));
             list += (list.empty() ? "" : ", ") + meshLabel(model, int(m)) + " (" +
-                    std::to_string(targetsOf(m)) + " targets)";
+                    std::to_string(targetsOf(m)) + (targetsOf(m) == 1 ? " target)" : " targets)");
         }
     int chosen = -1;
     if (!select.mesh.empty()) {

@@ -64,6 +64,63 @@ EncodedFile textFile(const std::string& path, const std::string& text) {
     return EncodedFile{path, std::vector<uint8_t>(text.begin(), text.end())};
 }
 
+// KHR_texture_transform on a texture reference, as the extension defines it:
+// uv' = translation(offset) * rotation(rotation) * scale(scale) * uv. Quantized texture coordinates
+// (gltfpack's, three.js's facecap.glb) are dequantized by it; an OBJ has no such transform, so
+// `vt` gets the transformed coordinates. Identity without the extension.
+struct UvTransform {
+    glm::vec2 offset{0.0f}, scale{1.0f};
+    float rotation = 0;
+    bool any = false;
+};
+
+UvTransform uvTransformOf(const tinygltf::TextureInfo& info) {
+    UvTransform t;
+    const auto it = info.extensions.find("KHR_texture_transform");
+    if (it == info.extensions.end() || !it->second.IsObject()) return t;
+    const tinygltf::Value& v = it->second;
+    auto pair = [&](const char* key, glm::vec2& out) {
+        if (!v.Has(key) || !v.Get(key).IsArray() || v.Get(key).ArrayLen() != 2) return;
+        for (int k = 0; k < 2; ++k)
+            if (v.Get(key).Get(k).IsNumber()) out[k] = float(v.Get(key).Get(k).GetNumberAsDouble());
+    };
+    pair("offset", t.offset);
+    pair("scale", t.scale);
+    if (v.Has("rotation") && v.Get("rotation").IsNumber()) t.rotation = float(v.Get("rotation").GetNumberAsDouble());
+    t.any = true;
+    return t;
+}
+
+glm::vec2 applyUvTransform(const UvTransform& t, glm::vec2 uv) {
+    if (!t.any) return uv;
+    const glm::vec2 s = uv * t.scale;
+    const float c = std::cos(t.rotation), n = std::sin(t.rotation);
+    return glm::vec2(c * s.x - n * s.y, n * s.x + c * s.y) + t.offset;  // the extension's column-major mat3
+}
+
+// An image's file name: its glTF name (or URI's file name), without the image extension it may
+// already carry ("uv_texture.jpg" stays "uv_texture.jpg", not "uv_texture.jpg.jpg"), plus `ext`.
+std::string imageFileName(const tinygltf::Image& img, size_t index, const std::string& ext) {
+    std::string name = img.name;
+    if (name.empty() && !img.uri.empty() && img.uri.rfind("data:", 0) != 0) name = fs::path(img.uri).filename().string();
+    std::string stem = name;
+    const std::string e = fs::path(name).extension().string();
+    std::string lower = e;
+    for (auto& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (lower == ".png" || lower == ".jpg" || lower == ".jpeg" || lower == ".ktx2" || lower == ".webp")
+        stem = name.substr(0, name.size() - e.size());
+    return fileStem(stem, "texture" + std::to_string(index)) + ext;
+}
+
+// The image a texture shows: its PNG/JPEG `source`, else the KHR_texture_basisu (KTX2) source.
+int textureImage(const tinygltf::Texture& texture) {
+    if (texture.source >= 0) return texture.source;
+    const auto it = texture.extensions.find("KHR_texture_basisu");
+    if (it != texture.extensions.end() && it->second.Has("source") && it->second.Get("source").IsInt())
+        return it->second.Get("source").GetNumberAsInt();
+    return -1;
+}
+
 struct ImageOut {
     std::string file;  // relative to DIR
     std::vector<uint8_t> bytes;
@@ -195,6 +252,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
     std::string mtl = "# morphkit extract: " + fs::path(path).filename().string() + ", mesh " + mesh.label + "\n";
     std::vector<ImageOut> images;
     std::map<int, std::string> imageFile;  // image index -> file written
+    std::vector<UvTransform> uvTransforms(mesh.primitives.size());  // [primitive]: its base colour's
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         const int mat = mesh.primitives[p].material;
         const tinygltf::Material* gm = mat >= 0 && size_t(mat) < model.materials.size() ? &model.materials[size_t(mat)] : nullptr;
@@ -213,28 +271,36 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
             mtl += buf;
         }
         const int texture = gm ? gm->pbrMetallicRoughness.baseColorTexture.index : -1;
-        if (texture >= 0 && size_t(texture) < model.textures.size()) {
-            const int image = model.textures[size_t(texture)].source;
-            if (image >= 0 && size_t(image) < model.images.size()) {
-                if (!imageFile.count(image)) {
-                    auto bytes = imageBytes(model, size_t(image), path, options.limits, report.sourceFiles);
-                    const bool png = bytes && bytes.value().size() >= 4 && std::memcmp(bytes.value().data(), "\x89PNG", 4) == 0;
-                    const bool jpg = bytes && bytes.value().size() >= 3 && std::memcmp(bytes.value().data(), "\xFF\xD8\xFF", 3) == 0;
-                    if (!png && !jpg) {
+        if (gm) uvTransforms[p] = uvTransformOf(gm->pbrMetallicRoughness.baseColorTexture);
+        const int image = texture >= 0 && size_t(texture) < model.textures.size() ? textureImage(model.textures[size_t(texture)]) : -1;
+        if (texture >= 0 && !(image >= 0 && size_t(image) < model.images.size())) {
+            diag.warnings.push_back({path, 0, "texture " + std::to_string(texture) + " of material " + materialName[p] +
+                                                  " has no image; the .mtl names no texture for it"});
+        } else if (image >= 0) {
+            if (!imageFile.count(image)) {
+                auto bytes = imageBytes(model, size_t(image), path, options.limits, report.sourceFiles);
+                const auto has = [&](const char* magic, size_t n) {
+                    return bytes && bytes.value().size() >= n && std::memcmp(bytes.value().data(), magic, n) == 0;
+                };
+                const char* ext = has("\x89PNG", 4) ? ".png" : has("\xFF\xD8\xFF", 3) ? ".jpg"
+                                  : has("\xABKTX 20\xBB\r\n\x1A\n", 12) ? ".ktx2" : nullptr;
+                if (!ext) {
+                    diag.warnings.push_back({path, 0, "image " + std::to_string(image) + " of material " + materialName[p] +
+                                                          (bytes ? " is not PNG, JPEG or KTX2" : ": " + bytes.error().message) +
+                                                          "; the .mtl names no texture for it"});
+                    imageFile[image] = "";
+                } else {
+                    const std::string file = uniqueStem(imageFileName(model.images[size_t(image)], size_t(image), ext), usedFiles);
+                    if (std::string(ext) == ".ktx2")  // build embeds PNG and JPEG only
                         diag.warnings.push_back({path, 0, "image " + std::to_string(image) + " of material " + materialName[p] +
-                                                              (bytes ? " is not PNG or JPEG" : ": " + bytes.error().message) +
-                                                              "; the .mtl names no texture for it"});
-                        imageFile[image] = "";
-                    } else {
-                        const std::string& iname = model.images[size_t(image)].name;
-                        const std::string file = uniqueStem(fileStem(iname, "texture" + std::to_string(image)) +
-                                                                (png ? ".png" : ".jpg"), usedFiles);
-                        imageFile[image] = file;
-                        images.push_back({file, std::move(bytes.value())});
-                    }
+                                                              " is KTX2 (Basis Universal): written as " + file +
+                                                              "; convert it to PNG for a rebuild to embed it (e.g. "
+                                                              "`ktx extract` of KTX-Software)"});
+                    imageFile[image] = file;
+                    images.push_back({file, std::move(bytes.value())});
                 }
-                if (!imageFile[image].empty()) mtl += "map_Kd " + imageFile[image] + "\n";
             }
+            if (!imageFile[image].empty()) mtl += "map_Kd " + imageFile[image] + "\n";
         }
     }
 
@@ -267,7 +333,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
             faces += '\n';
         }
         for (size_t v = 0; v < prim.positions.size() && anyUV; ++v) {
-            const glm::vec2 uv = prim.texcoords.empty() ? glm::vec2(0.0f) : prim.texcoords[v];
+            const glm::vec2 uv = prim.texcoords.empty() ? glm::vec2(0.0f) : applyUvTransform(uvTransforms[p], prim.texcoords[v]);
             const float obj[2] = {uv.x, 1.0f - uv.y};  // glTF v down, OBJ v up
             putVec(texcoords, "vt", obj, 2);
         }

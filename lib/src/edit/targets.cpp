@@ -280,7 +280,10 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
     remapWeights(meshDoc);
     for (int node : nodesOfMesh(d.model, mesh)) remapWeights(d.doc["nodes"][size_t(node)]);
     std::set<std::pair<int, int>> done;  // (animation, sampler): a sampler two channels share is rewritten once
+    // Every index kept (--rename, --rename-map, --replace): the samplers' outputs stay as they are,
+    // in their own encoding (quantized, meshopt), with no second copy appended.
     for (const auto& clip : clips.value()) {
+        if (countKept) break;
         if (!done.insert({clip.animation, clip.sampler}).second) continue;
         setSamplerOutput(d, clip, remapColumns(clip.output, n, slots));
         ++report.clipsRemapped;

@@ -19,7 +19,13 @@ enum Feature : unsigned {
     kWeightsAboveOne = 1u << 6,  // weights above 1
     kCubicTangents = 1u << 7,    // CUBICSPLINE weights with non-zero tangents (Blender drops tangents)
     kKtx2Textures = 1u << 8,     // KTX2 / Basis Universal textures (KHR_texture_basisu)
+    kCubicSlopedKeys = 1u << 9,  // CUBICSPLINE keys strictly between their neighbours (Blender: sloped auto handles)
+    kStepWeights = 1u << 10,     // STEP weights samplers (assimp's keys carry no interpolation mode)
 };
+
+// Weights computed in float (a sum of products) land within a few float steps of 1 or 0: a
+// largest weight of 1.0000001 is 1 for every purpose a warning serves.
+constexpr double kWeightSlack = 1e-6;
 
 struct EngineInfo {
     Engine engine;
@@ -32,8 +38,9 @@ struct EngineInfo {
 constexpr EngineInfo kEngines[] = {
     {Engine::Web, "web", "three.js 0.187.0 / Babylon.js 9.33.1", 0},
     {Engine::Blender, "blender", "Blender 3.4.1",
-     kCubicTangents | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne | kKtx2Textures},
-    {Engine::Assimp, "assimp", "assimp 5.2.5", kCubicWeights | kQuantized | kMeshopt | kDraco | kNegativeWeights | kKtx2Textures},
+     kCubicTangents | kCubicSlopedKeys | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne | kKtx2Textures},
+    // Debian's libassimp5 links libdraco: its glTF importer reads KHR_draco_mesh_compression.
+    {Engine::Assimp, "assimp", "assimp 5.2.5", kCubicWeights | kStepWeights | kQuantized | kMeshopt | kNegativeWeights | kKtx2Textures},
 };
 
 const EngineInfo& infoOf(Engine engine) {
@@ -47,8 +54,14 @@ const char* effectOf(Feature f, Engine engine) {
     switch (f) {
         case kCubicWeights: return "CUBICSPLINE weight curves drive the wrong targets";
         case kCubicTangents:
-            return "CUBICSPLINE weight curves lose their tangents (flat handles): Catmull-Rom and cubic clips play "
-                   "off by up to 0.28 weight";
+            return "CUBICSPLINE weight curves lose their tangents (the importer lets Blender compute automatic "
+                   "handles): Catmull-Rom and cubic clips play off by up to 0.28 weight";
+        case kCubicSlopedKeys:
+            return "CUBICSPLINE keys lose their tangents and a key between its neighbours' values gets a sloped "
+                   "automatic handle: Hermite keys 0, 0.5, 1 play off by up to 0.11 weight";
+        case kStepWeights:
+            return "its morph keys carry no interpolation mode: an application interpolating them linearly ramps "
+                   "between STEP keys (up to a whole jump off)";
         case kQuantized: return "KHR_mesh_quantization positions are read as garbage";
         case kMeshopt: return "EXT_meshopt_compression files are refused";
         case kDraco: return "KHR_draco_mesh_compression files are refused";
@@ -118,12 +131,17 @@ Result<std::vector<std::string>> applyEnginePreset(Engine engine, BuildOptions& 
         build.sparse = SparseMode::Never;
         set.push_back("--sparse never");
     }
+    if ((misreads & kStepWeights) && !clips.animation.stepHolds) {
+        clips.animation.stepHolds = true;
+        set.push_back("STEP clips as LINEAR keys holding each value until the next key");
+    }
     if (!(misreads & (kCubicWeights | kCubicTangents))) return set;
     // --bake without timeline or --frames clips is refused (planClips), so only when there are some.
     const bool authored = !clips.timelineFile.empty() || clips.timeline || clips.animation.frames > 0;
     if (authored && clips.animation.bakeFps == 0) {
         clips.animation.bakeFps = kPresetBakeFps;
-        set.push_back("--bake 60 (timeline and --frames clips as LINEAR keys; STEP clips stay STEP)");
+        set.push_back(std::string("--bake 60 (timeline and --frames clips as LINEAR keys") +
+                      (misreads & kStepWeights ? ")" : "; STEP clips stay STEP)"));
     }
     if (!clips.captures.empty() && clips.capture.fit == FitMode::Hermite) {
         clips.capture.fit = FitMode::Linear;  // --bake leaves fitted takes as they are
@@ -139,18 +157,33 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
         if (e.misreads & f)
             out.push_back({report.file, 0, where + ": " + e.label + " misreads it: " + effectOf(f, engine) + "; " + fix});
     };
+    auto has = [](const InspectAnimation& a, const char* mode) {
+        return std::find(a.interpolations.begin(), a.interpolations.end(), mode) != a.interpolations.end();
+    };
     for (const auto& a : report.animations)
-        if (std::find(a.interpolations.begin(), a.interpolations.end(), "CUBICSPLINE") != a.interpolations.end())
-            // Blender plays zero tangents (--interpolation hermite) right; assimp misreads any CUBICSPLINE.
-            add((e.misreads & kCubicWeights) || !a.cubicTangents ? kCubicWeights : kCubicTangents,
-                "animation '" + a.name + "' is CUBICSPLINE" + (a.cubicTangents ? " with tangents" : ""),
+        if (has(a, "CUBICSPLINE")) {
+            // assimp misreads any CUBICSPLINE; Blender drops the tangents and computes automatic
+            // (clamped) handles, flat only at a key that is a peak, a trough or beside a plateau:
+            // zero tangents with no key between its neighbours (--interpolation hermite) it plays right.
+            const Feature f = (e.misreads & kCubicWeights) ? kCubicWeights
+                              : a.cubicTangents            ? kCubicTangents
+                              : a.cubicSlopedKeys          ? kCubicSlopedKeys
+                                                           : kCubicWeights;
+            add(f,
+                "animation '" + a.name + "' is CUBICSPLINE" +
+                    (a.cubicTangents ? " with tangents" : a.cubicSlopedKeys ? " with keys between their neighbours" : ""),
                 "rebuild with --bake FPS (or --target-engine), or bake it in the engine");
+        }
     for (const auto& a : report.animations)
-        if (a.minWeight < 0)
+        if (has(a, "STEP"))
+            add(kStepWeights, "animation '" + a.name + "' is STEP",
+                "rebuild with --target-engine assimp (STEP clips as LINEAR holds), or play its keys as steps");
+    for (const auto& a : report.animations)
+        if (a.minWeight < -kWeightSlack)
             add(kNegativeWeights, "animation '" + a.name + "' keys weights down to " + number(a.minWeight),
                 "author the clip within [0, 1] (linear and Hermite keys within [0, 1] stay within it)");
     for (const auto& a : report.animations)
-        if (a.maxWeight > 1)
+        if (a.maxWeight > 1 + kWeightSlack)
             add(kWeightsAboveOne, "animation '" + a.name + "' keys weights up to " + number(a.maxWeight),
                 "author the clip within [0, 1], or widen the shape key's slider range in the engine");
     if (uses(report, "KHR_mesh_quantization")) add(kQuantized, "KHR_mesh_quantization", "rebuild without --quantize");

@@ -81,11 +81,15 @@ std::optional<TargetOrigin> originOf(const tinygltf::Mesh& mesh, const std::stri
     return out;
 }
 
-// The scale of the first node that uses mesh `index` (1 when none): a quantized file keeps its
-// dequantisation there, so deltas read in grid steps become output units.
-glm::dvec3 nodeScaleOf(const tinygltf::Model& model, size_t index) {
-    for (const auto& node : model.nodes)
-        if (node.mesh == int(index) && node.scale.size() == 3) return {node.scale[0], node.scale[1], node.scale[2]};
+// The scale of the first node that uses mesh `index` (1 when none), and that node (-1 when none):
+// a quantized file keeps its dequantisation there, so deltas read in grid steps become output units.
+glm::dvec3 nodeScaleOf(const tinygltf::Model& model, size_t index, int& node) {
+    node = -1;
+    for (size_t i = 0; i < model.nodes.size(); ++i)
+        if (model.nodes[i].mesh == int(index) && model.nodes[i].scale.size() == 3) {
+            node = int(i);
+            return {model.nodes[i].scale[0], model.nodes[i].scale[1], model.nodes[i].scale[2]};
+        }
     return glm::dvec3(1.0);
 }
 
@@ -160,6 +164,13 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
         const size_t n = keys > 0 ? values.value().size() / keys : 0;
         const bool cubic = s.interpolation == "CUBICSPLINE";
         const size_t per = cubic ? n / 3 : n;  // weights per key; CUBICSPLINE: in-tangents, values, out-tangents
+        // A middle key strictly between its neighbours' values (Blender gives it a sloped handle).
+        const auto valueAt = [&](size_t k, size_t i) { return values.value()[k * n + (cubic ? per : 0) + i]; };
+        for (size_t k = 1; cubic && k + 1 < keys && per > 0; ++k)
+            for (size_t i = 0; i < per; ++i) {
+                const double a = valueAt(k - 1, i), b = valueAt(k, i), c = valueAt(k + 1, i);
+                if ((a < b && b < c) || (a > b && b > c)) out.cubicSlopedKeys = true;
+            }
         for (size_t k = 0; k < keys && per > 0; ++k)
             for (size_t i = 0; i < per; ++i) {
                 if (cubic && (values.value()[k * n + i] != 0 || values.value()[k * n + 2 * per + i] != 0))
@@ -299,7 +310,13 @@ Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, co
     report.extensionsUsed = stored.extensionsUsed;
     report.extensionsRequired = stored.extensionsRequired;
     report.fileBytes = bytes.value().size();
-    for (size_t i = 0; i < m.meshes.size(); ++i) report.meshes.push_back(inspectMesh(m, m.meshes[i], nodeScaleOf(m, i)));
+    for (size_t i = 0; i < m.meshes.size(); ++i) {
+        int node = -1;
+        const glm::dvec3 scale = nodeScaleOf(m, i, node);
+        report.meshes.push_back(inspectMesh(m, m.meshes[i], scale));
+        InspectMesh& im = report.meshes.back();
+        if (node >= 0 && scale != glm::dvec3(1.0)) im.scaleNode = node, im.scale[0] = scale.x, im.scale[1] = scale.y, im.scale[2] = scale.z;
+    }
     report.quantization = stored.quantization;
     for (const auto& anim : m.animations) report.animations.push_back(inspectAnimation(m, anim));
     report.bytesByCategory = bytesByCategory(m, stored.viewBytes);

@@ -68,20 +68,20 @@ Error faceMismatch(const ObjFile& neutral, const ObjFile& target, size_t f) {
 Result<Unit> checkCorrespondence(const ObjFile& neutral, const ObjFile& target) {
     if (target.positions.size() != neutral.positions.size())
         return mismatch(target, 0,
-                        "has " + std::to_string(target.positions.size()) + " vertices, the neutral " +
-                            fileName(neutral.path) + " has " + std::to_string(neutral.positions.size()));
+                        "has " + std::to_string(target.positions.size()) + " vertices; the neutral, " +
+                            fileName(neutral.path) + ", has " + std::to_string(neutral.positions.size()));
     const size_t faces = std::min(neutral.faceLine.size(), target.faceLine.size());
     if (const size_t f = firstDifferentFace(neutral, target, faces); f < faces)
         return faceMismatch(neutral, target, f);
     if (target.faceLine.size() > faces)
         return mismatch(target, target.faceLine[faces],
-                        "has " + std::to_string(target.faceLine.size()) + " faces, the neutral " +
-                            fileName(neutral.path) + " has " + std::to_string(neutral.faceLine.size()) +
+                        "has " + std::to_string(target.faceLine.size()) + " faces; the neutral, " +
+                            fileName(neutral.path) + ", has " + std::to_string(neutral.faceLine.size()) +
                             "; this is the first extra face");
     if (neutral.faceLine.size() > faces)
         return mismatch(target, 0,
-                        "has " + std::to_string(target.faceLine.size()) + " faces, the neutral " +
-                            fileName(neutral.path) + " has " + std::to_string(neutral.faceLine.size()) +
+                        "has " + std::to_string(target.faceLine.size()) + " faces; the neutral, " +
+                            fileName(neutral.path) + ", has " + std::to_string(neutral.faceLine.size()) +
                             " (the first missing one is at " + fileName(neutral.path) + ":" +
                             std::to_string(neutral.faceLine[faces]) + ")");
     return Unit{};
