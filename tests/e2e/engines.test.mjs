@@ -186,8 +186,11 @@ test('Blender and Hermite keys: a key between its neighbours plays off (inspect 
   assertValid(preset);
   const pw = sampled(preset), pd = maxDiff(pw, blenderWeights(preset, pw, dir), 'Blender preset');
   const againstPlain = maxDiff(want, blenderWeights(preset, pw, dir), 'Blender preset vs the Hermite sample');
-  console.log(`# Blender preset, Hermite clips: off by ${pd.toExponential(2)} from its sample, ${againstPlain.toExponential(2)} from the Hermite file's sample`);
-  assert.ok(pd <= TOL && againstPlain <= TOL, `Blender preset: ${pd}, ${againstPlain}`);
+  // Against the Hermite file's sample the difference is the 60 fps bake's own (LINEAR keys between
+  // which the curve bends; evaluated at 24 fps, half the frames fall between keys), not Blender's.
+  console.log(`# Blender preset, Hermite clips: off by ${pd.toExponential(2)} from its sample; the bake is ${againstPlain.toExponential(2)} from the Hermite file's sample`);
+  assert.ok(pd <= TOL, `Blender preset: ${pd}`);
+  assert.ok(againstPlain < 0.01, `the bake: ${againstPlain}`);
   assert.deepEqual(engineWarnings(preset, 'blender'), []);
 });
 
@@ -279,7 +282,7 @@ test('assimp preset: assimp reads the targets and plays every clip within 1e-4 o
   const dracoFile = path.join(dir, 'draco.glb');
   const dracoBuilt = build(...HEAD_ARGS, '--target-engine', 'assimp', '--compress', 'draco', '-o', dracoFile);
   assertValid(dracoFile);
-  assert.doesNotMatch(dracoBuilt.stderr, /draco/i);
+  assert.doesNotMatch(dracoBuilt.stderr, /KHR_draco|--compress draco/);
   assert.deepEqual(engineWarnings(dracoFile, 'assimp').map((l) => l.replace(/^.*?: animation/, 'animation')),
     engineWarnings(file, 'assimp').map((l) => l.replace(/^.*?: animation/, 'animation')));
   const ds = assimpImport(dracoFile);
@@ -392,4 +395,23 @@ test('KTX2 textures: Blender and assimp misread a file that requires KHR_texture
     assert.ok(counts.plain >= 1 && counts.fallback === counts.plain, JSON.stringify(counts));
     assert.equal(counts.required, 0, 'assimp keeps KTX2 textures now: revise docs/engines.md');
   }
+});
+
+// --- inspect's displacement scale ---------------------------------------------------------------------
+
+// "max displacement" includes the scale of the node that uses the mesh; inspect says which.
+const MORPH_CUBE = '/usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf';
+test('inspect names the node scale its max displacement includes (AnimatedMorphCube: node 0, 100)', { skip: existsSync(MORPH_CUBE) ? false : `${MORPH_CUBE} is absent (Debian's assimp-testmodels)` }, () => {
+  const text = morphkit('inspect', MORPH_CUBE);
+  assert.equal(text.code, 0, text.stderr);
+  assert.match(text.stdout, /max displacement: POSITION deltas times node 0's scale \(100, 100, 100\)/);
+  const info = JSON.parse(morphkit('inspect', MORPH_CUBE, '--json').stdout);
+  assert.equal(info.meshes[0].displacementScaleNode, 0);
+  assert.deepEqual(info.meshes[0].displacementScale, [100, 100, 100]);
+  const d = info.meshes[0].targets[0].maxDisplacement;
+  console.log(`# AnimatedMorphCube target 0: max displacement ${d.toFixed(4)} (node scale 100 included)`);
+  assert.ok(Math.abs(d - 1.893) < 1e-3, `${d}`);
+  const dir = tempDir('morphkit-engines-scale-');
+  const file = buildFor(dir, 'head');
+  assert.match(morphkit('inspect', file).stdout, /max displacement: POSITION deltas in the mesh's own units \(no node scale\)/);
 });

@@ -58,7 +58,7 @@ const char* effectOf(Feature f, Engine engine) {
                    "handles): Catmull-Rom and cubic clips play off by up to 0.28 weight";
         case kCubicSlopedKeys:
             return "CUBICSPLINE keys lose their tangents and a key between its neighbours' values gets a sloped "
-                   "automatic handle: Hermite keys 0, 0.5, 1 play off by up to 0.11 weight";
+                   "automatic handle: Hermite keys 0, 0.5, 1 at frames 0, 12, 36 play 0.19 weight off";
         case kStepWeights:
             return "its morph keys carry no interpolation mode: an application interpolating them linearly ramps "
                    "between STEP keys (up to a whole jump off)";
