@@ -231,7 +231,9 @@ test('--rename-map on a facecap-like file: size within 1 %, weights samplers as 
   const names = { anger: 'browDown_L', disgust: 'noseSneer_L', fear: 'eyeWide_L', happiness: 'mouthSmile_L',
     sadness: 'mouthFrown_L', surprise: 'browInnerUp' };
   writeFileSync(map, JSON.stringify(names));
-  run('targets', input, '-o', out, '--rename-map', map);
+  const r = run('targets', input, '-o', out, '--rename-map', map);
+  // A long list of names goes on its own lines under the summary, in order.
+  assert.match(r.stdout, /6 -> 6 targets, 0 weights samplers remapped; in order:\n  browDown_L, noseSneer_L, eyeWide_L, mouthSmile_L, mouthFrown_L, browInnerUp\n/);
   assertValid(out);
   const [a, b] = [statSync(input).size, statSync(out).size];
   console.log(`# targets --rename-map on a facecap-like file: ${a} -> ${b} bytes (${((b / a - 1) * 100).toFixed(2)} %)`);
