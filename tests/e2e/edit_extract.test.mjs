@@ -270,6 +270,7 @@ test('facecap-like: dequantized UVs, textures by their names (KTX2 too), rebuild
   for (const m of json.materials) {
     if (!m.pbrMetallicRoughness?.baseColorTexture) continue;
     m.pbrMetallicRoughness.baseColorTexture.extensions = { KHR_texture_transform: { offset, scale: [1 / S, 1 / S] } };
+    m.occlusionTexture = { index: m.pbrMetallicRoughness.baseColorTexture.index };  // an OBJ cannot carry it
   }
   json.images[0].name = 'uv_texture.png';
   json.extensionsUsed = [...new Set([...(json.extensionsUsed ?? []), 'KHR_texture_transform', 'KHR_mesh_quantization'])];
@@ -279,6 +280,7 @@ test('facecap-like: dequantized UVs, textures by their names (KTX2 too), rebuild
 
   const x = path.join(dir, 'x');
   const r = extract(input, x);
+  assert.match(r.stderr, /material \S+'s occlusion texture \(texture \d+\) is not written: the \.mtl carries the base colour only/);
   // The UVs: the transform applied (then v flipped to OBJ's convention), within 1e-6.
   const vt = readFileSync(path.join(x, 'neutral.obj'), 'utf8').split('\n').filter((l) => l.startsWith('vt ')).map((l) => l.split(' ').slice(1).map(Number));
   const want = uvs.flat();

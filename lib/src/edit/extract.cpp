@@ -253,6 +253,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
     std::vector<ImageOut> images;
     std::map<int, std::string> imageFile;  // image index -> file written
     std::vector<UvTransform> uvTransforms(mesh.primitives.size());  // [primitive]: its base colour's
+    std::set<int> warnedMaterials;
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         const int mat = mesh.primitives[p].material;
         const tinygltf::Material* gm = mat >= 0 && size_t(mat) < model.materials.size() ? &model.materials[size_t(mat)] : nullptr;
@@ -272,6 +273,19 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
         }
         const int texture = gm ? gm->pbrMetallicRoughness.baseColorTexture.index : -1;
         if (gm) uvTransforms[p] = uvTransformOf(gm->pbrMetallicRoughness.baseColorTexture);
+        // An OBJ material carries the base colour only: the other textures are named, not lost silently.
+        if (gm && !warnedMaterials.count(mat)) {
+            warnedMaterials.insert(mat);
+            const std::pair<const char*, int> others[] = {
+                {"normal", gm->normalTexture.index}, {"occlusion", gm->occlusionTexture.index},
+                {"emissive", gm->emissiveTexture.index},
+                {"metallic-roughness", gm->pbrMetallicRoughness.metallicRoughnessTexture.index}};
+            for (const auto& [what, index] : others)
+                if (index >= 0)
+                    diag.warnings.push_back({path, 0, "material " + materialName[p] + "'s " + what + " texture (texture " +
+                                                          std::to_string(index) + ") is not written: the .mtl carries "
+                                                          "the base colour only"});
+        }
         const int image = texture >= 0 && size_t(texture) < model.textures.size() ? textureImage(model.textures[size_t(texture)]) : -1;
         if (texture >= 0 && !(image >= 0 && size_t(image) < model.images.size())) {
             diag.warnings.push_back({path, 0, "texture " + std::to_string(texture) + " of material " + materialName[p] +
