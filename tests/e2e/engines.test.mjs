@@ -11,7 +11,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { existsSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { ROOT, BIN, HEAD, build, morphkit, tempDir, assertValid, threeLoad } from './lib.mjs';
 
@@ -414,4 +414,42 @@ test('inspect names the node scale its max displacement includes (AnimatedMorphC
   const dir = tempDir('morphkit-engines-scale-');
   const file = buildFor(dir, 'head');
   assert.match(morphkit('inspect', file).stdout, /max displacement: POSITION deltas in the mesh's own units \(no node scale\)/);
+});
+
+// --- a capture take ------------------------------------------------------------------------------------
+
+// A synthetic Live Link Face take (tools/bench/make_take.mjs: 52 channels, blinks, noise; 10 s here,
+// the benchmark's 2 minutes take Blender minutes) on its 52-target grid rig. The presets fit it
+// LINEAR: Blender and assimp must play it within 1e-4 of morphkit sample. The take's weights are
+// clamped to [0, 1] first: the engines' own clamping of weights outside it (keys clamped before
+// interpolation) is the weights-outside test's subject, not this one's. The default Hermite fit
+// is measured in each (tangents: Blender computes its own handles, assimp mixes the values up).
+test('a capture take: the blender and assimp presets play within 1e-4; the Hermite fit is off in both', { skip: blenderSkip || assimpSkip }, () => {
+  const dir = tempDir('morphkit-engines-take-');
+  const made = spawnSync(process.execPath, [path.join(ROOT, 'tools/bench/make_take.mjs'), dir, '--seconds', '10'], { encoding: 'utf8' });
+  assert.equal(made.status, 0, made.stderr);
+  const take = path.join(dir, 'take.csv');
+  const lines = readFileSync(take, 'utf8').trim().split('\n');
+  writeFileSync(take, [lines[0], ...lines.slice(1).map((l) => l.split(',').map((v, c) => (c < 2 ? v : String(Math.min(1, Math.max(0, Number(v)))))).join(','))].join('\n') + '\n');
+  const args = [path.join(dir, 'rig', 'neutral.obj'), '--targets-dir', path.join(dir, 'rig'), '--capture', take];
+  const file = (name) => path.join(dir, `${name}.glb`);
+  for (const name of ['hermite', 'blender', 'assimp']) {
+    build(...args, ...(name === 'hermite' ? [] : ['--target-engine', name]), '-o', file(name));
+    assertValid(file(name));
+  }
+  const figures = {};
+  for (const name of ['hermite', 'blender']) {
+    const want = sampled(file(name)), clips = Object.keys(want);
+    figures[`Blender ${name}`] = maxDiff(name === 'hermite' ? clampedTo(want, clips, 0, 1) : want, blenderWeights(file(name), want, dir), `Blender ${name}`);
+  }
+  for (const name of ['hermite', 'assimp']) {
+    const want = sampled(file(name)), clips = Object.keys(want);
+    figures[`assimp ${name}`] = maxDiff(name === 'hermite' ? clampedTo(want, clips, 0, Infinity) : want, assimpWeights(assimpImport(file(name)), want), `assimp ${name}`);
+  }
+  console.log(`# capture take (10 s, 52 channels, within [0, 1]; the Hermite fit against the sample clamped as each engine clamps): ${Object.entries(figures).map(([k, v]) => `${k} ${v.toExponential(2)}`).join('; ')}`);
+  assert.ok(figures['Blender blender'] <= TOL && figures['assimp assimp'] <= TOL, JSON.stringify(figures));
+  assert.ok(figures['Blender hermite'] > TOL && figures['assimp hermite'] > TOL, `the Hermite fit plays right now: revise docs/engines.md ${JSON.stringify(figures)}`);
+  assert.match(engineWarnings(file('hermite'), 'blender').join('\n'), /is CUBICSPLINE with tangents: Blender 3\.4\.1 misreads it/);
+  assert.deepEqual(engineWarnings(file('blender'), 'blender'), []);
+  assert.deepEqual(engineWarnings(file('assimp'), 'assimp'), []);
 });
