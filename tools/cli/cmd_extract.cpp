@@ -6,6 +6,7 @@
 
 #include "morphkit/commands.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -20,10 +21,19 @@ int runExtractCommand(const ExtractRequest& request) {
     reportWarnings(diag);
     if (!report) return reportError(report.error());
     const ExtractReport& r = report.value();
-    note("morphkit: extracted mesh %s of %s to %s: %zu primitives, %zu vertices, %zu targets, %zu clips%s\n",
-         r.mesh.c_str(), request.input.c_str(), request.outputDir.c_str(), r.primitives, r.vertices, r.targets.size(),
-         r.clipFiles.size(), r.dequantized ? " (positions dequantized with the node's transform)" : "");
-    std::string rebuild = "morphkit build " + r.neutralFile + " --targets-dir " + request.outputDir;
+    note("morphkit: extracted mesh %s of %s to %s: %s, %s, %s, %s%s\n", r.mesh.c_str(), request.input.c_str(),
+         request.outputDir.c_str(), counted(r.primitives, "primitive").c_str(),
+         counted(r.vertices, "vertex", "vertices").c_str(), counted(r.targets.size(), "target").c_str(),
+         counted(r.clipFiles.size(), "clip").c_str(), r.dequantized ? " (positions dequantized with the node's transform)" : "");
+    // --targets-dir adds a folder's OBJs in name order; where that is not the file's order, one
+    // --target per file keeps it (code indexing morphTargetInfluences by position keeps working).
+    std::vector<fs::path> byName(r.targetFiles.begin(), r.targetFiles.end());
+    std::sort(byName.begin(), byName.end());
+    const bool nameOrder = std::equal(byName.begin(), byName.end(), r.targetFiles.begin(), r.targetFiles.end(),
+                                      [](const fs::path& a, const std::string& b) { return a == fs::path(b); });
+    std::string rebuild = "morphkit build " + r.neutralFile;
+    if (nameOrder) rebuild += " --targets-dir " + request.outputDir;
+    for (size_t t = 0; t < r.targetFiles.size() && !nameOrder; ++t) rebuild += " --target " + r.targetFiles[t];
     if (!r.clipFiles.empty()) rebuild += " --timeline " + (fs::path(request.outputDir) / "clips.json").string();
     note("morphkit: rebuild with: %s -o OUT.glb\n", rebuild.c_str());
     return kOk;

@@ -27,6 +27,9 @@ nlohmann::json inspectJson(const InspectReport& r) {
     j["meshes"] = nlohmann::json::array();
     for (const auto& m : r.meshes) {
         nlohmann::json jm{{"name", m.name}, {"primitives", nlohmann::json::array()}, {"targets", nlohmann::json::array()}};
+        // maxDisplacement includes this node's scale (null: the mesh's own units)
+        jm["displacementScaleNode"] = m.scaleNode >= 0 ? nlohmann::json(m.scaleNode) : nlohmann::json(nullptr);
+        jm["displacementScale"] = {m.scale[0], m.scale[1], m.scale[2]};
         for (const auto& p : m.primitives)
             jm["primitives"].push_back({{"vertices", p.vertices}, {"triangles", p.triangles}, {"mode", p.mode},
                                         {"material", p.material}, {"attributes", p.attributes},
@@ -47,7 +50,7 @@ nlohmann::json inspectJson(const InspectReport& r) {
         j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
                                    {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
                                    {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight},
-                                   {"cubicTangents", a.cubicTangents}});
+                                   {"cubicTangents", a.cubicTangents}, {"cubicSlopedKeys", a.cubicSlopedKeys}});
     return j;
 }
 
