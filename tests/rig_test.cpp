@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <tuple>
 
 using namespace morphkit;
 using namespace morphkit::rig;
@@ -113,6 +114,35 @@ TEST_CASE("mirror: a mirror of a mirror is the identity on a symmetric mesh; a l
     positions.emplace_back(0.5f, 0.0f, 0.0f), normals.emplace_back(1.0f, 0.0f, 0.0f);
     const MirrorMap lone = mirrorPartners(positions, normals, 0, 0.0, 1e-6);
     REQUIRE(lone.unmatched == std::vector<uint32_t>{uint32_t(positions.size() - 1)});
+}
+
+TEST_CASE("mirror: a tolerance far below the float resolution or a far plane stays defined (no int64 overflow)", "[rig]") {
+    // 1e-30 used to make cell coordinates of 1e29, beyond int64 (UBSan: signed overflow).
+    std::vector<glm::vec3> positions{{0.25f, 1, 2}, {-0.25f, 1, 2}, {0, 3e38f, -3e38f}, {1e-20f, 0, 0}};
+    const MirrorMap exact = mirrorPartners(positions, {}, 0, 0.0, 1e-30);
+    REQUIRE(exact.partner[0] == 1);
+    REQUIRE(exact.partner[1] == 0);
+    REQUIRE(exact.partner[2] == 2);
+    REQUIRE(exact.unmatched == std::vector<uint32_t>{3});  // its mirror is 2e-20 away: more than 1e-30
+    // A plane at the float limit: reflections reach 6.8e38 (a double), and nothing matches.
+    const MirrorMap far = mirrorPartners(positions, {}, 0, 3.4e38, 1e-6);
+    REQUIRE(far.unmatched.size() == positions.size());
+
+    RigOperations ops;
+    ops.enabled = true, ops.file = "rig.json";
+    for (const auto& [center, tolerance, pointer] :
+         {std::tuple{1e308, 0.0, "/operations/0/mirror/center"}, std::tuple{double(NAN), 0.0, "/operations/0/mirror/center"},
+          std::tuple{0.0, double(INFINITY), "/operations/0/mirror/tolerance"},
+          std::tuple{0.0, 1e300, "/operations/0/mirror/tolerance"}}) {
+        ops.mirrors = {MirrorOp{"a", "b", 0, center, tolerance, false, "/operations/0/mirror"}};
+        auto plan = makePlan({{"a", "a.obj"}}, ops);
+        REQUIRE_FALSE(plan);
+        REQUIRE(plan.error().kind == ErrorKind::Input);
+        REQUIRE_THAT(plan.error().message, Catch::StartsWith(pointer));
+    }
+    ops.file.clear();  // from the command line (--mirror): a usage error
+    ops.mirrors = {MirrorOp{"a", "b", 0, 1e308, 0.0, false, "/operations/0/mirror"}};
+    REQUIRE(makePlan({{"a", "a.obj"}}, ops).error().kind == ErrorKind::Usage);
 }
 
 TEST_CASE("mirror in a build: an asymmetric mesh is an error naming the count and the first vertices, or a warning", "[rig]") {

@@ -4,7 +4,9 @@
 #include "rig/rig_ops.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <set>
 
@@ -92,6 +94,27 @@ struct Planner {
         return Unit{};
     }
 
+    // Positions are floats: a plane or tolerance beyond the float range (or NaN) cannot match any
+    // vertex, and a `center` near the double limit overflowed the reflection (2 * center) to infinity.
+    static std::string shortNumber(double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", v);
+        return buf;
+    }
+    Result<Unit> checkMirrorNumbers(const MirrorOp& op) const {
+        // A rig file's member by its pointer; the command line's (--mirror A=B,x,TOL) by the option.
+        auto member = [&](const char* key) { return op.pointer + (ops.file.empty() ? " " : "/") + key; };
+        if (!std::isfinite(op.center) || std::fabs(op.center) > FLT_MAX)
+            return problem(member("center"), "center " + shortNumber(op.center) +
+                                                       " is not a finite number within the float range (3.4e38)",
+                           "give the plane's coordinate in output units, e.g. 0");
+        if (!std::isfinite(op.tolerance) || op.tolerance < 0 || op.tolerance > FLT_MAX)
+            return problem(member("tolerance"), "tolerance " + shortNumber(op.tolerance) +
+                                                          " is not a number in [0, 3.4e38]",
+                           "give a distance in output units, or 0 for 1e-5 of the mesh's largest extent");
+        return Unit{};
+    }
+
     Result<Unit> readOperations() {
         for (size_t s = 0; s < ops.splits.size(); ++s)
             for (int side = 0; side < 2; ++side) {
@@ -102,6 +125,7 @@ struct Planner {
             }
         for (size_t m = 0; m < ops.mirrors.size(); ++m) {
             const MirrorOp& op = ops.mirrors[m];
+            if (auto ok = checkMirrorNumbers(op); !ok) return ok;
             if (auto ok = define(op.to, Definition{Definition::Mirror, m, 0, op.from, op.pointer + "/to", op.pointer}); !ok)
                 return ok;
         }
