@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -349,4 +350,87 @@ TEST_CASE("the named fallback: a killed run's temporary is removed by the next w
     io::discardTemp(named);
     CHECK_FALSE(fs::exists(name));
     fs::remove_all(dir);
+}
+
+TEST_CASE("a glTF input's kind is decided from its first bytes, before it is read whole", "[limits]") {
+    const fs::path dir = freshDir("gltfkind");
+    Diagnostics diag;
+    auto read = [&](const std::string& name, const std::string& bytes) {
+        writeFile(dir / name, bytes);
+        return readGltfInput((dir / name).string(), Limits{}.maxInputBytes, diag);
+    };
+    // A 1.5 GB sparse file of zeros: refused from its first byte (no 1.5 GB allocation, no read).
+    const fs::path zeros = dir / "zeros.glb";
+    { std::ofstream(zeros, std::ios::binary); }
+    fs::resize_file(zeros, 1500ull << 20);
+    auto z = readGltfInput(zeros.string(), Limits{}.maxInputBytes, diag);
+    REQUIRE_FALSE(z);
+    CHECK_THAT(z.error().message, Catch::StartsWith("not a glTF file: byte 0 is 0x00"));
+    CHECK(z.error().file == zeros.string());
+    fs::remove(zeros);
+    // JSON: a BOM and white space before '{' are fine; anything else is not a glTF file.
+    CHECK(read("bom.gltf", "\xEF\xBB\xBF \n\t{\"asset\":{}}").value().size() == 18);
+    CHECK_THAT(read("text.gltf", "  hello").error().message, Catch::Contains("byte 2 is 0x68"));
+    CHECK_THAT(read("empty.gltf", "").error().message, Catch::Contains("empty"));
+    CHECK_THAT(read("blank.gltf", std::string(10000, ' ')).error().message, Catch::Contains("only white space"));
+    // GLB: version 2, a declared length within the file; only that length is read, the rest a warning.
+    auto glb = [](uint32_t version, uint32_t length, size_t size) {
+        std::string b(size, '\0');
+        std::memcpy(&b[0], "glTF", 4);
+        std::memcpy(&b[4], &version, 4);
+        std::memcpy(&b[8], &length, 4);
+        return b;
+    };
+    CHECK_THAT(read("v1.glb", glb(1, 40, 40)).error().message, Catch::Contains("version 1, not 2"));
+    CHECK_THAT(read("short.glb", glb(2, 4000, 40)).error().message, Catch::Contains("4000 bytes, the file has 40"));
+    CHECK_THAT(read("tiny.glb", glb(2, 12, 40)).error().message, Catch::Contains("less than a header"));
+    CHECK_THAT(read("head.glb", std::string("glTF\x02", 5)).error().message, Catch::Contains("12-byte GLB header"));
+    diag.warnings.clear();
+    auto tail = read("tail.glb", glb(2, 40, 100));
+    REQUIRE(tail);
+    CHECK(tail.value().size() == 40);
+    REQUIRE(diag.warnings.size() == 1);
+    CHECK_THAT(diag.warnings[0].message, Catch::Contains("the 60 bytes after them are ignored"));
+}
+
+TEST_CASE("validate's bundle: a glTF's external files read under the path policy, refusals named", "[limits]") {
+    const fs::path dir = freshDir("bundle");
+    fs::create_directories(dir / "model");
+    writeFile(dir / "secret.bin", "SECRET");
+    writeFile(dir / "model" / "ok.bin", std::string(16, '\1'));
+    fs::create_symlink("../secret.bin", dir / "model" / "link.bin");
+    REQUIRE(::mkfifo((dir / "model" / "pipe.png").c_str(), 0600) == 0);
+    const std::string gltf = (dir / "model" / "a.gltf").string();
+    writeFile(gltf, R"({"asset": {"version": "2.0"},
+        "buffers": [{"uri": "ok.bin", "byteLength": 16}, {"uri": "../secret.bin", "byteLength": 6},
+                    {"uri": "%2e%2e/secret.bin", "byteLength": 6}, {"uri": "link.bin", "byteLength": 6},
+                    {"uri": "data:application/octet-stream;base64,AAAA", "byteLength": 3}, {"uri": "ok.bin", "byteLength": 16}],
+        "images": [{"uri": "pipe.png"}, {"uri": "/dev/zero"}, {"uri": "http://example.com/x.png"}]})");
+    Diagnostics diag;
+    auto b = readGltfBundle(gltf, Limits{}, diag);
+    REQUIRE(b);
+    const auto& r = b.value().resources;
+    REQUIRE(r.size() == 7);  // ok.bin once, no data: URI
+    CHECK(r[0].uri == "ok.bin");
+    CHECK(r[0].bytes.size() == 16);
+    CHECK_FALSE(r[0].refused);
+    for (size_t i = 1; i < r.size(); ++i) {
+        INFO(r[i].uri);
+        CHECK(r[i].bytes.empty());
+        REQUIRE(r[i].refused);
+        CHECK(r[i].refused->file == gltf);
+        CHECK_THAT(r[i].refused->message, Catch::Contains(r[i].pointer));
+    }
+    CHECK(r[1].pointer == "/buffers/1/uri");
+    CHECK_THAT(r[1].refused->message, Catch::Contains("outside the input's folder"));
+    CHECK_THAT(r[3].refused->message, Catch::Contains("outside"));         // the symlink leaves the folder
+    CHECK_THAT(r[4].refused->message, Catch::Contains("FIFO"));            // images/0: a FIFO is not read
+    CHECK(r[5].pointer == "/images/1/uri");                                // /dev/zero: absolute, outside
+    CHECK(b.value().refusedCount == 6);
+    Limits trustedLimits;
+    trustedLimits.allowOutsidePaths = true;
+    auto trusted = readGltfBundle(gltf, trustedLimits, diag);
+    REQUIRE(trusted);
+    CHECK(std::string(trusted.value().resources[1].bytes.begin(), trusted.value().resources[1].bytes.end()) == "SECRET");
+    CHECK_THAT(trusted.value().resources[5].refused->message, Catch::Contains("device"));  // regular files only
 }

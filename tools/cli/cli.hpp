@@ -16,6 +16,7 @@ enum ExitCode : int {
     kOutput = 4,    // the output could not be written
     kWarnings = 5,  // --warnings-as-errors and at least one warning was printed
     kMissingTool = 6,  // a tool the command runs is not installed (validate: Node.js, the npm validator)
+    kToolFailed = 7,   // a tool the command runs failed (validate: node ended without a complete report)
 };
 
 int exitCodeFor(const Error& e);

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -44,22 +46,50 @@ struct Run {
     std::string failure;  // why it could not start
 };
 
-// Runs argv with stdout captured (stderr passes through); no shell, so no quoting.
-Run runCaptured(std::vector<std::string> args) {
+// One block of bytes to the child's stdin.
+struct Chunk {
+    const uint8_t* data;
+    size_t size;
+};
+
+// Writes what it can of `input` to the non-blocking fd; false once the reader is gone (EPIPE) or
+// everything is written.
+bool feed(int fd, const std::vector<Chunk>& input, size_t& chunk, size_t& at) {
+    while (chunk < input.size()) {
+        if (at == input[chunk].size) {
+            ++chunk, at = 0;
+            continue;
+        }
+        const ssize_t n = ::write(fd, input[chunk].data + at, input[chunk].size - at);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return true;
+        if (n < 0) return false;  // EPIPE: the child stopped reading; its status says why
+        at += size_t(n);
+    }
+    return false;
+}
+
+// Runs argv with `input` on its stdin and stdout captured whole, any size (stderr passes through);
+// no shell, so no quoting. stdin is written while stdout is read (poll), so neither pipe's 64 KiB
+// buffer can stall the other; SIGPIPE is ignored meanwhile, so a child that exits early is its
+// status, not our death.
+Run runCaptured(std::vector<std::string> args, const std::vector<Chunk>& input) {
     Run run;
-    int fds[2];
-    if (::pipe(fds) != 0) return run.failure = std::strerror(errno), run;
-    int report[2];  // the child writes errno here when exec fails
-    if (::pipe(report) != 0) return run.failure = std::strerror(errno), run;
+    int out[2], in[2], report[2];  // report: the child writes errno here when exec fails
+    if (::pipe2(out, O_CLOEXEC) != 0) return run.failure = std::strerror(errno), run;
+    if (::pipe2(in, O_CLOEXEC) != 0) return run.failure = std::strerror(errno), run;
+    if (::pipe2(report, O_CLOEXEC) != 0) return run.failure = std::strerror(errno), run;
     std::fflush(stdout);
     std::fflush(stderr);
+    struct sigaction ignore {}, previous {};
+    ignore.sa_handler = SIG_IGN;
+    ::sigaction(SIGPIPE, &ignore, &previous);
     const pid_t pid = ::fork();
     if (pid < 0) return run.failure = std::strerror(errno), run;
     if (pid == 0) {
-        ::dup2(fds[1], 1);
-        ::close(fds[0]);
-        ::close(report[0]);
-        ::fcntl(report[1], F_SETFD, FD_CLOEXEC);
+        ::sigaction(SIGPIPE, &previous, nullptr);
+        ::dup2(out[1], 1);  // dup2 clears O_CLOEXEC on 0 and 1 only
+        ::dup2(in[0], 0);
         std::vector<char*> argv;
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
@@ -68,23 +98,58 @@ Run runCaptured(std::vector<std::string> args) {
         (void)!::write(report[1], &err, sizeof err);
         ::_exit(127);
     }
-    ::close(fds[1]);
+    ::close(out[1]);
+    ::close(in[0]);
     ::close(report[1]);
+    ::fcntl(in[1], F_SETFL, O_NONBLOCK);
+    size_t chunk = 0, at = 0;
+    int writeFd = in[1];
     char buf[65536];
-    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) != 0;) {
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) break;
-        run.stdoutText.append(buf, size_t(n));
+    for (;;) {
+        pollfd fds[2] = {{out[0], POLLIN, 0}, {writeFd, POLLOUT, 0}};
+        if (::poll(fds, writeFd >= 0 ? 2 : 1, -1) < 0) {
+            if (errno == EINTR) continue;
+            break;
+        }
+        if (writeFd >= 0 && (fds[1].revents & (POLLOUT | POLLERR | POLLHUP)) && !feed(writeFd, input, chunk, at)) {
+            ::close(writeFd);  // all written (or the child is gone): its end of file
+            writeFd = -1;
+        }
+        if (fds[0].revents & (POLLIN | POLLHUP | POLLERR)) {
+            const ssize_t n = ::read(out[0], buf, sizeof buf);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) break;
+            run.stdoutText.append(buf, size_t(n));
+        }
     }
-    ::close(fds[0]);
+    if (writeFd >= 0) ::close(writeFd);
+    ::close(out[0]);
     int err = 0;
     const bool execFailed = ::read(report[0], &err, sizeof err) == ssize_t(sizeof err);
     ::close(report[0]);
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    ::sigaction(SIGPIPE, &previous, nullptr);
     if (execFailed) return run.failure = std::strerror(err), run;
     run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return run;
+}
+
+// validate.mjs --stdin reads: one JSON line {"files": [{"uri", "size", "resources": [{"uri", "size"}
+// or {"uri", "refused"}]}]}, then the bytes of each file and of its resources, in that order.
+// Paths that are not UTF-8 are written with U+FFFD (the reports are matched by position, not name).
+std::string bundleHeader(const std::vector<GltfBundle>& bundles) {
+    using json = nlohmann::json;
+    const char* const kRefused = "not read by morphkit (its error says why)";  // the validator's IO_ERROR
+    json files = json::array();
+    for (const auto& b : bundles) {
+        json resources = json::array();
+        for (const auto& r : b.resources)
+            resources.push_back(r.refused ? json{{"uri", r.uri}, {"refused", kRefused}}
+                                          : json{{"uri", r.uri}, {"size", r.bytes.size()}});
+        files.push_back({{"uri", b.path}, {"size", b.bytes.size()}, {"resources", resources}});
+    }
+    return json{{"files", files}}.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 int missing(const std::string& what, const std::string& hint) {
@@ -94,8 +159,7 @@ int missing(const std::string& what, const std::string& hint) {
 
 // One file's report (the validator's JSON): errors as morphkit errors, warnings as morphkit warnings
 // (so --warnings-as-errors applies), infos and hints counted (listed with --verbose). True: no errors.
-bool printReport(const nlohmann::json& report) {
-    const std::string file = report.value("uri", std::string());
+bool printReport(const nlohmann::json& report, const std::string& file) {
     const nlohmann::json& issues = report.at("issues");
     const int errors = issues.value("numErrors", 0), warnings = issues.value("numWarnings", 0);
     note("morphkit: validate %s: %d errors, %d warnings, %d infos, %d hints\n", file.c_str(), errors, warnings,
@@ -132,6 +196,14 @@ bool printReport(const nlohmann::json& report) {
     return errors == 0;
 }
 
+int failed(const std::string& script, const Run& run) {
+    std::fprintf(stderr,
+                 "morphkit: error: the validator failed: %s exited with status %d without a complete report\n"
+                 "morphkit: hint: its messages are above; run 'node %s --json FILE' to see them alone\n",
+                 script.c_str(), run.status, script.c_str());
+    return kToolFailed;
+}
+
 int runValidate(const std::vector<std::string>& files) {
     for (const auto& f : files)
         if (!isFile(f)) {
@@ -139,6 +211,20 @@ int runValidate(const std::vector<std::string>& files) {
                          ::access(f.c_str(), F_OK) == 0 ? "not a regular file" : "no such file");
             return kInput;
         }
+    // Every byte the validator sees is read here, through the checks every input gets (path
+    // policy, regular files, size limits): node reads no file of the input (docs/limits.md).
+    const Limits limits;  // validate has no limit options: the defaults
+    Diagnostics diag;
+    std::vector<GltfBundle> bundles;
+    for (const auto& f : files) {
+        auto b = readGltfBundle(f, limits, diag);
+        if (!b) {
+            reportWarnings(diag);
+            return reportError(b.error());
+        }
+        bundles.push_back(std::move(b.value()));
+    }
+    reportWarnings(diag);
     const std::string script = validatorScript();
     if (!isFile(script))
         return missing("tools/js/validate.mjs (looked at " + script + ")",
@@ -153,20 +239,29 @@ int runValidate(const std::vector<std::string>& files) {
         detail("morphkit: glTF-Validator %s (%s)\n",
                pkg.is_object() ? pkg.value("version", std::string("?")).c_str() : "?", module.c_str());
     }
+    const std::string header = bundleHeader(bundles);
+    std::vector<Chunk> input{{reinterpret_cast<const uint8_t*>(header.data()), header.size()}};
+    for (const auto& b : bundles) {
+        input.push_back({b.bytes.data(), b.bytes.size()});
+        for (const auto& r : b.resources) input.push_back({r.bytes.data(), r.bytes.size()});
+    }
     const char* nodeEnv = std::getenv("MORPHKIT_NODE");
-    std::vector<std::string> args{nodeEnv && *nodeEnv ? nodeEnv : "node", script, "--json"};
-    args.insert(args.end(), files.begin(), files.end());
-    const Run run = runCaptured(args);
+    std::vector<std::string> args{nodeEnv && *nodeEnv ? nodeEnv : "node", script, "--json", "--stdin"};
+    const Run run = runCaptured(args, input);
     if (run.status < 0)
         return missing("Node.js: cannot run '" + args[0] + "': " + run.failure,
                        "install Node.js 20 (tools/setup.sh), or set MORPHKIT_NODE to its path");
     const auto reports = nlohmann::json::parse(run.stdoutText, nullptr, false);
-    if (!reports.is_array() || reports.size() != files.size()) {
-        std::fprintf(stderr, "morphkit: error: %s exited with status %d without a report\n", script.c_str(), run.status);
-        return kMissingTool;
-    }
+    if (!reports.is_array() || reports.size() != files.size() || run.status > 1) return failed(script, run);
     bool ok = true;
-    for (const auto& r : reports) ok = printReport(r) && ok;
+    for (size_t i = 0; i < files.size(); ++i) {
+        // A URI the checks refused reached the validator as a resource it could not load: said here
+        // with the reason, and an error of the file whatever the validator made of it.
+        for (const auto& r : bundles[i].resources)
+            if (r.refused) reportError(*r.refused), ok = false;
+        if (!reports[i].is_object() || !reports[i].contains("issues")) return failed(script, run);
+        ok = printReport(reports[i], files[i]) && ok;
+    }
     return ok ? kOk : kInput;
 }
 
@@ -183,8 +278,9 @@ void addValidateCommand(CLI::App& app, int& exitCode) {
     cmd->footer("Examples:\n"
                 "  morphkit validate head.glb\n"
                 "  morphkit validate --warnings-as-errors out/*.glb   # CI: fail on any warning too\n"
-                "Exit codes: 0 valid, 3 a file has errors or cannot be read, 5 warnings with --warnings-as-errors, "
-                "6 Node.js or the validator module missing.");
+                "Exit codes: 0 valid, 3 a file has errors or cannot be read (or names a file outside its folder, not a "
+                "regular file, or too large: docs/limits.md), 5 warnings with --warnings-as-errors, 6 Node.js or the "
+                "validator module missing, 7 the validator failed.");
     cmd->callback([files, &exitCode] { exitCode = runValidate(*files); });
 }
 

@@ -2,10 +2,17 @@
 // Validate .glb/.gltf files with the Khronos glTF-Validator (npm gltf-validator).
 //
 //   node tools/js/validate.mjs [--json] FILE...
+//   node tools/js/validate.mjs --json --stdin < BUNDLE      (what `morphkit validate` runs)
 //
 // Exit status: 0 if every file has 0 errors and 0 warnings, 1 otherwise,
 // 2 on a usage error or a file that cannot be read.
 // Infos and hints are counted but never fail a file.
+//
+// --stdin: the files and every external file they name come on stdin, read and checked by morphkit
+// (path policy, regular files only, size limits: docs/limits.md); this script then opens no file of
+// the input at all. The bundle: one JSON line {"files": [{"uri", "size", "resources": [{"uri",
+// "size"} | {"uri", "refused"}]}]}, then each file's bytes followed by its resources' bytes.
+// Without --stdin, FILE's side files are read beside it, as given: for trusted files (the tests').
 //
 // KHR_texture_basisu (KTX2 textures) is not known to the pinned validator: basisu_check.mjs checks
 // those images against the extension's rules instead, and the validator's two messages on each
@@ -26,9 +33,11 @@ function usage(msg) {
 
 const args = process.argv.slice(2);
 const json = args.includes('--json');
-const files = args.filter((a) => a !== '--json');
+const fromStdin = args.includes('--stdin');
+const files = args.filter((a) => a !== '--json' && a !== '--stdin');
 for (const a of files) if (a.startsWith('--')) usage(`unknown option ${a}`);
-if (files.length === 0) usage('no input files');
+if (fromStdin && files.length) usage('--stdin takes no FILE');
+if (!fromStdin && files.length === 0) usage('no input files');
 
 // Resolve external resources (.bin buffers, image files) relative to the asset,
 // so a .gltf with side files is validated as a whole. data: URIs never reach
@@ -54,22 +63,55 @@ async function applyBasisuCheck(report, bytes, readResource) {
   [is.numErrors, is.numWarnings, is.numInfos, is.numHints] = [0, 1, 2, 3].map(count);
 }
 
+// The bundle on stdin (see the top): [{ uri, bytes, readResource }], every byte already read.
+async function stdinInputs() {
+  const chunks = [];
+  for await (const c of process.stdin) chunks.push(c);
+  const all = Buffer.concat(chunks);
+  const nl = all.indexOf(0x0a);
+  if (nl < 0) usage('--stdin: no bundle header');
+  const header = JSON.parse(all.toString('utf8', 0, nl));
+  let at = nl + 1;
+  const take = (n) => {
+    if (at + n > all.length) usage('--stdin: the bundle is shorter than its header says');
+    const b = new Uint8Array(all.buffer, all.byteOffset + at, n);
+    at += n;
+    return b;
+  };
+  return header.files.map((f) => {
+    const bytes = take(f.size);
+    const resources = new Map(f.resources.map((r) => [r.uri, r.refused === undefined ? take(r.size) : new Error(r.refused)]));
+    // Only what morphkit read: any other URI, or a refused one, is not loaded (the validator reports it).
+    const readResource = async (uri) => {
+      const r = resources.get(uri);
+      if (r instanceof Uint8Array) return r;
+      throw r || new Error(`${uri}: not read by morphkit`);
+    };
+    return { uri: f.uri, bytes, readResource };
+  });
+}
+
+async function fileInputs() {
+  const out = [];
+  for (const file of files) {
+    try {
+      out.push({ uri: file, bytes: new Uint8Array(await readFile(file)), readResource: resourceReader(file) });
+    } catch (e) {
+      console.error(`validate: ${file}: cannot read: ${e.message}`);
+      status = 2;
+    }
+  }
+  return out;
+}
+
 let status = 0;
 const reports = [];
-for (const file of files) {
-  let bytes;
-  try {
-    bytes = new Uint8Array(await readFile(file));
-  } catch (e) {
-    console.error(`validate: ${file}: cannot read: ${e.message}`);
-    status = 2;
-    continue;
-  }
+for (const { uri: file, bytes, readResource } of fromStdin ? await stdinInputs() : await fileInputs()) {
   let report;
   try {
     report = await validator.validateBytes(bytes, {
       uri: file,
-      externalResourceFunction: resourceReader(file),
+      externalResourceFunction: readResource,
       maxIssues: 0, // 0 = unlimited; the default (100) would hide issues in big files
       writeTimestamp: false, // keep --json output reproducible
     });
@@ -78,7 +120,7 @@ for (const file of files) {
     // empty or garbage file): that is an invalid asset, not a usage error.
     report = { uri: file, rejected: String(e), issues: { numErrors: 1, numWarnings: 0, numInfos: 0, numHints: 0, messages: [] } };
   }
-  if (!report.rejected) await applyBasisuCheck(report, bytes, resourceReader(file));
+  if (!report.rejected) await applyBasisuCheck(report, bytes, readResource);
   reports.push(report);
   const is = report.issues;
   if (is.numErrors > 0 || is.numWarnings > 0) status = Math.max(status, 1);
@@ -94,5 +136,7 @@ for (const file of files) {
     console.log(`  ${SEVERITY[m.severity]}: ${m.code} ${where}: ${m.message}`);
   }
 }
-if (json) console.log(JSON.stringify(reports, null, 2));
-process.exit(status);
+// Not process.exit: it would cut a report larger than the pipe's 64 KiB buffer (node writes to
+// pipes asynchronously); the process ends once stdout is drained.
+if (json) process.stdout.write(JSON.stringify(reports, null, 2) + '\n');
+process.exitCode = status;

@@ -11,6 +11,7 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <optional>
 
 namespace morphkit {
 
@@ -165,6 +166,29 @@ MORPHKIT_API Result<std::vector<EncodedFile>> encodeAssetReleasing(Asset& asset,
 // input error before any byte is read) of at most `maxBytes` bytes.
 MORPHKIT_API Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
 MORPHKIT_API Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
+// A glTF input (.glb or .gltf) through the same checks, its kind decided from its first bytes
+// before the rest is read: a GLB's 12-byte header (version 2, a length no larger than the file; only
+// that length is read, bytes after it are a warning), or a '{' after a UTF-8 BOM and white space.
+// Anything else is "not a glTF file" at once, whatever its size (docs/limits.md).
+MORPHKIT_API Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag);
+// A glTF file and the external files it names (buffer and image URIs), each read through the checks
+// every input gets: the path policy (inside the file's folder unless limits.allowOutsidePaths),
+// regular files only, limits.maxInputBytes each. For `validate`, which hands the Khronos validator
+// these bytes and nothing else. A URI that is refused has no bytes and the error saying why.
+struct GltfResource {
+    std::string uri;      // as written in the file (percent-encoded)
+    std::string pointer;  // of its first use, e.g. /images/0/uri
+    std::vector<uint8_t> bytes;
+    std::optional<Error> refused;  // outside the folder, not a regular file, too large, missing
+};
+struct GltfBundle {
+    std::string path;
+    std::vector<uint8_t> bytes;            // the file (a GLB: its declared length)
+    std::vector<GltfResource> resources;   // empty when the JSON does not parse (the validator says so)
+    size_t refusedCount = 0;
+};
+// Errors: the file itself (not a regular file, too large, not a glTF file, JSON nested too deep).
+MORPHKIT_API Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits, Diagnostics& diag);
 // An input file read in blocks, for parsers that stream: opened with the same checks.
 class MORPHKIT_API InputFile {
 public:

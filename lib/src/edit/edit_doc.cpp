@@ -9,9 +9,11 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <set>
+#include <tuple>
 
 namespace fs = std::filesystem;
 
@@ -47,6 +49,7 @@ Result<Unit> embedImages(EditDoc& d, const Limits& limits) {
         if (!file) return file.error();
         auto bytes = readInputFile(file.value(), limits.maxInputBytes);
         if (!bytes) return pointerError(d.path, ptr, file.value() + " " + bytes.error().message);
+        d.readFiles.push_back(file.value());
         std::string mime = image.value("mimeType", "");
         if (mime.empty()) {
             if (startsWith(bytes.value(), "\x89PNG", 4)) mime = "image/png";
@@ -127,7 +130,7 @@ Result<std::vector<V>> readVecs(const tinygltf::Model& model, int accessor, int 
 }  // namespace
 
 Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Limits& limits) {
-    auto bytes = readInputFile(path, limits.maxInputBytes);
+    auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
     if (!bytes) return bytes.error();
     EditDoc d;
     d.path = path;
@@ -139,6 +142,13 @@ Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Li
     if (!raw) return raw.error();
     RawGltf& r = raw.value();
     d.doc = std::move(r.doc);
+    d.readFiles.push_back(path);
+    // The external buffers (readRawGltf read them under the same policy): an output named like one
+    // (-o X.gltf writes X.bin) must not replace it (encodeEditDoc checks).
+    for (size_t b = 0; b < r.specs.size(); ++b)
+        if (r.specs[b].hasUri && r.specs[b].uri.rfind("data:", 0) != 0)
+            if (auto file = resolveGltfUri(r.specs[b].uri, "/buffers/" + std::to_string(b) + "/uri", path, limits))
+                d.readFiles.push_back(file.value());
 
     // Buffer 0 of the output holds every data buffer, each 4-aligned; meshopt fallback buffers (no
     // data) follow as buffers 1.. as they were.
@@ -154,6 +164,16 @@ Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Li
             buffers.push_back(kept);
             continue;
         }
+        // Buffer 0 keeps the first data buffer's name, extras and extensions (docs/editing.md); those
+        // of the others joined into it have no buffer left to stay on.
+        const json& given = d.doc["buffers"][b];
+        for (const char* key : {"name", "extras", "extensions"})
+            if (given.is_object() && given.contains(key)) {
+                if (dataBuffers == 0) buffers[0][key] = given[key];
+                else diag.warnings.push_back({path, 0, "/buffers/" + std::to_string(b) + "/" + key + " is dropped: "
+                                              "the edit joins every buffer into buffer 0, which keeps only the first "
+                                              "data buffer's"});
+            }
         align4(d.bin);
         base[b] = d.bin.size();
         d.bin.insert(d.bin.end(), r.buffers[b].begin(), r.buffers[b].end());
@@ -379,6 +399,14 @@ Result<std::vector<WeightClip>> readWeightClips(const tinygltf::Model& model, in
                 return fileError(path, where + "/output: " + std::to_string(clip.output.size()) + " values for " +
                                            std::to_string(clip.times.size()) + " keys of " + std::to_string(n) +
                                            " targets (expected " + std::to_string(clip.times.size() * per) + ")");
+            // NaN and infinity have no place in a clip (a timeline cannot hold them, and the rebuild of
+            // extract's output would fail): refused here, naming the accessor.
+            for (const auto& [values, accessor, what] :
+                 {std::tuple{&clip.times, s.input, "input"}, std::tuple{&clip.output, s.output, "output"}})
+                for (size_t k = 0; k < values->size(); ++k)
+                    if (!std::isfinite((*values)[k]))
+                        return fileError(path, "/accessors/" + std::to_string(accessor) + " (" + where + "/" + what +
+                                                   "): value " + std::to_string(k) + " is not finite (NaN or infinity)");
             for (size_t k = 1; k < clip.times.size(); ++k)
                 if (!(clip.times[k] > clip.times[k - 1]))
                     return fileError(path, where + "/input: key times are not strictly increasing at key " + std::to_string(k));
@@ -474,15 +502,22 @@ Result<std::vector<EncodedFile>> encodeEditDoc(EditDoc& d, const std::string& ou
                      "use -o NAME.glb for binary glTF or -o NAME.gltf for JSON plus .bin"};
     if (!d.bin.empty()) {
         if (!d.doc.contains("buffers") || d.doc["buffers"].empty()) d.doc["buffers"] = json::array({json::object()});
-        d.doc["buffers"][0] = json{{"byteLength", d.bin.size()}};
+        json& b0 = d.doc["buffers"][0];  // its name, extras and extensions stay (openEditDoc)
+        b0.erase("uri");                 // a .glb's BIN chunk; a .gltf's .bin is named by gltfFiles
+        b0["byteLength"] = d.bin.size();
     }
+    const std::string binPath = fs::path(outputPath).replace_extension(".bin").string();
+    // Every file this edit writes against every file it read (the input's .bin and images too):
+    // `animate A.gltf -o B.gltf` must not replace A's B.bin.
+    std::vector<std::string> outputs{outputPath};
+    if (ext == ".gltf") outputs.push_back(binPath);
+    if (auto ok = checkOutputsNotInputs(outputs, d.readFiles); !ok) return ok.error();
     if (ext == ".glb") {
         std::vector<EncodedFile> files(1);
         files[0].path = outputPath;
         files[0].bytes = writeGlb(d.doc, std::move(d.bin));
         return files;
     }
-    const std::string binPath = fs::path(outputPath).replace_extension(".bin").string();
     return gltfFiles(d.doc, std::move(d.bin), binPath, outputPath);
 }
 

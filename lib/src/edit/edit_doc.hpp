@@ -18,6 +18,7 @@ struct EditDoc {
     nlohmann::json doc;      // as written
     std::vector<uint8_t> bin;  // the output's buffer 0: the input's data buffers joined, then appended views
     std::vector<int> bufferMap;  // [input buffer]: its index in the output
+    std::vector<std::string> readFiles;  // the input and every external buffer and image it read: never outputs
 };
 Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Limits& limits);
 

@@ -459,6 +459,66 @@ Result<std::string> resolveGltfUri(const std::string& uri, const std::string& po
     return resolveUri(uri, pointer, path, limits);
 }
 
+namespace {
+
+// Each external (non-data:) URI of buffers and images, once, with the pointer of its first use.
+std::vector<std::pair<std::string, std::string>> externalUris(const json& doc) {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const char* list : {"buffers", "images"}) {
+        if (!doc.contains(list) || !doc[list].is_array()) continue;
+        for (size_t i = 0; i < doc[list].size(); ++i) {
+            const json& item = doc[list][i];
+            if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+            const std::string uri = item["uri"].get<std::string>();
+            if (uri.empty() || isDataUri(uri)) continue;
+            bool seen = false;
+            for (const auto& u : out) seen = seen || u.first == uri;
+            if (!seen) out.emplace_back(uri, std::string("/") + list + "/" + std::to_string(i) + "/uri");
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits, Diagnostics& diag) {
+    auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
+    if (!bytes) return bytes.error();
+    GltfBundle bundle;
+    bundle.path = path;
+    bundle.bytes = std::move(bytes.value());
+    std::string text;
+    if (bundle.bytes.size() >= 4 && std::memcmp(bundle.bytes.data(), "glTF", 4) == 0) {
+        auto chunks = splitGlb(bundle.bytes);
+        if (!chunks) return bundle;  // the validator says what is wrong with the GLB
+        text = std::move(chunks.value().json);
+    } else {
+        text.assign(bundle.bytes.begin(), bundle.bytes.end());
+    }
+    if (auto depth = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !depth) return depth.error();
+    const json doc = json::parse(text, nullptr, false);
+    if (!doc.is_object()) return bundle;  // no URIs to read; the validator reports the syntax
+    for (const auto& [uri, pointer] : externalUris(doc)) {
+        GltfResource r;
+        r.uri = uri, r.pointer = pointer;
+        auto file = resolveUri(uri, pointer, path, limits);
+        if (file) {
+            auto data = readInputFile(file.value(), limits.maxInputBytes);
+            if (data) r.bytes = std::move(data.value());
+            else r.refused = pointerError(path, pointer, file.value() + " " + data.error().message);
+        } else {
+            r.refused = file.error();
+        }
+        if (r.refused) {
+            r.refused->advice = "only regular files inside the glTF file's folder, each within the input size limit, "
+                                "are read (docs/limits.md): move the file beside it";
+            bundle.refusedCount++;
+        }
+        bundle.resources.push_back(std::move(r));
+    }
+    return bundle;
+}
+
 std::optional<std::vector<uint8_t>> decodeDataUri(const std::string& uri) {
     if (!isDataUri(uri)) return std::nullopt;
     const size_t comma = uri.find(',');
@@ -467,7 +527,7 @@ std::optional<std::vector<uint8_t>> decodeDataUri(const std::string& uri) {
 }
 
 Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits) {
-    auto bytes = readInputFile(path, limits.maxInputBytes);
+    auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
     if (!bytes) return bytes.error();
     return parseModel(std::move(bytes.value()), path, diag, limits);
 }

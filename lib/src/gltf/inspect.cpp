@@ -287,7 +287,7 @@ std::optional<InspectQuantization> quantizationRecordOf(const std::vector<uint8_
 }
 
 Result<InspectReport> inspectFile(const std::string& path, Diagnostics& diag, const Limits& limits) {
-    auto bytes = readInputFile(path, limits.maxInputBytes);
+    auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
     if (!bytes) return bytes.error();
     auto model = parseModel(bytes.value(), path, diag, limits);
     if (!model) return model.error();

@@ -2,6 +2,7 @@
 #include "morphkit/morphkit.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -87,6 +88,96 @@ Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t max
 
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes) {
     return readAll<std::string>(path, maxBytes);
+}
+
+namespace {
+
+// Up to `n` bytes at `offset` (fewer at the end of the file); false with errno set on an error.
+bool readAt(int fd, uint8_t* into, size_t n, uint64_t offset, size_t& got) {
+    got = 0;
+    while (got < n) {
+        const ssize_t r = ::pread(fd, into + got, n - got, off_t(offset + got));
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) return false;
+        if (r == 0) break;
+        got += size_t(r);
+    }
+    return true;
+}
+
+uint32_t u32At(const uint8_t* b) { return uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24; }
+
+bool jsonSpace(uint8_t c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+constexpr const char* kNotGltfAdvice = "pass a .glb or .gltf file";
+
+// The bytes of the file worth reading: the GLB's declared length, or the whole of a JSON file
+// once its first byte after a BOM and white space is '{'. Decided from the first bytes only.
+Result<uint64_t> gltfLength(int fd, uint64_t size, const std::string& path, Diagnostics& diag) {
+    uint8_t head[4096];
+    size_t got = 0;
+    if (!readAt(fd, head, 12, 0, got))
+        return inputError(path, 0, "cannot read file: " + std::string(std::strerror(errno)), "check the file");
+    if (got >= 4 && std::memcmp(head, "glTF", 4) == 0) {
+        if (got < 12) return inputError(path, 0, "not a readable GLB file: shorter than the 12-byte GLB header", kNotGltfAdvice);
+        if (u32At(head + 4) != 2)
+            return inputError(path, 0, "not a readable GLB file: version " + std::to_string(u32At(head + 4)) + ", not 2",
+                              "glTF 1.0 binary files are not read; convert the file to glTF 2.0");
+        const uint64_t length = u32At(head + 8);
+        if (length < 20)
+            return inputError(path, 0, "not a readable GLB file: its header says " + std::to_string(length) +
+                                           " bytes, less than a header and one chunk header (20)", "the file is damaged");
+        if (length > size)
+            return inputError(path, 0, "not a readable GLB file: its header says " + std::to_string(length) +
+                                           " bytes, the file has " + std::to_string(size) + ": it is truncated",
+                              "the file is damaged or was not copied whole");
+        if (length < size)
+            diag.warnings.push_back(Warning{path, 0, "its GLB header says " + std::to_string(length) + " bytes: the " +
+                                                         std::to_string(size - length) + " bytes after them are ignored"});
+        return length;
+    }
+    // JSON: a BOM (EF BB BF), white space, then the object. Blocks of white space are skipped
+    // without keeping them, so a huge file of spaces costs no memory.
+    uint64_t at = got >= 3 && head[0] == 0xEF && head[1] == 0xBB && head[2] == 0xBF ? 3 : 0;
+    for (;;) {
+        if (!readAt(fd, head, sizeof head, at, got))
+            return inputError(path, 0, "cannot read file: " + std::string(std::strerror(errno)), "check the file");
+        size_t i = 0;
+        while (i < got && jsonSpace(head[i])) ++i;
+        if (i < got) {
+            if (head[i] == '{') return size;
+            char byte[8];
+            std::snprintf(byte, sizeof byte, "0x%02X", unsigned(head[i]));
+            return inputError(path, 0, "not a glTF file: byte " + std::to_string(at + i) + " is " + byte +
+                                           ", where a GLB starts with \"glTF\" and a .gltf with a JSON object ('{')",
+                              kNotGltfAdvice);
+        }
+        if (got < sizeof head)
+            return inputError(path, 0, size == 0 ? "not a glTF file: it is empty" : "not a glTF file: only white space",
+                              kNotGltfAdvice);
+        at += got;
+    }
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag) {
+    auto opened = openRegular(path, maxBytes);
+    if (!opened) return opened.error();
+    const auto [fd, size] = opened.value();
+    auto length = gltfLength(fd, size, path, diag);
+    if (!length) {
+        ::close(fd);
+        return length.error();
+    }
+    std::vector<uint8_t> out(size_t(length.value()));
+    size_t got = 0;
+    const bool ok = readAt(fd, out.data(), out.size(), 0, got);
+    const int err = errno;
+    ::close(fd);
+    if (!ok) return inputError(path, 0, "cannot read file: " + std::string(std::strerror(err)), "check the file");
+    out.resize(got);  // shrank while we read: keep what is there (the parser says what is missing)
+    return out;
 }
 
 Result<InputFile> InputFile::open(const std::string& path, uint64_t maxBytes) {
