@@ -3,8 +3,11 @@
 #include "morphkit/edit.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -195,4 +198,78 @@ TEST_CASE("selecting a mesh: by name or index; an unknown one is a usage error",
     CHECK(none.error().advice.find("0 'quad' (3 targets)") != std::string::npos);
     auto rename = loadRenameMap(file, Limits{});  // a .glb is no JSON object
     CHECK_FALSE(rename.ok());
+}
+
+namespace {
+
+// Rewrites a GLB's JSON (and BIN chunk) in place through `edit`.
+template <class Edit>
+void rewriteGlb(const std::string& file, Edit edit) {
+    std::ifstream in(file, std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    uint32_t jsonLen = 0, binLen = 0;
+    std::memcpy(&jsonLen, &b[12], 4);
+    std::memcpy(&binLen, &b[20 + jsonLen], 4);
+    nlohmann::json doc = nlohmann::json::parse(b.substr(20, jsonLen));
+    std::string bin = b.substr(28 + jsonLen, binLen);
+    edit(doc, bin);
+    std::string text = doc.dump();
+    text.resize((text.size() + 3) & ~size_t(3), ' ');
+    auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    const std::string out = "glTF" + u32(2) + u32(uint32_t(28 + text.size() + bin.size())) + u32(uint32_t(text.size())) +
+                            "JSON" + text + u32(uint32_t(bin.size())) + std::string("BIN\0", 4) + bin;
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << out;
+}
+
+nlohmann::json glbJson(const EncodedFile& f) {
+    uint32_t jsonLen = 0;
+    std::memcpy(&jsonLen, &f.bytes[12], 4);
+    return nlohmann::json::parse(std::string(f.bytes.begin() + 20, f.bytes.begin() + 20 + jsonLen));
+}
+
+}  // namespace
+
+TEST_CASE("edits keep buffer 0's name, extras and extensions, and a mesh.extras that is not an object", "[edit]") {
+    TempDir dir;
+    const std::string file = writeRig(dir);
+    rewriteGlb(file, [](nlohmann::json& doc, std::string&) {
+        doc["buffers"][0]["name"] = "data";
+        doc["buffers"][0]["extras"] = {{"owner", "studio"}};
+        doc["buffers"][0]["extensions"] = {{"EXT_test", {{"x", 1}}}};
+        doc["meshes"][0]["extras"] = "made by hand";
+    });
+    Diagnostics diag;
+    TargetEdits e;
+    e.rename = {{"ta", "jawOpen"}};
+    auto r = editTargets(file, (dir.path / "out.glb").string(), MeshSelector{}, e, diag);
+    REQUIRE(r.ok());
+    const auto doc = glbJson(r.value().files[0]);
+    CHECK(doc["buffers"][0]["name"] == "data");
+    CHECK(doc["buffers"][0]["extras"]["owner"] == "studio");
+    CHECK(doc["buffers"][0]["extensions"]["EXT_test"]["x"] == 1);
+    CHECK_FALSE(doc["buffers"][0].contains("uri"));
+    CHECK(doc["meshes"][0]["extras"] == "made by hand");  // kept, not replaced by an object
+    bool warned = false;
+    for (const auto& w : diag.warnings) warned |= w.message.find("/meshes/0/extras is a string") != std::string::npos;
+    CHECK(warned);
+}
+
+TEST_CASE("extract refuses a weight sampler holding NaN or infinity, naming the accessor", "[edit]") {
+    TempDir dir;
+    const std::string file = writeRig(dir);
+    int outputAccessor = -1;
+    rewriteGlb(file, [&](nlohmann::json& doc, std::string& bin) {
+        outputAccessor = doc["animations"][0]["samplers"][0]["output"].get<int>();
+        const auto& acc = doc["accessors"][size_t(outputAccessor)];
+        const auto& view = doc["bufferViews"][acc["bufferView"].get<size_t>()];
+        const size_t at = view.value("byteOffset", size_t(0)) + acc.value("byteOffset", size_t(0));
+        const float inf = INFINITY;
+        std::memcpy(&bin[at], &inf, 4);
+    });
+    Diagnostics diag;
+    auto r = extractGltf(file, (dir.path / "x").string(), ExtractOptions{}, diag);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().kind == ErrorKind::Input);
+    CHECK_THAT(r.error().message, Catch::Contains("/accessors/" + std::to_string(outputAccessor)) &&
+                                      Catch::Contains("not finite"));
 }

@@ -67,11 +67,12 @@ Result<WeightTrack> readTrack(const tinygltf::Model& model, const tinygltf::Anim
     return track;
 }
 
-double durationOf(const tinygltf::Model& model, const tinygltf::Animation& anim) {
+// The last key time of any track: from the data, not the accessors' `max` (which may be missing,
+// or lie: a smaller one cut the output to one frame).
+double durationOf(const std::vector<WeightTrack>& tracks) {
     double duration = 0;
-    for (const auto& s : anim.samplers)
-        if (s.input >= 0 && size_t(s.input) < model.accessors.size() && !model.accessors[size_t(s.input)].maxValues.empty())
-            duration = std::max(duration, model.accessors[size_t(s.input)].maxValues[0]);
+    for (const auto& t : tracks)
+        if (!t.input.empty()) duration = std::max(duration, double(t.input.back()));
     return duration;
 }
 
@@ -117,7 +118,7 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
     SampledClip clip;
     clip.name = anim.name;
     clip.fps = fpsOf(anim, options.fps);
-    clip.duration = durationOf(model, anim);
+    clip.duration = durationOf(tracks);
     for (size_t c = 0; c < tracks.size(); ++c)
         for (const auto& name : tracks[c].names) clip.columns.push_back(tracks.size() == 1 ? name : nodeNames[c] + "." + name);
     if (auto ok = checkFrameCount(clip, options.fps > 0, limits, path); !ok) return ok.error();

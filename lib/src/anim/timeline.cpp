@@ -119,6 +119,9 @@ const json* member(const json& obj, const char* name) {
     return it == obj.end() ? nullptr : &*it;
 }
 
+// A key time glTF can store as float seconds (NaN and infinity excluded).
+bool inFloatRange(double seconds) { return std::fabs(seconds) <= FLT_MAX; }
+
 // The first key not after its predecessor, 0 when every key is. Compared as the float seconds
 // glTF stores, not just as written, so two keys can never collapse into one.
 size_t firstNotIncreasing(const TimelineClip& clip) {
@@ -131,6 +134,13 @@ Result<TimelineKey> keyOf(const Resolver& r, const json& key, const std::string&
     TimelineKey out;
     if (const json* f = member(key, "frame")) out.frame = f->get<double>(), out.time = out.frame / fps;
     else out.time = key["time"].get<double>(), out.frame = out.time * fps;
+    if (!inFloatRange(out.time)) {
+        const char* field = member(key, "frame") ? "frame" : "time";
+        return problem(r.path, child(pointer, field), key[field],
+                       "is " + frameText(out.time) + " s at " + frameText(fps) + " fps, beyond the float seconds "
+                       "glTF stores (3.4e38)",
+                       "give key times within the float range (check \"fps\")");
+    }
     auto w = r.pose(member(key, "weights"), child(pointer, "weights"));
     if (!w) return w.error();
     out.weights = std::move(w.value());
@@ -213,6 +223,12 @@ Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const
         }
     }
     if (auto ok = checkKeyCount(r, clip.keys.size(), child(pointer, "sequence"), clip.name); !ok) return ok.error();
+    for (const auto& key : clip.keys)
+        if (!inFloatRange(key.time))
+            return problem(r.path, child(pointer, "sequence"), clipJson["sequence"],
+                           "reaches " + frameText(key.time) + " s at " + frameText(clip.fps) +
+                               " fps, beyond the float seconds glTF stores (3.4e38)",
+                           "shorten the sequence (check \"fps\" and \"start\")");
     // Frames and holds are > 0 by the schema; only float rounding of huge frame numbers can collide.
     if (firstNotIncreasing(clip))
         return problem(r.path, child(pointer, "sequence"), clipJson["sequence"],

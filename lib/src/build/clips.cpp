@@ -2,7 +2,9 @@
 // fitted to keys (docs/timeline.md, docs/capture.md). Checked before any OBJ is read.
 #include "build/build_stages.hpp"
 
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 namespace morphkit {
@@ -52,7 +54,8 @@ Result<Unit> checkTimelineStruct(const Timeline& timeline, size_t targetCount, c
         for (size_t k = 0; k < clip.keys.size(); ++k) {
             const TimelineKey& key = clip.keys[k];
             const std::string at = c + " key " + std::to_string(k);
-            if (!(key.time >= 0) || !std::isfinite(key.time)) return bad(at + ": time must be >= 0 seconds", "");
+            if (!(key.time >= 0) || !(key.time <= FLT_MAX))
+                return bad(at + ": time must be >= 0 seconds and within the float seconds glTF stores (3.4e38)", "");
             if (key.weights.size() != targetCount)
                 return bad(at + " has " + std::to_string(key.weights.size()) + " weights, the rig " +
                                std::to_string(targetCount) + " targets",
@@ -130,6 +133,14 @@ Result<std::vector<Clip>> planClips(const ClipInputs& in, const std::vector<std:
         if (auto ok = checkTimelineStruct(*in.timeline, targetNames.size(), limits); !ok) return ok.error();
         timeline = *in.timeline;
     } else {
+        // --frames N at --fps F: each clip lasts N / F seconds, stored as float (--fps 1e-300 made 1e301).
+        if (!(in.animation.fps > 0) || !(in.animation.frames / in.animation.fps <= FLT_MAX)) {
+            char fps[32];
+            std::snprintf(fps, sizeof fps, "%g", in.animation.fps);
+            return usage("--frames " + std::to_string(in.animation.frames) + " at --fps " + fps +
+                             " does not last a positive time within the float seconds glTF stores (3.4e38)",
+                         "give a positive --fps such that --frames / --fps is at most 3.4e38 seconds");
+        }
         timeline = seedTimeline(targetNames, in.animation);
     }
     auto clips = exportClips(timeline, in.animation, limits);

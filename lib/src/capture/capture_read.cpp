@@ -163,6 +163,14 @@ Result<Unit> finishTimes(CaptureTake& take, const std::string& timeColumn) {
         return inputError(take.file, take.lines[0], "the take has a single row; a clip needs at least 2", kSeeDocs);
     take.startTime = take.times.front();
     for (auto& t : take.times) t -= take.startTime;
+    // glTF stores key times as float seconds: beyond 3.4e38 s a time would be clamped, not kept.
+    for (size_t j = 0; j < take.times.size(); ++j)
+        if (!(take.times[j] <= FLT_MAX))
+            return inputError(take.file, take.lines[j],
+                              "column '" + timeColumn + "': data row " + std::to_string(j + 1) + " is " +
+                                  num(take.times[j]) + " s after the first row, beyond the float seconds glTF "
+                                  "stores (3.4e38)",
+                              "check the time column (and --fps for a frame column)");
     for (size_t j = 1; j < take.times.size(); ++j)
         if (!(keyTime(take.times[j]) > keyTime(take.times[j - 1])))
             return inputError(take.file, take.lines[j],

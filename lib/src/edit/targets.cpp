@@ -266,10 +266,21 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
     }
     json namesJson = json::array();
     for (const auto& s : slots) namesJson.push_back(s.name), report.after.push_back(s.name);
-    if (!meshDoc.contains("extras") || !meshDoc["extras"].is_object()) meshDoc["extras"] = json::object();
-    if (slots.empty()) meshDoc["extras"].erase("targetNames");
-    else meshDoc["extras"]["targetNames"] = namesJson;
-    if (meshDoc["extras"].empty()) meshDoc.erase("extras");
+    // extras of any other JSON type (a string, a number, an array: legal glTF) belong to whoever
+    // wrote them: kept as they are, and the names cannot be written (docs/editing.md).
+    if (meshDoc.contains("extras") && !meshDoc["extras"].is_object() && !meshDoc["extras"].is_null()) {
+        if (!slots.empty())
+            diag.warnings.push_back({path, 0, "/meshes/" + std::to_string(mesh) + "/extras is a " +
+                                                  std::string(meshDoc["extras"].type_name()) +
+                                                  ", not an object: kept as it is, so the target names (" +
+                                                  namesJson.dump() + ") are not written and readers will call "
+                                                  "the targets target0, target1, ..."});
+    } else {
+        if (!meshDoc.contains("extras") || !meshDoc["extras"].is_object()) meshDoc["extras"] = json::object();
+        if (slots.empty()) meshDoc["extras"].erase("targetNames");
+        else meshDoc["extras"]["targetNames"] = namesJson;
+        if (meshDoc["extras"].empty()) meshDoc.erase("extras");
+    }
     auto remapWeights = [&](json& holder) {
         if (!holder.contains("weights") || !holder["weights"].is_array() || holder["weights"].size() != n) return;
         json w = json::array();
