@@ -459,6 +459,11 @@ export function cases() {
       return { args: ['--target', `t=${bin}`], out: path.join(ctx.dir, 'out.gltf'), protect: [bin] };
     }));
 
+  // ---------------------------------------------------------------------------------------------
+  // Round two (issue 24): numbers that overflowed, files read whole before any check, validate
+  // reading outside the path policy.
+  add(roundTwoCases(UP));
+
   // Every input a fuzzer crashed on (tests/hostile/fuzz/<target>/), replayed through the CLI: handled
   // (exit 0, a valid file) or refused as input (exit 3, naming the file); never a crash or report.
   add(fuzzCrashCases());
@@ -466,6 +471,152 @@ export function cases() {
   // Valid inputs still build.
   add(buildCase('build: the standard fixture (control)', 'valid input builds', { code: 0 },
     (ctx, r) => ({ args: ['--target', r.good, '--timeline', r.timeline] })));
+  return list;
+}
+
+// A minimal valid .gltf (one triangle in an embedded buffer) with `images`/`buffers` appended.
+function triangleGltf({ images = [], buffers = [] } = {}) {
+  const tri = Buffer.alloc(36);
+  [0, 0, 0, 1, 0, 0, 0, 1, 0].forEach((v, i) => tri.writeFloatLE(v, 4 * i));
+  return {
+    asset: { version: '2.0' },
+    buffers: [{ uri: `data:application/octet-stream;base64,${tri.toString('base64')}`, byteLength: 36 }, ...buffers],
+    bufferViews: [{ buffer: 0, byteLength: 36 }],
+    accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0] }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }], nodes: [{ mesh: 0 }], scenes: [{ nodes: [0] }], scene: 0,
+    ...(images.length ? { images } : {}),
+  };
+}
+
+// The round-two cases (issue 24; docs/testing.md).
+function roundTwoCases(UP) {
+  const list = [];
+  // Mirror grid: a tolerance of 1e-30 made cell coordinates beyond int64 (UBSan: signed overflow).
+  // The neutral is symmetric across x = 0, so exact partners exist and the build succeeds.
+  const SYMMETRIC = QUADS.replace('v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0',
+    'v -1 0 0\nv 0 0 0\nv 0 1 0\nv -1 1 0\nv 1 0 0\nv 1 1 0');
+  list.push(buildCase('build: --mirror with tolerance 1e-30', 'signed overflow in the mirror hash grid (UB)', { code: 0 },
+    (ctx) => ({ args: ['--target', `smile_L=${ctx.file('smile.obj', SYMMETRIC.replace('v 1 1 0', 'v 1 1 0.25'))}`,
+      '--mirror', 'smile_L=smile_R,x,1e-30'] }), { rig: () => ({ neutral: SYMMETRIC }) }));
+  list.push({
+    name: 'build: rig mirror with center 1e308', why: '2 * center overflowed to infinity, then to int64 (UB)',
+    expect: INPUT(/rig\.json[^\n]*\/operations\/0\/mirror\/center/),
+    setup(ctx) {
+      const r = rig(ctx);
+      const file = ctx.file('rig.json', JSON.stringify({ neutral: 'neutral.obj', targets: [{ name: 'smile_L', path: 'good.obj' }],
+        operations: [{ mirror: { from: 'smile_L', to: 'smile_R', axis: 'x', center: 1e308 } }] }));
+      return { args: ['build', '--rig', file, '-o', r.out], out: r.out, protect: [file, r.neutral, r.good] };
+    },
+  });
+
+  // Bounded before reading: the kind from the first bytes. A sparse 1.5 GB file of zeros used to be
+  // read whole (6.1 GB, 30 s) before "not a glTF file".
+  for (const verb of READERS)
+    list.push({
+      name: `${verb}: a 1.5 GB sparse file of zeros`, why: 'read whole (6.1 GB, 30 s) before any check', heavy: true,
+      expect: INPUT(/zeros\.glb[^\n]*not a glTF file/),
+      setup(ctx) {
+        const file = path.join(ctx.dir, 'zeros.glb');
+        execFileSync('truncate', ['-s', '1500M', file]);
+        const r = readerRun(ctx, verb, file, false);
+        return { ...r, protect: [] };  // hashing 1.5 GB would take the time the case bounds
+      },
+    });
+  list.push({
+    name: 'inspect: a GLB followed by 1.5 GB of zeros', why: 'only the length the GLB header says is read', heavy: true,
+    expect: { code: 0, warn: /tail\.glb[^\n]*GLB header says \d+ bytes/ },
+    setup(ctx) {
+      const file = path.join(ctx.dir, 'tail.glb');
+      writeFileSync(file, readFileSync(ctx.base('float')));
+      execFileSync('truncate', ['-s', '1500M', file]);
+      return { args: ['inspect', file] };
+    },
+  });
+  list.push({
+    name: 'inspect: a GLB header claiming more bytes than the file', why: 'a truncated GLB named as such',
+    expect: INPUT(/short\.glb[^\n]*truncated/),
+    setup(ctx) {
+      const b = readFileSync(ctx.base('float'));
+      b.writeUInt32LE(b.length + 1000, 8);
+      return { args: ['inspect', ctx.file('short.glb', b)] };
+    },
+  });
+
+  // validate: every byte the validator sees is read by morphkit under the path policy (regular
+  // files only, size limits); a URI it refuses is an error naming the file and the pointer.
+  const outsideUris = (dir) => [
+    ['../../etc/passwd', `${UP}etc/passwd`],
+    ['absolute /etc/passwd', '/etc/passwd'],
+    ['%2e%2e', `${'%2e%2e/'.repeat(12)}etc/passwd`],
+    ['backslashes', `${'..\\'.repeat(12)}etc\\passwd`],
+    ['/proc/self/environ', '/proc/self/environ'],
+    ['/dev/zero', '/dev/zero'],
+    ['a symlink out of the folder', 'link.png', () => symlinkSync('/etc/passwd', path.join(dir, 'link.png'))],
+    ['a symlink to /dev/zero', 'zero.bin', () => symlinkSync('/dev/zero', path.join(dir, 'zero.bin'))],
+    ['a FIFO', 'fifo.png', () => fifo(path.join(dir, 'fifo.png'))],
+    ['a folder', 'afolder.png', () => mkdirSync(path.join(dir, 'afolder.png'))],
+  ];
+  for (const kind of ['images', 'buffers'])
+    for (const [label] of outsideUris(''))
+      list.push({
+        name: `validate: ${kind === 'images' ? 'image' : 'buffer'} uri ${label}`,
+        why: 'validate opened any file a URI named (17 cases), grew without bound on /dev/zero, blocked on a FIFO',
+        expect: INPUT(new RegExp(`outside\\.gltf[^\\n]*\\/${kind}\\/\\d\\/uri`)),
+        setup(ctx) {
+          const dir = path.join(ctx.dir, 'sub', 'dir');
+          mkdirSync(dir, { recursive: true });
+          const [, uri, make] = outsideUris(dir).find((u) => u[0] === label);
+          if (make) make();
+          const json = kind === 'images' ? triangleGltf({ images: [{ uri, mimeType: 'image/png' }] })
+            : triangleGltf({ buffers: [{ uri, byteLength: 16 }] });
+          const file = ctx.file('sub/dir/outside.gltf', JSON.stringify(json));
+          return { args: ['validate', file], protect: [file] };
+        },
+      });
+  list.push({
+    name: 'validate: an image inside the folder (control)', why: 'the policy refuses only what leaves the folder',
+    expect: { code: [0, 3], error: /inside\.gltf[^\n]*\/images\/0/ },
+    setup(ctx) {
+      ctx.file('img.png', Buffer.concat([PNG_SIGNATURE, Buffer.alloc(16)]));
+      const file = ctx.file('inside.gltf', JSON.stringify(triangleGltf({ images: [{ uri: 'img.png', mimeType: 'image/png' }] })));
+      return { args: ['validate', file], protect: [file] };
+    },
+  });
+  list.push({
+    name: 'validate: a 1.5 GB sparse file of zeros', why: 'the validator read it whole', heavy: true,
+    expect: INPUT(/zeros\.glb[^\n]*not a glTF file/),
+    setup(ctx) {
+      const file = path.join(ctx.dir, 'zeros.glb');
+      execFileSync('truncate', ['-s', '1500M', file]);
+      return { args: ['validate', file] };
+    },
+  });
+  list.push({
+    name: 'validate: a report of 3,000 errors (over 64 KiB)', why: 'reports over 64 KiB were cut in the pipe: exit 6, "without a report"',
+    expect: { code: 3, error: /many\.gltf: \/nodes\/2999\/mesh: UNRESOLVED_REFERENCE/ },
+    setup(ctx) {
+      const json = triangleGltf();
+      json.nodes = Array.from({ length: 3000 }, () => ({ mesh: 7 }));
+      json.scenes = [{ nodes: [0] }];
+      const file = ctx.file('many.gltf', JSON.stringify(json));
+      return { args: ['validate', file], protect: [file] };
+    },
+  });
+  // An edit of a .gltf whose output's .bin is the input's external buffer: refused, nothing written.
+  for (const verb of ['animate', 'targets'])
+    list.push({
+      name: `${verb}: -o X.gltf when X.bin is the input's buffer`, why: "the input's .bin was rewritten (the input no longer loaded)",
+      expect: { code: 2, error: /model\.bin/ },
+      setup(ctx) {
+        const { json, bin } = readGlb(ctx.base('float'));
+        const binFile = ctx.file('model.bin', bin);
+        json.buffers[0].uri = 'model.bin';
+        const src = ctx.file('src.gltf', JSON.stringify(json));
+        const out = path.join(ctx.dir, 'model.gltf');
+        const edit = verb === 'animate' ? ['--frames', '2', '--replace-clips'] : ['--rename', 'good=renamed'];
+        return { args: [verb, src, '-o', out, ...edit], out, protect: [src, binFile] };
+      },
+    });
   return list;
 }
 
