@@ -177,7 +177,7 @@ TEST_CASE("every malformed take is refused with its file, line and column", "[ca
         {"time,jawOpen\n0,0\n0.1,1\n0.1,1\n", 4, "column 'time'"},
         {"time,jawOpen\n0,0\n0.2,1\n0.1,1\n", 4, "column 'time'"},
         {"time,jawOpen\n0,0\nx,1\n", 3, "column 'time'"},
-        {"time,jawOpen\n0,0\n1e39,1\n2e39,1\n", 4, "column 'time'"},  // both FLT_MAX as float key times
+        {"time,jawOpen\n0,0\n1e39,1\n2e39,1\n", 3, "column 'time'"},  // beyond the float seconds glTF stores (it clamped to FLT_MAX)
         {"seconds,jawOpen\n0,0\n0.1,1\n", 1, "'time'"},
         {"time,jawOpen\n", 1, "no rows"},
         {"time,jawOpen\n0,1\n", 2, "single row"},

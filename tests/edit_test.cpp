@@ -240,8 +240,9 @@ TEST_CASE("edits keep buffer 0's name, extras and extensions, and a mesh.extras 
     });
     Diagnostics diag;
     TargetEdits e;
-    e.rename = {{"ta", "jawOpen"}};
+    e.rename = {{"target0", "jawOpen"}};  // a string extras has no targetNames: the targets are target<i>
     auto r = editTargets(file, (dir.path / "out.glb").string(), MeshSelector{}, e, diag);
+    INFO((r.ok() ? std::string() : r.error().message));
     REQUIRE(r.ok());
     const auto doc = glbJson(r.value().files[0]);
     CHECK(doc["buffers"][0]["name"] == "data");
@@ -272,4 +273,19 @@ TEST_CASE("extract refuses a weight sampler holding NaN or infinity, naming the 
     CHECK(r.error().kind == ErrorKind::Input);
     CHECK_THAT(r.error().message, Catch::Contains("/accessors/" + std::to_string(outputAccessor)) &&
                                       Catch::Contains("not finite"));
+}
+
+TEST_CASE("sample takes a clip's length from its key times, not from the accessor's max", "[edit]") {
+    TempDir dir;
+    const std::string file = writeRig(dir);
+    const std::vector<float> honest = samplerOutput(file, 0);  // 1 fps over 1 s: 2 rows of 3 weights
+    REQUIRE(honest.size() == 6);
+    for (const bool drop : {false, true}) {
+        rewriteGlb(file, [&](nlohmann::json& doc, std::string&) {
+            auto& input = doc["accessors"][doc["animations"][0]["samplers"][0]["input"].get<size_t>()];
+            if (drop) input.erase("max");  // a missing max (the validator's error, a reader's business)
+            else input["max"] = {0.0};     // a lying one cut the output to one frame
+        });
+        CHECK(samplerOutput(file, 0) == honest);
+    }
 }

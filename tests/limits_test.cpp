@@ -434,3 +434,16 @@ TEST_CASE("validate's bundle: a glTF's external files read under the path policy
     CHECK(std::string(trusted.value().resources[1].bytes.begin(), trusted.value().resources[1].bytes.end()) == "SECRET");
     CHECK_THAT(trusted.value().resources[5].refused->message, Catch::Contains("device"));  // regular files only
 }
+
+TEST_CASE("writing outputs: a target that is a folder is refused before any file is renamed into place", "[limits]") {
+    const fs::path dir = freshDir("folderout");
+    fs::create_directory(dir / "out.gltf");
+    const std::vector<EncodedFile> files{{(dir / "out.bin").string(), {1, 2, 3, 4}},
+                                         {(dir / "out.gltf").string(), {'{', '}'}}};
+    auto r = writeFilesAtomically(files);
+    REQUIRE_FALSE(r);
+    CHECK(r.error().kind == ErrorKind::Output);
+    CHECK(r.error().file == (dir / "out.gltf").string());
+    CHECK_FALSE(fs::exists(dir / "out.bin"));  // the .bin (renamed first) was never written
+    CHECK(entries(dir) == 1);
+}

@@ -602,6 +602,39 @@ function roundTwoCases(UP) {
       return { args: ['validate', file], protect: [file] };
     },
   });
+  // Key times beyond float range were clamped to 3.4e38 s without a word.
+  list.push(buildCase('build: timeline frame 1e308', 'the key time was clamped to 3.4e38 s',
+    INPUT(/far\.json[^\n]*\/clips\/0\/keys\/1\/frame/), (ctx, r) => {
+      const t = ctx.file('far.json', JSON.stringify({ fps: 24, clips: [{ name: 'c', interpolation: 'linear',
+        keys: [{ frame: 0, weights: {} }, { frame: 1e308, weights: { good: 1 } }] }] }));
+      return { args: ['--target', r.good, '--timeline', t], protect: [t] };
+    }));
+  list.push(buildCase('build: capture time 1e300', 'the key time was clamped to 3.4e38 s', INPUT(/far\.csv:3:/),
+    (ctx, r) => {
+      const t = ctx.file('far.csv', 'time,good\n0,0\n1e300,1\n');
+      return { args: ['--target', r.good, '--capture', t], protect: [t] };
+    }));
+  list.push(buildCase('build: --frames 12 --fps 1e-300', 'each clip lasted 1.2e301 s, clamped to 3.4e38 s',
+    { code: 2, error: /--fps/ }, (ctx, r) => ({ args: ['--target', r.good, '--frames', '12', '--fps', '1e-300'] })));
+  // NaN or infinity in a weight sampler: extract wrote "weights": null and exited 0.
+  for (const [label, value] of [['infinity', Infinity], ['NaN', NaN]])
+    list.push(...gltfCase(`weight sampler holding ${label}`, `extract wrote null for ${label} and exited 0`, 'float',
+      (j, bin) => {
+        const acc = j.accessors[j.animations[0].samplers[0].output];
+        const view = j.bufferViews[acc.bufferView];
+        const b = Buffer.from(bin);
+        b.writeFloatLE(value, (view.byteOffset || 0) + (acc.byteOffset || 0));
+        return b;
+      }, INPUT(/accessors\/\d+[^\n]*not finite/), ['extract', 'animate', 'targets']));
+
+  // Partial output: the .bin was renamed into place before the JSON's rename failed on the folder.
+  list.push(buildCase('build: -o out.gltf naming a folder', 'exit 4 but out.bin was left behind',
+    { code: 4, error: /out\.gltf[^\n]*folder/ }, (ctx, r) => {
+      const out = path.join(ctx.dir, 'out.gltf');
+      mkdirSync(out);
+      return { args: ['--target', r.good], out };
+    }));
+
   // An edit of a .gltf whose output's .bin is the input's external buffer: refused, nothing written.
   for (const verb of ['animate', 'targets'])
     list.push({

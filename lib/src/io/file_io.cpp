@@ -175,6 +175,14 @@ size_t removeStaleTemps(const std::string& dir, std::time_t before) {
 }  // namespace io
 
 Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files, bool flushToDisk) {
+    // A target that is a folder would fail its rename only after the files before it were renamed
+    // into place (-o out.gltf naming a folder left out.bin): refused before anything is written.
+    for (const auto& f : files) {
+        struct stat st {};
+        if (::lstat(f.path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+            return Error{ErrorKind::Output, f.path, 0, "is a folder: the output cannot replace it",
+                         "choose an output path that is not a folder (or remove the folder)"};
+    }
     std::vector<io::TempFile> temps;
     auto cleanup = [&]() {
         for (auto& t : temps) io::discardTemp(t);
