@@ -121,7 +121,9 @@ test('types, strides, references, JSON member types', () => {
   assertRefused('sampler output as string', mutate((d) => { d.animations[0].samplers[0].output = '3'; }), '/animations/0/samplers/0/output');
   assertRefused('buffer shorter than byteLength', mutate((d) => { d.buffers[0].byteLength = 1000; }), '/buffers/0', 'holds 68 bytes');
   assertRefused('bad base64', mutate((d) => { d.buffers[0].uri = 'data:application/octet-stream;base64,@@'; }), '/buffers/0/uri');
-  assertRefused('JSON nested 100000 deep', writeCase('['.repeat(100000) + ']'.repeat(100000)), '', 'nested deeper');
+  assertRefused('JSON nested 100000 deep', writeCase('{"a": ' + '['.repeat(100000) + ']'.repeat(100000) + '}'), '', 'nested deeper');
+  // Not an object at all: refused from its first byte (docs/limits.md), before any depth check or parse.
+  assertRefused('a top-level array', writeCase('['.repeat(100000) + ']'.repeat(100000)), '', 'not a glTF file: byte 0 is 0x5B');
   assertRefused('not JSON', writeCase('{"asset":'), '', 'does not parse');
 });
 
