@@ -635,6 +635,17 @@ function roundTwoCases(UP) {
       return { args: ['--target', r.good], out };
     }));
 
+  list.push({
+    name: "extract: -o the input's folder when its buffer is named neutral.obj", why: "the input's buffer was overwritten by the neutral OBJ",
+    expect: { code: 2, error: /neutral\.obj/ },
+    setup(ctx) {
+      const { json, bin } = readGlb(ctx.base('float'));
+      const binFile = ctx.file('m/neutral.obj', bin);
+      json.buffers[0].uri = 'neutral.obj';
+      const src = ctx.file('m/in.gltf', JSON.stringify(json));
+      return { args: ['extract', src, '-o', path.join(ctx.dir, 'm')], protect: [src, binFile] };
+    },
+  });
   // An edit of a .gltf whose output's .bin is the input's external buffer: refused, nothing written.
   for (const verb of ['animate', 'targets'])
     list.push({

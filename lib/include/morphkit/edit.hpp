@@ -34,7 +34,7 @@ struct ExtractReport {
     std::vector<std::string> clipFiles;      // one timeline JSON per weight clip, file order
     std::string neutralFile;
     bool dequantized = false;                // positions went through the node's transform (docs/editing.md)
-    std::vector<std::string> sourceFiles;    // files beside the input that were read (images): never outputs
+    std::vector<std::string> sourceFiles;    // files beside the input that were read (buffers, images): never outputs
     std::vector<EncodedFile> files;          // everything to write, DIR/...
 };
 // The mesh of `path` as DIR/neutral.obj (+ neutral.mtl and the base-colour images as stored), one

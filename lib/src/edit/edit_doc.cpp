@@ -142,13 +142,10 @@ Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Li
     if (!raw) return raw.error();
     RawGltf& r = raw.value();
     d.doc = std::move(r.doc);
+    // The input and its external buffers: an output named like one (-o X.gltf writes X.bin) must not
+    // replace it (encodeEditDoc checks).
     d.readFiles.push_back(path);
-    // The external buffers (readRawGltf read them under the same policy): an output named like one
-    // (-o X.gltf writes X.bin) must not replace it (encodeEditDoc checks).
-    for (size_t b = 0; b < r.specs.size(); ++b)
-        if (r.specs[b].hasUri && r.specs[b].uri.rfind("data:", 0) != 0)
-            if (auto file = resolveGltfUri(r.specs[b].uri, "/buffers/" + std::to_string(b) + "/uri", path, limits))
-                d.readFiles.push_back(file.value());
+    d.readFiles.insert(d.readFiles.end(), r.files.begin(), r.files.end());
 
     // Buffer 0 of the output holds every data buffer, each 4-aligned; meshopt fallback buffers (no
     // data) follow as buffers 1.. as they were.

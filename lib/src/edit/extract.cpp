@@ -149,7 +149,8 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
                                   Diagnostics& diag) {
     if (!(options.scale > 0.0f) || !std::isfinite(options.scale))
         return Error{ErrorKind::Usage, "", 0, "--scale must be a positive number", ""};
-    auto loaded = loadModel(path, diag, options.limits);
+    std::vector<std::string> buffers;  // external .bin files: inputs, never outputs (sourceFiles)
+    auto loaded = loadModel(path, diag, options.limits, &buffers);
     if (!loaded) return loaded.error();
     const tinygltf::Model& model = loaded.value();
     auto meshIndex = selectMesh(model, options.select, path, false);  // a mesh without targets gives its neutral
@@ -166,6 +167,7 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
     report.primitives = mesh.primitives.size();
     report.targets = mesh.targetNames;
     report.neutralFile = (dir / "neutral.obj").string();
+    report.sourceFiles = buffers;
 
     // Positions in output units: the node's dequantizing transform (quantized files only), then --scale.
     const glm::mat4 m = dequantizeTransform(model, meshIndex.value(), report.dequantized);

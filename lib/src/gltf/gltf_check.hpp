@@ -54,6 +54,7 @@ struct RawGltf {
     bool glb = false;
     std::vector<BufferSpec> specs;
     std::vector<std::vector<uint8_t>> buffers;  // [buffer]: its bytes (empty for a meshopt fallback)
+    std::vector<std::string> files;             // the external buffer files read (resolved): never outputs
 };
 Result<RawGltf> readRawGltf(const std::vector<uint8_t>& bytes, const std::string& path, Diagnostics& diag,
                             const Limits& limits);

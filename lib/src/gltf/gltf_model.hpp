@@ -39,12 +39,15 @@ std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> dat
 // Meshopt-compressed files (.glb or .gltf) are decoded first. `parseModel` does the same from bytes.
 // Every member is checked before data is read or decoded (gltf_check.cpp, docs/gltf-reading.md);
 // buffer URIs follow the folder policy of `limits`; tinygltf itself never opens a file.
-Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits = Limits{});
+// `externalFiles`: when given, the external buffer files it read (resolved paths), which a command
+// must never write over.
+Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits = Limits{},
+                                  std::vector<std::string>* externalFiles = nullptr);
 // The JSON text of a .gltf, or the JSON chunk of a .glb (empty when it has none).
 std::string gltfJsonText(const std::vector<uint8_t>& bytes);
 // Safe for any bytes. `path` names the file in errors and is where relative URIs are resolved.
 Result<tinygltf::Model> parseModel(std::vector<uint8_t> bytes, const std::string& path, Diagnostics& diag,
-                                   const Limits& limits = Limits{});
+                                   const Limits& limits = Limits{}, std::vector<std::string>* externalFiles = nullptr);
 // An accessor's elements as floats (normalized integers mapped per the spec, sparse applied),
 // `components` per element. Errors name the accessor. Safe on any model: bounds are checked first.
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int accessor, int& components);

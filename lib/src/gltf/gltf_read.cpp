@@ -157,7 +157,8 @@ Result<std::string> resolveUri(const std::string& uri, const std::string& ptr, c
 // Each buffer's bytes: the GLB BIN chunk, a data: URI, or a file beside the glTF (folder policy,
 // regular files only, size bounded). A meshopt fallback buffer holds none.
 Result<std::vector<std::vector<uint8_t>>> loadBuffers(const std::vector<BufferSpec>& specs, std::vector<uint8_t> bin,
-                                                      bool glb, const std::string& path, const Limits& limits) {
+                                                      bool glb, const std::string& path, const Limits& limits,
+                                                      std::vector<std::string>& files) {
     std::vector<std::vector<uint8_t>> out;
     for (size_t i = 0; i < specs.size(); ++i) {
         const BufferSpec& spec = specs[i];
@@ -176,6 +177,7 @@ Result<std::vector<std::vector<uint8_t>>> loadBuffers(const std::vector<BufferSp
             auto bytes = readInputFile(file.value(), limits.maxInputBytes);
             if (!bytes) return pointerError(path, ptr + "/uri", file.value() + " " + bytes.error().message);
             data = std::move(bytes.value());
+            files.push_back(file.value());
         } else if (glb && i == 0) {
             data = std::move(bin);
         } else if (!spec.fallback) {
@@ -387,7 +389,7 @@ Result<RawGltf> readChecked(const std::vector<uint8_t>& b, const std::string& pa
         return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse", "pass a .glb or .gltf file"};
     auto specs = checkTopLevel(raw.doc, path);
     if (!specs) return specs.error();
-    auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits);
+    auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits, raw.files);
     if (!buffers) return buffers.error();
     std::vector<uint64_t> present;
     for (const auto& d : buffers.value()) present.push_back(d.size());
@@ -399,9 +401,10 @@ Result<RawGltf> readChecked(const std::vector<uint8_t>& b, const std::string& pa
 }
 
 Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
-                                     const Limits& limits) {
+                                     const Limits& limits, std::vector<std::string>* files) {
     auto raw = readChecked(b, path, diag, limits);
     if (!raw) return raw.error();
+    if (files) *files = raw.value().files;
     json& doc = raw.value().doc;
     uint64_t presentTotal = b.size();
     for (const auto& d : raw.value().buffers) presentTotal += d.size();
@@ -433,9 +436,9 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
 }  // namespace
 
 Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& path, Diagnostics& diag,
-                                   const Limits& limits) {
+                                   const Limits& limits, std::vector<std::string>* externalFiles) {
     try {
-        return parseChecked(b, path, diag, limits);
+        return parseChecked(b, path, diag, limits, externalFiles);
     } catch (const nlohmann::json::exception& e) {
         // Every member is type-checked first; this is a backstop so that a missed one is still an
         // input error rather than an internal one.
@@ -526,10 +529,11 @@ std::optional<std::vector<uint8_t>> decodeDataUri(const std::string& uri) {
     return base64Decode(uri, comma + 1);
 }
 
-Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits) {
+Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits,
+                                  std::vector<std::string>* externalFiles) {
     auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
     if (!bytes) return bytes.error();
-    return parseModel(std::move(bytes.value()), path, diag, limits);
+    return parseModel(std::move(bytes.value()), path, diag, limits, externalFiles);
 }
 
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int index, int& components) {
