@@ -77,7 +77,7 @@ test('a good build after all that writes the file and says what it wrote', () =>
   const s = setup();
   const r = morphkit('build', s.neutral, '--target', s.good, '-o', s.out);
   assert.equal(r.code, 0, r.stderr);
-  assert.match(r.stdout, /wrote .*out\.glb: 6 vertices, 4 triangles, 1 primitives, 1 targets/);
+  assert.match(r.stdout, /wrote .*out\.glb: 6 vertices, 4 triangles, 1 primitive, 1 target/);
 });
 
 test('--help lists every option with its default; --version names the version', () => {

@@ -181,8 +181,10 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     clock.add("encode", r.encodeSeconds);
     clock.add("write", r.writeSeconds);
     clock.last = StageClock::Clock::now();
-    note("morphkit: wrote %s: %zu vertices, %zu triangles, %zu primitives, %zu targets, %zu clips, %zu bytes\n",
-                args.output.c_str(), r.vertices, r.triangles, r.primitives, r.targets, r.clips, r.outputBytes);
+    note("morphkit: wrote %s: %s, %s, %s, %s, %s, %zu bytes\n", args.output.c_str(),
+         counted(r.vertices, "vertex", "vertices").c_str(), counted(r.triangles, "triangle").c_str(),
+         counted(r.primitives, "primitive").c_str(), counted(r.targets, "target").c_str(),
+         counted(r.clips, "clip").c_str(), r.outputBytes);
     printSizeReport(r);
     printCaptureReport(r.captures);
     printRigReport(r.rig);

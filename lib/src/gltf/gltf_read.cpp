@@ -157,7 +157,8 @@ Result<std::string> resolveUri(const std::string& uri, const std::string& ptr, c
 // Each buffer's bytes: the GLB BIN chunk, a data: URI, or a file beside the glTF (folder policy,
 // regular files only, size bounded). A meshopt fallback buffer holds none.
 Result<std::vector<std::vector<uint8_t>>> loadBuffers(const std::vector<BufferSpec>& specs, std::vector<uint8_t> bin,
-                                                      bool glb, const std::string& path, const Limits& limits) {
+                                                      bool glb, const std::string& path, const Limits& limits,
+                                                      std::vector<std::string>& files) {
     std::vector<std::vector<uint8_t>> out;
     for (size_t i = 0; i < specs.size(); ++i) {
         const BufferSpec& spec = specs[i];
@@ -176,6 +177,7 @@ Result<std::vector<std::vector<uint8_t>>> loadBuffers(const std::vector<BufferSp
             auto bytes = readInputFile(file.value(), limits.maxInputBytes);
             if (!bytes) return pointerError(path, ptr + "/uri", file.value() + " " + bytes.error().message);
             data = std::move(bytes.value());
+            files.push_back(file.value());
         } else if (glb && i == 0) {
             data = std::move(bin);
         } else if (!spec.fallback) {
@@ -390,7 +392,7 @@ Result<RawGltf> readChecked(const std::vector<uint8_t>& b, const std::string& pa
         return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse", "pass a .glb or .gltf file"};
     auto specs = checkTopLevel(raw.doc, path);
     if (!specs) return specs.error();
-    auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits);
+    auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits, raw.files);
     if (!buffers) return buffers.error();
     std::vector<uint64_t> present;
     for (const auto& d : buffers.value()) present.push_back(d.size());
@@ -402,9 +404,10 @@ Result<RawGltf> readChecked(const std::vector<uint8_t>& b, const std::string& pa
 }
 
 Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
-                                     const Limits& limits) {
+                                     const Limits& limits, std::vector<std::string>* files) {
     auto raw = readChecked(b, path, diag, limits);
     if (!raw) return raw.error();
+    if (files) *files = raw.value().files;
     json& doc = raw.value().doc;
     uint64_t presentTotal = b.size();
     for (const auto& d : raw.value().buffers) presentTotal += d.size();
@@ -438,9 +441,9 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
 }  // namespace
 
 Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& path, Diagnostics& diag,
-                                   const Limits& limits) {
+                                   const Limits& limits, std::vector<std::string>* externalFiles) {
     try {
-        return parseChecked(b, path, diag, limits);
+        return parseChecked(b, path, diag, limits, externalFiles);
     } catch (const nlohmann::json::exception& e) {
         // Every member is type-checked first; this is a backstop so that a missed one is still an
         // input error rather than an internal one.
@@ -464,6 +467,66 @@ Result<std::string> resolveGltfUri(const std::string& uri, const std::string& po
     return resolveUri(uri, pointer, path, limits);
 }
 
+namespace {
+
+// Each external (non-data:) URI of buffers and images, once, with the pointer of its first use.
+std::vector<std::pair<std::string, std::string>> externalUris(const json& doc) {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const char* list : {"buffers", "images"}) {
+        if (!doc.contains(list) || !doc[list].is_array()) continue;
+        for (size_t i = 0; i < doc[list].size(); ++i) {
+            const json& item = doc[list][i];
+            if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+            const std::string uri = item["uri"].get<std::string>();
+            if (uri.empty() || isDataUri(uri)) continue;
+            bool seen = false;
+            for (const auto& u : out) seen = seen || u.first == uri;
+            if (!seen) out.emplace_back(uri, std::string("/") + list + "/" + std::to_string(i) + "/uri");
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits, Diagnostics& diag) {
+    auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
+    if (!bytes) return bytes.error();
+    GltfBundle bundle;
+    bundle.path = path;
+    bundle.bytes = std::move(bytes.value());
+    std::string text;
+    if (bundle.bytes.size() >= 4 && std::memcmp(bundle.bytes.data(), "glTF", 4) == 0) {
+        auto chunks = splitGlb(bundle.bytes);
+        if (!chunks) return bundle;  // the validator says what is wrong with the GLB
+        text = std::move(chunks.value().json);
+    } else {
+        text.assign(bundle.bytes.begin(), bundle.bytes.end());
+    }
+    if (auto depth = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !depth) return depth.error();
+    const json doc = json::parse(text, nullptr, false);
+    if (!doc.is_object()) return bundle;  // no URIs to read; the validator reports the syntax
+    for (const auto& [uri, pointer] : externalUris(doc)) {
+        GltfResource r;
+        r.uri = uri, r.pointer = pointer;
+        auto file = resolveUri(uri, pointer, path, limits);
+        if (file) {
+            auto data = readInputFile(file.value(), limits.maxInputBytes);
+            if (data) r.bytes = std::move(data.value());
+            else r.refused = pointerError(path, pointer, file.value() + " " + data.error().message);
+        } else {
+            r.refused = file.error();
+        }
+        if (r.refused) {
+            r.refused->advice = "only regular files inside the glTF file's folder, each within the input size limit, "
+                                "are read (docs/limits.md): move the file beside it";
+            bundle.refusedCount++;
+        }
+        bundle.resources.push_back(std::move(r));
+    }
+    return bundle;
+}
+
 std::optional<std::vector<uint8_t>> decodeDataUri(const std::string& uri) {
     if (!isDataUri(uri)) return std::nullopt;
     const size_t comma = uri.find(',');
@@ -471,10 +534,11 @@ std::optional<std::vector<uint8_t>> decodeDataUri(const std::string& uri) {
     return base64Decode(uri, comma + 1);
 }
 
-Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits) {
-    auto bytes = readInputFile(path, limits.maxInputBytes);
+Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, const Limits& limits,
+                                  std::vector<std::string>* externalFiles) {
+    auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
     if (!bytes) return bytes.error();
-    return parseModel(std::move(bytes.value()), path, diag, limits);
+    return parseModel(std::move(bytes.value()), path, diag, limits, externalFiles);
 }
 
 Result<std::vector<float>> readAccessor(const tinygltf::Model& model, int index, int& components) {
