@@ -136,9 +136,9 @@ Result<std::vector<Clip>> planClips(const ClipInputs& in, const std::vector<std:
         // --frames N at --fps F: each clip lasts N / F seconds, stored as float (--fps 1e-300 made 1e301).
         if (!(in.animation.fps > 0) || !(in.animation.frames / in.animation.fps <= FLT_MAX)) {
             char what[160];
-            std::snprintf(what, sizeof what, "--frames %d at --fps %g lasts %g s, beyond the float seconds glTF stores "
+            std::snprintf(what, sizeof what, "{frames} %d at {fps} %g lasts %g s, beyond the float seconds glTF stores "
                           "(3.4e38)", in.animation.frames, in.animation.fps, in.animation.frames / in.animation.fps);
-            return usage(what, "give a positive --fps such that --frames / --fps is at most 3.4e38 seconds");
+            return usage(what, "give a positive {fps} such that {frames} / {fps} is at most 3.4e38 seconds");
         }
         timeline = seedTimeline(targetNames, in.animation);
     }

@@ -170,7 +170,7 @@ Result<Unit> finishTimes(CaptureTake& take, const std::string& timeColumn) {
                               "column '" + timeColumn + "': data row " + std::to_string(j + 1) + " is " +
                                   num(take.times[j]) + " s after the first row, beyond the float seconds glTF "
                                   "stores (3.4e38)",
-                              "check the time column (and --fps for a frame column)");
+                              "check the time column (and {fps} for a frame column)");
     for (size_t j = 1; j < take.times.size(); ++j)
         if (!(keyTime(take.times[j]) > keyTime(take.times[j - 1])))
             return inputError(take.file, take.lines[j],
