@@ -1,7 +1,7 @@
 // The option table (morphkit/options.hpp): rows, values, rules between options, spellings.
 #include "morphkit/options.hpp"
 
-#include <catch2/catch_test_macros.hpp>
+#include <catch2/catch.hpp>
 
 using namespace morphkit;
 

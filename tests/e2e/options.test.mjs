@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { readFileSync, existsSync } from 'node:fs';
+import { readFileSync, existsSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
 import { ROOT, HEAD, BIN, morphkit, build, tempDir, assertValid } from './lib.mjs';
 import { tableSections, SCHEMA } from '../../tools/js/rig_schema_options.mjs';
@@ -63,17 +63,18 @@ test('every rig-file option is in schema/rig.schema.json, made from the table (a
     '--sparse', 'never', '--delta-epsilon', '1e-6', '--threads', '2', '--quantize', '--position-bits', '12',
     '--morph-rounding', 'position', '--normal-deltas', 'float', '--frames', '6', '--fps', '30',
     '--interpolation', 'hermite', '--bake', '12', '--drop-unused-texcoords', '--fsync'];
+  mkdirSync(path.join(dir, 'a')), mkdirSync(path.join(dir, 'b'));  // one output name: the mesh is named after it
   build(...args, '--report', path.join(dir, 'a.json'), '--write-rig', path.join(dir, 'a.rig.json'),
-    '-o', path.join(dir, 'a.glb'));
-  build('--rig', path.join(dir, 'a.rig.json'), '--report', path.join(dir, 'b.json'), '-o', path.join(dir, 'b.glb'));
-  assert.ok(readFileSync(path.join(dir, 'a.glb')).equals(readFileSync(path.join(dir, 'b.glb'))));
+    '-o', path.join(dir, 'a', 'x.glb'));
+  build('--rig', path.join(dir, 'a.rig.json'), '--report', path.join(dir, 'b.json'), '-o', path.join(dir, 'b', 'x.glb'));
+  assert.ok(readFileSync(path.join(dir, 'a', 'x.glb')).equals(readFileSync(path.join(dir, 'b', 'x.glb'))));
   const a = JSON.parse(readFileSync(path.join(dir, 'a.json'), 'utf8')).options;
   const b = JSON.parse(readFileSync(path.join(dir, 'b.json'), 'utf8')).options;
   assert.deepEqual(b, a);
   const rig = JSON.parse(readFileSync(path.join(dir, 'a.rig.json'), 'utf8'));
   for (const r of table.filter((x) => x.rigFile && a[x.key] !== undefined && JSON.stringify(a[x.key]) !== JSON.stringify(x.default)))
     assert.ok(rig[r.rigSection] && r.key in rig[r.rigSection], `--write-rig did not write ${r.rigSection}.${r.key}`);
-  assertValid(path.join(dir, 'a.glb'));
+  assertValid(path.join(dir, 'a', 'x.glb'));
 });
 
 test('the build report echoes every option with the table default', () => {

@@ -602,6 +602,18 @@ function roundTwoCases(UP) {
       return { args: ['validate', file], protect: [file] };
     },
   });
+  // Outputs that are inputs, or each other: --report and --write-rig were written over them.
+  list.push(buildCase('build: --report names a target OBJ', 'good.obj was replaced by the JSON report, exit 0',
+    { code: 2, error: /good\.obj[^\n]*destroy that input/ }, (ctx, r) => ({ args: ['--target', r.good, '--report', r.good] })));
+  list.push(buildCase('build: --report names the neutral of a failing build', 'the neutral was replaced by the report (exit 3)',
+    { code: 2, error: /destroy that input/ }, (ctx, r) => ({ args: ['--target', ctx.file('bad.obj', 'v 0 0 0\n'), '--report', r.neutral] })));
+  list.push(buildCase('build: --write-rig names the output', 'out.glb held the rig JSON, exit 0',
+    { code: 2, error: /out\.glb[^\n]*two outputs/ }, (ctx, r) => ({ args: ['--target', r.good, '--write-rig', r.out], absent: [r.out] })));
+  list.push(buildCase('build: --report and --write-rig name one file', 'the rig file replaced the report',
+    { code: 2, error: /two outputs/ }, (ctx, r) => {
+      const both = path.join(ctx.dir, 'both.json');
+      return { args: ['--target', r.good, '--report', both, '--write-rig', both], absent: [both] };
+    }));
   // Key times beyond float range were clamped to 3.4e38 s without a word.
   list.push(buildCase('build: timeline frame 1e308', 'the key time was clamped to 3.4e38 s',
     INPUT(/far\.json[^\n]*\/clips\/0\/keys\/1\/frame/), (ctx, r) => {

@@ -152,9 +152,14 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
     reportWarnings(rules);
     if (!finished) return reportError(finished.error());
     BuildFileOptions& build = request.value().build;
-    // No input is ever overwritten: refused before any work (docs/limits.md); buildFile checks again.
-    if (auto ok = checkOutputsNotInputs(plannedOutputs(build.output), namedInputs(build)); !ok)
-        return reportError(ok.error());
+    // Every file the command writes (the glTF file and its .bin, the report, the rig file): no input
+    // is ever overwritten and no output replaces another, refused before any work (docs/limits.md);
+    // buildFile checks its own outputs again.
+    std::vector<std::string> outputs = plannedOutputs(build.output);
+    outputs.push_back(args.report);
+    outputs.push_back(args.rig.writePath);
+    if (auto ok = checkOutputsDistinct(outputs); !ok) return reportError(ok.error());
+    if (auto ok = checkOutputsNotInputs(outputs, namedInputs(build)); !ok) return reportError(ok.error());
     if (auto ok = checkWriteRig(args.rig, build); !ok) return reportError(ok.error());
     const auto engineOption = args.options->get("targetEngine");
     const std::string engine = engineOption ? std::get<std::string>(*engineOption) : std::string();

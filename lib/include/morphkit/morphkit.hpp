@@ -226,6 +226,9 @@ MORPHKIT_API Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& f
 // is a usage error naming both. Outputs that do not exist yet pass.
 MORPHKIT_API Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs,
                                                 const std::vector<std::string>& inputs);
+// No two of a command's outputs are the same file (the same path once normalised and symlinks
+// resolved, whether or not it exists yet): the second write would replace the first.
+MORPHKIT_API Result<Unit> checkOutputsDistinct(const std::vector<std::string>& outputs);
 MORPHKIT_API Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);
 
 // --- inspect.cpp -------------------------------------------------------------------------------

@@ -228,6 +228,21 @@ Result<Unit> checkOutputsNotInputs(const std::vector<std::string>& outputs, cons
     return Unit{};
 }
 
+Result<Unit> checkOutputsDistinct(const std::vector<std::string>& outputs) {
+    std::vector<std::pair<fs::path, std::string>> seen;
+    for (const auto& out : outputs) {
+        if (out.empty()) continue;
+        std::error_code ec;
+        const fs::path real = fs::weakly_canonical(fs::absolute(out, ec), ec);
+        for (const auto& [other, name] : seen)
+            if (other == real)
+                return Error{ErrorKind::Usage, out, 0, "two outputs of the command are this one file (also given as " + name + ")",
+                             "give each output (the glTF file, the report, the rig file) its own name"};
+        seen.emplace_back(real, out);
+    }
+    return Unit{};
+}
+
 Result<std::vector<uint8_t>> readBinaryFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
