@@ -297,7 +297,7 @@ def test_timeline_as_a_dict_is_the_timeline_file(tmp_path):
     targets = {n: HEAD / f"{n}.obj" for n in EKMAN}
     from_file = morphkit.build(HEAD / "neutral.obj", targets, name="tour", timeline=timeline)
     from_dict = morphkit.build(HEAD / "neutral.obj", targets, name="tour", timeline=json.loads(timeline.read_text()))
-    assert from_dict["glb"] == from_file["glb"] and from_dict["clips"] == 1
+    assert from_dict["glb"] == from_file["glb"] and from_dict["counts"]["clips"] == 1
     bad = json.loads(timeline.read_text())
     bad["clips"][0]["sequence"][0]["to"] = "nobody"
     e = error_of(lambda: morphkit.build(HEAD / "neutral.obj", targets, timeline=bad))

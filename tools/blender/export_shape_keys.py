@@ -71,9 +71,9 @@ def main():
     neutral, targets = arrays_of(ob)
     report = morphkit.build(neutral, targets, output=args[0], name=ob.name, frames=frames,
                             quantize="--quantize" in args)
-    print("MORPHKIT_RESULT " + json.dumps({k: report[k] for k in ("files", "vertices", "triangles", "targets",
-                                                                    "clips", "output_bytes")}
-                                          | {"names": [name for name, _ in targets]}))
+    print("MORPHKIT_RESULT " + json.dumps({"files": report["files"], **report["counts"],
+                                           "outputBytes": report["bytes"]["output"],
+                                           "names": [name for name, _ in targets]}))
 
 
 main()

@@ -57,6 +57,7 @@ struct OptionSpec {
     bool minExclusive = false;  // Number: min itself is refused ("a positive number")
     std::vector<std::string> choices;  // Choice: the names, the default among them
     std::string help;        // one sentence or two, for --help and docstrings; units named
+    std::string advice;      // the hint of an out-of-range error, when more can be said than the range
     std::string group;       // the --help section
     std::string typeName;    // --help's placeholder (N, FPS, FILE.json); empty: from the type
     std::string needs;       // another option's key this one applies with (see needsIsError)

@@ -69,13 +69,15 @@ const char* const kRun = "Running";
 
 std::vector<OptionSpec> meshRows() {
     const unsigned all = kEveryFrontEnd;
+    OptionSpec scale = grouped(range(row("scale", OptionType::Number, all, "options",
+                                         "Multiply positions and deltas (0.01: centimetres to metres)",
+                                         [](const B& o) -> V { return double(o.build.scale); },
+                                         [](B& o, const V& v) { o.build.scale = float(num(v)); }),
+                                     0, kFloatMax, true),
+                               kMesh);
+    scale.advice = "for centimetres to metres use {scale} 0.01";
     return {
-        grouped(range(row("scale", OptionType::Number, all, "options",
-                          "Multiply positions and deltas (0.01: centimetres to metres)",
-                          [](const B& o) -> V { return double(o.build.scale); },
-                          [](B& o, const V& v) { o.build.scale = float(num(v)); }),
-                      0, kFloatMax, true),
-                kMesh),
+        scale,
         grouped(choices(row("normals", OptionType::Choice, all, "options",
                             "auto: the neutral's normals, or smooth ones computed for neutral and targets; none: no "
                             "normals",

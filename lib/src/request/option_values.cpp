@@ -78,7 +78,7 @@ std::string rangeWords(const OptionSpec& s) {
 Result<OptionValue> checkNumber(const OptionSpec& spec, double v) {
     const bool below = spec.minExclusive ? !(v > spec.min) : !(v >= spec.min);
     if (!std::isfinite(v) || below || v > spec.max)
-        return optionError(spec, "must be " + rangeWords(spec) + ", not " + numberText(v));
+        return optionError(spec, "must be " + rangeWords(spec) + ", not " + numberText(v), spec.advice);
     if (spec.type == OptionType::Integer) {
         if (v != std::floor(v)) return optionError(spec, "must be a whole number, not " + numberText(v));
         return OptionValue(int64_t(v));
