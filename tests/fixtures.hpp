@@ -5,9 +5,26 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace fixtures {
+
+// Bytes as base64, for data: URIs of glTF files built in a test.
+inline std::string base64(const std::vector<uint8_t>& b) {
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < b.size(); i += 3) {
+        uint32_t v = uint32_t(b[i]) << 16 | (i + 1 < b.size() ? uint32_t(b[i + 1]) << 8 : 0) |
+                     (i + 2 < b.size() ? b[i + 2] : 0);
+        out += t[v >> 18 & 63];
+        out += t[v >> 12 & 63];
+        out += i + 1 < b.size() ? t[v >> 6 & 63] : '=';
+        out += i + 2 < b.size() ? t[v & 63] : '=';
+    }
+    return out;
+}
 
 // The sampler mode of an exported clip's interpolation.
 inline morphkit::SamplerMode modeOf(morphkit::Interpolation i) {

@@ -2,6 +2,7 @@
 // issue 10 campaign, built here as a tiny glTF, is an Input error naming the JSON pointer; valid
 // variants of the same files still read. Every case also runs readAccessor over all accessors, as
 // the fuzzer does.
+#include "fixtures.hpp"
 #include "gltf/gltf_model.hpp"
 #include "morphkit/compress.hpp"
 
@@ -21,19 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string base64(const std::vector<uint8_t>& b) {
-    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < b.size(); i += 3) {
-        uint32_t v = uint32_t(b[i]) << 16 | (i + 1 < b.size() ? uint32_t(b[i + 1]) << 8 : 0) |
-                     (i + 2 < b.size() ? b[i + 2] : 0);
-        out += t[v >> 18 & 63];
-        out += t[v >> 12 & 63];
-        out += i + 1 < b.size() ? t[v >> 6 & 63] : '=';
-        out += i + 2 < b.size() ? t[v & 63] : '=';
-    }
-    return out;
-}
+using fixtures::base64;
 
 template <class T>
 void put(std::vector<uint8_t>& b, T v) {

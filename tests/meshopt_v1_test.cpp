@@ -3,6 +3,7 @@
 // the COLOR filter, and corrupt streams (each an error, never a crash or a read past the stream:
 // the streams are copied into buffers of exactly their size, so ASan builds catch any overread).
 // The bit-exact check against npm meshoptimizer 1.3.0's decoders is tests/e2e/meshopt_v1.test.mjs.
+#include "fixtures.hpp"
 #include "compress/meshopt_v1.hpp"
 #include "gltf/gltf_model.hpp"
 #include "morphkit/compress.hpp"
@@ -171,19 +172,7 @@ void put(std::vector<uint8_t>& b, T v) {
     b.insert(b.end(), p, p + sizeof v);
 }
 
-std::string base64(const std::vector<uint8_t>& b) {
-    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < b.size(); i += 3) {
-        uint32_t v = uint32_t(b[i]) << 16 | (i + 1 < b.size() ? uint32_t(b[i + 1]) << 8 : 0) |
-                     (i + 2 < b.size() ? b[i + 2] : 0);
-        out += t[v >> 18 & 63];
-        out += t[v >> 12 & 63];
-        out += i + 1 < b.size() ? t[v >> 6 & 63] : '=';
-        out += i + 2 < b.size() ? t[v & 63] : '=';
-    }
-    return out;
-}
+using fixtures::base64;
 
 // A triangle whose positions (3 x float VEC3) and indices are KHR_meshopt_compression views
 // (vertex codec 1, index codec 1); `vertexStream` replaces the encoded positions when given.
