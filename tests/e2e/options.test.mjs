@@ -70,6 +70,7 @@ test('every rig-file option is in schema/rig.schema.json, made from the table (a
   assert.ok(readFileSync(path.join(dir, 'a', 'x.glb')).equals(readFileSync(path.join(dir, 'b', 'x.glb'))));
   const a = JSON.parse(readFileSync(path.join(dir, 'a.json'), 'utf8')).options;
   const b = JSON.parse(readFileSync(path.join(dir, 'b.json'), 'utf8')).options;
+  for (const f of ['a.json', 'b.json']) assertSchema('build-report.schema.json', readFileSync(path.join(dir, f), 'utf8'), f);
   assert.deepEqual(b, a);
   const rig = JSON.parse(readFileSync(path.join(dir, 'a.rig.json'), 'utf8'));
   for (const r of table.filter((x) => x.rigFile && a[x.key] !== undefined && JSON.stringify(a[x.key]) !== JSON.stringify(x.default)))
@@ -82,6 +83,7 @@ test('the build report echoes every option with the table default', () => {
   build(path.join(HEAD, 'neutral.obj'), '--target', path.join(HEAD, 'happiness.obj'), '--report',
     path.join(dir, 'r.json'), '-o', path.join(dir, 'r.glb'));
   const report = JSON.parse(readFileSync(path.join(dir, 'r.json'), 'utf8'));
+  for (const f of ['r.json']) assertSchema('build-report.schema.json', readFileSync(path.join(dir, f), 'utf8'), f);
   assert.deepEqual(Object.keys(report.options).sort(), table.map((r) => r.key).sort());
   for (const r of table) assert.deepEqual(report.options[r.key], r.default, r.key);
   assert.equal(report.ok, true);
@@ -91,6 +93,7 @@ test('the build report echoes every option with the table default', () => {
     '--position-bits', '12', '--warnings-as-errors', '--report', path.join(dir, 'w.json'), '-o', path.join(dir, 'w.glb'));
   assert.equal(w.code, 5);
   const wr = JSON.parse(readFileSync(path.join(dir, 'w.json'), 'utf8'));
+  assertSchema('build-report.schema.json', readFileSync(path.join(dir, 'w.json'), 'utf8'), 'w.json');
   assert.equal(wr.ok, false);
   assert.equal(wr.exitCode, 5);
   assertValid(path.join(dir, 'r.glb'));
@@ -131,4 +134,33 @@ test('README lists every command-line option with the table default', () => {
       assert.equal(Number(cell), r.default, `${r.flag}: README default ${cell}, table ${r.default}`);
     else if (r.type === 'choice' && cell !== '') assert.equal(cell, r.default, `${r.flag}: README default ${cell}`);
   }
+});
+
+// Every report against its schema (schema/*-report.schema.json), with Debian python3-jsonschema.
+function assertSchema(schema, text, what) {
+  const code = 'import json,sys,jsonschema\njsonschema.validate(json.loads(sys.stdin.read()), json.load(open(sys.argv[1])))';
+  const r = spawnSync(PY, ['-c', code, path.join(ROOT, 'schema', schema)], { input: text, encoding: 'utf8' });
+  assert.equal(r.status, 0, `${what} does not follow schema/${schema}:\n${r.stderr}`);
+}
+
+test('inspect --json follows schema/inspect-report.schema.json on our files and other tools\'', () => {
+  const dir = tempDir('morphkit-options-');
+  const ours = [
+    [path.join(dir, 'seed.glb'), '--frames', '6', '--quantize'],
+    [path.join(dir, 'rig.glb'), '--rig', path.join(ROOT, 'samples/rigs/head.rig.json')],
+    [path.join(dir, 'khr.glb'), '--quantize', '--compress', 'meshopt', '--meshopt-extension', 'khr'],
+  ];
+  for (const [out, ...args] of ours) {
+    if (args[0] === '--rig') build(...args, '-o', out);
+    else build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, ...args, '-o', out);
+  }
+  const others = ['glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf',
+    'glTF2/BoxTextured-glTF-Binary/BoxTextured.glb', 'glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb']
+    .map((f) => path.join('/usr/share/assimp/models', f)).filter((f) => existsSync(f));
+  for (const file of [...ours.map((o) => o[0]), ...others]) {
+    const r = morphkit('inspect', '--json', file);
+    assert.equal(r.code, 0, r.stderr);
+    assertSchema('inspect-report.schema.json', r.stdout, `inspect --json ${file}`);
+  }
+  assert.ok(others.length > 0 || !existsSync('/usr/share/assimp/models'), 'assimp-testmodels files were read');
 });

@@ -22,7 +22,8 @@ struct BuildReportInput {
 // schema/build-report.schema.json, 2-space indented, with a final newline.
 MORPHKIT_API std::string buildReportJson(const BuildReportInput& input);
 
-// schema/inspect-report.schema.json (what `inspect --json` prints), 2-space indented, no newline.
+// schema/inspect-report.schema.json (what `inspect --json` prints), 2-space indented, no newline;
+// tests/e2e/options.test.mjs checks it on our files and on other tools'.
 MORPHKIT_API std::string inspectReportJson(const InspectReport& report);
 
 // The exit code a front end gives an error of this kind (README, "Exit codes"): 2 usage, 3 input,
