@@ -297,7 +297,7 @@ test('--write-rig writes the rig of a command line; --rig builds the same bytes 
   const refused = morphkit('build', NEUTRAL, '--targets-dir', AU, '--capture', take, '--trim', '0:0.5',
     '-o', path.join(dir, 'c.glb'), '--write-rig', path.join(dir, 'c.json'));
   assert.equal(refused.code, 2, refused.stderr);
-  assert.match(refused.stderr, /--write-rig: a rig file cannot hold --capture-format, --trim/);
+  assert.match(refused.stderr, /--trim is set, and a rig file cannot hold it/);
   assert.ok(!existsSync(path.join(dir, 'c.glb')) && !existsSync(path.join(dir, 'c.json')));
   // The operations on the command line: the same build as their rig file.
   mkdirSync(path.join(dir, 'e')); mkdirSync(path.join(dir, 'f'));
@@ -377,7 +377,9 @@ test('bad rig files: a clear error with the JSON pointer, exit 3 (2 for a comman
   // Keys the rig adds count against --max-keys.
   const keys = morphkit('build', '--rig', path.join(ROOT, 'samples/rigs/head.rig.json'), '--max-keys', '10', '-o', path.join(dir, 'k.glb'));
   assert.equal(keys.code, 3);
-  assert.match(keys.stderr, /clip 'jaw and smile' has 11 keys with the rig's in-betweens and correctives, more than the limit of 10/);
+  // 12 since the capture fitter keeps curves within the rows' range (issue 25): the corrective's
+  // fitted curve takes one more key.
+  assert.match(keys.stderr, /clip 'jaw and smile' has 12 keys with the rig's in-betweens and correctives, more than the limit of 10/);
   assert.ok(!existsSync(path.join(dir, 'k.glb')));
   const none = morphkit('build', '-o', path.join(dir, 'n.glb'));
   assert.equal(none.code, 2);

@@ -242,7 +242,8 @@ std::vector<OptionSpec> animationRows() {
                           "reproduces within 0.0001 weight (step clips stay STEP)",
                           [](const B& o) -> V { return o.clips.animation.bakeFps; },
                           [](B& o, const V& v) { o.clips.animation.bakeFps = num(v); }),
-                      0, kMaxFps, true),
+                      // No upper bound of its own: --max-frames bounds the samples, naming the clip.
+                      0, kFloatMax, true),
                 kAnimation, "FPS"),
     };
 }
