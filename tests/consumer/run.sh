@@ -43,7 +43,7 @@ import morphkit, sys
 assert morphkit.__file__.startswith(sys.argv[1]), morphkit.__file__
 r = morphkit.build({"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "faces": [[0, 1, 2]]},
                    {"up": [[0, 0, 1], [1, 0, 0], [0, 1, 0]]})
-assert r["glb"][:4] == b"glTF" and r["targets"] == 1
+assert r["glb"][:4] == b"glTF" and r["counts"]["targets"] == 1
 ' "$work/prefix-$this") || fail "the installed Python module"
 fi
 
