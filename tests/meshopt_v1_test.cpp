@@ -36,7 +36,8 @@ std::vector<uint8_t> makeStream(const std::string& kind, size_t count, size_t st
             else if (kind == "sparse") v = uint16_t(rng() % 13 == 0 ? int16_t(int(rng() % 200) - 100) : 0);
             else if (kind == "random") v = uint16_t(rng());
             else if (kind == "constant") v = uint16_t(0x1234 + k);
-            else if (kind == "normals") v = uint16_t((int8_t(rng() % 255 - 127) & 0xff) | (int8_t(rng() % 255 - 127) << 8));
+            // Two signed bytes; the high one shifted as unsigned (a negative value shifted is UB).
+            else if (kind == "normals") v = uint16_t(uint8_t(int8_t(rng() % 255 - 127)) | (uint8_t(int8_t(rng() % 255 - 127)) << 8));
             std::memcpy(e + k, &v, 2);
         }
         if (kind == "floats")
