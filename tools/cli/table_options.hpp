@@ -16,7 +16,6 @@ std::string cliSpelling(const OptionSpec& spec);
 // The table options a command line gave, checked, in the order CLI11 read them.
 struct GivenOptions {
     std::vector<std::pair<std::string, OptionValue>> values;
-    bool has(const std::string& key) const { return get(key).has_value(); }
     std::optional<OptionValue> get(const std::string& key) const;  // the last value given
 };
 

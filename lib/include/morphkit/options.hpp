@@ -81,6 +81,8 @@ MORPHKIT_API std::vector<std::string> similarOptionKeys(const std::string& unkno
 MORPHKIT_API std::string optionFlag(const OptionSpec& spec);
 MORPHKIT_API std::string optionPythonName(const OptionSpec& spec);
 MORPHKIT_API OptionValue optionDefault(const OptionSpec& spec);
+// The option's value in `options` is its default (the rig writer leaves it out; checks skip it).
+MORPHKIT_API bool isOptionDefault(const OptionSpec& spec, const BuildFileOptions& options);
 // `text` (a help text, an error's message or advice) with each {key} of a table row spelled by the
 // front end: "{quantize}" -> "--quantize" (CLI), "quantize=" (Python).
 using OptionSpelling = std::function<std::string(const OptionSpec&)>;

@@ -69,7 +69,8 @@ std::string numberText(double v) {
 
 // "must be 8..16", "must be a positive number (at most 1e+06)".
 std::string rangeWords(const OptionSpec& s) {
-    if (s.min == 0 && s.minExclusive) return "a positive number" + (s.max < 1e300 && s.max < 3e38 ? " up to " + numberText(s.max) : std::string());
+    // Up to the float range, the upper end is not worth saying.
+    if (s.min == 0 && s.minExclusive) return "a positive number" + (s.max < 3e38 ? " up to " + numberText(s.max) : std::string());
     if (s.type == OptionType::Integer) return numberText(s.min) + ".." + numberText(s.max);
     if (s.min == 0) return "zero or positive" + (s.max < 3e38 ? " up to " + numberText(s.max) : std::string());
     return "from " + numberText(s.min) + " to " + numberText(s.max);
@@ -100,8 +101,6 @@ size_t editDistance(const std::string& a, const std::string& b) {
     }
     return row[b.size()];
 }
-
-bool isDefault(const OptionSpec& spec, const BuildFileOptions& o) { return spec.get(o) == optionDefault(spec); }
 
 }  // namespace
 
@@ -134,6 +133,10 @@ std::string optionPythonName(const OptionSpec& spec) {
 }
 
 OptionValue optionDefault(const OptionSpec& spec) { return spec.get(BuildFileOptions{}); }
+
+bool isOptionDefault(const OptionSpec& spec, const BuildFileOptions& options) {
+    return spec.get(options) == optionDefault(spec);
+}
 
 std::string spellKey(const std::string& key, const OptionSpelling& spell) {
     if (const OptionSpec* spec = findBuildOption(key)) return spell(*spec);
@@ -319,7 +322,7 @@ Result<Unit> finishBuildRequest(BuildRequest& request, Diagnostics& diag) {
         }
         if (spec.needs.empty()) continue;
         const OptionSpec& needed = *findBuildOption(spec.needs);
-        if (!isDefault(needed, o)) continue;
+        if (!isOptionDefault(needed, o)) continue;
         if (spec.needsIsError)
             return optionError(spec, "applies with {" + spec.needs + "} only", "give {" + spec.needs + "} too, or leave it out");
         Warning w{"", 0, "ignored: it only applies with {" + spec.needs + "}"};
@@ -360,7 +363,7 @@ Result<std::vector<std::string>> applyTargetEngine(BuildFileOptions& options) {
 
 Result<Unit> checkOptionRanges(const BuildFileOptions& options) {
     for (const auto& spec : buildOptionTable()) {
-        if (isDefault(spec, options)) continue;  // a default is always a valid value
+        if (isOptionDefault(spec, options)) continue;  // a default is always a valid value
         if (auto ok = checkOptionValue(spec, spec.get(options)); !ok) return ok.error();
     }
     return Unit{};

@@ -168,8 +168,6 @@ std::string relativeTo(const std::string& p, const fs::path& rigDir) {
 // A rig file names an option by its member (the JSON pointer is added where the error is made).
 std::string rigSpelling(const OptionSpec& spec) { return "\"" + spec.key + "\""; }
 
-bool isDefaultValue(const OptionSpec& spec, const BuildFileOptions& o) { return spec.get(o) == optionDefault(spec); }
-
 // A table value as the rig file writes it: paths relative to the rig file's folder.
 ojson rigValue(const OptionValue& v, OptionType type, const fs::path& dir) {
     if (type == OptionType::Path) return relativeTo(std::get<std::string>(v), dir);
@@ -227,7 +225,7 @@ Result<std::string> rigFileText(const BuildFileOptions& options, const std::stri
     const BuildFileOptions& o = preset;
     if (o.clips.timeline) return refuse("a rig file cannot hold an in-memory timeline");
     for (const auto& spec : buildOptionTable())
-        if (!(spec.scopes & kRigFile) && !spec.rigOverride && !isDefaultValue(spec, o))
+        if (!(spec.scopes & kRigFile) && !spec.rigOverride && !isOptionDefault(spec, o))
             return refuse("is set, and a rig file cannot hold it", spec.key);
     if (o.clips.capture.fps != CaptureOptions{}.fps)
         return refuse("a rig file cannot hold a capture CSV's frame rate ({fps} with {captures})");
@@ -253,9 +251,9 @@ Result<std::string> rigFileText(const BuildFileOptions& options, const std::stri
     for (const char* section : {"options", "animation"}) {
         ojson members = ojson::object();
         for (const auto& spec : buildOptionTable()) {
-            if (!(spec.scopes & kRigFile) || spec.rigSection != section || isDefaultValue(spec, o)) continue;
+            if (!(spec.scopes & kRigFile) || spec.rigSection != section || isOptionDefault(spec, o)) continue;
             // An option that applies with another only is not written without it (as it is not read).
-            if (!spec.needs.empty() && isDefaultValue(*findBuildOption(spec.needs), o)) continue;
+            if (!spec.needs.empty() && isOptionDefault(*findBuildOption(spec.needs), o)) continue;
             members[spec.key] = rigValue(spec.get(o), spec.type, dir);
         }
         if (!members.empty()) doc[section] = members;
