@@ -27,6 +27,8 @@ set(MORPHKIT_PRIVATE_DEPS tinyobjloader::tinyobjloader nlohmann_json::nlohmann_j
     meshoptimizer::meshoptimizer draco::draco)
 target_link_libraries(morphkit_objects PUBLIC glm::glm PRIVATE ${MORPHKIT_PRIVATE_DEPS})
 morphkit_warnings(morphkit_objects)
+# validate's default tools/js/validate.mjs (ValidateRequest::validatorScript): this checkout's.
+set_source_files_properties(src/gltf/validate.cpp PROPERTIES COMPILE_DEFINITIONS MORPHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The public API is marked MORPHKIT_API (morphkit/export.hpp); everything else, tinygltf above all,
 # stays hidden (CMAKE_CXX_VISIBILITY_PRESET hidden), so a shared libmorphkit exports the API only.

@@ -3,6 +3,7 @@
 // returns (error, value, warnings): error None or a dict {kind, file, line, message, hint}, so that
 // the wrapper raises the right morphkit.Error subclass and passes warnings to Python's `warnings`.
 #include "morphkit/build.hpp"
+#include "morphkit/version.hpp"
 #include "morphkit/commands.hpp"
 #include "morphkit/options.hpp"
 #include "morphkit/reports.hpp"
@@ -22,6 +23,8 @@ const char* kindName(ErrorKind kind) {
         case ErrorKind::Usage: return "usage";
         case ErrorKind::Input: return "input";
         case ErrorKind::Output: return "output";
+        case ErrorKind::MissingTool: return "missing_tool";
+        case ErrorKind::ToolFailed: return "tool_failed";
     }
     return "input";
 }
@@ -306,6 +309,23 @@ py::tuple sample(const std::string& path, const std::string& clip, double fps, c
     return outcome(r, clips, diag);
 }
 
+// validate(): the library's report as the CLI's --json prints it; exitCode as `morphkit validate`
+// gives it (warningsAsErrors: any warning makes it 5).
+py::tuple validate(const std::vector<std::string>& files, bool warningsAsErrors) {
+    Diagnostics diag;
+    ValidateRequest request;
+    request.files = files;
+    Result<ValidateReport> r = Error{};
+    {
+        py::gil_scoped_release release;
+        r = runValidate(request, diag);
+    }
+    if (!r) return outcome(r, py::none(), diag);
+    int code = r.value().ok() ? 0 : 3;
+    if (code == 0 && warningsAsErrors && (r.value().warnings() > 0 || !diag.warnings.empty())) code = 5;
+    return outcome(r, py::str(validateReportJson(r.value(), code)), diag);
+}
+
 }  // namespace
 
 py::list filesOf(const std::vector<EncodedFile>& files) {
@@ -433,6 +453,7 @@ PYBIND11_MODULE(_morphkit, m) {
     m.def("build_rig", &buildRig);
     m.def("inspect", &inspect);
     m.def("sample", &sample);
+    m.def("validate", &validate);
     m.def("option_table", &optionTable);
     m.def("extract", &extract);
     m.def("animate", &animate);

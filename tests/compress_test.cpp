@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include "mesh/mesh.hpp"
+#include "compress/compress.hpp"
 
 using namespace morphkit;
 

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include "mesh/mesh.hpp"
+#include "compress/compress.hpp"
 
 using namespace morphkit;
 

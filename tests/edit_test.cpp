@@ -1,6 +1,7 @@
 // The editing stage (lib/src/edit, docs/editing.md): extract, animate and targets on small files
 // written here, read back through the library's own reader.
 #include "morphkit/edit.hpp"
+#include "morphkit/import.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,8 @@
 #include <fstream>
 
 #include <unistd.h>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 namespace fs = std::filesystem;

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
 
 namespace fixtures {
 

@@ -4,7 +4,7 @@
 // the fuzzer does.
 #include "fixtures.hpp"
 #include "gltf/gltf_model.hpp"
-#include "morphkit/compress.hpp"
+#include "compress/compress.hpp"
 
 #include <catch2/catch.hpp>
 #include <meshoptimizer.h>

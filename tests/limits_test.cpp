@@ -13,6 +13,9 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 using namespace morphkit;
 namespace fs = std::filesystem;

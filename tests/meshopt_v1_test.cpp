@@ -6,7 +6,7 @@
 #include "fixtures.hpp"
 #include "compress/meshopt_v1.hpp"
 #include "gltf/gltf_model.hpp"
-#include "morphkit/compress.hpp"
+#include "compress/compress.hpp"
 
 #include <catch2/catch.hpp>
 #include <meshoptimizer.h>

@@ -2,6 +2,7 @@
 #include "fixtures.hpp"
 
 #include <glm/geometric.hpp>
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 using fixtures::parse;

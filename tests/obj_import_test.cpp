@@ -1,5 +1,7 @@
 // OBJ import and triangulation: what tinyobjloader gives us, plus what we add on top.
 #include "fixtures.hpp"
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 using fixtures::parse;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "obj/obj.hpp"
 
 using namespace morphkit;
 namespace fs = std::filesystem;

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <random>
 #include <tuple>
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 using namespace morphkit;
 using namespace morphkit::rig;

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include <unistd.h>
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 namespace fs = std::filesystem;

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include <unistd.h>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 namespace fs = std::filesystem;

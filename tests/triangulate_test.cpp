@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include "obj/obj.hpp"
 
 using namespace morphkit;
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 using fixtures::parse;

@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <set>
 #include <thread>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

@@ -14,6 +14,7 @@ morphkit.MorphkitWarning.
 """
 
 import difflib as _difflib
+import contextlib as _contextlib
 import json as _json
 import tempfile as _tempfile
 import os
@@ -31,8 +32,8 @@ except ImportError as _e:  # the arrays API and sample() need it; say how to get
 from . import _morphkit
 
 __version__ = _morphkit.version
-__all__ = ["build", "build_rig", "inspect", "sample", "extract", "animate", "targets", "Error", "UsageError",
-           "InputError", "OutputError", "MorphkitWarning"]
+__all__ = ["build", "build_rig", "inspect", "sample", "validate", "extract", "animate", "targets", "Error", "UsageError",
+           "InputError", "OutputError", "ToolError", "MorphkitWarning"]
 
 
 class Error(Exception):
@@ -59,11 +60,17 @@ class OutputError(Error):
     """The output could not be written (CLI exit code 4)."""
 
 
+class ToolError(Error):
+    """A tool the call runs is missing (validate: Node.js or the npm gltf-validator module; CLI exit
+    code 6) or ended without a complete answer (exit code 7)."""
+
+
 class MorphkitWarning(UserWarning):
     """Something morphkit ignored or changed, and why (the CLI's ``morphkit: warning:`` lines)."""
 
 
-_KINDS = {"usage": UsageError, "input": InputError, "output": OutputError}
+_KINDS = {"usage": UsageError, "input": InputError, "output": OutputError, "missing_tool": ToolError,
+          "tool_failed": ToolError}
 
 # The library's option table (morphkit/options.hpp): every keyword of build(), its default, its
 # help; the values are checked by the library, not here.
@@ -395,6 +402,27 @@ def sample(source, clip=None, fps=None, **limits):
         if not clips:
             raise InputError("no animation " + (f"named {clip!r}" if clip else "with morph weights"), path)
     return {name: (times, list(names), weights) for name, _fps, times, names, weights in clips}
+
+
+def validate(*sources, warnings_as_errors=False):
+    """Checks glTF files with the Khronos glTF-Validator pinned in morphkit's package.json (what
+    ``morphkit validate --json`` prints; schema/validate-report.schema.json), as a dict: ok,
+    exitCode, validator (its version) and one entry per file with its counts, messages (severity 0
+    error .. 3 hint, code, where, message, source) and the URIs morphkit refused to read.
+
+    sources: paths, or a file's bytes. A file with errors does not raise: its entry says so and
+    "ok" is False (exitCode 3); warnings_as_errors=True makes warnings do the same (exitCode 5).
+    Needs Node.js and the checkout's node_modules (MORPHKIT_VALIDATOR, MORPHKIT_NODE override the
+    paths); raises ToolError when they are missing, InputError for a file that cannot be read."""
+    if len(sources) == 1 and isinstance(sources[0], (list, tuple)):
+        sources = tuple(sources[0])
+    if not sources:
+        raise UsageError("validate() needs at least one file")
+    if not isinstance(warnings_as_errors, bool):
+        raise UsageError(f"warnings_as_errors must be a bool, not {warnings_as_errors!r}", option="warnings_as_errors")
+    with _contextlib.ExitStack() as stack:
+        paths = [stack.enter_context(_Input(source)) for source in sources]
+        return _json.loads(_finish(_morphkit.validate(paths, warnings_as_errors)))
 
 
 def _files(value, output):

@@ -491,3 +491,28 @@ def test_extract_animate_targets_are_the_cli_commands(tmp_path):
     e = error_of(lambda: morphkit.targets(src, tmp_path / "py" / "u.glb"))
     assert type(e) is morphkit.UsageError and "no edits given" in e.message
     assert not (tmp_path / "py" / "u.glb").exists() and not (tmp_path / "py" / "b.glb").exists()
+
+
+def test_validate_is_the_cli_validate(tmp_path):
+    out = tmp_path / "seed.glb"
+    morphkit.build(HEAD / "neutral.obj", HEAD_TARGETS, out, frames=6)
+    report = morphkit.validate(out)
+    expected = json.loads(cli("validate", "--json", out).stdout)
+    assert report == expected
+    assert report["ok"] and report["exitCode"] == 0 and report["files"][0]["errors"] == 0
+    # bytes in, several files at once (a list too), and a file with errors does not raise
+    bad = tmp_path / "bad.gltf"
+    bad.write_text(json.dumps({"asset": {"version": "2.0"}, "nodes": [{"mesh": 3}]}))
+    both = morphkit.validate([out.read_bytes(), bad])
+    assert [f["ok"] for f in both["files"]] == [True, False]
+    assert both["ok"] is False and both["exitCode"] == 3
+    assert any(m["where"].startswith("/nodes/0") for m in both["files"][1]["messages"])
+    # typed errors: no file, a missing file, node missing
+    with pytest.raises(morphkit.UsageError):
+        morphkit.validate()
+    with pytest.raises(morphkit.InputError, match="nothing.glb"):
+        morphkit.validate(tmp_path / "nothing.glb")
+    env = dict(os.environ, MORPHKIT_NODE=str(tmp_path / "no-node"))
+    code = f"import morphkit\ntry:\n    morphkit.validate({str(out)!r})\nexcept morphkit.ToolError as e:\n    print('ToolError', e)"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert r.stdout.startswith("ToolError") and "Node.js" in r.stdout, r.stdout + r.stderr

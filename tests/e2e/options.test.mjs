@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { readFileSync, existsSync, mkdirSync } from 'node:fs';
+import { readFileSync, existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { ROOT, HEAD, BIN, morphkit, build, tempDir, assertValid } from './lib.mjs';
 import { tableSections, SCHEMA } from '../../tools/js/rig_schema_options.mjs';
@@ -115,8 +115,8 @@ test('every CLI command has its Python function', { skip: pySkip }, () => {
   const commands = [...top.matchAll(/^\s{2}([a-z]+)\s{2,}/gm)].map((m) => m[1]);
   assert.ok(commands.includes('build') && commands.includes('targets'), top);
   // Not functions of a library: view serves pages to a browser, options prints this table (Python
-  // reads it as morphkit._morphkit.option_table()); validate runs node: see docs/library.md.
-  const notPython = { view: 'a browser front end', options: 'the table itself', validate: 'runs node (docs/library.md)' };
+  // reads it as morphkit._morphkit.option_table()).
+  const notPython = { view: 'a browser front end', options: 'the table itself' };
   const r = python(`import json, morphkit; print(json.dumps([n for n in dir(morphkit) if callable(getattr(morphkit, n))]))`);
   assert.equal(r.status, 0, r.stderr);
   const have = JSON.parse(r.stdout);
@@ -163,4 +163,42 @@ test('inspect --json follows schema/inspect-report.schema.json on our files and 
     assertSchema('inspect-report.schema.json', r.stdout, `inspect --json ${file}`);
   }
   assert.ok(others.length > 0 || !existsSync('/usr/share/assimp/models'), 'assimp-testmodels files were read');
+});
+
+test('sample --format json and validate --json follow their schemas; validate\'s ok/exitCode are the process result', () => {
+  const dir = tempDir('morphkit-options-');
+  const glb = path.join(dir, 'seed.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--frames', '6', '-o', glb);
+  const cube = '/usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf';
+  for (const file of [glb, ...(existsSync(cube) ? [cube] : [])]) {
+    const s = morphkit('sample', file, '--format', 'json');
+    assert.equal(s.code, 0, s.stderr);
+    assertSchema('sample-report.schema.json', s.stdout, `sample --format json ${file}`);
+    assert.ok(JSON.parse(s.stdout).clips.length > 0);
+    const v = morphkit('validate', '--json', file);
+    assertSchema('validate-report.schema.json', v.stdout, `validate --json ${file}`);
+    const report = JSON.parse(v.stdout);
+    assert.equal(report.exitCode, v.code, v.stderr);
+    assert.equal(report.ok, v.code === 0);
+    assert.equal(report.files[0].file, file);
+  }
+  // A file with validator errors: ok false, exit 3, the messages in the report with their pointers.
+  const bad = path.join(dir, 'bad.gltf');
+  writeFileSync(bad, JSON.stringify({ asset: { version: '2.0' }, nodes: [{ mesh: 5 }] }));
+  const v = morphkit('validate', '--json', bad);
+  assert.equal(v.code, 3, v.stderr);
+  assertSchema('validate-report.schema.json', v.stdout, 'validate --json bad.gltf');
+  const r = JSON.parse(v.stdout);
+  assert.equal(r.ok, false);
+  assert.equal(r.exitCode, 3);
+  assert.ok(r.files[0].errors > 0 && r.files[0].messages.some((m) => m.severity === 0 && m.where.startsWith('/nodes/0')),
+    JSON.stringify(r.files[0].messages));
+  // A refused URI is an error of the file in the report too.
+  const outside = path.join(dir, 'outside.gltf');
+  writeFileSync(outside, JSON.stringify({ asset: { version: '2.0' }, buffers: [{ uri: '../../etc/passwd', byteLength: 4 }] }));
+  const o = morphkit('validate', '--json', outside);
+  assert.equal(o.code, 3, o.stderr);
+  const ro = JSON.parse(o.stdout);
+  assert.equal(ro.files[0].refused.length, 1);
+  assert.equal(ro.files[0].ok, false);
 });

@@ -2,6 +2,8 @@
 // materials; the fuzz input is the library's text (parseObjText's mtlText), then the mesh build.
 #include "fuzz_common.hpp"
 #include "morphkit/morphkit.hpp"
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 

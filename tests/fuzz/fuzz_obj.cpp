@@ -7,6 +7,8 @@
 #include "morphkit/morphkit.hpp"
 
 #include <cstdlib>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
 
 using namespace morphkit;
 

@@ -13,6 +13,7 @@
 #include <cstdio>
 using namespace morphkit;
 #include <ctime>
+#include "io/input.hpp"
 static double cpuNow() { timespec t; clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t); return t.tv_sec + t.tv_nsec * 1e-9; }
 int main(int argc, char** argv) {
   double tNew = 0, tOld = 0; size_t bytes = 0;

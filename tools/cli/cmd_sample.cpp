@@ -2,7 +2,7 @@
 #include "cli.hpp"
 #include "limit_options.hpp"
 
-#include <nlohmann/json.hpp>
+#include "morphkit/reports.hpp"
 
 #include <cstdio>
 
@@ -49,14 +49,6 @@ void printCsv(const SampleReport& report) {
     }
 }
 
-void printJson(const SampleReport& report) {
-    nlohmann::json j{{"file", report.file}, {"clips", nlohmann::json::array()}};
-    for (const auto& clip : report.clips)
-        j["clips"].push_back({{"name", clip.name}, {"fps", clip.fps}, {"duration", clip.duration},
-                              {"targets", clip.columns}, {"times", clip.times}, {"weights", clip.rows}});
-    std::printf("%s\n", j.dump(1).c_str());
-}
-
 }  // namespace
 
 void addSampleCommand(CLI::App& app, int& exitCode) {
@@ -86,7 +78,7 @@ void addSampleCommand(CLI::App& app, int& exitCode) {
             exitCode = reportError(report.error());
             return;
         }
-        if (args->format == "json") printJson(report.value());
+        if (args->format == "json") std::printf("%s\n", sampleReportJson(report.value()).c_str());
         else printCsv(report.value());
         exitCode = kOk;
     });

@@ -4,7 +4,9 @@
 // mistake is an Error value: nothing prints, nothing exits, nothing throws.
 #pragma once
 
-#include "morphkit/morphkit.hpp"
+#include "morphkit/animation.hpp"
+#include "morphkit/import.hpp"
+#include "morphkit/inspect.hpp"
 #include "morphkit/rig.hpp"
 
 namespace morphkit {

@@ -4,7 +4,8 @@
 // but to read inputs: each returns the files to write (writeFilesAtomically writes them).
 #pragma once
 
-#include "morphkit/morphkit.hpp"
+#include "morphkit/animation.hpp"
+#include "morphkit/files.hpp"
 
 #include <map>
 

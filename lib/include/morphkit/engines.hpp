@@ -3,7 +3,7 @@
 #pragma once
 
 #include "morphkit/build.hpp"
-#include "morphkit/morphkit.hpp"
+#include "morphkit/inspect.hpp"
 
 #include <optional>
 #include <string>

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "morphkit/build.hpp"
+#include "morphkit/inspect.hpp"
 #include "morphkit/options.hpp"
 
 namespace morphkit {
@@ -25,6 +26,15 @@ MORPHKIT_API std::string buildReportJson(const BuildReportInput& input);
 // schema/inspect-report.schema.json (what `inspect --json` prints), 2-space indented, no newline;
 // tests/e2e/options.test.mjs checks it on our files and on other tools'.
 MORPHKIT_API std::string inspectReportJson(const InspectReport& report);
+
+// schema/sample-report.schema.json (what `sample --format json` prints): every clip's target names,
+// frame times and weights, 1-space indented, no newline.
+MORPHKIT_API std::string sampleReportJson(const SampleReport& report);
+
+// schema/validate-report.schema.json (what `validate --json` prints and Python's validate()
+// returns): each file's counts and messages, and "ok"/"exitCode" the process result (which
+// --warnings-as-errors changes). 2-space indented, with a final newline.
+MORPHKIT_API std::string validateReportJson(const ValidateReport& report, int exitCode);
 
 // The exit code a front end gives an error of this kind (README, "Exit codes"): 2 usage, 3 input,
 // 4 output.

@@ -24,6 +24,8 @@ enum class ErrorKind {
     Usage,   // the caller asked for something inconsistent (bad option value, duplicate name)
     Input,   // an input file is missing, unreadable or does not correspond
     Output,  // the output could not be written
+    MissingTool,  // a tool the command runs is not installed (validate: Node.js, the npm validator)
+    ToolFailed,   // a tool the command runs ended without a complete answer
 };
 
 struct Error {

@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include "io/input.hpp"
 
 namespace morphkit {
 namespace {

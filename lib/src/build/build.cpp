@@ -10,6 +10,9 @@
 #include <filesystem>
 #include <future>
 #include <set>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

@@ -2,6 +2,8 @@
 #pragma once
 
 #include "morphkit/build.hpp"
+#include "mesh/mesh.hpp"
+#include "compress/compress.hpp"
 
 namespace morphkit {
 

@@ -15,6 +15,7 @@
 #include <cctype>
 #include <memory>
 #include <set>
+#include "io/input.hpp"
 
 namespace morphkit {
 namespace {

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include "io/input.hpp"
 
 namespace morphkit {
 namespace {

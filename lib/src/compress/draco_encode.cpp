@@ -3,7 +3,7 @@
 // So the draco::Mesh has one point per glTF vertex, every attribute mapped identity (no
 // deduplication), and the sequential connectivity method, which stores points in point-id order and
 // faces in face order. Every encode is decoded again here and compared, vertex by vertex.
-#include "morphkit/compress.hpp"
+#include "compress/compress.hpp"
 
 #include <draco/compression/decode.h>
 #include <draco/compression/expert_encode.h>

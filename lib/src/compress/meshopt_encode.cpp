@@ -3,7 +3,7 @@
 // meshoptimizer 0.18's codecs, KHR's vertex views with the version 1 codec, meshopt_v1_encode.cpp); the decoded views live in buffer 1, which
 // has no data ("fallback": the extension is required). Working on the GLB's JSON keeps the rest of
 // the pipeline unaware of compression. The decoder is here too, for `inspect`.
-#include "morphkit/compress.hpp"
+#include "compress/compress.hpp"
 #include "gltf/glb.hpp"
 #include "gltf/gltf_check.hpp"
 #include "compress/meshopt_decode.hpp"

@@ -1,6 +1,6 @@
 // Quantisation for KHR_mesh_quantization: positions and deltas as integers on one grid per mesh (the
 // dequantisation lives in the node transform: scale = one step), normals as snorm8, texcoords as unorm16.
-#include "morphkit/compress.hpp"
+#include "compress/compress.hpp"
 #include "morphkit/morphkit.hpp"
 
 #include <glm/common.hpp>
@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include "mesh/mesh.hpp"
 
 namespace morphkit {
 namespace {

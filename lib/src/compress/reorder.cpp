@@ -1,7 +1,7 @@
 // Vertex order for compression: meshoptimizer's vertex cache order for the triangles, then vertex
 // fetch order for the vertices. One remap per primitive is applied to the base streams and to every
 // target's deltas alike, so nothing downstream needs to know the order changed.
-#include "morphkit/compress.hpp"
+#include "compress/compress.hpp"
 
 #include <meshoptimizer.h>
 

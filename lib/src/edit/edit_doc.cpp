@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <set>
 #include <tuple>
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

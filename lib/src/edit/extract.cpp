@@ -14,6 +14,8 @@
 #include <cstring>
 #include <filesystem>
 #include <set>
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <set>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 namespace morphkit {
 namespace {

@@ -15,6 +15,10 @@
 #include <map>
 #include <atomic>
 #include <thread>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
+#include "compress/compress.hpp"
 
 namespace morphkit {
 namespace {

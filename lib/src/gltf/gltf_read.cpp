@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <optional>
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include "io/input.hpp"
+#include "compress/compress.hpp"
 
 namespace fs = std::filesystem;
 

@@ -10,6 +10,8 @@
 #include <cstring>
 #include <filesystem>
 #include <set>
+#include "io/input.hpp"
+#include "compress/compress.hpp"
 
 namespace morphkit {
 namespace {

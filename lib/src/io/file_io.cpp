@@ -16,6 +16,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

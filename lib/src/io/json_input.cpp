@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include "io/input.hpp"
 
 namespace morphkit::jsonin {
 namespace {

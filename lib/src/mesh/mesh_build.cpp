@@ -10,6 +10,9 @@
 #include <filesystem>
 #include <map>
 #include <unordered_map>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

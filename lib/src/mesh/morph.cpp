@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include "mesh/mesh.hpp"
 
 namespace morphkit {
 namespace {

@@ -3,6 +3,7 @@
 #include "morphkit/morphkit.hpp"
 
 #include <glm/geometric.hpp>
+#include "mesh/mesh.hpp"
 
 namespace morphkit {
 

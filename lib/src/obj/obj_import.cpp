@@ -10,6 +10,9 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

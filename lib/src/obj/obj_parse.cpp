@@ -14,6 +14,7 @@
 #include <cstring>
 #include <functional>
 #include <optional>
+#include "io/input.hpp"
 
 namespace morphkit::obj {
 namespace {

@@ -8,6 +8,9 @@
 #include <map>
 #include <string>
 #include <vector>
+#include "obj/obj.hpp"
+#include "mesh/mesh.hpp"
+#include "io/input.hpp"
 
 namespace morphkit::obj {
 

@@ -1,6 +1,7 @@
 // Text that goes into glTF JSON must be UTF-8. OBJ and MTL files from older tools often carry
 // Latin-1 names ("Terraind\xe6k"): bytes that are not valid UTF-8 are read as Latin-1 instead.
 #include "morphkit/morphkit.hpp"
+#include "obj/obj.hpp"
 
 namespace morphkit {
 namespace {

@@ -7,6 +7,7 @@
 #include <array>
 #include <algorithm>
 #include <cmath>
+#include "obj/obj.hpp"
 
 namespace morphkit {
 namespace {

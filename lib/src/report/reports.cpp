@@ -1,4 +1,4 @@
-// The report writers (morphkit/reports.hpp): the build report and the inspect report, once.
+// The report writers (morphkit/reports.hpp): build, inspect, sample and validate, each once.
 #include "morphkit/reports.hpp"
 
 #include "morphkit/version.hpp"
@@ -90,8 +90,46 @@ int exitCodeOf(ErrorKind kind) {
         case ErrorKind::Usage: return 2;
         case ErrorKind::Input: return 3;
         case ErrorKind::Output: return 4;
+        case ErrorKind::MissingTool: return 6;
+        case ErrorKind::ToolFailed: return 7;
     }
     return 1;
+}
+
+std::string sampleReportJson(const SampleReport& report) {
+    nlohmann::json j{{"file", report.file}, {"clips", nlohmann::json::array()}};
+    for (const auto& clip : report.clips)
+        j["clips"].push_back({{"name", clip.name}, {"fps", clip.fps}, {"duration", clip.duration},
+                              {"targets", clip.columns}, {"times", clip.times}, {"weights", clip.rows}});
+    return j.dump(1);
+}
+
+namespace {
+
+nlohmann::json messagesJson(const std::vector<ValidateMessage>& messages) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& m : messages)
+        a.push_back({{"severity", m.severity}, {"code", m.code}, {"where", m.where}, {"message", m.message},
+                     {"source", m.source}});
+    return a;
+}
+
+}  // namespace
+
+std::string validateReportJson(const ValidateReport& report, int exitCode) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const auto& f : report.files) {
+        nlohmann::json refused = nlohmann::json::array();
+        for (const auto& e : f.refused)
+            refused.push_back({{"file", e.file}, {"line", e.line}, {"message", e.message}, {"advice", e.advice}});
+        files.push_back({{"file", f.file}, {"ok", f.ok()}, {"errors", f.errors}, {"warnings", f.warnings},
+                         {"infos", f.infos}, {"hints", f.hints}, {"rejected", f.rejected},
+                         {"messages", messagesJson(f.messages)}, {"replaced", messagesJson(f.replaced)},
+                         {"refused", refused}});
+    }
+    nlohmann::json j{{"morphkit", kVersion}, {"validator", report.validatorVersion}, {"ok", exitCode == 0},
+                     {"exitCode", exitCode}, {"files", files}};
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::string inspectReportJson(const InspectReport& report) { return inspectJson(report).dump(2); }

@@ -7,6 +7,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include "mesh/mesh.hpp"
 
 namespace morphkit::rig {
 

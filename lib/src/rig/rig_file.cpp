@@ -8,6 +8,7 @@
 #include "morphkit/options.hpp"
 
 #include <filesystem>
+#include "io/input.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,6 +1,7 @@
 // Compact output: quantisation (KHR_mesh_quantization), vertex reordering, meshopt
 // (EXT_meshopt_compression) and Draco (KHR_draco_mesh_compression) over morphkit's plain data.
 // See docs/compression.md.
+// Internal: not installed; the build reaches these through BuildOptions.
 #pragma once
 
 #include "morphkit/types.hpp"
@@ -23,31 +24,31 @@ struct PositionGrid {
     glm::vec3 offset{0.0f};  // node.translation: the centre of the base bounds
     float scale = 1.0f;      // node.scale (uniform): one step, output units
 };
-MORPHKIT_API PositionGrid positionGrid(const Asset& asset, int positionBits);
+PositionGrid positionGrid(const Asset& asset, int positionBits);
 // The coarsest step that keeps base and morphed positions within maxError per axis: 2 * maxError
 // with position rounding, maxError with delta rounding; an Error (usage) when int16 cannot reach
 // the mesh at that step.
-MORPHKIT_API Result<PositionGrid> positionGridForError(const Asset& asset, double maxError, MorphRounding rounding);
+Result<PositionGrid> positionGridForError(const Asset& asset, double maxError, MorphRounding rounding);
 // The grid `build` uses: options.positionError when set, else options.positionBits.
-MORPHKIT_API Result<PositionGrid> positionGrid(const Asset& asset, const BuildOptions& options);
-MORPHKIT_API int16_t quantizeSnorm16(float v);  // v in [-1, 1]
-MORPHKIT_API int8_t quantizeSnorm8(float v);    // v in [-1, 1]
-MORPHKIT_API uint16_t quantizeUnorm16(float v); // v in [0, 1]
+Result<PositionGrid> positionGrid(const Asset& asset, const BuildOptions& options);
+int16_t quantizeSnorm16(float v);  // v in [-1, 1]
+int8_t quantizeSnorm8(float v);    // v in [-1, 1]
+uint16_t quantizeUnorm16(float v); // v in [0, 1]
 // Grid steps, 4 shorts per vertex (the 4th is padding: vertex elements are 4-byte aligned).
-MORPHKIT_API std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p,
+std::vector<std::array<int16_t, 4>> quantizePositions(const std::vector<glm::vec3>& p,
                                                                    const PositionGrid& g);
 // A delta in whole steps. Delta rounding: round(delta / step), so a morphed position is within one
 // step (two roundings); smooth deltas stay smooth, which compresses best. Position rounding: the
 // rounded target position minus the rounded base position, so base + delta is the grid point
 // nearest the target (within half a step, like the base); costs ~5% more bytes on the ICT rig.
 // A zero component stays zero either way.
-MORPHKIT_API std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& base,
+std::vector<std::array<int16_t, 4>> quantizeDeltas(const std::vector<glm::vec3>& base,
                                                                 const std::vector<glm::vec3>& d,
                                                                 const PositionGrid& g, MorphRounding rounding);
 // Every xyz component within [-127, 127]: the deltas can be stored as BYTE.
-MORPHKIT_API bool fitsInt8(const std::vector<std::array<int16_t, 4>>& q);
+bool fitsInt8(const std::vector<std::array<int16_t, 4>>& q);
 // 4 bytes per vertex, snorm8 (the 4th is padding).
-MORPHKIT_API std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>& n);
+std::vector<std::array<int8_t, 4>> quantizeNormals(const std::vector<glm::vec3>& n);
 
 // The largest per-axis error of the quantized file against the float data, in output units:
 // base positions, and base + delta of every target at weight 1.
@@ -56,24 +57,24 @@ struct QuantizationError {
     double maxBase = 0;      // <= step / 2
     double maxMorphed = 0;   // <= step (delta rounding), <= step / 2 (position rounding)
 };
-MORPHKIT_API QuantizationError quantizationError(const Asset& asset, const PositionGrid& grid,
+QuantizationError quantizationError(const Asset& asset, const PositionGrid& grid,
                                                  MorphRounding rounding);
 
 // --- reorder.cpp -------------------------------------------------------------------------------
 // Vertex cache then vertex fetch order (meshoptimizer) for each primitive; the base streams and
 // every target's deltas are permuted with the same remap, so the targets still line up.
-MORPHKIT_API void reorderForCompression(Asset& asset);
+void reorderForCompression(Asset& asset);
 
 // --- meshopt_encode.cpp ------------------------------------------------------------------------
 // A GLB (as gltf_write.cpp makes it) -> the same GLB with every vertex, index and animation
 // bufferView compressed with EXT_meshopt_compression (vertex codec version 0) or
 // KHR_meshopt_compression (vertex codec version 1), required, no fallback data. Views are encoded
 // on `threads` workers; the bytes are the same whatever the count.
-MORPHKIT_API Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb, unsigned threads = 1,
+Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glb, unsigned threads = 1,
                                                              MeshoptExtension extension = MeshoptExtension::Ext);
 // The inverse, for readers without the extension: every compressed view (either extension)
 // decoded into buffer 0.
-MORPHKIT_API Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glb);
+Result<std::vector<uint8_t>> meshoptDecompressGlb(const std::vector<uint8_t>& glb);
 
 // --- draco_encode.cpp -------------------------------------------------------------------------
 // KHR_draco_mesh_compression of one primitive's POSITION, NORMAL, TEXCOORD_0 and indices, with the
@@ -94,12 +95,12 @@ struct DracoPrimitive {
     double positionStep = 0;                 // one position quantisation step
     double maxPositionError = 0;             // measured on the decode, per axis: <= step / 2
 };
-MORPHKIT_API Result<DracoPrimitive> dracoEncodePrimitive(const Primitive& primitive,
+Result<DracoPrimitive> dracoEncodePrimitive(const Primitive& primitive,
                                                          const DracoSettings& settings = {});
 
 // --- size report (inspect.cpp) ----------------------------------------------------------------
 // Bytes stored in the file's buffers per category (geometry, targets, animation, images, other);
 // a meshopt-compressed view counts its compressed bytes.
-MORPHKIT_API Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb);
+Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb);
 
 }  // namespace morphkit
