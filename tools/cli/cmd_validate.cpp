@@ -70,7 +70,8 @@ int run(const ValidateArgs& args) {
     auto report = runValidate(request, diag);
     reportWarnings(diag);
     if (!report) return reportError(report.error());
-    detail("morphkit: glTF-Validator %s\n", report.value().validatorVersion.c_str());
+    detail("morphkit: glTF-Validator %s (%s)\n", report.value().validatorVersion.c_str(),
+           report.value().validatorModule.c_str());
     for (const auto& f : report.value().files) printFile(f, args.json);
     // the process result as main() will make it (--warnings-as-errors counts every warning shown)
     const int code = resultingExitCode(report.value().ok() ? kOk : kInput);

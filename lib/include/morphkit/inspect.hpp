@@ -128,6 +128,7 @@ struct ValidateFile {
 };
 struct ValidateReport {
     std::string validatorVersion;  // package.json's, "?" when unreadable
+    std::string validatorModule;   // that package.json's path
     std::vector<ValidateFile> files;  // request order
     bool ok() const {
         for (const auto& f : files)

@@ -216,6 +216,7 @@ Result<ValidateReport> runValidate(const ValidateRequest& request, Diagnostics& 
         return missingTool("the npm module gltf-validator (looked for " + module + ")",
                            "run 'npm ci' in the morphkit checkout (tools/setup.sh does)");
     report.validatorVersion = packageVersion(module);
+    report.validatorModule = module;
     const std::string header = bundleHeader(bundles);
     std::vector<Chunk> input{{reinterpret_cast<const uint8_t*>(header.data()), header.size()}};
     for (const auto& b : bundles) {
