@@ -78,7 +78,9 @@ void printText(const InspectReport& r) {
         if (!a.curve.empty()) std::printf(" (%s", a.curve.c_str());
         if (a.fps > 0) std::printf("%s%.4g fps", a.curve.empty() ? " (" : ", ", a.fps);
         if (!a.curve.empty() || a.fps > 0) std::printf(")");
+        if (a.pointerChannels) std::printf(", %zu KHR_animation_pointer weight channels", a.pointerChannels);
         std::printf("\n");
+        for (const auto& p : a.otherPointers) std::printf("  pointer %s: another property, kept, not sampled\n", p.c_str());
     }
     std::printf("buffer bytes:");
     for (const char* k : {"geometry", "targets", "animation", "images", "other"}) {

@@ -175,9 +175,11 @@ bool printReport(const nlohmann::json& report, const std::string& file) {
                                                    : std::string();
         const std::string text = (where.empty() ? "" : where + ": ") + m.value("code", std::string()) + ": " +
                                  m.value("message", std::string());
-        // BASISU_* messages come from tools/js/basisu_check.mjs, not from the validator.
-        const bool ours = m.value("code", std::string()).rfind("BASISU_", 0) == 0;
-        const char* source = ours ? "KHR_texture_basisu check: " : "glTF-Validator: ";
+        // BASISU_* messages come from tools/js/basisu_check.mjs, POINTER_* from pointer_check.mjs.
+        const std::string code = m.value("code", std::string());
+        const bool basisu = code.rfind("BASISU_", 0) == 0, pointer = code.rfind("POINTER_", 0) == 0;
+        const bool ours = basisu || pointer;
+        const char* source = basisu ? "KHR_texture_basisu check: " : pointer ? "KHR_animation_pointer check: " : "glTF-Validator: ";
         if (severity == 0)  // the validator's own errors keep the form they always had (no source)
             std::fprintf(stderr, "morphkit: error: %s: %s%s\n", file.c_str(), ours ? source : "", text.c_str());
         else if (severity == 1) warn({file, 0, source + text});
@@ -193,6 +195,18 @@ bool printReport(const nlohmann::json& report, const std::string& file) {
     for (const auto& m : replaced)
         detail("morphkit: replaced: %s: %s %s: %s\n", file.c_str(), m.value("code", std::string()).c_str(),
                m.value("pointer", std::string()).c_str(), m.value("message", std::string()).c_str());
+    // KHR_animation_pointer (tools/js/pointer_check.mjs): what the pinned validator cannot check.
+    if (report.contains("pointerCheck")) {
+        const auto& p = report["pointerCheck"];
+        note("morphkit: validate %s: %d KHR_animation_pointer channels (%d on morph weights): the glTF-Validator "
+             "checks only each target's node and path; pointer syntax, node and target indices, SCALAR float "
+             "outputs and no target (or array and element) animated twice in one animation were checked by "
+             "tools/js/pointer_check.mjs: %d errors (docs/pointer.md)\n",
+             file.c_str(), p.value("channels", 0), p.value("weightChannels", 0), p.value("errors", 0));
+        for (const auto& other : p.value("otherPointers", nlohmann::json::array()))
+            detail("morphkit: %s: pointer %s: not a morph weight, not checked\n", file.c_str(),
+                   other.get<std::string>().c_str());
+    }
     return errors == 0;
 }
 

@@ -18,12 +18,16 @@
 // those images against the extension's rules instead, and the validator's two messages on each
 // such image (mimeType not in its list, format not recognised) are moved out of the counts into
 // the report's replacedByBasisuCheck, listed in the text output too. KHR_meshopt_compression files
-// are also validated decoded (applyKhrMeshoptCheck below).
+// are also validated decoded (applyKhrMeshoptCheck below). KHR_animation_pointer channels: the
+// validator checks only their target's node and path; pointer_check.mjs checks the pointers to morph
+// weights (syntax, node, target index, SCALAR float output, duplicates), its findings counted as the
+// validator's, and the report's pointerCheck says what was checked.
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import validator from 'gltf-validator';
 import { checkBasisu } from './basisu_check.mjs';
 import { decodedKhrMeshopt } from './meshopt_khr_check.mjs';
+import { checkPointers, POINTER_CHECKS } from './pointer_check.mjs';
 
 const SEVERITY = ['error', 'warning', 'info', 'hint']; // validator's numeric severities 0..3
 
@@ -90,6 +94,17 @@ async function applyKhrMeshoptCheck(report, bytes, file) {
   [is.numErrors, is.numWarnings, is.numInfos, is.numHints] = [0, 1, 2, 3].map(count);
 }
 
+function applyPointerCheck(report, bytes) {
+  const r = checkPointers(bytes);
+  if (!r) return;
+  const is = report.issues;
+  is.messages = is.messages.concat(r.messages);
+  report.pointerCheck = { channels: r.channels, weightChannels: r.weightChannels, otherPointers: r.otherPointers,
+    checks: POINTER_CHECKS, errors: r.messages.length };
+  const count = (sev) => is.messages.filter((m) => m.severity === sev).length;
+  [is.numErrors, is.numWarnings, is.numInfos, is.numHints] = [0, 1, 2, 3].map(count);
+}
+
 // The bundle on stdin (see the top): [{ uri, bytes, readResource }], every byte already read.
 async function stdinInputs() {
   const chunks = [];
@@ -149,6 +164,7 @@ for (const { uri: file, bytes, readResource } of fromStdin ? await stdinInputs()
   }
   if (!report.rejected) await applyBasisuCheck(report, bytes, readResource);
   if (!report.rejected) await applyKhrMeshoptCheck(report, bytes, file);
+  if (!report.rejected) applyPointerCheck(report, bytes);
   reports.push(report);
   const is = report.issues;
   if (is.numErrors > 0 || is.numWarnings > 0) status = Math.max(status, 1);
@@ -159,6 +175,9 @@ for (const { uri: file, bytes, readResource } of fromStdin ? await stdinInputs()
     console.log(`  replaced: ${m.code} ${m.pointer} (the validator does not know KHR_texture_basisu; the image is checked by basisu_check.mjs)`);
   if (report.khrMeshoptDecodedCopy)
     console.log('  KHR_meshopt_compression: info UNSUPPORTED_EXTENSION (the validator does not know it); the decoded copy was validated too');
+  if (report.pointerCheck)
+    console.log(`  KHR_animation_pointer: ${report.pointerCheck.channels} pointer channels (${report.pointerCheck.weightChannels} on morph weights) ` +
+      'checked by pointer_check.mjs (the validator checks only their target node and path)');
   for (const m of is.messages) {
     if (m.severity > 1) continue; // infos/hints: counted above, listed only with --json
     // JSON issues carry a JSON pointer, GLB/binary issues a byte offset instead.

@@ -19,6 +19,11 @@ enum class Curve {
     Cubic,       // cubic, tangents written on the keys     -> CUBICSPLINE
 };
 
+// How clips are written (docs/pointer.md): one `weights` channel holding every target's weight
+// at shared key times (read by every engine), or KHR_animation_pointer channels, one per target
+// a clip owns (/nodes/{n}/weights/{k}), so clips layer without holding each other's targets.
+enum class AnimationChannels { Weights, Pointer };
+
 // Every animation switch of `morphkit build` and its default, once. --help prints these.
 struct AnimationOptions {
     int frames = 0;                        // --frames N: one clip per target, neutral -> target; 0 = none
@@ -30,6 +35,7 @@ struct AnimationOptions {
     // importers whose keys carry no interpolation mode (assimp 5.2, docs/engines.md). Set by
     // --target-engine assimp; false keeps STEP samplers.
     bool stepHolds = false;
+    AnimationChannels channels = AnimationChannels::Weights;  // --animation-channels
 };
 
 // "step", "linear", "hermite", "catmull-rom", "cubic"; nullopt for anything else.
@@ -52,6 +58,9 @@ struct TimelineClip {
     Curve curve = Curve::Linear;
     double fps = 24.0;              // frames per second the keys were authored in
     std::vector<TimelineKey> keys;  // at least 2
+    // The targets the clip owns: with AnimationChannels::Pointer, the ones it animates (the file's
+    // "targets", else every target its keys name). Empty: the targets with a non-zero weight at a key.
+    std::vector<size_t> targets;
 };
 
 // A clip with "capture": a take fitted at build time (docs/capture.md), not keys.

@@ -36,6 +36,9 @@ struct CaptureOptions {
     bool strict = false;        // unmapped channels and undriven targets are errors, not warnings
     FitMode fit = FitMode::Hermite;
     double tolerance = 0.001;   // weight: the largest error allowed at any captured sample
+    // Fit each driven target on its own (a ClipChannel each, the same tolerance), for
+    // AnimationChannels::Pointer; set from AnimationOptions::channels by planClips.
+    bool perTarget = false;
 };
 
 // ---------------------------------------------------------------------------------------------

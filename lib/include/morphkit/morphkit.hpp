@@ -7,6 +7,7 @@
 #include "morphkit/animation.hpp"
 #include "morphkit/capture.hpp"
 #include "morphkit/compress.hpp"
+#include "morphkit/pointer.hpp"
 
 #include <array>
 #include <functional>
@@ -275,6 +276,10 @@ struct InspectAnimation {
     // falling through it) for some target: Blender 3.4's importer drops the tangents and gives
     // such a key a sloped automatic handle, so even zero tangents play differently there.
     bool cubicSlopedKeys = false;
+    // KHR_animation_pointer channels on morph weights (/nodes/{n}/weights[/k], docs/pointer.md),
+    // and the pointers to any other property: kept by the editing commands, not read.
+    size_t pointerChannels = 0;
+    std::vector<std::string> otherPointers;
 };
 // What `build --quantize` measured against the float data and recorded in asset.extras.morphkit.
 struct InspectQuantization {

@@ -197,6 +197,15 @@ struct Target {
 
 enum class Interpolation { Step, Linear, CubicSpline };  // the glTF sampler modes
 
+// One target's weight track of a per-target clip: its own keys, the clip's interpolation.
+struct ClipChannel {
+    size_t target = 0;                  // the target index (the k of /nodes/{n}/weights/k)
+    std::vector<float> times;           // seconds, strictly increasing
+    std::vector<float> values;          // one weight per key
+    std::vector<float> inTangents;      // one per key, weight per second; CubicSpline only
+    std::vector<float> outTangents;
+};
+
 // One clip = one glTF animation with one `weights` channel on the mesh node.
 struct Clip {
     std::string name;
@@ -207,6 +216,10 @@ struct Clip {
     std::vector<float> values;          // keys x targets: each key's weights together
     std::vector<float> inTangents;      // keys x targets, weight per second; CubicSpline only
     std::vector<float> outTangents;     // keys x targets, weight per second; CubicSpline only
+    // KHR_animation_pointer (--animation-channels pointer, docs/pointer.md): one track per target
+    // the clip owns, each its own sampler on /nodes/{n}/weights/{target}. When not empty, it is
+    // what is written, and times/values/tangents above are empty.
+    std::vector<ClipChannel> channels;
 };
 
 // ---------------------------------------------------------------------------------------------

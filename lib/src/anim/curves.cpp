@@ -39,6 +39,21 @@ double hermite(double v0, double b0, double v1, double a1, double td, double s) 
 
 }  // namespace
 
+// One channel per owned target (docs/pointer.md): baked per channel, or exported and split.
+Result<Clip> pointerClip(const TimelineClip& clip, const AnimationOptions& options) {
+    const std::vector<size_t> owned = ownedTargets(clip);
+    const size_t n = clip.keys.empty() ? 0 : clip.keys[0].weights.size();
+    if (owned.empty() || owned.back() >= n)
+        return Error{ErrorKind::Usage, "", 0,
+                     "clip '" + clip.name + "' " + (owned.empty() ? "animates no target" : "owns a target it has no weight for") +
+                         ": with {animationChannels} pointer a clip has one channel per target it owns",
+                     "give it \"targets\" (docs/pointer.md), or a non-zero weight"};
+    if (options.bakeFps > 0 && clip.curve != Curve::Step)
+        return bakeClipChannels(clip, options.bakeFps, options.bakeTolerance, owned);
+    const Clip shared = exportClip(clip);
+    return splitClipChannels(options.stepHolds ? stepAsLinearHolds(shared) : shared, owned);
+}
+
 std::optional<Curve> curveFromName(const std::string& name) { return valueOfName(kCurveNames, name); }
 
 const char* curveName(Curve curve) { return nameOfValue(kCurveNames, curve, "linear"); }
@@ -54,7 +69,7 @@ Timeline seedTimeline(const std::vector<std::string>& targetNames, const Animati
     timeline.fps = options.fps;
     const size_t n = targetNames.size();
     for (size_t i = 0; i < n; ++i) {
-        TimelineClip clip{targetNames[i], options.interpolation, options.fps, {}};
+        TimelineClip clip{targetNames[i], options.interpolation, options.fps, {}, {i}};  // owns its target
         std::vector<double> target(n, 0.0);
         target[i] = 1.0;
         // Seed eq. 1: t = (frame - first) / (last - first), first = 0 and last = N.
@@ -162,6 +177,12 @@ Result<std::vector<Clip>> exportClips(const Timeline& timeline, const AnimationO
             if (auto ok = checkBakeFrames(clip, options.bakeFps, limits); !ok) return ok.error();
     std::vector<Clip> clips;
     for (const auto& clip : timeline.clips) {
+        if (options.channels == AnimationChannels::Pointer) {
+            auto c = pointerClip(clip, options);
+            if (!c) return c.error();
+            clips.push_back(std::move(c.value()));
+            continue;
+        }
         Clip c = options.bakeFps > 0 ? bakeClip(clip, options.bakeFps, options.bakeTolerance) : exportClip(clip);
         clips.push_back(options.stepHolds ? stepAsLinearHolds(c) : std::move(c));
     }

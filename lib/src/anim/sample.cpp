@@ -2,21 +2,35 @@
 // the specification (Animations; Appendix C) and reading only the file: no timeline or Clip code,
 // so a round trip through it checks the exporter rather than repeating it.
 #include "gltf/gltf_model.hpp"
+#include "gltf/pointer_read.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 namespace morphkit {
 namespace {
 
-// One `weights` channel, its sampler's data read out of the file.
+// One target's KHR_animation_pointer channel (/nodes/{n}/weights/{k}): a SCALAR sampler.
+struct ElementTrack {
+    size_t target = 0;
+    std::vector<float> input, output;
+    SamplerMode mode = SamplerMode::Linear;
+};
+
+// One `weights` channel, its sampler's data read out of the file; or a node's pointer channels.
 struct WeightTrack {
     std::vector<float> input;   // key times, seconds
     std::vector<float> output;  // as stored: n per key (x3 for CUBICSPLINE)
     SamplerMode mode = SamplerMode::Linear;
     size_t n = 0;               // weights per key = the mesh's target count
     std::vector<std::string> names;
+    // Pointer channels (docs/pointer.md): the targets they drive; the others hold the object
+    // model's default, node.weights, else mesh.weights, else 0.
+    bool pointer = false;
+    std::vector<ElementTrack> elements;
+    std::vector<double> defaults;
 };
 
 std::optional<SamplerMode> modeOf(const std::string& interpolation) {
@@ -67,12 +81,63 @@ Result<WeightTrack> readTrack(const tinygltf::Model& model, const tinygltf::Anim
     return track;
 }
 
+// The sampler of a pointer channel, key times checked as readTrack checks them; gltf_check made
+// sure of the pointer, the node, the target and a SCALAR float output.
+Result<ElementTrack> readElement(const tinygltf::Model& model, const tinygltf::Animation& anim,
+                                 const tinygltf::AnimationChannel& ch, size_t target, const std::string& pointer,
+                                 const std::string& path) {
+    const std::string where = "animation '" + anim.name + "': ";
+    if (ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size()) return fileError(path, where + "channel has no sampler");
+    const auto& sampler = anim.samplers[size_t(ch.sampler)];
+    ElementTrack e;
+    e.target = target;
+    const auto mode = modeOf(sampler.interpolation);
+    if (!mode) return fileError(path, where + "unknown interpolation '" + sampler.interpolation + "'");
+    e.mode = *mode;
+    int components = 0;
+    auto input = readAccessor(model, sampler.input, components);
+    if (!input) return Error{input.error().kind, path, 0, where + input.error().message, input.error().advice};
+    const std::string inputAt = "/accessors/" + std::to_string(sampler.input);
+    if (components != 1) return fileError(path, where + inputAt + ": sampler input must be SCALAR key times");
+    for (size_t k = 0; k < input.value().size(); ++k)
+        if (!std::isfinite(input.value()[k]) || (k > 0 && !(input.value()[k] > input.value()[k - 1])))
+            return fileError(path, where + inputAt + ": key time " + std::to_string(k) +
+                                       " is not finite or not greater than the one before (times must strictly increase)");
+    auto output = readAccessor(model, sampler.output, components);
+    if (!output) return Error{output.error().kind, path, 0, where + output.error().message, output.error().advice};
+    e.input = std::move(input.value());
+    e.output = std::move(output.value());
+    const size_t per = e.mode == SamplerMode::CubicSpline ? 3 : 1;
+    if (e.input.empty() || e.output.size() != e.input.size() * per)
+        return fileError(path, where + "the sampler of pointer \"" + pointer + "\" holds " +
+                                   std::to_string(e.output.size()) + " values, expected " + std::to_string(per) +
+                                   " x keys");
+    return e;
+}
+
+// A node's pointer channels as one track of every target of its mesh.
+WeightTrack pointerTrack(const tinygltf::Model& model, size_t node) {
+    WeightTrack t;
+    t.pointer = true;
+    const auto& n = model.nodes[node];
+    const auto& mesh = model.meshes[size_t(n.mesh)];
+    t.n = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+    t.names = targetNamesOf(mesh, t.n);
+    t.defaults.assign(t.n, 0.0);
+    const std::vector<double>& given = n.weights.size() == t.n ? n.weights : mesh.weights;
+    if (given.size() == t.n) t.defaults = given;
+    return t;
+}
+
 // The last key time of any track: from the data, not the accessors' `max` (which may be missing,
 // or lie: a smaller one cut the output to one frame).
 double durationOf(const std::vector<WeightTrack>& tracks) {
     double duration = 0;
-    for (const auto& t : tracks)
+    for (const auto& t : tracks) {
         if (!t.input.empty()) duration = std::max(duration, double(t.input.back()));
+        for (const auto& e : t.elements)
+            if (!e.input.empty()) duration = std::max(duration, double(e.input.back()));
+    }
     return duration;
 }
 
@@ -101,7 +166,16 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
                                                    const Limits& limits) {
     std::vector<WeightTrack> tracks;
     std::vector<std::string> nodeNames;
-    for (const auto& ch : anim.channels) {
+    for (const auto& channel : anim.channels) {
+        tinygltf::AnimationChannel ch = channel;
+        if (ch.target_path == "pointer" && ch.target_extensions.count("KHR_animation_pointer")) {
+            // A pointer to a node's whole weights array is a weights channel.
+            const auto& ext = ch.target_extensions.at("KHR_animation_pointer");
+            const auto wp = ext.Has("pointer") && ext.Get("pointer").IsString()
+                                ? parseWeightPointer(ext.Get("pointer").Get<std::string>())
+                                : std::nullopt;
+            if (wp && !wp->target) ch.target_node = int(wp->node), ch.target_path = "weights";
+        }
         if (ch.target_path != "weights") continue;
         auto track = readTrack(model, anim, ch, path);
         if (!track) return track.error();
@@ -113,6 +187,30 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
         tracks.push_back(std::move(track.value()));
         const auto& node = model.nodes[size_t(ch.target_node)];
         nodeNames.push_back(node.name.empty() ? "node" + std::to_string(ch.target_node) : node.name);
+    }
+    // KHR_animation_pointer channels on weights, one track per node in the order first seen.
+    std::map<size_t, size_t> trackOfNode;
+    for (const auto& ch : anim.channels) {
+        if (ch.target_path != "pointer" || !ch.target_extensions.count("KHR_animation_pointer")) continue;
+        const auto& ext = ch.target_extensions.at("KHR_animation_pointer");
+        if (!ext.Has("pointer") || !ext.Get("pointer").IsString()) continue;
+        const auto wp = parseWeightPointer(ext.Get("pointer").Get<std::string>());
+        if (!wp || !wp->target) continue;  // other properties; a whole-array pointer is below
+        auto it = trackOfNode.find(wp->node);
+        if (it == trackOfNode.end()) {
+            it = trackOfNode.emplace(wp->node, tracks.size()).first;
+            tracks.push_back(pointerTrack(model, wp->node));
+            const auto& node = model.nodes[wp->node];
+            nodeNames.push_back(node.name.empty() ? "node" + std::to_string(wp->node) : node.name);
+        }
+        auto e = readElement(model, anim, ch, *wp->target, ext.Get("pointer").Get<std::string>(), path);
+        if (!e) return e.error();
+        if (e.value().input.size() > limits.maxKeys)
+            return Error{ErrorKind::Input, path, 0,
+                         "animation '" + anim.name + "': a sampler has " + std::to_string(e.value().input.size()) +
+                             " keys, more than the limit of " + std::to_string(limits.maxKeys),
+                         "raise the limit with {maxKeys} if the file is genuine (docs/limits.md)"};
+        tracks[it->second].elements.push_back(std::move(e.value()));
     }
     if (tracks.empty()) return std::optional<SampledClip>{};
     SampledClip clip;
@@ -126,8 +224,15 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
     for (long k = 0; k <= last; ++k) {
         const double t = double(k) / clip.fps;
         std::vector<double> row;
-        for (const auto& tr : tracks)
-            for (size_t i = 0; i < tr.n; ++i) row.push_back(evaluateSampler(tr.input, tr.output, tr.mode, tr.n, i, t));
+        for (const auto& tr : tracks) {
+            if (!tr.pointer) {
+                for (size_t i = 0; i < tr.n; ++i) row.push_back(evaluateSampler(tr.input, tr.output, tr.mode, tr.n, i, t));
+                continue;
+            }
+            const size_t at = row.size();
+            row.insert(row.end(), tr.defaults.begin(), tr.defaults.end());
+            for (const auto& e : tr.elements) row[at + e.target] = evaluateSampler(e.input, e.output, e.mode, 1, 0, t);
+        }
         clip.times.push_back(t);
         clip.rows.push_back(std::move(row));
     }
@@ -173,7 +278,7 @@ Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& op
         auto clip = sampleAnimation(model.value(), anim, options, path, limits);
         if (!clip) return clip.error();
         if (clip.value()) report.clips.push_back(std::move(*clip.value()));
-        else diag.warnings.push_back({path, 0, "animation '" + anim.name + "' has no weights channel; skipped"});
+        else diag.warnings.push_back({path, 0, "animation '" + anim.name + "' has no weights channel (nor a pointer to a weight); skipped"});
     }
     if (!options.clip.empty() && std::find(names.begin(), names.end(), options.clip) == names.end()) {
         std::string list;

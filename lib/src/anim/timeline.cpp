@@ -79,6 +79,9 @@ struct Resolver {
     const std::vector<std::string>& names;
     const Limits& limits;
     std::map<std::string, size_t> index;  // target name -> position
+    // The clip being resolved: the targets it owns ("targets"; null: any), and those its poses name.
+    const std::set<size_t>* owned = nullptr;
+    std::set<size_t>* named = nullptr;
 
     std::string targetList() const {
         std::string out;
@@ -89,6 +92,10 @@ struct Resolver {
     Result<size_t> target(const std::string& name, const std::string& pointer, const json& value) const {
         const auto it = index.find(name);
         if (it == index.end()) return problem(path, pointer, value, "unknown target '" + name + "'", targetList());
+        if (owned && !owned->count(it->second))
+            return problem(path, pointer, value, "target '" + name + "' is not among the clip's \"targets\"",
+                           "add it to \"targets\", or leave it to the clip that owns it (docs/pointer.md)");
+        if (named) named->insert(it->second);
         return it->second;
     }
 
@@ -299,6 +306,10 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
             return problem(path, child(pointer, "name"), cj["name"], "duplicate clip name",
                            "each clip becomes a glTF animation and needs its own name");
         if (cj.contains("capture")) {
+            if (member(cj, "targets"))
+                return problem(path, child(pointer, "targets"), cj["targets"],
+                               "\"targets\" applies to keys and sequence clips: a capture clip owns the targets "
+                               "its take drives", "leave it out, or map channels away with a capture map");
             auto capture = captureClip(r, cj, pointer, c, clip.name);
             if (!capture) return capture.error();
             timeline.captures.push_back(std::move(capture.value()));
@@ -308,9 +319,23 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
             if (member(cj, name))
                 return problem(path, child(pointer, name), cj[name],
                                "\"" + std::string(name) + "\" applies to \"capture\" clips only", kSeeDocs);
+        std::set<size_t> owned, named;
+        if (const json* t = member(cj, "targets")) {
+            for (size_t k = 0; k < t->size(); ++k) {
+                auto i = r.target((*t)[k].get<std::string>(), child(child(pointer, "targets"), k), (*t)[k]);
+                if (!i) return i.error();
+                owned.insert(i.value());
+            }
+            r.owned = &owned;
+        }
+        r.named = &named;
         auto made = cj.contains("keys") ? keysClip(r, cj, pointer, std::move(clip))
                                         : sequenceClip(r, cj, pointer, std::move(clip));
+        r.owned = nullptr, r.named = nullptr;
         if (!made) return made.error();
+        // What the clip owns: "targets", else every target its poses name (an explicit 0 too).
+        const std::set<size_t>& own = member(cj, "targets") ? owned : named;
+        made.value().targets.assign(own.begin(), own.end());
         timeline.clips.push_back(std::move(made.value()));
     }
     return timeline;

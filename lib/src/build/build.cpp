@@ -132,6 +132,11 @@ Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag
     // to the exported targets (checked before any mesh is read, like the clips).
     std::optional<rig::Plan> plan;
     if (options.rig.enabled) {
+        // The rig maps each clip's shared keys onto the targets it derives; per-target channels
+        // would need that mapping per channel (not done yet).
+        if (options.clips.animation.channels == AnimationChannels::Pointer)
+            return Error{ErrorKind::Usage, options.rig.file, 0, "pointer is not supported with a rig yet",
+                         "build with {animationChannels} weights (docs/pointer.md)", "animationChannels"};
         auto p = rig::makePlan(options.targets, options.rig);
         if (!p) return p.error();
         plan = std::move(p.value());

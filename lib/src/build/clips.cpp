@@ -12,9 +12,10 @@ namespace {
 
 Error usage(const std::string& what, const std::string& advice) { return Error{ErrorKind::Usage, "", 0, what, advice}; }
 
-Result<CaptureSummary> fitTake(const std::string& path, const std::string& name, const CaptureOptions& options,
-                               const std::vector<std::string>& targetNames, const Limits& limits, Diagnostics& diag,
-                               Clip& clip) {
+Result<CaptureSummary> fitTake(const std::string& path, const std::string& name, CaptureOptions options,
+                               AnimationChannels written, const std::vector<std::string>& targetNames,
+                               const Limits& limits, Diagnostics& diag, Clip& clip) {
+    options.perTarget = written == AnimationChannels::Pointer;
     auto loaded = loadCaptureClip(path, name, targetNames, options, limits, diag);
     if (!loaded) return loaded.error();
     CaptureClip& c = loaded.value();
@@ -47,6 +48,11 @@ Result<Unit> checkTimelineStruct(const Timeline& timeline, size_t targetCount, c
         if (!names.insert(clip.name).second) return bad("two clips are named '" + clip.name + "'", "rename one");
         if (!(clip.fps > 0) || !std::isfinite(clip.fps)) return bad(c + ": fps must be a positive number", "");
         if (clip.keys.empty()) return bad(c + " has no keys", "give it at least one key");
+        for (size_t t : clip.targets)
+            if (t >= targetCount)
+                return bad(c + " owns target " + std::to_string(t) + ", beyond the rig's " +
+                               std::to_string(targetCount) + " targets",
+                           "list target indices below the target count in targets");
         if (clip.keys.size() > limits.maxKeys)
             return bad(c + " has " + std::to_string(clip.keys.size()) + " keys, more than the limit of " +
                            std::to_string(limits.maxKeys),
@@ -83,14 +89,14 @@ Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeli
                                            Diagnostics& diag, std::vector<CaptureSummary>& summaries) {
     for (const auto& tc : timeline.captures) {  // file order: each one's position is final once the earlier are in
         Clip clip;
-        auto s = fitTake(tc.path, tc.name, tc.options, targetNames, limits, diag, clip);
+        auto s = fitTake(tc.path, tc.name, tc.options, in.animation.channels, targetNames, limits, diag, clip);
         if (!s) return s.error();
         clips.insert(clips.begin() + long(std::min(tc.position, clips.size())), std::move(clip));
         summaries.push_back(s.value());
     }
     for (const auto& take : in.captures) {
         Clip clip;
-        auto s = fitTake(take, in.clipName, in.capture, targetNames, limits, diag, clip);
+        auto s = fitTake(take, in.clipName, in.capture, in.animation.channels, targetNames, limits, diag, clip);
         if (!s) return s.error();
         clips.push_back(std::move(clip));
         summaries.push_back(s.value());

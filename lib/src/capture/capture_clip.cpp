@@ -1,6 +1,7 @@
 // A capture take to one clip: read (and trim), map onto the rig's targets, fit (docs/capture.md).
 #include "morphkit/morphkit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -36,7 +37,18 @@ Result<CaptureClip> loadCaptureClip(const std::string& path, const std::string& 
     if (!mapping) return mapping.error();
     const auto curves = targetCurves(take.value(), mapping.value(), targetNames.size());
     const std::string name = clipName.empty() ? std::filesystem::path(path).stem().string() : clipName;
-    auto fitted = fitClip(name, take.value().times, curves, options.fit, options.tolerance, take.value().fps);
+    // Per target (docs/pointer.md): the clip owns what the take drives, each target fitted alone.
+    std::vector<size_t> driven;
+    for (const auto& d : mapping.value().drives) driven.push_back(d.target);
+    std::sort(driven.begin(), driven.end());
+    driven.erase(std::unique(driven.begin(), driven.end()), driven.end());
+    auto fitted = options.perTarget
+                      ? fitClipChannels(name, take.value().times, curves, driven, options.fit, options.tolerance,
+                                        take.value().fps)
+                      : fitClip(name, take.value().times, curves, options.fit, options.tolerance, take.value().fps);
+    if (fitted && options.perTarget && driven.empty())
+        return Error{ErrorKind::Input, path, 0, "the take drives no target, so its per-target clip would be empty",
+                     "map its channels to targets with {captureMap} (docs/capture.md)"};
     if (!fitted) {
         Error e = fitted.error();
         if (e.file.empty()) e.file = path;

@@ -1,6 +1,8 @@
 // `animate`: new weight clips for a mesh of an existing glTF file, everything else kept as written.
 #include "edit/edit_doc.hpp"
+#include "gltf/pointer_read.hpp"
 
+#include <algorithm>
 #include <set>
 
 namespace morphkit {
@@ -12,7 +14,7 @@ const char* samplerMode(Interpolation i) {
     return i == Interpolation::Step ? "STEP" : i == Interpolation::Linear ? "LINEAR" : "CUBICSPLINE";
 }
 
-// ClipMerge::Replace: every weights channel on `nodes` leaves its animation, samplers no channel
+// ClipMerge::Replace: every weights channel (and KHR_animation_pointer channel on their weights) on `nodes` leaves its animation, samplers no channel
 // uses any more go too, and an animation left without channels is dropped. Returns the names dropped.
 std::vector<std::string> removeWeightChannels(json& doc, const std::set<int>& nodes, size_t& channelsRemoved) {
     std::vector<std::string> dropped;
@@ -23,7 +25,10 @@ std::vector<std::string> removeWeightChannels(json& doc, const std::set<int>& no
         json channels = json::array();
         for (const json& ch : anim["channels"]) {
             const json& t = ch["target"];
-            const bool ours = t.value("path", "") == "weights" && t.contains("node") && nodes.count(t["node"].get<int>());
+            const auto pointer = channelPointer(t);  // KHR_animation_pointer on one of the nodes' weights
+            const auto wp = pointer ? parseWeightPointer(*pointer) : std::nullopt;
+            const bool ours = (t.value("path", "") == "weights" && t.contains("node") && nodes.count(t["node"].get<int>())) ||
+                              (wp && nodes.count(int(wp->node)));
             if (ours) ++channelsRemoved;
             else channels.push_back(ch);
         }
@@ -50,6 +55,44 @@ std::vector<std::string> removeWeightChannels(json& doc, const std::set<int>& no
     if (kept.empty()) doc.erase("animations");
     else doc["animations"] = kept;
     return dropped;
+}
+
+// A per-target clip (docs/pointer.md): per channel one sampler, and a KHR_animation_pointer
+// channel on each node that instances the mesh.
+Result<Unit> addPointerAnimation(EditDoc& d, const Clip& clip, size_t n, const std::vector<int>& nodes) {
+    const bool cubic = clip.interpolation == Interpolation::CubicSpline;
+    json anim{{"name", clip.name}, {"samplers", json::array()}, {"channels", json::array()}};
+    for (const ClipChannel& ch : clip.channels) {
+        const size_t keys = ch.times.size();
+        if (ch.target >= n || keys == 0 || ch.values.size() != keys ||
+            (cubic && (ch.inTangents.size() != keys || ch.outTangents.size() != keys)))
+            return Error{ErrorKind::Usage, "", 0, "clip '" + clip.name + "': a channel does not fit the mesh",
+                         "the mesh has " + std::to_string(n) + " targets; each channel one value per key"};
+        std::vector<float> output;
+        for (size_t k = 0; k < keys; ++k) {
+            if (cubic) output.push_back(ch.inTangents[k]);
+            output.push_back(ch.values[k]);
+            if (cubic) output.push_back(ch.outTangents[k]);
+        }
+        const size_t sampler = anim["samplers"].size();
+        anim["samplers"].push_back({{"input", appendFloats(d, ch.times, true)},
+                                    {"output", appendFloats(d, output, false)},
+                                    {"interpolation", samplerMode(clip.interpolation)}});
+        for (int node : nodes)
+            anim["channels"].push_back(
+                {{"sampler", sampler},
+                 {"target", {{"path", "pointer"},
+                             {"extensions", {{"KHR_animation_pointer", {{"pointer", weightPointer(size_t(node), ch.target)}}}}}}}});
+    }
+    json extras{{"fps", clip.fps}};
+    if (!clip.curve.empty()) extras["curve"] = clip.curve;
+    anim["extras"] = extras;
+    if (!d.doc.contains("animations")) d.doc["animations"] = json::array();
+    d.doc["animations"].push_back(anim);
+    json& used = d.doc["extensionsUsed"];
+    if (!used.is_array()) used = json::array();
+    if (std::find(used.begin(), used.end(), "KHR_animation_pointer") == used.end()) used.push_back("KHR_animation_pointer");
+    return Unit{};
 }
 
 }  // namespace
@@ -93,6 +136,11 @@ Result<AnimateReport> animateChecked(const std::string& path, const std::string&
                          merge == ClipMerge::Keep ? "rename the clip, or pass {replaceClips} to drop the mesh's weight clips first"
                                                   : "it animates more than this mesh's weights: rename the clip"};
         names.insert(clip.name);
+        if (!clip.channels.empty()) {
+            if (auto ok = addPointerAnimation(d, clip, n, nodes); !ok) return ok.error();
+            report.added.push_back(clip.name);
+            continue;
+        }
         const size_t keys = clip.times.size();
         const bool cubic = clip.interpolation == Interpolation::CubicSpline;
         if (keys == 0 || clip.values.size() != keys * n ||

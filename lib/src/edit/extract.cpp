@@ -217,6 +217,16 @@ Result<ExtractReport> extractGltf(const std::string& path, const std::string& di
     const MorphMesh& mesh = read.value();
     auto clips = readWeightClips(model, meshIndex.value(), path);
     if (!clips) return clips.error();
+    // KHR_animation_pointer clips (docs/pointer.md) have per-target keys, which a timeline's shared
+    // keys would have to resample: not extracted, and said so.
+    for (const auto& anim : model.animations)
+        for (const auto& ch : anim.channels)
+            if (ch.target_path == "pointer") {
+                diag.warnings.push_back({path, 0, "animation '" + anim.name +
+                                                      "' has KHR_animation_pointer channels: not extracted to the "
+                                                      "timeline (docs/pointer.md)"});
+                break;
+            }
 
     const fs::path dir(dirArg);
     ExtractReport report;

@@ -2,12 +2,14 @@
 // file. Every primitive keeps the same target count and order; default weights and every weights
 // sampler are remapped so each clip keeps driving the same shapes (docs/editing.md).
 #include "edit/edit_doc.hpp"
+#include "gltf/pointer_read.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 namespace morphkit {
@@ -131,6 +133,81 @@ bool keepsTargetIndices(const std::string& ext) {
     return std::any_of(std::begin(kSafe), std::end(kSafe), [&](const char* s) { return ext == s; });
 }
 
+// KHR_animation_pointer (docs/pointer.md): a pointer to one weight of `mesh` (on a node that
+// instances it, or /meshes/M/weights/K) follows its target to the slot it moved to; a pointer to a
+// removed target loses its channel (and the sampler only it used; an animation left with no channel
+// goes too, with a warning). Whole-array pointers hold n values per key: `wholeArray` says whether
+// any exists, for the refusal below. Returns the channels remapped or dropped.
+size_t remapWeightPointers(json& doc, int mesh, const std::set<int>& nodes, const std::vector<Slot>& slots,
+                           bool& wholeArray, Diagnostics& diag, const std::string& path) {
+    wholeArray = false;
+    if (!doc.contains("animations")) return 0;
+    std::map<size_t, size_t> to;  // old target index -> new
+    for (size_t i = 0; i < slots.size(); ++i)
+        if (slots[i].from >= 0) to[size_t(slots[i].from)] = i;
+    const std::string meshWeights = "/meshes/" + std::to_string(mesh) + "/weights";
+    size_t changed = 0;
+    json kept = json::array();
+    for (size_t a = 0; a < doc["animations"].size(); ++a) {
+        json anim = doc["animations"][a];
+        json channels = json::array();
+        for (json ch : anim["channels"]) {
+            auto p = channelPointer(ch["target"]);
+            std::optional<size_t> target;
+            std::string prefix;
+            if (p && p->rfind(meshWeights, 0) == 0) {  // the mesh's default weights
+                const std::string rest = p->substr(meshWeights.size());
+                if (rest.empty()) wholeArray = true;
+                auto parsed = parseWeightPointer("/nodes/0/weights" + rest);  // the same index syntax
+                if (parsed && parsed->target) target = parsed->target, prefix = meshWeights + "/";
+            } else if (p) {
+                auto wp = parseWeightPointer(*p);
+                if (wp && nodes.count(int(wp->node))) {
+                    if (!wp->target) wholeArray = true;
+                    else target = wp->target, prefix = "/nodes/" + std::to_string(wp->node) + "/weights/";
+                }
+            }
+            if (!target) {
+                channels.push_back(ch);
+                continue;
+            }
+            ++changed;
+            const auto it = to.find(*target);
+            if (it == to.end()) {
+                diag.warnings.push_back({path, 0, "animation '" + anim.value("name", "animation" + std::to_string(a)) +
+                                                      "': the channel on removed target " + std::to_string(*target) +
+                                                      " (" + *p + ") is dropped"});
+                continue;
+            }
+            ch["target"]["extensions"]["KHR_animation_pointer"]["pointer"] = prefix + std::to_string(it->second);
+            channels.push_back(ch);
+        }
+        if (channels.empty()) {
+            diag.warnings.push_back({path, 0, "animation '" + anim.value("name", "animation" + std::to_string(a)) +
+                                                  "' animated only removed targets: dropped"});
+            continue;
+        }
+        if (channels.size() != anim["channels"].size()) {  // the samplers still used, renumbered
+            std::map<int, int> newIndex;
+            json samplers = json::array();
+            for (json& ch : channels) {
+                const int sm = ch["sampler"].get<int>();
+                if (!newIndex.count(sm)) {
+                    newIndex[sm] = int(samplers.size());
+                    samplers.push_back(anim["samplers"][size_t(sm)]);
+                }
+                ch["sampler"] = newIndex[sm];
+            }
+            anim["samplers"] = samplers;
+        }
+        anim["channels"] = channels;
+        kept.push_back(anim);
+    }
+    if (kept.empty()) doc.erase("animations");
+    else doc["animations"] = kept;
+    return changed;
+}
+
 // `old` (keys x n, or keys x 3n for CUBICSPLINE) with its columns in slot order (new ones 0).
 std::vector<float> remapColumns(const std::vector<float>& old, size_t n, const std::vector<Slot>& slots) {
     const size_t rows = n ? old.size() / n : 0;
@@ -246,11 +323,32 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
 
     bool indicesKept = slots.size() >= n;
     for (size_t t = 0; t < n && indicesKept; ++t) indicesKept = slots[t].from == int(t);
-    // KHR_animation_pointer can animate "/meshes/M/weights" whole: its outputs hold n values per key.
+    // KHR_animation_pointer: pointers to one weight follow their target; a pointer that animates
+    // the weights whole holds n values per key, which this edit would no longer match.
     const bool countKept = indicesKept && slots.size() == n;
+    bool wholeArray = false;
+    const std::vector<int> meshNodes = nodesOfMesh(d.model, mesh);
+    const std::set<int> nodeSet(meshNodes.begin(), meshNodes.end());
+    // Done on the animations alone (meshDoc refers into d.doc), after the weights samplers are
+    // rewritten (they are found by animation and sampler index, which dropping channels changes).
+    auto remapPointers = [&](Diagnostics& into) {
+        json holder = json::object();
+        if (d.doc.contains("animations")) holder["animations"] = d.doc["animations"];
+        const size_t count = remapWeightPointers(holder, mesh, nodeSet, slots, wholeArray, into, path);
+        return std::pair{std::move(holder), count};
+    };
+    if (!countKept) {
+        Diagnostics dry;
+        remapPointers(dry);
+    }
+    if (wholeArray)
+        return Error{ErrorKind::Usage, path, 0,
+                     "a KHR_animation_pointer channel animates mesh " + std::to_string(mesh) +
+                         "'s weights as a whole (n values per key): this edit would change the count",
+                     "{replace}, {rename} and {add} keep every index and are safe"};
     if (!countKept && d.doc.contains("extensionsUsed"))
         for (const auto& e : d.doc["extensionsUsed"])
-            if (e == "KHR_animation_pointer" || (!indicesKept && e.is_string() && !keepsTargetIndices(e.get<std::string>())))
+            if (e != "KHR_animation_pointer" && !indicesKept && e.is_string() && !keepsTargetIndices(e.get<std::string>()))
                 return Error{ErrorKind::Usage, path, 0,
                              "the file uses the extension '" + e.get<std::string>() +
                                  "', which may name morph targets by index or animate their weights as a whole: "
@@ -299,6 +397,12 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
         if (!done.insert({clip.animation, clip.sampler}).second) continue;
         setSamplerOutput(d, clip, remapColumns(clip.output, n, slots));
         ++report.clipsRemapped;
+    }
+    if (!countKept) {
+        auto [holder, count] = remapPointers(diag);
+        if (holder.contains("animations")) d.doc["animations"] = holder["animations"];
+        else d.doc.erase("animations");
+        report.clipsRemapped += count;
     }
     auto files = encodeEditDoc(d, outputPath);
     if (!files) return files.error();

@@ -21,6 +21,7 @@ enum Feature : unsigned {
     kKtx2Textures = 1u << 8,     // KTX2 / Basis Universal textures (KHR_texture_basisu)
     kCubicSlopedKeys = 1u << 9,  // CUBICSPLINE keys strictly between their neighbours (Blender: sloped auto handles)
     kStepWeights = 1u << 10,     // STEP weights samplers (assimp's keys carry no interpolation mode)
+    kPointerWeights = 1u << 11,  // KHR_animation_pointer channels on weights (--animation-channels pointer)
 };
 
 // Weights computed in float (a sum of products) land within a few float steps of 1 or 0: a
@@ -38,9 +39,11 @@ struct EngineInfo {
 constexpr EngineInfo kEngines[] = {
     {Engine::Web, "web", "three.js 0.187.0 / Babylon.js 9.33.1", 0},
     {Engine::Blender, "blender", "Blender 3.4.1",
-     kCubicTangents | kCubicSlopedKeys | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne | kKtx2Textures},
+     kCubicTangents | kCubicSlopedKeys | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne | kKtx2Textures |
+         kPointerWeights},
     // Debian's libassimp5 links libdraco: its glTF importer reads KHR_draco_mesh_compression.
-    {Engine::Assimp, "assimp", "assimp 5.2.5", kCubicWeights | kStepWeights | kQuantized | kMeshopt | kNegativeWeights | kKtx2Textures},
+    {Engine::Assimp, "assimp", "assimp 5.2.5",
+     kCubicWeights | kStepWeights | kQuantized | kMeshopt | kNegativeWeights | kKtx2Textures | kPointerWeights},
 };
 
 const EngineInfo& infoOf(Engine engine) {
@@ -62,6 +65,8 @@ const char* effectOf(Feature f, Engine engine) {
         case kStepWeights:
             return "its morph keys carry no interpolation mode: an application interpolating them linearly ramps "
                    "between STEP keys (up to a whole jump off)";
+        case kPointerWeights:
+            return "KHR_animation_pointer channels are not read: per-target clips do not play (tests/e2e/pointer.test.mjs)";
         case kQuantized: return "KHR_mesh_quantization positions are read as garbage";
         case kMeshopt: return "EXT_meshopt_compression files are refused";
         case kDraco: return "KHR_draco_mesh_compression files are refused";
@@ -131,6 +136,10 @@ Result<std::vector<std::string>> applyEnginePreset(Engine engine, BuildOptions& 
         build.sparse = SparseMode::Never;
         set.push_back("{sparse} never");
     }
+    if ((misreads & kPointerWeights) && clips.animation.channels == AnimationChannels::Pointer) {
+        clips.animation.channels = AnimationChannels::Weights;
+        set.push_back("{animationChannels} weights (the engine reads no KHR_animation_pointer channels)");
+    }
     if ((misreads & kStepWeights) && !clips.animation.stepHolds) {
         clips.animation.stepHolds = true;
         set.push_back("STEP clips as LINEAR keys holding each value until the next key");
@@ -174,6 +183,12 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
                     (a.cubicTangents ? " with tangents" : a.cubicSlopedKeys ? " with keys between their neighbours" : ""),
                 "rebuild with {bake} FPS (or {targetEngine}), or bake it in the engine");
         }
+    for (const auto& a : report.animations)
+        if (a.pointerChannels > 0)
+            add(kPointerWeights,
+                "animation '" + a.name + "' has " + std::to_string(a.pointerChannels) +
+                    " KHR_animation_pointer weight channels",
+                "rebuild with {animationChannels} weights (or {targetEngine}), each clip then holding every target");
     for (const auto& a : report.animations)
         if (has(a, "STEP"))
             add(kStepWeights, "animation '" + a.name + "' is STEP",

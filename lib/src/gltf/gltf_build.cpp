@@ -518,7 +518,100 @@ const char* samplerName(Interpolation i) {
     return "LINEAR";
 }
 
+tinygltf::Value clipExtras(const Clip& clip) {
+    tinygltf::Value::Object extras;
+    extras["fps"] = tinygltf::Value(clip.fps);
+    if (!clip.curve.empty()) extras["curve"] = tinygltf::Value(clip.curve);
+    return tinygltf::Value(extras);
+}
+
+// A per-target clip (docs/pointer.md): one sampler and one KHR_animation_pointer channel per
+// ClipChannel, on /nodes/0/weights/{target}. A clip's key times go in one bufferView (channels
+// with the same times share an accessor: every flat channel's two keys are one) and its outputs in
+// another, accessors at offsets into them, so 57 channels cost 2 views, not 114.
+Result<Unit> addPointerClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, size_t targets) {
+    const bool cubic = clip.interpolation == Interpolation::CubicSpline;
+    auto bad = [&](const std::string& what) {
+        return Error{ErrorKind::Usage, "", 0, "clip '" + clip.name + "': " + what, ""};
+    };
+    std::vector<bool> seen(targets, false);
+    for (const ClipChannel& ch : clip.channels) {
+        const size_t keys = ch.times.size();
+        if (ch.target >= targets) return bad("a channel animates target " + std::to_string(ch.target) + " of " +
+                                             std::to_string(targets));
+        if (seen[ch.target]) return bad("two channels animate target " + std::to_string(ch.target));
+        seen[ch.target] = true;
+        if (keys == 0 || (cubic && keys < 2) || ch.values.size() != keys ||
+            (cubic && (ch.inTangents.size() != keys || ch.outTangents.size() != keys)))
+            return bad("target " + std::to_string(ch.target) + "'s channel needs one value (and, cubic, two "
+                       "tangents) per key, at least " + std::string(cubic ? "2 keys" : "1 key"));
+        for (size_t k = 0; k < keys; ++k)
+            if (!std::isfinite(ch.times[k]) || ch.times[k] < 0 || (k > 0 && !(ch.times[k] > ch.times[k - 1])))
+                return bad("key times must be finite, >= 0 and strictly increasing (target " +
+                           std::to_string(ch.target) + ", key " + std::to_string(k) + ")");
+    }
+    std::vector<float> inputs, outputs;
+    std::map<std::vector<float>, size_t> inputAt;  // times -> float offset in `inputs`
+    std::vector<size_t> inAt, outAt;
+    for (const ClipChannel& ch : clip.channels) {
+        auto it = inputAt.find(ch.times);
+        if (it == inputAt.end()) {
+            it = inputAt.emplace(ch.times, inputs.size()).first;
+            inputs.insert(inputs.end(), ch.times.begin(), ch.times.end());
+        }
+        inAt.push_back(it->second);
+        outAt.push_back(outputs.size());
+        for (size_t k = 0; k < ch.times.size(); ++k) {  // CUBICSPLINE: in-tangent, value, out-tangent per key
+            if (cubic) outputs.push_back(ch.inTangents[k]);
+            outputs.push_back(ch.values[k]);
+            if (cubic) outputs.push_back(ch.outTangents[k]);
+        }
+    }
+    const int inView = w.addView(inputs.data(), inputs.size() * 4, 0);
+    const int outView = w.addView(outputs.data(), outputs.size() * 4, 0);
+    auto scalars = [&](int view, size_t offset, size_t count, const float* bounds) {
+        tinygltf::Accessor acc;
+        acc.bufferView = view;
+        acc.byteOffset = offset * 4;
+        acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+        acc.type = TINYGLTF_TYPE_SCALAR;
+        acc.count = count;
+        if (bounds) {
+            const auto [lo, hi] = std::minmax_element(bounds, bounds + count);
+            acc.minValues = {double(*lo)};
+            acc.maxValues = {double(*hi)};
+        }
+        return w.addAccessor(std::move(acc));
+    };
+    tinygltf::Animation anim;
+    anim.name = clip.name;
+    std::map<size_t, int> inputAccessor;  // float offset -> accessor
+    for (size_t c = 0; c < clip.channels.size(); ++c) {
+        const ClipChannel& ch = clip.channels[c];
+        auto in = inputAccessor.find(inAt[c]);
+        if (in == inputAccessor.end())
+            in = inputAccessor.emplace(inAt[c], scalars(inView, inAt[c], ch.times.size(), inputs.data() + inAt[c])).first;
+        tinygltf::AnimationSampler sampler;
+        sampler.input = in->second;
+        sampler.output = scalars(outView, outAt[c], ch.times.size() * (cubic ? 3 : 1), nullptr);
+        sampler.interpolation = samplerName(clip.interpolation);
+        anim.samplers.push_back(sampler);
+        tinygltf::AnimationChannel channel;
+        channel.sampler = int(c);
+        channel.target_node = -1;  // no node: the pointer names it (gltf_write.cpp leaves "node" out)
+        channel.target_path = "pointer";
+        tinygltf::Value::Object ext;
+        ext["pointer"] = tinygltf::Value(weightPointer(0, ch.target));
+        channel.target_extensions["KHR_animation_pointer"] = tinygltf::Value(ext);
+        anim.channels.push_back(channel);
+    }
+    anim.extras = clipExtras(clip);
+    model.animations.push_back(std::move(anim));
+    return Unit{};
+}
+
 Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, size_t targets) {
+    if (!clip.channels.empty()) return addPointerClip(model, w, clip, targets);
     const size_t keys = clip.times.size();
     const bool cubic = clip.interpolation == Interpolation::CubicSpline;
     auto bad = [&](const std::string& what) {
@@ -559,10 +652,7 @@ Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, 
     channel.target_node = 0;
     channel.target_path = "weights";
     anim.channels.push_back(channel);
-    tinygltf::Value::Object extras;
-    extras["fps"] = tinygltf::Value(clip.fps);
-    if (!clip.curve.empty()) extras["curve"] = tinygltf::Value(clip.curve);
-    anim.extras = tinygltf::Value(extras);
+    anim.extras = clipExtras(clip);
     model.animations.push_back(std::move(anim));
     return Unit{};
 }
@@ -659,6 +749,9 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
             return ok.error();
     for (const Clip& clip : asset.clips)
         if (auto ok = addClip(model, w, clip, asset.targets.size()); !ok) return ok.error();
+    // Not required: an engine without it plays no per-target clip but shows the mesh.
+    if (std::any_of(asset.clips.begin(), asset.clips.end(), [](const Clip& c) { return !c.channels.empty(); }))
+        model.extensionsUsed.push_back("KHR_animation_pointer");
 
     tinygltf::Node node;
     node.name = model.meshes[0].name;

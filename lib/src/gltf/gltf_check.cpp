@@ -3,6 +3,10 @@
 // Written from the glTF 2.0 specification (accessors, buffers, sparse), EXT_meshopt_compression,
 // KHR_meshopt_compression and KHR_draco_mesh_compression; sizes in bytes, all arithmetic in uint64 with overflow checks.
 #include "gltf/gltf_check.hpp"
+#include "gltf/pointer_read.hpp"
+
+#include <map>
+#include <set>
 
 #include <cmath>
 #include <cstring>
@@ -338,6 +342,81 @@ struct DocChecker : Checker {
             if (auto r = index(*target, "node", cp + "/target", arrayOf(doc, "nodes").size(), "node", false); !r) return r.error();
             if (auto r = string(*target, "path", cp + "/target", nullptr); !r) return r.error();
         }
+        return weightChannels(*samplers, *channels, ptr);
+    }
+
+    // The accessor at `index` is SCALAR float (what a pointer to a float, or a weights array, takes).
+    bool scalarFloat(const json& index) const {
+        const json& accessors = arrayOf(doc, "accessors");
+        const auto a = asUint(index);
+        if (!a || *a >= accessors.size()) return false;
+        const json& acc = accessors[size_t(*a)];
+        return acc.value("type", "") == "SCALAR" && acc.contains("componentType") && acc["componentType"] == 5126;
+    }
+
+    // The morph-weight channels of one animation (docs/pointer.md): a KHR_animation_pointer
+    // pointer is a string; one to /nodes/{n}/weights[/k] names a node with a mesh and a target that
+    // exists, its sampler's output is SCALAR float, no target is animated twice, and a node's whole
+    // weights array (a weights channel, or a pointer to it) is not animated with one of its elements.
+    Result<Unit> weightChannels(const json& samplers, const json& channels, const std::string& ptr) const {
+        const json& nodes = arrayOf(doc, "nodes");
+        const json& meshes = arrayOf(doc, "meshes");
+        std::map<size_t, std::string> whole;                    // node -> where its array is animated
+        std::map<std::pair<size_t, size_t>, std::string> element;  // (node, target) -> where
+        for (size_t c = 0; c < channels.size(); ++c) {
+            const json& target = channels[c]["target"];
+            const std::string cp = ptr + "/channels/" + std::to_string(c);
+            const std::string path = target.value("path", "");
+            WeightPointer wp;
+            std::string at = cp + "/target", what;
+            if (path == "weights" && target.contains("node")) {
+                wp.node = size_t(*asUint(target["node"]));
+                what = "its weights channel";
+            } else if (path == "pointer") {
+                at += "/extensions/KHR_animation_pointer/pointer";
+                const auto pointer = channelPointer(target);
+                if (!pointer) return error(at, "a \"pointer\" channel needs KHR_animation_pointer's \"pointer\" string");
+                if (pointer->empty() || (*pointer)[0] != '/')
+                    return error(at, "\"" + *pointer + "\" is not a JSON pointer (it starts with '/')");
+                const auto parsed = parseWeightPointer(*pointer);
+                if (!parsed) {
+                    if (pointer->rfind("/nodes/", 0) == 0 && pointer->find("/weights") != std::string::npos)
+                        return error(at, "\"" + *pointer + "\": node and target indices are plain whole numbers");
+                    continue;  // another property: kept, not read here
+                }
+                wp = *parsed;
+                what = "\"" + *pointer + "\"";
+                if (wp.node >= nodes.size())
+                    return error(at, what + ": node " + std::to_string(wp.node) + " does not exist (the file has " +
+                                         std::to_string(nodes.size()) + ")");
+                const auto mesh = nodes[wp.node].contains("mesh") ? asUint(nodes[wp.node]["mesh"]) : std::nullopt;
+                if (!mesh) return error(at, what + ": node " + std::to_string(wp.node) + " has no mesh, so no morph weights");
+                const json& prims = meshes[size_t(*mesh)]["primitives"];
+                const size_t count = prims.empty() || !prims[0].contains("targets") ? 0 : prims[0]["targets"].size();
+                if (wp.target && *wp.target >= count)
+                    return error(at, what + ": target " + std::to_string(*wp.target) + " does not exist (mesh " +
+                                         std::to_string(*mesh) + " has " + std::to_string(count) + " targets)");
+                const json& smp = samplers[size_t(*asUint(channels[c]["sampler"]))];
+                if (!scalarFloat(smp["output"]))
+                    return error(at, what + ": its sampler's output must be a SCALAR float accessor (the object "
+                                            "model's weights are floats)");
+            } else {
+                continue;
+            }
+            if (!wp.target) {
+                if (!whole.emplace(wp.node, at).second)
+                    return error(at, what + " animates node " + std::to_string(wp.node) + "'s weights again (also " +
+                                         whole[wp.node] + ")");
+                continue;
+            }
+            if (!element.emplace(std::pair{wp.node, *wp.target}, at).second)
+                return error(at, what + " animates the same target twice in one animation (also " +
+                                     element[{wp.node, *wp.target}] + ")");
+        }
+        for (const auto& [key, at] : element)
+            if (whole.count(key.first))
+                return error(at, "node " + std::to_string(key.first) + "'s weights are animated whole (" +
+                                     whole[key.first] + ") and by element in one animation: give each its own animation");
         return Unit{};
     }
 

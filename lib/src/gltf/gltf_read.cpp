@@ -430,6 +430,13 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
                 if (e != "EXT_meshopt_compression" && e != "KHR_meshopt_compression") kept.push_back(e);
             doc[list] = kept;
         }
+    // tinygltf requires a channel target's "node" and drops a channel without one; a
+    // KHR_animation_pointer target has none (the pointer names it): -1 keeps the channel, its
+    // pointer in target_extensions, and out of every reader that follows a node (docs/pointer.md).
+    if (doc.contains("animations"))
+        for (auto& anim : doc["animations"])
+            for (auto& ch : anim["channels"])
+                if (ch["target"].value("path", "") == "pointer" && !ch["target"].contains("node")) ch["target"]["node"] = -1;
     auto model = loadWithTinygltf(writeGlb(doc, std::move(joined.value())), path, diag);
     if (!model) return model.error();
     const uint64_t maxZero = bufferBytes(model.value());

@@ -49,6 +49,11 @@ Result<std::string> glbJson(const tinygltf::Model& model, size_t binBytes) {
     if (at == std::string::npos || json.find(empty, at + 1) != std::string::npos)
         return Error{ErrorKind::Output, "", 0, "internal: unexpected buffers in the serialised glTF model", ""};
     json.replace(at, empty.size(), "\"buffers\":[{\"byteLength\":" + std::to_string(binBytes) + "}]");
+    // A KHR_animation_pointer channel's target has no node, but tinygltf writes target_node -1 as
+    // "node":-1 (its keys sorted: "extensions" before it, "path" after). Only channel targets have
+    // a "node" member, and only ours are -1.
+    const std::string noNode = "\"node\":-1,";
+    for (size_t p = json.find(noNode); p != std::string::npos; p = json.find(noNode, p)) json.erase(p, noNode.size());
     return json;
 }
 

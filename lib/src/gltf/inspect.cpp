@@ -2,6 +2,7 @@
 #include "build/build_stages.hpp"
 #include "compress/meshopt_decode.hpp"
 #include "gltf/gltf_model.hpp"
+#include "gltf/pointer_read.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -156,7 +157,18 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
     out.interpolations.assign(modes.begin(), modes.end());
     bool first = true;
     for (const auto& ch : anim.channels) {
-        if (ch.target_path != "weights" || ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size()) continue;
+        if (ch.target_path == "pointer" && ch.target_extensions.count("KHR_animation_pointer")) {
+            const auto& ext = ch.target_extensions.at("KHR_animation_pointer");
+            const std::string pointer = ext.Has("pointer") && ext.Get("pointer").IsString() ? ext.Get("pointer").Get<std::string>() : "";
+            if (!parseWeightPointer(pointer)) {
+                out.otherPointers.push_back(pointer);
+                continue;
+            }
+            ++out.pointerChannels;
+        } else if (ch.target_path != "weights") {
+            continue;
+        }
+        if (ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size()) continue;
         const auto& s = anim.samplers[size_t(ch.sampler)];
         int comps = 0;
         auto values = readAccessor(model, s.output, comps);

@@ -50,7 +50,8 @@ nlohmann::json inspectJson(const InspectReport& r) {
         j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
                                    {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
                                    {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight},
-                                   {"cubicTangents", a.cubicTangents}, {"cubicSlopedKeys", a.cubicSlopedKeys}});
+                                   {"cubicTangents", a.cubicTangents}, {"cubicSlopedKeys", a.cubicSlopedKeys},
+                                   {"pointerChannels", a.pointerChannels}, {"otherPointers", a.otherPointers}});
     return j;
 }
 

@@ -245,6 +245,15 @@ std::vector<OptionSpec> animationRows() {
                       // No upper bound of its own: --max-frames bounds the samples, naming the clip.
                       0, kFloatMax, true),
                 kAnimation, "FPS"),
+        // KHR_animation_pointer clips (docs/pointer.md); build and animate, as every animation row.
+        grouped(choices(row("animationChannels", OptionType::Choice, all, "animation",
+                            "weights: one channel per clip holding every target (every engine); pointer: "
+                            "KHR_animation_pointer, one channel per target a clip owns, so clips layer "
+                            "(docs/pointer.md)",
+                            [](const B& o) -> V { return std::string(animationChannelsName(o.clips.animation.channels)); },
+                            [](B& o, const V& v) { o.clips.animation.channels = *animationChannelsFromName(text(v)); }),
+                        {"weights", "pointer"}),
+                kAnimation),
     };
 }
 

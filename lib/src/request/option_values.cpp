@@ -34,6 +34,8 @@ const Names<Compression> kCompression{
     {{Compression::None, "none"}, {Compression::Meshopt, "meshopt"}, {Compression::Draco, "draco"}}};
 const Names<MorphRounding> kRounding{{{MorphRounding::Delta, "delta"}, {MorphRounding::Position, "position"}}};
 const Names<MeshoptExtension> kMeshoptExtension{{{MeshoptExtension::Ext, "ext"}, {MeshoptExtension::Khr, "khr"}}};
+const Names<AnimationChannels> kAnimationChannels{{{AnimationChannels::Weights, "weights"},
+                                                    {AnimationChannels::Pointer, "pointer"}}};
 
 Error optionError(const OptionSpec& spec, std::string message, std::string advice = "") {
     Error e{ErrorKind::Usage, "", 0, std::move(message), std::move(advice)};
@@ -114,6 +116,8 @@ const char* morphRoundingName(MorphRounding m) { return kRounding.name(m); }
 std::optional<MorphRounding> morphRoundingFromName(const std::string& n) { return kRounding.parse(n); }
 const char* meshoptExtensionName(MeshoptExtension m) { return kMeshoptExtension.name(m); }
 std::optional<MeshoptExtension> meshoptExtensionFromName(const std::string& n) { return kMeshoptExtension.parse(n); }
+const char* animationChannelsName(AnimationChannels c) { return kAnimationChannels.name(c); }
+std::optional<AnimationChannels> animationChannelsFromName(const std::string& n) { return kAnimationChannels.parse(n); }
 
 const OptionSpec* findBuildOption(const std::string& key) {
     for (const auto& s : buildOptionTable())
