@@ -3,7 +3,10 @@
 // engine sees: meshes, morph target names, animations, and optionally the
 // morph weights the AnimationMixer produces frame by frame.
 //
-//   node tools/js/three_load.mjs FILE [--sample] [--fps F] [--clip NAME]
+//   node tools/js/three_load.mjs FILE [--sample] [--fps F] [--clip NAME] [--animation-pointer] [--layered]
+//
+// --animation-pointer registers @needle-tools/three-animation-pointer (KHR_animation_pointer,
+// docs/pointer.md); --layered also plays every clip at once, in one mixer, as "samples['*layered*']".
 //
 // Output (stdout, JSON):
 //   { "file", "meshes": [ { "name", "targetNames", "targetCount", "vertexCount", "primitives", "consistent" } ],
@@ -25,13 +28,15 @@ function usage(msg) {
   process.exit(2);
 }
 
-const opts = { file: null, sample: false, fps: 24, clip: null };
+const opts = { file: null, sample: false, fps: 24, clip: null, pointer: false, layered: false };
 const argv = process.argv.slice(2);
 for (let i = 0; i < argv.length; i++) {
   const a = argv[i];
   if (a === '--sample') opts.sample = true;
   else if (a === '--fps') opts.fps = Number(argv[++i]);
   else if (a === '--clip') opts.clip = argv[++i];
+  else if (a === '--animation-pointer') opts.pointer = true;
+  else if (a === '--layered') opts.layered = opts.sample = true;
   else if (a.startsWith('--')) usage(`unknown option ${a}`);
   else if (opts.file === null) opts.file = a;
   else usage('only one FILE');
@@ -92,6 +97,11 @@ loader.register((parser) => {
   return { name: 'morphkit_node_resources' };
 });
 
+if (opts.pointer) {
+  const { GLTFAnimationPointerExtension } = await import('@needle-tools/three-animation-pointer');
+  loader.register((parser) => new GLTFAnimationPointerExtension(parser));
+}
+
 let gltf;
 try {
   gltf = await loader.parseAsync(toArrayBuffer(bytes), dir + path.sep);
@@ -125,6 +135,12 @@ const meshes = meshObjects.map((obj, i) => {
   };
 });
 
+function firstMorphed() {
+  let found = null;
+  gltf.scene.traverse((o) => { if (!found && o.isMesh && o.morphTargetInfluences?.length) found = o; });
+  return found;
+}
+
 // glTF animation names need not be unique; make the keys of "samples" unique.
 const clipKeys = [];
 for (const clip of gltf.animations) {
@@ -156,9 +172,10 @@ if (opts.sample) {
     // Sample the object driven by the clip's first weights track (for a
     // multi-primitive mesh all child meshes get identical tracks).
     const track = clip.tracks.find((t) => t.name.endsWith('.morphTargetInfluences'));
-    if (!track) continue;
-    const nodeName = PropertyBinding.parseTrackName(track.name).nodeName;
-    const target = PropertyBinding.findNode(gltf.scene, nodeName);
+    if (!track && !opts.pointer) continue;
+    // Pointer tracks name their node their own way: the first mesh with morph targets is sampled.
+    const nodeName = track ? PropertyBinding.parseTrackName(track.name).nodeName : firstMorphed().name;
+    const target = track ? PropertyBinding.findNode(gltf.scene, nodeName) : firstMorphed();
     // A fresh mixer per clip: no state (paused/finished actions, blending with
     // another clip) leaks from one clip into the next.
     const mixer = new AnimationMixer(gltf.scene);
@@ -185,6 +202,26 @@ if (opts.sample) {
     out.samples[key] = frames;
     out.sampledNodes[key] = nodeName;
   }
+}
+// Every clip at once in one mixer (each action at full weight), as an engine layers clips.
+if (opts.layered) {
+  const target = firstMorphed();
+  const mixer = new AnimationMixer(gltf.scene);
+  const actions = gltf.animations.map((clip) => {
+    const action = mixer.clipAction(clip);
+    action.setLoop(LoopOnce, 1);
+    action.clampWhenFinished = true;
+    action.play();
+    return action;
+  });
+  const duration = Math.max(...gltf.animations.map((c) => c.duration));
+  const frames = [];
+  for (let k = 0; k <= Math.round(duration * opts.fps); k++) {
+    for (const a of actions) a.reset();
+    mixer.setTime(k / opts.fps);
+    frames.push(Array.from(target.morphTargetInfluences));
+  }
+  out.samples['*layered*'] = frames;
 }
 out.warnings = warnings;
 // Indented, but each array of numbers (one frame of weights) on one line.
