@@ -140,7 +140,7 @@ TEST_CASE("keys per clip are bounded by limits.maxKeys, for keys and sequences",
 
 TEST_CASE("baking at 1e9 fps or a clip lasting 10^12 s is refused before sampling, naming the clip", "[limits]") {
     Timeline timeline;
-    TimelineClip clip{"long", Curve::Hermite, 24, {}};
+    TimelineClip clip{"long", Curve::Hermite, 24, {}, {}};
     clip.keys.push_back({0, 0, {0.0}, {}, {}});
     clip.keys.push_back({1, 24, {1.0}, {}, {}});
     timeline.clips.push_back(clip);

@@ -1,5 +1,5 @@
 // Per-target clips (KHR_animation_pointer, docs/pointer.md, issue 28). Three clips on the sample
-// head's action units (samples/timelines/layers.json: a blink on the lids, talking on the jaw and
+// head's action units (samples/timelines/au/layers.json: a blink on the lids, talking on the jaw and
 // lips, a worried brow), built with --animation-channels pointer: every output through the Khronos
 // validator and tools/js/pointer_check.mjs; `morphkit sample` gives each clip's own targets and holds
 // every other at its default; bad pointer files are refused (exit 3) with the JSON pointer named.
@@ -18,7 +18,7 @@ import { readGlb, writeGlb } from '../../tools/viewer/glb.mjs';
 const TOL = 1e-5;
 const FPS = 24;
 const AU = path.join(HEAD, 'au');
-const LAYERS = path.join(ROOT, 'samples/timelines/layers.json');
+const LAYERS = path.join(ROOT, 'samples/timelines/au/layers.json');
 const ARGS = [path.join(HEAD, 'neutral.obj'), '--targets-dir', AU, '--timeline', LAYERS];
 const dir = tempDir('morphkit-pointer-');
 const OWNED = {
@@ -254,4 +254,23 @@ test('a hand-written pointer file without node.weights or mesh.weights samples a
   const r = morphkit('inspect', f, '--json');
   assert.equal(r.code, 0, r.stderr);
   assert.deepEqual(JSON.parse(r.stdout).animations[0].otherPointers, ['/materials/0/pbrMetallicRoughness/metallicFactor']);
+});
+
+test('targets --remove moves each pointer with its target and drops a removed target\'s channel; animate writes pointer clips', () => {
+  const moved = path.join(dir, 'removed.glb');
+  const r = morphkit('targets', file, '--remove', 'AU02_outer_brow_raise', '--remove', 'AU05_upper_lid_raise', '-o', moved);
+  assert.equal(r.code, 0, r.stderr);
+  assert.match(r.stderr, /animation 'blink': the channel on removed target 3 \(\/nodes\/0\/weights\/3\) is dropped/);
+  assertValid(moved);
+  const before = sampled(file), after = sampled(moved);
+  for (const [clip, targets] of Object.entries(OWNED))
+    for (const t of targets.filter((x) => x !== 'AU05_upper_lid_raise'))
+      assert.deepEqual(after[clip].byTarget[t], before[clip].byTarget[t], `${clip} ${t} after the remove`);
+  const weights = path.join(dir, 'plain.glb'), animated = path.join(dir, 'animated.glb');
+  build(...ARGS, '-o', weights);
+  const a = morphkit('animate', weights, '--timeline', LAYERS, '--replace-clips', '--animation-channels', 'pointer', '-o', animated);
+  assert.equal(a.code, 0, a.stderr);
+  assertValid(animated);
+  const got = sampled(animated);
+  for (const clip of Object.keys(OWNED)) assert.deepEqual(got[clip].byTarget, before[clip].byTarget, clip);
 });

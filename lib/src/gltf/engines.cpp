@@ -37,7 +37,8 @@ struct EngineInfo {
 
 // Measured by tests/e2e/engines.test.mjs and blender.test.mjs (docs/engines.md).
 constexpr EngineInfo kEngines[] = {
-    {Engine::Web, "web", "three.js 0.187.0 / Babylon.js 9.33.1", 0},
+    // Neither plays a /nodes/{n}/weights/{k} channel (three.js even with @needle-tools/three-animation-pointer 1.0.7).
+    {Engine::Web, "web", "three.js 0.187.0 / Babylon.js 9.33.1", kPointerWeights},
     {Engine::Blender, "blender", "Blender 3.4.1",
      kCubicTangents | kCubicSlopedKeys | kMeshopt | kDraco | kNegativeWeights | kWeightsAboveOne | kKtx2Textures |
          kPointerWeights},
@@ -66,7 +67,8 @@ const char* effectOf(Feature f, Engine engine) {
             return "its morph keys carry no interpolation mode: an application interpolating them linearly ramps "
                    "between STEP keys (up to a whole jump off)";
         case kPointerWeights:
-            return "KHR_animation_pointer channels are not read: per-target clips do not play (tests/e2e/pointer.test.mjs)";
+            return "KHR_animation_pointer channels on morph weights are not played: per-target clips do not move "
+                   "(tests/e2e/pointer.test.mjs)";
         case kQuantized: return "KHR_mesh_quantization positions are read as garbage";
         case kMeshopt: return "EXT_meshopt_compression files are refused";
         case kDraco: return "KHR_draco_mesh_compression files are refused";
