@@ -81,8 +81,10 @@ TEST_CASE("split channels keep only the keys they need and evaluate as the share
         CHECK(brow.target == 2);
         CHECK(brow.times.size() == 2);  // flat at 0: first and last key only
         const auto& jaw = split.value().channels[1];
-        // 0.5 held to frame 18, then to 1; Catmull-Rom's key at 12 stays (frame 18's in-tangent is not 0).
-        CHECK(jaw.times.size() == (std::string(curve) == "catmull-rom" ? 4u : 3u));
+        // 0.5 held to frame 18, then 1: STEP needs the first and last key, LINEAR and Hermite frame 18
+        // too, Catmull-Rom also frame 12 (frame 18's in-tangent is not 0).
+        const std::string c = curve;
+        CHECK(jaw.times.size() == (c == "step" ? 2u : c == "catmull-rom" ? 4u : 3u));
         checkSameAsShared(exportClip(t.clips[0]), split.value());
     }
 }

@@ -274,3 +274,18 @@ test('targets --remove moves each pointer with its target and drops a removed ta
   const got = sampled(animated);
   for (const clip of Object.keys(OWNED)) assert.deepEqual(got[clip].byTarget, before[clip].byTarget, clip);
 });
+
+test('--target-engine presets write weights channels; inspect --target-engine warns on a pointer file', () => {
+  for (const engine of ['web', 'blender', 'assimp']) {
+    const out = path.join(dir, `preset-${engine}.glb`);
+    const r = build(...ARGS, '--animation-channels', 'pointer', '--target-engine', engine, '--verbose', '-o', out);
+    assert.match(r.stderr, /animation-channels weights/, `${engine}: the preset says what it set`);
+    assertValid(out);
+    const { json } = readGlb(out);
+    assert.ok(!(json.extensionsUsed ?? []).includes('KHR_animation_pointer'), engine);
+    assert.ok(json.animations.every((a) => a.channels.every((c) => c.target.path === 'weights')), engine);
+    const w = morphkit('inspect', file, '--target-engine', engine);
+    assert.equal(w.code, 0, w.stderr);
+    assert.match(w.stderr, /animation 'blink' has 2 KHR_animation_pointer weight channels: .* misreads it/, engine);
+  }
+});
