@@ -55,6 +55,15 @@ void printFile(const ValidateFile& f, bool json) {
     for (const auto& m : f.replaced)
         detail("morphkit: replaced: %s: %s %s: %s\n", f.file.c_str(), m.code.c_str(), m.where.c_str(),
                m.message.c_str());
+    // KHR_animation_pointer (tools/js/pointer_check.mjs): what the pinned validator cannot check.
+    if (f.pointerChannels > 0 && !json)
+        note("morphkit: validate %s: %d KHR_animation_pointer channels (%d on morph weights): the glTF-Validator "
+             "checks only each target's node and path; pointer syntax, node and target indices, SCALAR float "
+             "outputs and no target (or array and element) animated twice in one animation were checked by "
+             "tools/js/pointer_check.mjs: %d errors (docs/pointer.md)\n",
+             f.file.c_str(), f.pointerChannels, f.pointerWeightChannels, f.pointerErrors);
+    for (const auto& other : f.otherPointers)
+        detail("morphkit: %s: pointer %s: not a morph weight, not checked\n", f.file.c_str(), other.c_str());
 }
 
 int run(const ValidateArgs& args) {

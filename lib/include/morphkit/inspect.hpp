@@ -54,6 +54,10 @@ struct InspectAnimation {
     // falling through it) for some target: Blender 3.4's importer drops the tangents and gives
     // such a key a sloped automatic handle, so even zero tangents play differently there.
     bool cubicSlopedKeys = false;
+    // KHR_animation_pointer channels on morph weights (/nodes/{n}/weights[/k], docs/pointer.md),
+    // and the pointers to any other property: kept by the editing commands, not read.
+    size_t pointerChannels = 0;
+    std::vector<std::string> otherPointers;
 };
 // What `build --quantize` measured against the float data and recorded in asset.extras.morphkit.
 struct InspectQuantization {
@@ -113,7 +117,9 @@ struct ValidateMessage {
     std::string code;          // e.g. ACCESSOR_MIN_MISMATCH
     std::string where;         // a JSON pointer, or "byte N" for GLB/binary issues; may be empty
     std::string message;
-    std::string source;        // "glTF-Validator", or "KHR_texture_basisu check" (tools/js/basisu_check.mjs)
+    // "glTF-Validator", "KHR_texture_basisu check" (tools/js/basisu_check.mjs) or
+    // "KHR_animation_pointer check" (tools/js/pointer_check.mjs)
+    std::string source;
 };
 struct ValidateFile {
     std::string file;
@@ -124,6 +130,10 @@ struct ValidateFile {
     // does not know the extension): out of the counts, kept so they are not lost.
     std::vector<ValidateMessage> replaced;
     std::vector<Error> refused;              // URIs morphkit did not read (path policy, size, not a file)
+    // KHR_animation_pointer channels, checked by tools/js/pointer_check.mjs for what the pinned
+    // validator cannot judge (docs/pointer.md); all 0 and empty in a file without any.
+    int pointerChannels = 0, pointerWeightChannels = 0, pointerErrors = 0;
+    std::vector<std::string> otherPointers;  // pointers to other properties: not checked
     bool ok() const { return errors == 0 && refused.empty() && rejected.empty(); }
 };
 struct ValidateReport {

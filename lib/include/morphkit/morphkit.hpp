@@ -6,6 +6,7 @@
 //               morphkit/import.hpp    the build's stages for a custom pipeline: importRig, encodeAsset
 //   clips       morphkit/animation.hpp timelines, curves, baking; sampleFile (what `sample` prints)
 //               morphkit/capture.hpp   face-capture takes, name mapping, the key fitter
+//               morphkit/pointer.hpp   KHR_animation_pointer: per-target weight channels
 //   edit        morphkit/commands.hpp  extract / animate / targets requests (over edit.hpp)
 //   look        morphkit/inspect.hpp   inspectFile, readGltfBundle (validate's input)
 //               morphkit/engines.hpp   engine presets and what an engine plays differently
@@ -28,6 +29,7 @@
 
 #include "morphkit/animation.hpp"
 #include "morphkit/capture.hpp"
+#include "morphkit/pointer.hpp"
 
 #include "morphkit/commands.hpp"
 #include "morphkit/edit.hpp"

@@ -170,8 +170,10 @@ ValidateMessage messageOf(const nlohmann::json& m) {
     if (m.contains("pointer") && m["pointer"].is_string()) out.where = m["pointer"].get<std::string>();
     else if (m.contains("offset") && m["offset"].is_number())
         out.where = "byte " + std::to_string(m["offset"].get<long long>());
-    // BASISU_* messages come from tools/js/basisu_check.mjs, not from the validator.
-    out.source = out.code.rfind("BASISU_", 0) == 0 ? "KHR_texture_basisu check" : "glTF-Validator";
+    // BASISU_* messages come from tools/js/basisu_check.mjs, POINTER_* from pointer_check.mjs.
+    out.source = out.code.rfind("BASISU_", 0) == 0    ? "KHR_texture_basisu check"
+                 : out.code.rfind("POINTER_", 0) == 0 ? "KHR_animation_pointer check"
+                                                      : "glTF-Validator";
     return out;
 }
 
@@ -185,6 +187,13 @@ bool readFileReport(const nlohmann::json& report, ValidateFile& out) {
     for (const auto& m : issues.value("messages", nlohmann::json::array())) out.messages.push_back(messageOf(m));
     for (const auto& m : report.value("replacedByBasisuCheck", nlohmann::json::array()))
         out.replaced.push_back(messageOf(m));
+    if (report.contains("pointerCheck") && report["pointerCheck"].is_object()) {
+        const auto& p = report["pointerCheck"];
+        out.pointerChannels = p.value("channels", 0), out.pointerWeightChannels = p.value("weightChannels", 0);
+        out.pointerErrors = p.value("errors", 0);
+        for (const auto& other : p.value("otherPointers", nlohmann::json::array()))
+            if (other.is_string()) out.otherPointers.push_back(other.get<std::string>());
+    }
     return true;
 }
 

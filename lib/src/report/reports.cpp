@@ -50,7 +50,8 @@ nlohmann::json inspectJson(const InspectReport& r) {
         j["animations"].push_back({{"name", a.name}, {"duration", a.duration}, {"keys", a.keys},
                                    {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
                                    {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight},
-                                   {"cubicTangents", a.cubicTangents}, {"cubicSlopedKeys", a.cubicSlopedKeys}});
+                                   {"cubicTangents", a.cubicTangents}, {"cubicSlopedKeys", a.cubicSlopedKeys},
+                                   {"pointerChannels", a.pointerChannels}, {"otherPointers", a.otherPointers}});
     return j;
 }
 
@@ -125,7 +126,9 @@ std::string validateReportJson(const ValidateReport& report, int exitCode) {
         files.push_back({{"file", f.file}, {"ok", f.ok()}, {"errors", f.errors}, {"warnings", f.warnings},
                          {"infos", f.infos}, {"hints", f.hints}, {"rejected", f.rejected},
                          {"messages", messagesJson(f.messages)}, {"replaced", messagesJson(f.replaced)},
-                         {"refused", refused}});
+                         {"refused", refused},
+                         {"pointerCheck", {{"channels", f.pointerChannels}, {"weightChannels", f.pointerWeightChannels},
+                                           {"errors", f.pointerErrors}, {"otherPointers", f.otherPointers}}}});
     }
     nlohmann::json j{{"morphkit", kVersion}, {"validator", report.validatorVersion}, {"ok", exitCode == 0},
                      {"exitCode", exitCode}, {"files", files}};
