@@ -25,12 +25,21 @@ void printSizeReport(const BuildReport& report) {
 }
 
 void printCaptureReport(const std::vector<CaptureSummary>& summaries) {
-    for (const auto& s : summaries)
+    for (const auto& s : summaries) {
+        if (!s.speechFormat.empty()) {
+            note("morphkit: speech %s -> clip '%s' (%s, %zu cues -> %zu targets): fit %s, %zu rows -> %zu keys, "
+                 "max error %.3g (tolerance %g) at %.4g s on %s; fitted in %.3f s\n",
+                 s.file.c_str(), s.clip.c_str(), s.speechFormat.c_str(), s.cues, s.targets, fitModeName(s.fit.mode),
+                 s.fit.rows, s.fit.keys, s.fit.maxError, s.fit.tolerance, s.fit.worstTime,
+                 s.worstTarget.empty() ? "-" : s.worstTarget.c_str(), s.fit.seconds);
+            continue;
+        }
         note("morphkit: capture %s -> clip '%s' (%s, %zu channels -> %zu targets): fit %s, %zu rows -> %zu keys, "
              "max error %.3g (tolerance %g) at %.4g s on %s; fitted in %.3f s\n",
              s.file.c_str(), s.clip.c_str(), captureFormatName(s.format), s.channels, s.targets,
              fitModeName(s.fit.mode), s.fit.rows, s.fit.keys, s.fit.maxError, s.fit.tolerance, s.fit.worstTime,
              s.worstTarget.empty() ? "-" : s.worstTarget.c_str(), s.fit.seconds);
+    }
 }
 
 }  // namespace morphkit::cli

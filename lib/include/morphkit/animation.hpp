@@ -4,6 +4,7 @@
 
 #include "morphkit/types.hpp"
 #include "morphkit/capture.hpp"
+#include "morphkit/speech.hpp"
 
 namespace morphkit {
 
@@ -60,6 +61,9 @@ struct TimelineCapture {
     std::string name;
     std::string path;         // the take, resolved against the timeline's folder
     CaptureOptions options;   // mapPath resolved the same way
+    bool speech = false;      // "speech" instead of "capture": `path` is a speech file (docs/speech.md)
+    SpeechOptions speechOptions;  // its mapPath resolved the same way
+    std::string over;         // speech: the clip (authored or capture) whose other targets it plays over
 };
 
 struct Timeline {

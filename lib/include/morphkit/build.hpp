@@ -20,6 +20,8 @@ struct ClipInputs {
     std::vector<std::string> captures; // --capture TAKE, repeatable: one clip each (docs/capture.md)
     CaptureOptions capture;            // their switches (--capture-map, --fit, --trim, ...)
     std::string clipName;              // --clip-name: the clip of a single take; empty: its file stem
+    std::string speech;                // --speech FILE: viseme cues as one clip (docs/speech.md), fitted with `capture`'s fit
+    SpeechOptions speechOptions;       // --speech-format, --speech-map, --speech-attack, --speech-release
 };
 
 // `morphkit build` as one struct; every default is the CLI's.
@@ -51,6 +53,8 @@ struct CaptureSummary {
     size_t targets = 0;    // targets driven
     FitReport fit;
     std::string worstTarget;
+    std::string speechFormat;  // a speech file (docs/speech.md): its format name; empty for a capture take
+    size_t cues = 0;           // a speech file: the cues (Azure blend shapes: the frames) read
 };
 
 struct BuildReport {

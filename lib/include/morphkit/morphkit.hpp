@@ -6,6 +6,7 @@
 #include "morphkit/version.hpp"
 #include "morphkit/animation.hpp"
 #include "morphkit/capture.hpp"
+#include "morphkit/speech.hpp"
 #include "morphkit/compress.hpp"
 
 #include <array>

@@ -238,6 +238,9 @@ Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const
 
 const char* const kCaptureFields[] = {"captureMap", "captureFormat", "fit", "fitTolerance", "trim",
                                       "timecodeFps", "fps", "strict"};
+// What a "capture" clip alone takes, and a "speech" clip alone (fit, fitTolerance, strict: both).
+const char* const kTakeOnlyFields[] = {"captureMap", "captureFormat", "trim", "timecodeFps", "fps"};
+const char* const kSpeechFields[] = {"speechFormat", "speechMap", "speechAttack", "speechRelease", "over"};
 
 // A "capture" clip: its take and map resolved against the timeline's folder (inside it unless
 // limits.allowOutsidePaths), its fields as CaptureOptions. The take is read at build time.
@@ -256,10 +259,32 @@ Result<TimelineCapture> captureClip(const Resolver& r, const json& cj, const std
     TimelineCapture capture;
     capture.position = position;
     capture.name = name;
-    auto take = resolved("capture");
+    capture.speech = cj.contains("speech");
+    auto take = resolved(capture.speech ? "speech" : "capture");
     if (!take) return take.error();
     capture.path = take.value();
     CaptureOptions& o = capture.options;
+    if (capture.speech) {
+        for (const char* f : kTakeOnlyFields)
+            if (member(cj, f))
+                return problem(r.path, child(pointer, f), cj[f], "\"" + std::string(f) + "\" applies to \"capture\" clips only",
+                               kSeeDocs);
+        SpeechOptions& s = capture.speechOptions;
+        if (member(cj, "speechMap")) {
+            auto map = resolved("speechMap");
+            if (!map) return map.error();
+            s.mapPath = map.value();
+        }
+        s.format = *speechFormatFromName(cj.value("speechFormat", "auto"));  // the schema's enum
+        s.attack = cj.value("speechAttack", s.attack);
+        s.release = cj.value("speechRelease", s.release);
+        capture.over = cj.value("over", "");
+    } else {
+        for (const char* f : kSpeechFields)
+            if (member(cj, f))
+                return problem(r.path, child(pointer, f), cj[f], "\"" + std::string(f) + "\" applies to \"speech\" clips only",
+                               kSeeDocs);
+    }
     if (member(cj, "captureMap")) {
         auto map = resolved("captureMap");
         if (!map) return map.error();
@@ -298,7 +323,7 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
         if (!seen.insert(clip.name).second)
             return problem(path, child(pointer, "name"), cj["name"], "duplicate clip name",
                            "each clip becomes a glTF animation and needs its own name");
-        if (cj.contains("capture")) {
+        if (cj.contains("capture") || cj.contains("speech")) {
             auto capture = captureClip(r, cj, pointer, c, clip.name);
             if (!capture) return capture.error();
             timeline.captures.push_back(std::move(capture.value()));
@@ -308,6 +333,10 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
             if (member(cj, name))
                 return problem(path, child(pointer, name), cj[name],
                                "\"" + std::string(name) + "\" applies to \"capture\" clips only", kSeeDocs);
+        for (const char* name : kSpeechFields)
+            if (member(cj, name))
+                return problem(path, child(pointer, name), cj[name],
+                               "\"" + std::string(name) + "\" applies to \"speech\" clips only", kSeeDocs);
         auto made = cj.contains("keys") ? keysClip(r, cj, pointer, std::move(clip))
                                         : sequenceClip(r, cj, pointer, std::move(clip));
         if (!made) return made.error();

@@ -20,10 +20,34 @@ Result<CaptureSummary> fitTake(const std::string& path, const std::string& name,
     CaptureClip& c = loaded.value();
     std::set<size_t> channels, targets;
     for (const auto& d : c.mapping.drives) channels.insert(d.channel), targets.insert(d.target);
-    CaptureSummary s{path, c.fitted.clip.name, c.format, channels.size(), targets.size(), c.fitted.report, ""};
+    CaptureSummary s{path, c.fitted.clip.name, c.format, channels.size(), targets.size(), c.fitted.report, "", "", 0};
     if (s.fit.worstTarget < targetNames.size()) s.worstTarget = targetNames[s.fit.worstTarget];
     clip = std::move(c.fitted.clip);
     return s;
+}
+
+Result<CaptureSummary> fitSpeech(const std::string& path, const std::string& name, const SpeechOptions& options,
+                                 const CaptureOptions& fit, const std::vector<std::string>& targetNames,
+                                 const Limits& limits, Diagnostics& diag, const Clip* over, Clip& clip) {
+    auto loaded = loadSpeechClip(path, name, targetNames, options, fit, limits, diag, over);
+    if (!loaded) return loaded.error();
+    SpeechClip& c = loaded.value();
+    CaptureSummary s{path, c.fitted.clip.name, CaptureFormat::Csv, c.values, c.driven.size(), c.fitted.report, "",
+                     speechFormatName(c.format), c.cues};
+    if (s.fit.worstTarget < targetNames.size()) s.worstTarget = targetNames[s.fit.worstTarget];
+    clip = std::move(c.fitted.clip);
+    return s;
+}
+
+// A speech clip's "over": the clip of that name among those made so far.
+Result<const Clip*> overClip(const TimelineCapture& tc, const std::vector<Clip>& clips) {
+    if (tc.over.empty()) return static_cast<const Clip*>(nullptr);
+    for (const auto& c : clips)
+        if (c.name == tc.over) return &c;
+    return Error{ErrorKind::Input, tc.path, 0,
+                 "clip '" + tc.name + "': \"over\" names clip '" + tc.over + "', which the timeline does not have "
+                 "before it",
+                 "name an authored clip, or a capture clip listed before this one"};
 }
 
 bool finite(const std::vector<double>& v) {
@@ -83,7 +107,11 @@ Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeli
                                            Diagnostics& diag, std::vector<CaptureSummary>& summaries) {
     for (const auto& tc : timeline.captures) {  // file order: each one's position is final once the earlier are in
         Clip clip;
-        auto s = fitTake(tc.path, tc.name, tc.options, targetNames, limits, diag, clip);
+        auto over = overClip(tc, clips);
+        if (!over) return over.error();
+        auto s = tc.speech ? fitSpeech(tc.path, tc.name, tc.speechOptions, tc.options, targetNames, limits, diag,
+                                       over.value(), clip)
+                           : fitTake(tc.path, tc.name, tc.options, targetNames, limits, diag, clip);
         if (!s) return s.error();
         clips.insert(clips.begin() + long(std::min(tc.position, clips.size())), std::move(clip));
         summaries.push_back(s.value());
@@ -91,6 +119,14 @@ Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeli
     for (const auto& take : in.captures) {
         Clip clip;
         auto s = fitTake(take, in.clipName, in.capture, targetNames, limits, diag, clip);
+        if (!s) return s.error();
+        clips.push_back(std::move(clip));
+        summaries.push_back(s.value());
+    }
+    if (!in.speech.empty()) {
+        Clip clip;
+        auto s = fitSpeech(in.speech, in.captures.empty() ? in.clipName : "", in.speechOptions, in.capture, targetNames,
+                           limits, diag, nullptr, clip);
         if (!s) return s.error();
         clips.push_back(std::move(clip));
         summaries.push_back(s.value());
@@ -117,11 +153,13 @@ Result<std::vector<Clip>> planClips(const ClipInputs& in, const std::vector<std:
     if (!in.clipName.empty() && in.captures.size() > 1)
         return usage("{clipName} names one clip; " + std::to_string(in.captures.size()) + " {captures} takes given",
                      "leave it out: each take's clip is named after its file stem");
-    if (!in.captures.empty())
+    if (!in.captures.empty() || !in.speech.empty())
         if (auto ok = checkCaptureOptions(in.capture); !ok) return ok.error();
+    if (!in.speech.empty())
+        if (auto ok = checkSpeechOptions(in.speechOptions); !ok) return ok.error();
     const bool bake = in.animation.bakeFps > 0;
     if (in.timelineFile.empty() && !in.timeline && in.animation.frames == 0) {
-        if (bake && in.captures.empty())
+        if (bake && in.captures.empty() && in.speech.empty())
             return usage("{bake} needs clips to bake", "add {timeline} FILE or {frames} N");
         return withCaptureClips({}, timeline, in, targetNames, limits, diag, captures);
     }
@@ -155,10 +193,13 @@ Result<std::vector<Clip>> planClips(const ClipInputs& in, const std::vector<std:
 std::vector<std::string> captureInputs(const ClipInputs& in, const Timeline* timeline) {
     std::vector<std::string> inputs = in.captures;
     if (!in.capture.mapPath.empty()) inputs.push_back(in.capture.mapPath);
+    if (!in.speech.empty()) inputs.push_back(in.speech);
+    if (!in.speechOptions.mapPath.empty()) inputs.push_back(in.speechOptions.mapPath);
     if (timeline)
         for (const auto& tc : timeline->captures) {
             inputs.push_back(tc.path);
             if (!tc.options.mapPath.empty()) inputs.push_back(tc.options.mapPath);
+            if (!tc.speechOptions.mapPath.empty()) inputs.push_back(tc.speechOptions.mapPath);
         }
     return inputs;
 }

@@ -78,8 +78,9 @@ Result<AnimateResult> runAnimate(const AnimateRequest& request, Diagnostics& dia
     if (auto ok = finishBuildRequest(clips, diag); !ok) return ok.error();
     const ClipInputs& in = clips.build.clips;
     const Limits& limits = clips.build.build.limits;
-    if (in.timelineFile.empty() && in.animation.frames == 0 && in.captures.empty())
-        return Error{ErrorKind::Usage, "", 0, "no clips to add", "give {timeline} T.json, {frames} N or {captures} TAKE"};
+    if (in.timelineFile.empty() && in.animation.frames == 0 && in.captures.empty() && in.speech.empty())
+        return Error{ErrorKind::Usage, "", 0, "no clips to add",
+                     "give {timeline} T.json, {frames} N, {captures} TAKE or {speech} FILE"};
     const std::string output = request.output.empty() ? kInMemory : request.output;
     std::vector<std::string> inputs{request.input, in.timelineFile};
     for (const auto& c : captureInputs(in, nullptr)) inputs.push_back(c);

@@ -69,12 +69,15 @@ nlohmann::json resultJson(const BuildReport& r) {
         j["quantization"] = {{"step", r.quantization->step}, {"maxBaseError", r.quantization->maxBaseError},
                              {"maxMorphedError", r.quantization->maxMorphedError}};
     j["captures"] = nlohmann::json::array();
-    for (const auto& c : r.captures)
+    for (const auto& c : r.captures) {
         j["captures"].push_back({{"file", c.file}, {"clip", c.clip}, {"format", captureFormatName(c.format)},
                                  {"channels", c.channels}, {"targets", c.targets}, {"fit", fitModeName(c.fit.mode)},
                                  {"rows", c.fit.rows}, {"keys", c.fit.keys}, {"maxError", c.fit.maxError},
                                  {"tolerance", c.fit.tolerance}, {"worstTarget", c.worstTarget},
                                  {"worstTime", c.fit.worstTime}});
+        // A speech file (docs/speech.md): its format, and its cues in place of channels.
+        if (!c.speechFormat.empty()) j["captures"].back()["format"] = c.speechFormat, j["captures"].back()["cues"] = c.cues;
+    }
     j["rig"] = nlohmann::json::array();
     for (const auto& op : r.rig)
         j["rig"].push_back({{"op", op.op}, {"source", op.source}, {"targets", op.targets}, {"keys", op.keys},

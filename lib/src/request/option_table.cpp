@@ -64,6 +64,7 @@ const char* const kMesh = "Mesh";
 const char* const kCompress = "Compact output (docs/compression.md)";
 const char* const kAnimation = "Animation (docs/timeline.md)";
 const char* const kCapture = "Face capture (docs/capture.md)";
+const char* const kSpeech = "Speech (docs/speech.md)";
 const char* const kLimits = "Limits on input (docs/limits.md)";
 const char* const kRun = "Running";
 
@@ -326,6 +327,45 @@ std::vector<OptionSpec> captureRows() {
     };
 }
 
+// Speech in (docs/speech.md): fitted with the capture rows' {fit}, {fitTolerance} and {strict}.
+std::vector<OptionSpec> speechRows() {
+    const unsigned all = kEveryFrontEnd, notRig = kCommandLine | kPython;
+    auto seconds = [&](const char* key, const char* help, double SpeechOptions::*field) {
+        return grouped(needs(range(row(key, OptionType::Number, all, "animation", help,
+                                       [field](const B& o) -> V { return o.clips.speechOptions.*field; },
+                                       [field](B& o, const V& v) { o.clips.speechOptions.*field = num(v); }),
+                                   0, 10),
+                             "speech", true),
+                       kSpeech, "SECONDS");
+    };
+    return {
+        grouped(row("speech", OptionType::Path, all, "animation",
+                    "Viseme cues as one clip named after the file stem (Azure TTS viseme events, Amazon Polly speech "
+                    "marks, Rhubarb Lip Sync TSV/JSON/XML), coarticulated and fitted to keys (docs/speech.md)",
+                    [](const B& o) -> V { return o.clips.speech; },
+                    [](B& o, const V& v) { o.clips.speech = text(v); }),
+                kSpeech, "FILE"),
+        grouped(needs(choices(row("speechFormat", OptionType::Choice, notRig, "",
+                                  "auto (from the content), azure, polly, rhubarb-tsv, rhubarb-json or rhubarb-xml",
+                                  [](const B& o) -> V { return std::string(speechFormatName(o.clips.speechOptions.format)); },
+                                  [](B& o, const V& v) { o.clips.speechOptions.format = *speechFormatFromName(text(v)); }),
+                              {"auto", "azure", "polly", "rhubarb-tsv", "rhubarb-json", "rhubarb-xml"}),
+                      "speech", true),
+                kSpeech),
+        grouped(needs(row("speechMap", OptionType::Path, all, "animation",
+                          "Which targets each viseme drives, replacing entries of the built-in tables "
+                          "(schema/speech-map.schema.json)",
+                          [](const B& o) -> V { return o.clips.speechOptions.mapPath; },
+                          [](B& o, const V& v) { o.clips.speechOptions.mapPath = text(v); }),
+                      "speech", true),
+                kSpeech, "MAP.json"),
+        seconds("speechAttack", "Seconds a viseme takes to reach its weight (a crossfade centred on the cue's start)",
+                &SpeechOptions::attack),
+        seconds("speechRelease", "Seconds a viseme takes to relax into silence (centred on the cue's end)",
+                &SpeechOptions::release),
+    };
+}
+
 OptionSpec engineRow() {
     std::vector<std::string> names = engineNames();
     return grouped(choices(row("targetEngine", OptionType::Choice, kCommandLine | kPython, "",
@@ -391,11 +431,13 @@ std::vector<OptionSpec> makeTable() {
     add({fsyncRow()});
     add(animationRows());
     add(captureRows());
+    add(speechRows());
     add({engineRow()});
     add(limitRows());
     for (auto& r : all) {
         // The clips and the limits are animate's options too (it adds clips as build makes them).
-        if (r.group == kAnimation || r.group == kCapture || r.group == kLimits) r.commands |= kAnimateCommand;
+        if (r.group == kAnimation || r.group == kCapture || r.group == kSpeech || r.group == kLimits)
+            r.commands |= kAnimateCommand;
         if (!r.flag.empty()) continue;
         for (char c : r.key) {
             if (c >= 'A' && c <= 'Z') r.flag += '-', r.flag += char(c - 'A' + 'a');

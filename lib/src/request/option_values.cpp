@@ -323,6 +323,8 @@ Result<Unit> finishBuildRequest(BuildRequest& request, Diagnostics& diag) {
         if (spec.needs.empty()) continue;
         const OptionSpec& needed = *findBuildOption(spec.needs);
         if (!isOptionDefault(needed, o)) continue;
+        // The fit switches ({fit}, {fitTolerance}, {strict}, {clipName}) serve a {speech} file too.
+        if (spec.needs == "captures" && !o.clips.speech.empty()) continue;
         if (spec.needsIsError)
             return optionError(spec, "applies with {" + spec.needs + "} only", "give {" + spec.needs + "} too, or leave it out");
         Warning w{"", 0, "ignored: it only applies with {" + spec.needs + "}"};
@@ -337,6 +339,7 @@ Result<Unit> finishBuildRequest(BuildRequest& request, Diagnostics& diag) {
         // Only with takes: a rig file cannot hold a take's frame rate, and without takes it means nothing.
         if (!o.clips.captures.empty()) o.clips.capture.fps = o.clips.animation.fps;
     }
+    if (auto ok = checkSpeechOptions(o.clips.speechOptions); !ok) return ok.error();
     if (!o.clips.clipName.empty() && o.clips.captures.size() > 1)
         return optionError(*findBuildOption("clipName"),
                            "names one clip; " + std::to_string(o.clips.captures.size()) + " {captures} takes given",

@@ -1,0 +1,235 @@
+// Speech in end to end (docs/speech.md): one line of cues written in every input format (Rhubarb
+// TSV, JSON and XML, Polly speech marks, Azure viseme IDs) plus Azure blend-shape frames, built onto
+// the ICT rig (ARKit-named targets, through the built-in viseme mixes) and onto the sample head (its
+// action-unit targets, through a speech map). Each file goes through the Khronos validator; three.js
+// (AnimationMixer) plays it: at each cue's midpoint the driven targets are at their mapped weights
+// within the fit tolerance, everywhere the weights stay in [0, 1] (within it), and no weight changes
+// faster than the narrowest crossfade allows. Bad files exit 3 naming the file and line, writing nothing.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, mkdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { ICT, HEAD, ictSkip, haveIct, morphkit, build, assertValid, threeLoad, tempDir } from './lib.mjs';
+
+const TOL = 1e-3;            // the default --fit-tolerance
+const SLACK = 1e-6;          // float weights and times
+const FPS = 200;             // three.js frames: every cue time below is a multiple of 0.01 s, so midpoints are frames
+const ATTACK = 0.07, RELEASE = 0.08;  // the defaults
+
+// The line: rest, "aa", a short closure (30 ms, under the attack), "oo", "eh", rest.
+// Per cue: Rhubarb shape, Polly value, Azure ID (all the same Oculus viseme), start, end.
+const CUES = [
+  ['X', 'sil', 0, 0.0, 0.1], ['D', 'a', 2, 0.1, 0.3], ['A', 'p', 21, 0.3, 0.33], ['F', 'u', 7, 0.33, 0.6],
+  ['C', 'e', 4, 0.6, 0.8], ['X', 'sil', 0, 0.8, 1.0],
+];
+const OCULUS = { X: 'sil', D: 'aa', A: 'PP', F: 'U', C: 'E' };
+
+// docs/speech.md's ARKit mixes, the part the ICT rig has (jawOpen, mouthSmile_L/R).
+const ICT_POSES = {
+  sil: {}, aa: { jawOpen: 0.6 }, PP: {}, U: { jawOpen: 0.12 },
+  E: { jawOpen: 0.35, mouthSmile_L: 0.1, mouthSmile_R: 0.1 },
+};
+const ICT_TARGETS = ['browInnerUp_L', 'browInnerUp_R', 'eyeBlink_L', 'eyeBlink_R', 'jawOpen', 'mouthFrown_L',
+  'mouthFrown_R', 'mouthSmile_L', 'mouthSmile_R', 'noseSneer_L'];
+
+// The sample head has no ARKit or viseme targets: a map puts the visemes on its action units.
+const HEAD_AUS = ['AU12_lip_corner_pull', 'AU20_lip_stretch', 'AU23_lip_tighten', 'AU26_jaw_drop'];
+const HEAD_MAP = { oculus: {
+  aa: { AU26_jaw_drop: 0.8 }, PP: { AU23_lip_tighten: 1 }, U: { AU23_lip_tighten: 0.4, AU26_jaw_drop: 0.2 },
+  E: { AU20_lip_stretch: 0.5, AU26_jaw_drop: 0.4 }, sil: {},
+} };
+
+let dir, ictArgs, headArgs;
+const figures = {};
+
+before(() => {
+  dir = tempDir('morphkit-speech-');
+  if (haveIct) {
+    const targets = path.join(dir, 'ict');
+    mkdirSync(targets);
+    for (const t of ICT_TARGETS) symlinkSync(path.join(ICT, `${t}.obj`), path.join(targets, `${t}.obj`));
+    ictArgs = [path.join(ICT, 'generic_neutral_mesh.obj'), '--targets-dir', targets];
+  }
+  if (HEAD_AUS.every((a) => existsSync(path.join(HEAD, 'au', `${a}.obj`))))
+    headArgs = [path.join(HEAD, 'neutral.obj'), ...HEAD_AUS.flatMap((a) => ['--target', `${a}=${path.join(HEAD, 'au', `${a}.obj`)}`])];
+  writeFileSync(path.join(dir, 'head-map.json'), JSON.stringify(HEAD_MAP));
+});
+after(() => {
+  rmSync(dir, { recursive: true, force: true });
+  if (Object.keys(figures).length) console.log('speech figures:', JSON.stringify(figures));
+});
+
+const write = (name, text) => { const p = path.join(dir, name); writeFileSync(p, text); return p; };
+const f2 = (t) => t.toFixed(2);
+
+// Each format's file, and the cues as the reader will see them (Polly and Azure give starts only:
+// their last cue lasts 0.1 s).
+const FORMATS = {
+  'rhubarb-tsv': () => write('line.tsv', CUES.map((c) => `${f2(c[3])}\t${c[0]}`).join('\n') + `\n${f2(1.0)}\tX\n`),
+  'rhubarb-json': () => write('line.json', JSON.stringify({ metadata: { soundFile: 'line.wav', duration: 1.0 },
+    mouthCues: CUES.map((c) => ({ start: c[3], end: c[4], value: c[0] })) }, null, 2)),
+  'rhubarb-xml': () => write('line.xml', '<?xml version="1.0" encoding="utf-8"?>\n<rhubarbResult>\n  <metadata>\n' +
+    '    <soundFile>line.wav</soundFile>\n    <duration>1.00</duration>\n  </metadata>\n  <mouthCues>\n' +
+    CUES.map((c) => `    <mouthCue start="${f2(c[3])}" end="${f2(c[4])}">${c[0]}</mouthCue>\n`).join('') +
+    '  </mouthCues>\n</rhubarbResult>\n'),
+  polly: () => write('line.marks', [{ time: 0, type: 'sentence', start: 0, end: 5, value: 'Hello' },
+    ...CUES.flatMap((c, i) => [...(i === 1 ? [{ time: 100, type: 'word', start: 0, end: 5, value: 'Hello' }] : []),
+      { time: Math.round(c[3] * 1000), type: 'viseme', value: c[1] }])].map((m) => JSON.stringify(m)).join('\n') + '\n'),
+  azure: () => write('line.azure.json', JSON.stringify(CUES.map((c) => ({ AudioOffset: Math.round(c[3] * 1e7), VisemeId: c[2] })))),
+};
+const cuesOf = (format) => CUES.map((c, i) => ({ shape: c[0], start: c[3],
+  end: (format === 'polly' || format === 'azure') && i === CUES.length - 1 ? c[3] + 0.1 : c[4] }));
+
+// Builds the speech file onto a rig; returns the file, the report line's figures and what three.js plays.
+function buildSpeech(rigArgs, out, file, ...extra) {
+  const glb = path.join(dir, out);
+  const r = build(...rigArgs, '--speech', file, ...extra, '-o', glb);
+  assertValid(glb);
+  const clip = path.basename(file).replace(/\.[^.]*$/, '');
+  const m = new RegExp(`speech .* -> clip '${clip}' \\(([\\w-]+), (\\d+) cues -> (\\d+) targets\\): fit hermite, ` +
+    `(\\d+) rows -> (\\d+) keys, max error ([\\d.e-]+)`).exec(r.stdout);
+  assert.ok(m, `no speech report line in:\n${r.stdout}`);
+  const report = { format: m[1], cues: Number(m[2]), targets: Number(m[3]), rows: Number(m[4]), keys: Number(m[5]), maxError: Number(m[6]) };
+  assert.ok(report.maxError <= TOL, `reported max error ${report.maxError}`);
+  assert.ok(report.keys < report.rows, `${report.rows} rows -> ${report.keys} keys`);
+  const three = threeLoad(glb, '--clip', clip, '--fps', String(FPS));
+  return { glb, report, r, names: three.meshes[0].targetNames, frames: three.samples[clip] };
+}
+
+// The checks of the issue, on what three.js plays. `poses`: Oculus viseme -> target -> weight.
+function checkPlayed(played, cues, poses, key) {
+  const { names, frames } = played;
+  const at = (t) => frames[Math.round(t * FPS)];
+  let worstMid = 0;
+  for (const c of cues) {
+    const long = c.end - c.start >= Math.max(ATTACK, RELEASE) || OCULUS[c.shape] === 'PP';
+    if (!long) continue;
+    const pose = poses[OCULUS[c.shape]];
+    const w = at((c.start + c.end) / 2);
+    names.forEach((n, i) => {
+      const want = pose[n] ?? 0;
+      const err = Math.abs(w[i] - want);
+      worstMid = Math.max(worstMid, err);
+      assert.ok(err <= TOL + SLACK, `${key}: ${n} is ${w[i]} at the midpoint of ${c.shape} (${c.start}-${c.end} s), mapped ${want}`);
+    });
+  }
+  // Range, and rate: a smoothstep of width w moves at most 1.5 / w per unit of weight per second;
+  // the narrowest crossfade is the 30 ms closure; the largest weight step between two poses is 0.6.
+  const narrowest = Math.min(ATTACK, RELEASE, 0.03);
+  let maxStep = 0;
+  for (const a of Object.values(poses)) for (const b of Object.values(poses))
+    for (const n of names) maxStep = Math.max(maxStep, Math.abs((a[n] ?? 0) - (b[n] ?? 0)));
+  const bound = 1.5 * maxStep / narrowest;
+  let fastest = 0;
+  frames.forEach((w, k) => w.forEach((v, i) => {
+    assert.ok(v >= -TOL - SLACK && v <= 1 + TOL + SLACK, `${key}: ${names[i]} plays ${v} at ${k / FPS} s`);
+    if (k > 0) fastest = Math.max(fastest, Math.abs(v - frames[k - 1][i]) * FPS);
+  }));
+  // Between two frames the fitted curve may also take up the tolerance at each end.
+  assert.ok(fastest <= bound + 2 * TOL * FPS, `${key}: a weight changes at ${fastest}/s, the crossfades allow ${bound}/s`);
+  figures[key] = { midpointError: worstMid, fastest: Number(fastest.toFixed(2)), bound: Number(bound.toFixed(2)) };
+}
+
+for (const format of Object.keys(FORMATS)) {
+  test(`${format} -> a clip on the ICT rig: mapped weights at cue midpoints, range and rate bounded in three.js`, { skip: ictSkip }, () => {
+    const played = buildSpeech(ictArgs, `ict-${format}.glb`, FORMATS[format]());
+    assert.equal(played.report.format, format);  // found by content
+    assert.equal(played.report.cues, CUES.length);
+    assert.equal(played.report.targets, 3);      // jawOpen, mouthSmile_L, mouthSmile_R
+    assert.match(played.r.stderr, /ARKit targets of the built-in viseme mixes are not in the rig/);
+    checkPlayed(played, cuesOf(format), ICT_POSES, `ict-${format}`);
+  });
+
+  test(`${format} -> a clip on the sample head through a speech map`, { skip: headArgs ? false : 'the sample head is incomplete' }, () => {
+    const played = buildSpeech(headArgs, `head-${format}.glb`, FORMATS[format](),
+      '--speech-map', path.join(dir, 'head-map.json'), '--speech-format', format);
+    assert.equal(played.report.targets, 3);      // AU20, AU23, AU26 (the map leaves AU12 alone)
+    checkPlayed(played, cuesOf(format), HEAD_MAP.oculus, `head-${format}`);
+  });
+}
+
+// Azure blend-shape frames: 60 fps, jawOpen (index 17) a known curve; the frames drive the ARKit targets.
+test('Azure blend-shape frames drive the ARKit targets directly, within the tolerance at every frame', { skip: ictSkip }, () => {
+  const jaw = (k) => 0.5 + 0.4 * Math.sin(k / 9);
+  const smile = (k) => 0.3 + 0.2 * Math.cos(k / 13);
+  const frame = (k) => Array.from({ length: 55 }, (_, i) => i === 17 ? jaw(k) : i === 23 || i === 24 ? smile(k) : i >= 52 ? 0.2 : 0);
+  const events = [];
+  for (let chunk = 0; chunk < 4; chunk++) {
+    const first = chunk * 30;
+    const shapes = Array.from({ length: 30 }, (_, j) => frame(first + j).map((v) => Number(v.toFixed(6))));
+    events.push({ AudioOffset: Math.round(first / 60 * 1e7), VisemeId: chunk ? 2 : 0,
+      Animation: JSON.stringify({ FrameIndex: first, BlendShapes: shapes }) });
+  }
+  events.push({ AudioOffset: 2 * 1e7, VisemeId: 0, Animation: '' });
+  const file = write('frames.azure.json', JSON.stringify(events));
+  const glb = path.join(dir, 'ict-frames.glb');
+  const r = build(...ictArgs, '--speech', file, '-o', glb);
+  assertValid(glb);
+  assert.match(r.stderr, /headRoll, leftEyeRoll, rightEyeRoll ignored/);
+  assert.equal((r.stderr.match(/headRoll/g) ?? []).length, 1, 'one warning for the rolls');
+  const three = threeLoad(glb, '--clip', 'frames.azure', '--fps', '60');
+  const names = three.meshes[0].targetNames;
+  let worst = 0;
+  three.samples['frames.azure'].forEach((w, k) => {
+    const want = { jawOpen: jaw(k), mouthSmile_L: smile(k), mouthSmile_R: smile(k) };
+    for (const [n, v] of Object.entries(want)) worst = Math.max(worst, Math.abs(w[names.indexOf(n)] - v));
+  });
+  assert.ok(worst <= TOL + 1e-5, `three.js off by ${worst}`);
+  figures['ict-azure-frames'] = { error: worst };
+});
+
+test('bad speech files exit 3 naming the file and line or pointer, and write nothing', { skip: ictSkip }, () => {
+  const cases = [
+    ['bad.tsv', '0.00\tX\n0.10\tD\n0.20\tZ\n0.30\tX\n', /bad\.tsv:3: unknown rhubarb viseme 'Z'/],
+    ['back.tsv', '0.00\tX\n0.20\tD\n0.10\tC\n0.30\tX\n', /back\.tsv:3: .*times go backwards/],
+    ['none.marks', '{"time":0,"type":"word","value":"Hi"}\n', /none\.marks:1: no viseme events/],
+    ['q.marks', '{"time":0,"type":"viseme","value":"p"}\n{"time":50,"type":"viseme","value":"Q"}\n', /q\.marks:2: unknown polly viseme 'Q'/],
+    ['id.json', '[{"AudioOffset": 0, "VisemeId": 22}]', /id\.json: \/0: unknown azure viseme '22'/],
+    ['short.json', JSON.stringify([{ AudioOffset: 0, VisemeId: 0, Animation: JSON.stringify({ FrameIndex: 0, BlendShapes: [[0.1, 0.2]] }) }]),
+      /short\.json: \/0\/Animation\/BlendShapes\/0: frame 0 has 2 values, not 55/],
+  ];
+  for (const [name, text, message] of cases) {
+    const out = path.join(dir, `${name}.glb`);
+    const r = morphkit('build', ...ictArgs, '--speech', write(name, text), '-o', out);
+    assert.equal(r.code, 3, `${name}: exit ${r.code}\n${r.stderr}`);
+    assert.match(r.stderr, message);
+    assert.ok(!existsSync(out), `${name}: an output was written`);
+  }
+  // A file that drives no target: visemes onto a rig with neither viseme nor ARKit mouth targets.
+  const out = path.join(dir, 'nothing.glb');
+  const r = morphkit('build', path.join(ICT, 'generic_neutral_mesh.obj'), '--target', `eyeBlink_L=${path.join(ICT, 'eyeBlink_L.obj')}`,
+    '--speech', FORMATS['rhubarb-tsv'](), '-o', out);
+  assert.equal(r.code, 3, r.stderr);
+  assert.match(r.stderr, /line\.tsv:1: the speech drives no target/);
+  assert.ok(!existsSync(out));
+  // A map naming a target the rig lacks: a warning, an error with --strict.
+  const map = write('typo-map.json', JSON.stringify({ rhubarb: { D: { jawOpn: 0.6 } } }));
+  const lax = morphkit('build', ...ictArgs, '--speech', FORMATS['rhubarb-tsv'](), '--speech-map', map, '-o', path.join(dir, 'typo.glb'));
+  assert.equal(lax.code, 0, lax.stderr);
+  assert.match(lax.stderr, /typo-map\.json: \/rhubarb\/D: target 'jawOpn' is not in the rig/);
+  const strictOut = path.join(dir, 'typo-strict.glb');
+  const strict = morphkit('build', ...ictArgs, '--speech', FORMATS['rhubarb-tsv'](), '--speech-map', map, '--strict', '-o', strictOut);
+  assert.equal(strict.code, 3, strict.stderr);
+  assert.match(strict.stderr, /typo-map\.json: --strict: \/rhubarb\/D: target 'jawOpn'/);
+  assert.ok(!existsSync(strictOut));
+});
+
+test('a timeline speech clip over a blink clip: speech on the mouth, the blink on the eyes, in one clip', { skip: ictSkip }, () => {
+  FORMATS['rhubarb-tsv']();
+  const timeline = write('talk.timeline.json', JSON.stringify({ fps: 30, clips: [
+    { name: 'blink', interpolation: 'linear', keys: [{ frame: 0, weights: {} }, { frame: 15, weights: { eyeBlink_L: 1, jawOpen: 0.9 } },
+      { frame: 30, weights: {} }] },
+    { name: 'talk', speech: 'line.tsv', over: 'blink' },
+  ] }));
+  const glb = path.join(dir, 'talk.glb');
+  build(...ictArgs, '--timeline', timeline, '-o', glb);
+  assertValid(glb);
+  const three = threeLoad(glb, '--clip', 'talk', '--fps', String(FPS));
+  const names = three.meshes[0].targetNames;
+  const w = three.samples.talk[Math.round(0.2 * FPS)];  // D's midpoint; the blink is at 0.4 of its way up
+  assert.ok(Math.abs(w[names.indexOf('eyeBlink_L')] - 0.4) <= TOL + SLACK, `eyeBlink_L ${w[names.indexOf('eyeBlink_L')]}`);
+  assert.ok(Math.abs(w[names.indexOf('jawOpen')] - 0.6) <= TOL + SLACK, `jawOpen ${w[names.indexOf('jawOpen')]} (speech wins)`);
+  const e = three.samples.talk[Math.round(0.5 * FPS)];  // the blink's peak, during F
+  assert.ok(Math.abs(e[names.indexOf('eyeBlink_L')] - 1) <= TOL + SLACK);
+});
+
