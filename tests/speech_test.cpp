@@ -386,3 +386,33 @@ TEST_CASE("A speech clip over another plays the other's weights on the targets i
     CHECK(at(jaw, 0.16) == Approx(0.6).margin(fit.tolerance));  // D's midpoint: the speech's jawOpen
 }
 
+#include "rig/rig_ops.hpp"
+
+TEST_CASE("combine: the weighted sum of deltas, in double and rounded once; specs and the viseme recipe parse",
+          "[speech][rig]") {
+    rig::Dense a, b;
+    a.positions = {{0.1f, -0.2f, 0.3f}, {1e-7f, 0, 5}};
+    b.positions = {{0.7f, 0.25f, -0.3f}, {3, 2, 1}};
+    a.normals = a.positions, b.normals = b.positions;
+    const rig::Dense c = rig::combineDense({{&a, 0.6}, {&b, -0.25}}, 2, true);
+    for (size_t v = 0; v < 2; ++v)
+        for (int k = 0; k < 3; ++k) {
+            CHECK(c.positions[v][k] == float(0.6 * double(a.positions[v][k]) + -0.25 * double(b.positions[v][k])));
+            CHECK(c.normals[v][k] == c.positions[v][k]);
+        }
+    RigOperations ops;
+    RigSpecs specs;
+    specs.combines = {"mix=0.6*jawOpen+mouthSmile_L"};
+    specs.addVisemes = {"oculus"};
+    REQUIRE(addRigSpecs(specs, [](const std::string& k) { return "--" + k; }, ops));
+    REQUIRE(ops.combines.size() == 16);
+    CHECK(ops.combines[0].terms == std::vector<std::pair<std::string, double>>{{"jawOpen", 0.6}, {"mouthSmile_L", 1.0}});
+    CHECK(ops.combines[11].name == "viseme_aa");
+    CHECK(ops.combines[11].byRule);
+    CHECK(ops.combines[11].terms.front() == std::pair<std::string, double>{"jawOpen", 0.6});
+    RigSpecs bad;
+    bad.combines = {"mix=x*jawOpen"};
+    auto refused = addRigSpecs(bad, [](const std::string& k) { return "--" + k; }, ops);
+    REQUIRE_FALSE(refused);
+    CHECK(refused.error().option == "combine");
+}

@@ -10,6 +10,7 @@ import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { ICT, HEAD, ictSkip, haveIct, morphkit, build, assertValid, threeLoad, tempDir } from './lib.mjs';
+import { readCompactGlb, readAccessor } from './glbdecode.mjs';
 
 const TOL = 1e-3;            // the default --fit-tolerance
 const SLACK = 1e-6;          // float weights and times
@@ -233,3 +234,92 @@ test('a timeline speech clip over a blink clip: speech on the mouth, the blink o
   assert.ok(Math.abs(e[names.indexOf('eyeBlink_L')] - 1) <= TOL + SLACK);
 });
 
+// --- combine and --add-visemes (docs/rig.md, docs/speech.md) -------------------------------------
+
+const OCULUS15 = ['sil', 'PP', 'FF', 'TH', 'DD', 'kk', 'CH', 'SS', 'nn', 'RR', 'aa', 'E', 'I', 'O', 'U'];
+// docs/speech.md's mixes, restricted to what the ICT subset has (jawOpen, mouthSmile_L/R).
+const ICT_MIX = { sil: {}, PP: {}, FF: { jawOpen: 0.05 }, TH: { jawOpen: 0.15 }, DD: { jawOpen: 0.2 }, kk: { jawOpen: 0.3 },
+  CH: { jawOpen: 0.15 }, SS: { jawOpen: 0.08, mouthSmile_L: 0.15, mouthSmile_R: 0.15 }, nn: { jawOpen: 0.18 },
+  RR: { jawOpen: 0.15 }, aa: { jawOpen: 0.6 }, E: { jawOpen: 0.35, mouthSmile_L: 0.1, mouthSmile_R: 0.1 },
+  I: { jawOpen: 0.2, mouthSmile_L: 0.35, mouthSmile_R: 0.35 }, O: { jawOpen: 0.4 }, U: { jawOpen: 0.12 } };
+
+// Per target name, per primitive: its POSITION and NORMAL deltas as stored (float).
+async function targetDeltas(glb) {
+  const g = await readCompactGlb(glb);
+  const mesh = g.json.meshes[0];
+  const names = mesh.extras.targetNames;
+  const out = {};
+  names.forEach((n, t) => {
+    out[n] = mesh.primitives.map((p) => ({ pos: readAccessor(g, p.targets[t].POSITION),
+      nrm: p.targets[t].NORMAL === undefined ? null : readAccessor(g, p.targets[t].NORMAL) }));
+  });
+  return { deltas: out, extras: mesh.extras };
+}
+
+// Each stored float equals the mix summed in double and rounded once to float.
+function assertExactMix(deltas, name, mix) {
+  let compared = 0;
+  deltas[name].forEach((prim, p) => {
+    for (const key of ['pos', 'nrm']) {
+      if (!prim[key]) continue;
+      for (let i = 0; i < prim[key].length; i++) {
+        let sum = 0;
+        for (const [src, w] of Object.entries(mix)) sum += w * deltas[src][p][key][i];
+        assert.equal(prim[key][i], Math.fround(sum), `${name} ${key} primitive ${p} component ${i}`);
+        compared++;
+      }
+    }
+  });
+  return compared;
+}
+
+test('combine: deltas are the weighted sum exactly (float); --add-visemes oculus moves the mouth for each viseme the rig can make',
+  { skip: ictSkip }, async () => {
+    const glb = path.join(dir, 'ict-visemes.glb');
+    const r = build(...ictArgs, '--combine', 'mix=0.6*jawOpen+0.25*mouthSmile_L+-0.1*eyeBlink_L', '--add-visemes', 'oculus',
+      '--sparse', 'never', '-o', glb);
+    assertValid(glb);
+    assert.match(r.stdout, /rig: combine mix = 0\.6\*jawOpen \+ 0\.25\*mouthSmile_L \+ -0\.1\*eyeBlink_L/);
+    assert.match(r.stderr, /viseme_PP\): the rig has no mouthPressLeft/);
+    const { deltas, extras } = await targetDeltas(glb);
+    const compared = assertExactMix(deltas, 'mix', { jawOpen: 0.6, mouthSmile_L: 0.25, eyeBlink_L: -0.1 });
+    assert.ok(compared > 26719 * 3, `${compared} components compared`);
+    assert.deepEqual(extras.derivedTargets.mix, { op: 'combine', from: ['jawOpen', 'mouthSmile_L', 'eyeBlink_L'],
+      detail: '0.6*jawOpen + 0.25*mouthSmile_L + -0.1*eyeBlink_L' });
+    // The 15 visemes: each the documented mix of what the rig has, exactly; its displacement measured.
+    const displacement = {};
+    for (const v of OCULUS15) {
+      const name = `viseme_${v}`;
+      assert.ok(deltas[name], `no ${name}`);
+      assertExactMix(deltas, name, ICT_MIX[v]);
+      assert.equal(extras.derivedTargets[name].op, 'combine');
+      let max = 0;
+      for (const prim of deltas[name])
+        for (let i = 0; i < prim.pos.length; i += 3) max = Math.max(max, Math.hypot(prim.pos[i], prim.pos[i + 1], prim.pos[i + 2]));
+      displacement[name] = Number(max.toPrecision(4));
+      if (Object.keys(ICT_MIX[v]).length) assert.ok(max > 0.01, `${name} moves ${max}`);
+      else assert.equal(max, 0, `${name}: the ICT subset has none of its shapes`);
+    }
+    console.log('viseme max displacement on the ICT rig (cm):', JSON.stringify(displacement));
+    // A viseme clip then drives the rig's own viseme targets (rule (a) of docs/speech.md).
+    const talk = path.join(dir, 'ict-talk-visemes.glb');
+    const t = build(...ictArgs, '--add-visemes', 'oculus', '--speech', FORMATS['rhubarb-tsv'](), '-o', talk);
+    assertValid(talk);
+    assert.match(t.stdout, /speech .* -> clip 'line' \(rhubarb-tsv, 6 cues -> 5 targets\)/);  // viseme_sil, aa, PP, U, E
+  });
+
+test('targets --combine and --add-visemes on an existing file: the same exact sums, recorded in derivedTargets', { skip: ictSkip }, async () => {
+  const plain = path.join(dir, 'ict-plain.glb');
+  build(...ictArgs, '--sparse', 'never', '-o', plain);
+  const edited = path.join(dir, 'ict-edited.glb');
+  const r = morphkit('targets', plain, '--combine', 'wide=0.5*mouthSmile_L+0.5*mouthSmile_R', '--add-visemes', 'oculus', '-o', edited);
+  assert.equal(r.code, 0, r.stderr);
+  assertValid(edited);
+  const { deltas, extras } = await targetDeltas(edited);
+  assertExactMix(deltas, 'wide', { mouthSmile_L: 0.5, mouthSmile_R: 0.5 });
+  for (const v of OCULUS15) assertExactMix(deltas, `viseme_${v}`, ICT_MIX[v]);
+  assert.equal(extras.derivedTargets.viseme_aa.detail, '0.6*jawOpen');
+  const bad = morphkit('targets', plain, '--combine', 'x=0.5*nope', '-o', path.join(dir, 'bad-edit.glb'));
+  assert.equal(bad.code, 2, bad.stderr);
+  assert.match(bad.stderr, /no target named 'nope'/);
+});

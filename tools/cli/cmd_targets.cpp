@@ -42,8 +42,8 @@ int runTargetsCommand(const TargetsRequest& request) {
 void addTargetsCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<TargetsRequest>();
     CLI::App* cmd = app.add_subcommand(
-        "targets", "Edit a mesh's morph targets in an existing glTF file (in this order: replace, remove, rename, "
-                   "add, reorder); clips are remapped, everything else is kept as written");
+        "targets", "Edit a mesh's morph targets in an existing glTF file (in this order: combine, replace, remove, "
+                   "rename, add, reorder); clips are remapped, everything else is kept as written");
     cmd->add_option("input", args->input, "A .glb or .gltf file")->required();
     cmd->add_option("-o,--output", args->output, "Output .glb (or .gltf + .bin)")->required();
     cmd->add_option("--mesh", args->select.mesh, "The mesh, by name or index (default: the only mesh with morph targets)");
@@ -53,6 +53,11 @@ void addTargetsCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--rename", args->rename, "OLD=NEW: rename a target (targetNames)");
     cmd->add_option("--rename-map", args->renameMaps, "A JSON object {\"old\": \"new\", ...}, e.g. to ARKit names");
     cmd->add_option("--reorder", args->reorder, "N1,N2,...: every target's name, in the new order");
+    cmd->add_option("--combine", args->combine,
+                    "NAME=W1*A+W2*B[+...]: a new target, the weighted sum of the file's targets (exact; docs/rig.md)");
+    cmd->add_option("--add-visemes", args->addVisemes,
+                    "oculus: add the 15 Oculus viseme targets made from the file's ARKit-named ones (docs/speech.md)")
+        ->check(CLI::IsMember({"oculus"}));
     cmd->add_option("--scale", args->scale, "The --scale the shape OBJs were extracted with")
         ->capture_default_str();
     addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kMaxCoordinate | kAllowOutsidePaths);

@@ -42,6 +42,18 @@ void addRigOptions(CLI::App* cmd, RigArgs& args) {
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
         ->type_name("SPEC");
+    cmd->add_option("--combine", args.combines,
+                    "A new target whose deltas are the weighted sum of existing targets': NAME=W1*A+W2*B[+...] "
+                    "(a term without W* has weight 1; exact, positions and normals); repeatable")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->type_name("SPEC");
+    cmd->add_option("--add-visemes", args.addVisemes,
+                    "Add viseme targets made from ARKit-named ones: oculus (the 15 Oculus visemes viseme_sil ... "
+                    "viseme_U, docs/speech.md); ARKit shapes the rig lacks are dropped with a warning")
+        ->expected(1)
+        ->check(CLI::IsMember({"oculus"}))
+        ->type_name("RECIPE");
     cmd->add_option("--write-rig", args.writePath,
                     "After a successful build, write its rig file (paths relative to the file's folder), which "
                     "--rig builds into the same output")
@@ -51,7 +63,7 @@ void addRigOptions(CLI::App* cmd, RigArgs& args) {
 std::vector<std::string> rigFileHolds(const CLI::App& cmd) {
     std::vector<std::string> given;
     for (const char* name : {"neutral", "--target", "--targets-dir", "--name", "--inbetweens", "--split", "--mirror",
-                             "--corrective"})
+                             "--corrective", "--combine", "--add-visemes"})
         if (cmd.count(name) > 0) given.push_back(name);
     return given;
 }
@@ -59,7 +71,7 @@ std::vector<std::string> rigFileHolds(const CLI::App& cmd) {
 Result<Unit> addCommandLineRig(const RigArgs& args, BuildFileOptions& build) {
     RigSpecs specs;
     specs.inbetweens = args.inbetweens, specs.splits = args.splits, specs.mirrors = args.mirrors;
-    specs.correctives = args.correctives;
+    specs.correctives = args.correctives, specs.combines = args.combines, specs.addVisemes = args.addVisemes;
     return addRigSpecs(specs, [](const std::string& key) { return spellKey(key, cliSpelling); }, build.rig);
 }
 
@@ -96,6 +108,7 @@ void printRigReport(const std::vector<RigOpReport>& reports) {
                 line += "; no clips";
             }
         }
+        if (r.op == "combine") line = "morphkit: rig: combine " + joined(r.targets) + " = " + r.source;
         if (r.op == "mirror" && r.unmatched > 0) {
             std::snprintf(buf, sizeof buf, "; %zu vertices unmatched (no delta)", r.unmatched);
             line += buf;

@@ -15,6 +15,8 @@ struct RigArgs {
     std::vector<std::string> splits;       // --split FROM=LEFT,RIGHT[,FALLOFF[,AXIS]]
     std::vector<std::string> mirrors;      // --mirror FROM=TO[,AXIS[,TOLERANCE[,zero]]]
     std::vector<std::string> correctives;  // --corrective SHAPE=A+B[+C...][,min]
+    std::vector<std::string> combines;     // --combine NAME=W1*A+W2*B[...]
+    std::vector<std::string> addVisemes;   // --add-visemes oculus
 };
 
 void addRigOptions(CLI::App* cmd, RigArgs& args);

@@ -43,6 +43,8 @@ struct TargetsRequest {
     std::vector<std::string> rename;        // OLD=NEW
     std::vector<std::string> renameMaps;    // JSON files {"old": "new", ...}
     std::string reorder;                    // N1,N2,...: every target's name in the new order; empty: none
+    std::vector<std::string> combine;       // NAME=W1*A+W2*B[...] (docs/rig.md)
+    std::vector<std::string> addVisemes;    // a viseme recipe: oculus (docs/speech.md)
     float scale = 1.0f;                     // the scale the shape OBJs were extracted with
     Limits limits;
 };

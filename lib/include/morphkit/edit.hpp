@@ -5,6 +5,7 @@
 #pragma once
 
 #include "morphkit/morphkit.hpp"
+#include "morphkit/rig.hpp"
 
 #include <map>
 
@@ -77,6 +78,9 @@ struct TargetEdits {
     std::vector<std::pair<std::string, std::string>> rename;   // old, new
     std::vector<std::string> reorder;                          // every target's new position (all names)
     float scale = 1.0f;                                        // the --scale the OBJs were extracted with
+    // New targets as weighted sums of the input's targets (docs/rig.md "combine"), made first, from
+    // the targets as the file has them; recorded in mesh.extras.derivedTargets.
+    std::vector<CombineOp> combine;
 };
 struct TargetsReport {
     std::string mesh;
@@ -84,7 +88,7 @@ struct TargetsReport {
     size_t clipsRemapped = 0;                // weight samplers rewritten
     std::vector<EncodedFile> files;
 };
-// Edits in this order: replace, remove, rename, add, reorder. Every primitive keeps the same target
+// Edits in this order: combine, replace, remove, rename, add, reorder. Every primitive keeps the same target
 // count and order, default weights and every weights clip follow (each keeps driving the same shapes).
 MORPHKIT_API Result<TargetsReport> editTargets(const std::string& path, const std::string& outputPath,
                                                const MeshSelector& select, const TargetEdits& edits,

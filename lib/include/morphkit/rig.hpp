@@ -45,6 +45,17 @@ struct CorrectiveOp {
     std::string pointer;
 };
 
+// "combine": a new animated target `name` whose deltas (positions and normals) are the weighted sum
+// of existing targets', summed in double and rounded once. `byRule`: the sources are ARKit names
+// matched by the capture name rules (the --add-visemes recipe); those the rig lacks are dropped
+// with a warning (an explicit combine names targets exactly, and a missing one is an error).
+struct CombineOp {
+    std::string name;
+    std::vector<std::pair<std::string, double>> terms;  // source target, weight
+    bool byRule = false;
+    std::string pointer;
+};
+
 // The operations of a rig. With `enabled`, a target named NAME@W (0 < W < 1) is an in-between of
 // NAME at driver weight W (Maya's semantics; docs/rig.md).
 struct RigOperations {
@@ -54,6 +65,7 @@ struct RigOperations {
     std::vector<SplitOp> splits;
     std::vector<MirrorOp> mirrors;
     std::vector<CorrectiveOp> correctives;
+    std::vector<CombineOp> combines;
 };
 
 // What one operation made, for the build summary and the file's extras.
@@ -80,12 +92,18 @@ MORPHKIT_API Result<std::string> rigFileText(const BuildFileOptions& options, co
 
 // Rig operations written as one-line specs (the CLI's --split/--mirror/--corrective, Python's
 // split=/mirror=/corrective=; docs/rig.md): FROM=LEFT,RIGHT[,FALLOFF[,AXIS]],
-// FROM=TO[,AXIS[,TOLERANCE[,zero]]] and SHAPE=A+B[+C...][,min].
+// FROM=TO[,AXIS[,TOLERANCE[,zero]]], SHAPE=A+B[+C...][,min] and NAME=W1*A+W2*B[...] (--combine);
+// addVisemes: a recipe name ("oculus": the 15 Oculus visemes from ARKit targets, docs/speech.md).
 struct RigSpecs {
     bool inbetweens = false;  // targets named NAME@W are in-betweens
-    std::vector<std::string> splits, mirrors, correctives;
-    bool empty() const { return !inbetweens && splits.empty() && mirrors.empty() && correctives.empty(); }
+    std::vector<std::string> splits, mirrors, correctives, combines, addVisemes;
+    bool empty() const {
+        return !inbetweens && splits.empty() && mirrors.empty() && correctives.empty() && combines.empty() &&
+               addVisemes.empty();
+    }
 };
+// The --add-visemes recipe `name` as combine operations (byRule); nullopt for an unknown recipe.
+MORPHKIT_API std::optional<std::vector<CombineOp>> visemeRecipe(const std::string& name);
 // Parses the specs into `rig` (enabling it when any is given). A spec that does not parse is a usage
 // error whose Error::option is "split", "mirror" or "corrective"; `spell` names those in the
 // operations' pointers (what later messages about them start with).

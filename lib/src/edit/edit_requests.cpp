@@ -129,9 +129,16 @@ Result<TargetsReport> runTargets(const TargetsRequest& request, Diagnostics& dia
     }
     e.remove = request.remove;
     if (!request.reorder.empty()) e.reorder = commaList(request.reorder);
-    if (e.add.empty() && e.replace.empty() && e.remove.empty() && e.rename.empty() && e.reorder.empty())
+    RigSpecs specs;
+    specs.combines = request.combine, specs.addVisemes = request.addVisemes;
+    RigOperations combines;
+    if (auto ok = addRigSpecs(specs, [](const std::string& key) { return "{" + key + "}"; }, combines); !ok)
+        return ok.error();
+    e.combine = std::move(combines.combines);
+    if (e.add.empty() && e.replace.empty() && e.remove.empty() && e.rename.empty() && e.reorder.empty() &&
+        e.combine.empty())
         return Error{ErrorKind::Usage, "", 0, "no edits given",
-                     "give {add}, {replace}, {remove}, {rename}, {renameMap} or {reorder}"};
+                     "give {add}, {replace}, {remove}, {rename}, {renameMap}, {reorder}, {combine} or {addVisemes}"};
     const std::string output = request.output.empty() ? kInMemory : request.output;
     if (!request.output.empty())
         if (auto ok = checkOutputsNotInputs(plannedOutputs(output), inputs); !ok) return ok.error();

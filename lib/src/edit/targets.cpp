@@ -131,6 +131,81 @@ bool keepsTargetIndices(const std::string& ext) {
     return std::any_of(std::begin(kSafe), std::end(kSafe), [&](const char* s) { return ext == s; });
 }
 
+// The weighted sum of targets `terms` (slot index, weight) of primitive p's `attribute`, summed in
+// double and rounded once; sources without the attribute add nothing.
+Result<std::vector<glm::vec3>> weightedSum(const EditDoc& d, const std::vector<Slot>& slots,
+                                           const std::vector<std::pair<size_t, double>>& terms, size_t p,
+                                           const char* attribute, size_t count) {
+    std::vector<glm::dvec3> sum(count, glm::dvec3(0));
+    for (const auto& [slot, w] : terms) {
+        const json& target = slots[slot].prims[p];
+        if (!target.contains(attribute)) continue;
+        int comps = 0;
+        auto values = readAccessor(d.model, target[attribute].get<int>(), comps);
+        if (!values) return values.error();
+        if (comps != 3 || values.value().size() != count * 3)
+            return Error{ErrorKind::Input, "", 0, std::string("target '") + slots[slot].name + "' " + attribute +
+                                                      ": not one VEC3 per vertex", ""};
+        for (size_t v = 0; v < count; ++v)
+            sum[v] += w * glm::dvec3(values.value()[v * 3], values.value()[v * 3 + 1], values.value()[v * 3 + 2]);
+    }
+    std::vector<glm::vec3> out(count);
+    for (size_t v = 0; v < count; ++v) out[v] = glm::vec3(sum[v]);
+    return out;
+}
+
+// --combine / --add-visemes: new slots from the input's targets. Recipe terms (ARKit names) are
+// matched by the capture name rules and those the mesh lacks dropped with a warning; explicit
+// terms name targets exactly. Each new target's mix goes into `derived` (mesh.extras.derivedTargets).
+Result<Unit> combineTargets(EditDoc& d, int mesh, const std::string& path, const std::vector<CombineOp>& ops,
+                            std::vector<Slot>& slots, json& derived, Diagnostics& diag) {
+    const auto& prims = d.model.meshes[size_t(mesh)].primitives;
+    const size_t inputCount = slots.size();
+    for (const CombineOp& op : ops) {
+        if (find(slots, op.name) >= 0) return usage(op.pointer + ": a target is already named '" + op.name + "'", slots);
+        std::vector<std::pair<size_t, double>> terms;
+        json from = json::array();
+        std::string mix, dropped;
+        for (const auto& [name, w] : op.terms) {
+            long at = -1;
+            for (size_t s = 0; s < inputCount && op.byRule && at < 0; ++s)
+                if (canonicalChannelName(slots[s].name) == canonicalChannelName(name)) at = long(s);
+            if (!op.byRule) at = find(slots, name) < long(inputCount) ? find(slots, name) : -1;
+            if (at < 0 && !op.byRule) return usage(op.pointer + ": no target named '" + name + "'", slots);
+            if (at < 0) {
+                dropped += (dropped.empty() ? "" : ", ") + name;
+                continue;
+            }
+            terms.emplace_back(size_t(at), w);
+            from.push_back(slots[size_t(at)].name);
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.6g", w);
+            mix += (mix.empty() ? "" : " + ") + std::string(buf) + "*" + slots[size_t(at)].name;
+        }
+        if (!dropped.empty())
+            diag.warnings.push_back({path, 0, op.pointer + ": the mesh has no " + dropped + " (dropped from '" + op.name + "')"});
+        Slot made{op.name, -1, {}};
+        for (size_t p = 0; p < prims.size(); ++p) {
+            const auto pos = prims[p].attributes.find("POSITION");
+            const size_t count = d.model.accessors[size_t(pos->second)].count;
+            auto deltas = weightedSum(d, slots, terms, p, "POSITION", count);
+            if (!deltas) return deltas.error();
+            json morph{{"POSITION", appendDeltas(d, deltas.value(), true)}};
+            bool normals = false;  // as the mesh's other targets have them
+            for (size_t s = 0; s < inputCount; ++s) normals = normals || slots[s].prims[p].contains("NORMAL");
+            if (normals) {
+                auto nd = weightedSum(d, slots, terms, p, "NORMAL", count);
+                if (!nd) return nd.error();
+                morph["NORMAL"] = appendDeltas(d, nd.value(), false);
+            }
+            made.prims.push_back(morph);
+        }
+        derived[op.name] = {{"op", "combine"}, {"from", from}, {"detail", mix.empty() ? "no terms: zero deltas" : mix}};
+        slots.push_back(std::move(made));
+    }
+    return Unit{};
+}
+
 // `old` (keys x n, or keys x 3n for CUBICSPLINE) with its columns in slot order (new ones 0).
 std::vector<float> remapColumns(const std::vector<float>& old, size_t n, const std::vector<Slot>& slots) {
     const size_t rows = n ? old.size() / n : 0;
@@ -191,6 +266,9 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
         slots.push_back(std::move(s));
     }
     report.before = names;
+
+    json derived = json::object();
+    if (auto ok = combineTargets(d, mesh, path, edits.combine, slots, derived, diag); !ok) return ok.error();
 
     std::optional<Neutral> neutral;
     auto shape = [&](const std::string& objPath) -> Result<std::vector<json>> {
@@ -280,6 +358,8 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
         if (!meshDoc.contains("extras") || !meshDoc["extras"].is_object()) meshDoc["extras"] = json::object();
         if (slots.empty()) meshDoc["extras"].erase("targetNames");
         else meshDoc["extras"]["targetNames"] = namesJson;
+        for (const auto& [name, origin] : derived.items())
+            if (find(slots, name) >= 0) meshDoc["extras"]["derivedTargets"][name] = origin;
         if (meshDoc["extras"].empty()) meshDoc.erase("extras");
     }
     auto remapWeights = [&](json& holder) {

@@ -154,7 +154,7 @@ bool isArgumentKey(const std::string& key) {
     static const std::set<std::string> keys{"target", "targetsDir", "mesh",   "clip",       "add",
                                             "replace", "remove",    "rename", "renameMap",  "reorder",
                                             "replaceClips", "keepClips", "split", "mirror", "corrective",
-                                            "inbetweens"};
+                                            "inbetweens", "combine", "addVisemes"};
     return keys.count(key) > 0;
 }
 

@@ -39,6 +39,22 @@ Target targetOf(const std::string& name, const std::string& sourceFile, const De
     return t;
 }
 
+Dense combineDense(const std::vector<std::pair<const Dense*, double>>& terms, size_t vertices, bool normals) {
+    Dense out;
+    out.positions.assign(vertices, glm::vec3(0));
+    if (normals) out.normals.assign(vertices, glm::vec3(0));
+    for (size_t v = 0; v < vertices; ++v) {
+        glm::dvec3 p(0), n(0);  // in double, rounded once: the order of the terms does not matter
+        for (const auto& [d, w] : terms) {
+            p += w * glm::dvec3(d->positions[v]);
+            if (normals && !d->normals.empty()) n += w * glm::dvec3(d->normals[v]);
+        }
+        out.positions[v] = glm::vec3(p);
+        if (normals) out.normals[v] = glm::vec3(n);
+    }
+    return out;
+}
+
 namespace {
 
 RigOpReport& reportFor(std::vector<RigOpReport>& reports, const std::string& op, const std::string& source) {
@@ -118,6 +134,17 @@ struct TargetStage {
         return Unit{};
     }
 
+    void combine(const CombineOp& op) {
+        std::vector<std::pair<const Dense*, double>> terms;
+        std::string mix;
+        for (const auto& [name, w] : op.terms) terms.emplace_back(&get(name), w), mix += (mix.empty() ? "" : " + ") + g(w) + "*" + name;
+        // Normal deltas as the sources have them (a term-less combine: as the mesh has normals).
+        bool withNormals = terms.empty() && !normals.empty();
+        for (const auto& t : terms) withNormals = withNormals || !t.first->normals.empty();
+        dense[op.name] = combineDense(terms, positions.size(), withNormals);
+        reports.push_back(RigOpReport{"combine", mix.empty() ? "0 (no terms)" : mix, {op.name}, 0, 0, false, 0});
+    }
+
     void split(const SplitOp& op) {
         Dense left, right;
         splitDense(positions, get(op.from), op, left, right);
@@ -154,11 +181,22 @@ struct TargetStage {
                 const CorrectiveOp& op = ops.correctives[o.corrective];
                 return makeOrigin("corrective", op.drivers, op.useMin ? "min" : "product");
             }
+            case Kind::Combined: {
+                const CombineOp& op = plan.combines[o.combine];
+                std::vector<std::string> from;
+                std::string mix;
+                for (const auto& [name, w] : op.terms) {
+                    from.push_back(name);
+                    mix += (mix.empty() ? "" : " + ") + g(w) + "*" + name;
+                }
+                return makeOrigin("combine", from, mix.empty() ? "no terms: zero deltas" : mix);
+            }
         }
         return std::nullopt;
     }
 
     Result<std::vector<Target>> run() {
+        for (const auto& w : plan.notes) diag.warnings.push_back(w);
         for (const auto& prim : mesh.primitives) {
             positions.insert(positions.end(), prim.positions.begin(), prim.positions.end());
             normals.insert(normals.end(), prim.normals.begin(), prim.normals.end());
@@ -170,6 +208,8 @@ struct TargetStage {
             for (const MirrorOp& op : ops.mirrors)
                 if (op.to == name)
                     if (auto ok = mirror(op); !ok) return ok.error();
+            for (const CombineOp& op : plan.combines)
+                if (op.name == name) combine(op);
         }
         std::vector<Target> out;
         for (const Output& o : plan.outputs) {

@@ -144,6 +144,17 @@ struct Reader {
                 m.tolerance = op.value("tolerance", 0.0), m.zeroUnmatched = op.value("unmatched", "error") == "zero";
                 m.pointer = pointer;
                 out.rig.mirrors.push_back(m);
+            } else if (kind == "combine") {
+                CombineOp c;
+                c.name = op["name"];
+                for (const auto& [source, w] : op["mix"].items()) c.terms.emplace_back(source, w.get<double>());
+                c.pointer = pointer;
+                out.rig.combines.push_back(c);
+            } else if (kind == "addVisemes") {
+                for (auto c : *visemeRecipe(op.get<std::string>())) {  // the schema's enum
+                    c.pointer = pointer + " (" + c.name + ")";
+                    out.rig.combines.push_back(c);
+                }
             } else {
                 CorrectiveOp c;
                 c.shape = op["shape"];
@@ -271,6 +282,17 @@ Result<std::string> rigFileText(const BuildFileOptions& options, const std::stri
     for (const auto& k : o.rig.correctives)
         ops.push_back({{"corrective", {{"shape", k.shape}, {"drivers", k.drivers}, {"combine", k.useMin ? "min" : "product"},
                                        {"tolerance", k.tolerance}}}});
+    bool recipe = false;
+    for (const auto& c : o.rig.combines) {
+        if (c.byRule) {  // written once, as the recipe it came from
+            if (!recipe) ops.push_back({{"addVisemes", "oculus"}});
+            recipe = true;
+            continue;
+        }
+        ojson mix = ojson::object();
+        for (const auto& [source, w] : c.terms) mix[source] = w;
+        ops.push_back({{"combine", {{"name", c.name}, {"mix", mix}}}});
+    }
     if (!ops.empty()) doc["operations"] = ops;
     return doc.dump(2) + "\n";
 }

@@ -43,6 +43,10 @@ Dense mirrorDense(const Dense& from, const MirrorMap& map, int axis);
 // sculpt - sum of drivers, per component in double, rounded once.
 Dense correctiveDense(const Dense& sculpt, const std::vector<const Dense*>& drivers);
 
+// --- combine (rig_apply.cpp) -----------------------------------------------------------------------
+// sum of weight x source, per component in double, rounded once.
+Dense combineDense(const std::vector<std::pair<const Dense*, double>>& terms, size_t vertices, bool normals);
+
 // --- rig_curves.cpp: clips as n columns of piecewise curves ------------------------------------
 // Column i's value and derivative (weight per second) at t within segment k (t_k <= t <= t_k+1),
 // evaluated as glTF 2.0 Appendix C does from the stored floats.
@@ -68,7 +72,7 @@ void pieceLine(const std::vector<double>& nodes, size_t j, size_t p, double& a, 
 double inbetweenWeight(const std::vector<double>& nodes, size_t j, double w);
 
 // --- rig_plan.cpp ------------------------------------------------------------------------------
-enum class Kind { Plain, SplitPart, Mirrored, Corrective, Inbetween, Full };
+enum class Kind { Plain, SplitPart, Mirrored, Corrective, Inbetween, Full, Combined };
 struct Output {
     std::string name;
     Kind kind = Kind::Plain;
@@ -77,6 +81,7 @@ struct Output {
     size_t node = 0;                   // Inbetween/Full: its node (1..M)
     size_t corrective = 0;             // Corrective: index into RigOperations::correctives
     std::vector<size_t> drivers;       // Corrective: its drivers' columns
+    size_t combine = 0;                // Combined: index into Plan::combines
 };
 struct Plan {
     std::vector<std::string> controls; // the timeline's names: one weight column each
@@ -84,6 +89,8 @@ struct Plan {
     std::vector<std::string> derivedOrder; // derived names, each after what it is made from
     std::map<std::string, size_t> fileTarget; // name -> index in BuildFileOptions::targets
     std::vector<std::string> hidden;   // file targets consumed by splits (not exported)
+    std::vector<CombineOp> combines;   // RigOperations::combines with recipe names resolved to the rig's
+    std::vector<Warning> notes;        // recipe terms the rig lacks (dropped), for the build's warnings
 };
 // Checks the names, weights and the derivation graph (duplicates, unknown names, cycles).
 Result<Plan> makePlan(const std::vector<TargetInput>& targets, const RigOperations& ops);

@@ -24,10 +24,11 @@ const char* const kSeeDocs = "see docs/rig.md";
 
 // What defines a name: a file target, or an operation's output.
 struct Definition {
-    enum { File, Split, Mirror } by = File;
+    enum { File, Split, Mirror, Combine } by = File;
     size_t index = 0;  // target, split or mirror index
     int side = 0;      // split: 0 into[0], 1 into[1]
     std::string from;  // split/mirror: the source name
+    std::vector<std::string> froms;  // combine: the source names
     std::string pointer;    // of the name's definition
     std::string opPointer;  // split/mirror: of the operation
 };
@@ -119,16 +120,17 @@ struct Planner {
         for (size_t s = 0; s < ops.splits.size(); ++s)
             for (int side = 0; side < 2; ++side) {
                 const SplitOp& op = ops.splits[s];
-                Definition d{Definition::Split, s, side, op.from, op.pointer + "/into/" + std::to_string(side), op.pointer};
+                Definition d{Definition::Split, s, side, op.from, {}, op.pointer + "/into/" + std::to_string(side), op.pointer};
                 if (auto ok = define(op.into[side], d); !ok) return ok;
                 hidden.insert(op.from);
             }
         for (size_t m = 0; m < ops.mirrors.size(); ++m) {
             const MirrorOp& op = ops.mirrors[m];
             if (auto ok = checkMirrorNumbers(op); !ok) return ok;
-            if (auto ok = define(op.to, Definition{Definition::Mirror, m, 0, op.from, op.pointer + "/to", op.pointer}); !ok)
+            if (auto ok = define(op.to, Definition{Definition::Mirror, m, 0, op.from, {}, op.pointer + "/to", op.pointer}); !ok)
                 return ok;
         }
+        if (auto ok = readCombines(); !ok) return ok;
         for (const CorrectiveOp& op : ops.correctives) {
             const auto it = defs.find(op.shape);
             if (it == defs.end() || it->second.by != Definition::File || inbetweenShapes.count(op.shape))
@@ -136,6 +138,41 @@ struct Planner {
                                "list its sculpt under \"targets\" with that name");
             if (!correctiveShapes.insert(op.shape).second)
                 return problem(op.pointer + "/shape", "'" + op.shape + "' is already a corrective", kSeeDocs);
+        }
+        return Unit{};
+    }
+
+    // Recipe terms name ARKit shapes: matched to the rig's targets by the capture name rules; those
+    // the rig lacks are dropped (one note per combine). Explicit terms are checked as sources.
+    Result<Unit> readCombines() {
+        std::map<std::string, std::vector<std::string>> byCanon;
+        for (const auto& t : targets) byCanon[canonicalChannelName(t.name)].push_back(t.name);
+        for (size_t c = 0; c < ops.combines.size(); ++c) {
+            CombineOp op = ops.combines[c];
+            if (op.byRule) {
+                std::vector<std::pair<std::string, double>> kept;
+                std::string dropped;
+                for (const auto& [name, w] : op.terms) {
+                    const auto it = byCanon.find(canonicalChannelName(name));
+                    if (it != byCanon.end() && it->second.size() == 1) kept.emplace_back(it->second[0], w);
+                    else dropped += (dropped.empty() ? "" : ", ") + name;
+                }
+                if (!dropped.empty())
+                    plan.notes.push_back(Warning{ops.file, 0, op.pointer + ": the rig has no " + dropped +
+                                                                  " (dropped from '" + op.name + "')"});
+                op.terms = std::move(kept);
+            } else if (op.terms.empty()) {
+                return problem(op.pointer, "combine '" + op.name + "' has no terms", "NAME=W1*A+W2*B");
+            }
+            Definition d{Definition::Combine, c, 0, "", {}, op.pointer + "/name", op.pointer};
+            std::set<std::string> seen;
+            for (const auto& [name, w] : op.terms) {
+                if (!std::isfinite(w)) return problem(op.pointer, "weight of '" + name + "' is not finite");
+                if (!seen.insert(name).second) return problem(op.pointer, "'" + name + "' is named twice", kSeeDocs);
+                d.froms.push_back(name);
+            }
+            if (auto ok = define(op.name, d); !ok) return ok;
+            plan.combines.push_back(std::move(op));
         }
         return Unit{};
     }
@@ -171,7 +208,13 @@ struct Planner {
         }
         state[name] = 1;
         chain.push_back(name);
-        if (d.by != Definition::File) {
+        if (d.by == Definition::Combine) {
+            for (const auto& from : d.froms) {
+                if (auto ok = checkSource(from, d.opPointer); !ok) return ok;
+                if (auto ok = visit(from, chain); !ok) return ok;
+            }
+            plan.derivedOrder.push_back(name);
+        } else if (d.by != Definition::File) {
             if (auto ok = checkSource(d.from, d.opPointer + "/from"); !ok) return ok;
             if (auto ok = visit(d.from, chain); !ok) return ok;
             plan.derivedOrder.push_back(name);
@@ -205,11 +248,14 @@ struct Planner {
                 if (ops.correctives[c].shape == name) plan.outputs.back().corrective = c;
         } else {
             const size_t column = control(name);
-            const Kind kind = d.by == Definition::Split ? Kind::SplitPart : d.by == Definition::Mirror ? Kind::Mirrored
-                                                                                                     : Kind::Plain;
+            const Kind kind = d.by == Definition::Split     ? Kind::SplitPart
+                              : d.by == Definition::Mirror  ? Kind::Mirrored
+                              : d.by == Definition::Combine ? Kind::Combined
+                                                            : Kind::Plain;
             auto it = inbetweens.find(name);
             if (it == inbetweens.end()) {
                 output(name, kind, column);
+                if (kind == Kind::Combined) plan.outputs.back().combine = d.index;
             } else {
                 auto shapes = it->second;
                 std::sort(shapes.begin(), shapes.end());
@@ -258,6 +304,7 @@ struct Planner {
         }
         for (const auto& t : targets)
             if (!inbetweenShapes.count(t.name)) emit(t.name);
+        for (const CombineOp& op : plan.combines) emit(op.name);  // after their sources, in the order given
         for (Output& o : plan.outputs)
             if (o.kind == Kind::Corrective)
                 for (const auto& d : ops.correctives[o.corrective].drivers) o.drivers.push_back(columnOf.at(d));

@@ -2,6 +2,7 @@
 // --mirror and --corrective, and Python's keywords of the same names.
 #include "morphkit/build.hpp"
 #include "morphkit/rig.hpp"
+#include "morphkit/speech.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -40,7 +41,35 @@ std::pair<std::string, std::vector<std::string>> fromAndParts(const std::string&
     return {spec.substr(0, eq), splitOn(spec.substr(eq + 1), ',')};
 }
 
+// NAME=W1*A+W2*B: each term W*SOURCE or SOURCE (weight 1).
+bool parseCombine(const std::string& spec, CombineOp& op) {
+    const size_t eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) return false;
+    op.name = spec.substr(0, eq);
+    for (const auto& term : splitOn(spec.substr(eq + 1), '+')) {
+        const size_t star = term.find('*');
+        double w = 1;
+        const std::string source = star == std::string::npos ? term : term.substr(star + 1);
+        if (source.empty() || (star != std::string::npos && !numberOf(term.substr(0, star), w))) return false;
+        op.terms.emplace_back(source, w);
+    }
+    return true;
+}
+
 }  // namespace
+
+std::optional<std::vector<CombineOp>> visemeRecipe(const std::string& name) {
+    if (name != "oculus") return std::nullopt;
+    std::vector<CombineOp> ops;
+    for (const auto& viseme : visemeValues(VisemeSet::Oculus)) {
+        CombineOp op;
+        op.name = "viseme_" + viseme;
+        op.byRule = true;
+        for (const auto& w : builtinArkitMix(viseme)) op.terms.emplace_back(w.target, w.weight);
+        ops.push_back(std::move(op));
+    }
+    return ops;
+}
 
 Result<Unit> addRigSpecs(const RigSpecs& specs, const std::function<std::string(const std::string&)>& spell,
                          RigOperations& rig) {
@@ -79,6 +108,20 @@ Result<Unit> addRigSpecs(const RigSpecs& specs, const std::function<std::string(
         for (const auto& d : op.drivers)
             if (d.empty()) return badSpec("corrective", spec, "SHAPE=A+B[+C...][,min]");
         rig.correctives.push_back(op);
+    }
+    for (const auto& spec : specs.combines) {
+        CombineOp op;
+        op.pointer = spell("combine") + " " + spec;
+        if (!parseCombine(spec, op)) return badSpec("combine", spec, "NAME=W1*A+W2*B[+...] (a term without W* has weight 1)");
+        rig.combines.push_back(op);
+    }
+    for (const auto& recipe : specs.addVisemes) {
+        auto ops = visemeRecipe(recipe);
+        if (!ops) return badSpec("addVisemes", recipe, "a viseme recipe (oculus)");
+        for (auto& op : *ops) {
+            op.pointer = spell("addVisemes") + " " + recipe + " (" + op.name + ")";
+            rig.combines.push_back(std::move(op));
+        }
     }
     return Unit{};
 }
