@@ -345,10 +345,16 @@ TEST_CASE("A speech file fits to fewer keys than rows within the tolerance, on t
     CHECK(r.maxError <= fit.tolerance);
     CHECK(r.keys < r.rows);
     CHECK(clip.value().fitted.clip.times.front() == 0.0f);
-    // The built-in mixes name ARKit shapes this rig lacks: one warning lists them.
-    size_t missing = 0;
-    for (const auto& w : diag.warnings) missing += w.message.find("ARKit targets of the built-in viseme mixes") != std::string::npos;
-    CHECK(missing == 1);
+    // This rig has every ARKit shape these visemes use; on a jaw-only rig one warning lists the rest.
+    auto missing = [](const Diagnostics& d) {
+        size_t n = 0;
+        for (const auto& w : d.warnings) n += w.message.find("ARKit targets of the built-in viseme mixes") != std::string::npos;
+        return n;
+    };
+    CHECK(missing(diag) == 0);
+    Diagnostics jawOnly;
+    REQUIRE(loadSpeechClip(path, "", {"jawOpen"}, SpeechOptions{}, fit, Limits{}, jawOnly));
+    CHECK(missing(jawOnly) == 1);
     // Bad options are usage errors naming the option.
     SpeechOptions bad;
     bad.attack = -1;
