@@ -96,6 +96,8 @@ std::vector<std::string> namedInputs(const BuildFileOptions& build) {
     for (const auto& t : build.targets) inputs.push_back(t.path);
     for (const auto& c : build.clips.captures) inputs.push_back(c);
     if (!build.clips.capture.mapPath.empty()) inputs.push_back(build.clips.capture.mapPath);
+    if (!build.clips.speech.empty()) inputs.push_back(build.clips.speech);
+    if (!build.clips.speechOptions.mapPath.empty()) inputs.push_back(build.clips.speechOptions.mapPath);
     return inputs;
 }
 

@@ -80,6 +80,7 @@ Result<Unit> checkWriteRig(const RigArgs& args, const BuildFileOptions& build) {
     std::vector<std::string> inputs{build.neutral, build.clips.timelineFile, build.clips.capture.mapPath, args.file};
     for (const auto& t : build.targets) inputs.push_back(t.path);
     for (const auto& c : build.clips.captures) inputs.push_back(c);
+    for (const auto& c : {build.clips.speech, build.clips.speechOptions.mapPath}) inputs.push_back(c);
     for (const auto& o : plannedOutputs(build.output)) inputs.push_back(o);
     if (auto ok = checkOutputsNotInputs({args.writePath}, inputs); !ok) return ok;
     // What a rig file cannot hold is refused now, before the build writes anything.
