@@ -7,7 +7,7 @@
 // faster than the narrowest crossfade allows. Bad files exit 3 naming the file and line, writing nothing.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { ICT, HEAD, ictSkip, haveIct, morphkit, build, assertValid, threeLoad, tempDir } from './lib.mjs';
 import { readCompactGlb, readAccessor } from './glbdecode.mjs';
@@ -306,6 +306,12 @@ test('combine: deltas are the weighted sum exactly (float); --add-visemes oculus
     const t = build(...ictArgs, '--add-visemes', 'oculus', '--speech', FORMATS['rhubarb-tsv'](), '-o', talk);
     assertValid(talk);
     assert.match(t.stdout, /speech .* -> clip 'line' \(rhubarb-tsv, 6 cues -> 5 targets\)/);  // viseme_sil, aa, PP, U, E
+    // --write-rig holds the combines, the recipe and the speech options; --rig builds the same file.
+    const rigFile = path.join(dir, 'talk.rig.json'), again = path.join(dir, 'ict-talk-visemes-rig.glb');
+    build(...ictArgs, '--combine', 'mix=0.5*jawOpen+mouthSmile_L', '--add-visemes', 'oculus', '--speech', FORMATS['rhubarb-tsv'](),
+      '--speech-attack', '0.05', '--name', 'face', '-o', talk, '--write-rig', rigFile);
+    build('--rig', rigFile, '-o', again);
+    assert.ok(readFileSync(talk).equals(readFileSync(again)), '--rig of the written rig file gives other bytes');
   });
 
 test('targets --combine and --add-visemes on an existing file: the same exact sums, recorded in derivedTargets', { skip: ictSkip }, async () => {

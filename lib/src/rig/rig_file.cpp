@@ -151,7 +151,8 @@ struct Reader {
                 c.pointer = pointer;
                 out.rig.combines.push_back(c);
             } else if (kind == "addVisemes") {
-                for (auto c : *visemeRecipe(op.get<std::string>())) {  // the schema's enum
+                const auto recipe = visemeRecipe(op.get<std::string>());  // the schema's enum: never nullopt
+                for (auto c : *recipe) {  // (not *visemeRecipe(...) itself: the temporary would die first)
                     c.pointer = pointer + " (" + c.name + ")";
                     out.rig.combines.push_back(c);
                 }
