@@ -391,7 +391,7 @@ std::vector<OptionSpec> limitRows() {
     std::vector<OptionSpec> rows{
         bytes("maxInputBytes", "Largest mesh or glTF input file (OBJ, .glb, .gltf, .bin), in bytes",
               &Limits::maxInputBytes),
-        bytes("maxSideFileBytes", "Largest .mtl, texture image, timeline, capture take or capture map, in bytes",
+        bytes("maxSideFileBytes", "Largest .mtl, texture image, timeline, capture take or map, speech file or map, in bytes",
               &Limits::maxSideFileBytes),
         grouped(range(row("maxJsonDepth", OptionType::Integer, scopes, "",
                           "Deepest nesting of arrays/objects in a JSON input (timeline, glTF)",
