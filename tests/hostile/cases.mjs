@@ -342,6 +342,34 @@ export function cases() {
       const t = ctx.file('tlcap.json', JSON.stringify({ clips: [{ name: 'c', capture: '../../../../etc/passwd' }] }));
       return { args: ['--target', r.good, '--timeline', t], protect: [t] };
     }));
+  // Speech files (docs/speech.md): side files read like capture takes.
+  add(buildCase('build: speech FIFO', 'a FIFO as a speech file must not hang', INPUT(FIFO_RE('fifo\\.tsv')),
+    (ctx, r) => ({ args: ['--target', r.good, '--speech', fifo(path.join(ctx.dir, 'fifo.tsv'))] })));
+  add(buildCase('build: Azure viseme file with 10^5 nested brackets', 'the JSON parser recurses per level',
+    INPUT(/deepaz\.json:1:[^\n]*(nest|deep|depth)/i), (ctx, r) => {
+      const t = ctx.file('deepaz.json', '['.repeat(100000) + ']'.repeat(100000));
+      return { args: ['--target', r.good, '--speech', t], protect: [t] };
+    }));
+  add(buildCase('build: Azure Animation string with 10^5 nested brackets', 'the string is JSON parsed again',
+    INPUT(/deepanim\.json: \/0\/Animation: not valid JSON inside the string/), (ctx, r) => {
+      const t = ctx.file('deepanim.json', JSON.stringify([{ AudioOffset: 0, VisemeId: 0, Animation: '['.repeat(100000) + ']'.repeat(100000) }]));
+      return { args: ['--target', r.good, '--speech', t], protect: [t] };
+    }));
+  add(buildCase('build: Polly mark at 1e400 ms', 'a number beyond a double in a speech mark', INPUT(/far\.marks:2:/),
+    (ctx, r) => {
+      const t = ctx.file('far.marks', '{"time":0,"type":"viseme","value":"p"}\n{"time":1e400,"type":"viseme","value":"a"}\n');
+      return { args: ['--target', r.good, '--speech', t], protect: [t] };
+    }));
+  add(buildCase('build: Rhubarb XML cue never closed', 'a strict reader of a fixed layout', INPUT(/open\.xml:3: <mouthCue> not closed/),
+    (ctx, r) => {
+      const t = ctx.file('open.xml', '<rhubarbResult>\n<mouthCues>\n<mouthCue start="0" end="1">A\n</mouthCues></rhubarbResult>\n');
+      return { args: ['--target', r.good, '--speech', t], protect: [t] };
+    }));
+  add(buildCase('build: timeline speech clip outside the folder', 'a timeline must not read files beyond its folder',
+    INPUT(/tlsp\.json[^\n]*\/clips\/0\/speech[^\n]*outside/), (ctx, r) => {
+      const t = ctx.file('tlsp.json', JSON.stringify({ clips: [{ name: 'c', speech: '../../../../etc/passwd' }] }));
+      return { args: ['--target', r.good, '--timeline', t], protect: [t] };
+    }));
   add(buildCase('build: 200 MB mtllib', 'a 200 MB mtllib hung and took gigabytes',
     { code: [0, 3], error: /big\.mtl/, warn: null }, (ctx) => {
       const p = path.join(ctx.dir, 'big.mtl');
