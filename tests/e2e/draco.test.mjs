@@ -14,7 +14,7 @@ import { launch, waitLoaded } from '../../tools/viewer/browser.mjs';
 const haveDraco = /draco/.test(morphkit('build', '--help').stdout || '');
 const dracoSkip = haveDraco ? false : 'skipped: this morphkit has no --compress draco';
 const headSkip = dracoSkip || (existsSync(path.join(HEAD, 'neutral.obj')) ? false : 'samples/head not generated yet');
-const POSITION_BITS = 16; // DracoSettings::positionBits (lib/include/morphkit/compress.hpp)
+const POSITION_BITS = 16; // DracoSettings::positionBits (lib/src/compress/compress.hpp)
 
 const dir = tempDir('morphkit-draco-');
 let srv, browser, page;

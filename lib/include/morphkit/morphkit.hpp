@@ -7,6 +7,7 @@
 //   clips       morphkit/animation.hpp timelines, curves, baking; sampleFile (what `sample` prints)
 //               morphkit/capture.hpp   face-capture takes, name mapping, the key fitter
 //               morphkit/pointer.hpp   KHR_animation_pointer: per-target weight channels
+//               morphkit/speech.hpp    TTS visemes and lip-sync cues: readers, viseme tables, curves
 //   edit        morphkit/commands.hpp  extract / animate / targets requests (over edit.hpp)
 //   look        morphkit/inspect.hpp   inspectFile, readGltfBundle (validate's input)
 //               morphkit/engines.hpp   engine presets and what an engine plays differently
@@ -30,6 +31,7 @@
 #include "morphkit/animation.hpp"
 #include "morphkit/capture.hpp"
 #include "morphkit/pointer.hpp"
+#include "morphkit/speech.hpp"
 
 #include "morphkit/commands.hpp"
 #include "morphkit/edit.hpp"

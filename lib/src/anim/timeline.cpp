@@ -246,6 +246,9 @@ Result<TimelineClip> sequenceClip(const Resolver& r, const json& clipJson, const
 
 const char* const kCaptureFields[] = {"captureMap", "captureFormat", "fit", "fitTolerance", "trim",
                                       "timecodeFps", "fps", "strict"};
+// What a "capture" clip alone takes, and a "speech" clip alone (fit, fitTolerance, strict: both).
+const char* const kTakeOnlyFields[] = {"captureMap", "captureFormat", "trim", "timecodeFps", "fps"};
+const char* const kSpeechFields[] = {"speechFormat", "speechMap", "speechAttack", "speechRelease", "over"};
 
 // A "capture" clip: its take and map resolved against the timeline's folder (inside it unless
 // limits.allowOutsidePaths), its fields as CaptureOptions. The take is read at build time.
@@ -264,10 +267,32 @@ Result<TimelineCapture> captureClip(const Resolver& r, const json& cj, const std
     TimelineCapture capture;
     capture.position = position;
     capture.name = name;
-    auto take = resolved("capture");
+    capture.speech = cj.contains("speech");
+    auto take = resolved(capture.speech ? "speech" : "capture");
     if (!take) return take.error();
     capture.path = take.value();
     CaptureOptions& o = capture.options;
+    if (capture.speech) {
+        for (const char* f : kTakeOnlyFields)
+            if (member(cj, f))
+                return problem(r.path, child(pointer, f), cj[f], "\"" + std::string(f) + "\" applies to \"capture\" clips only",
+                               kSeeDocs);
+        SpeechOptions& s = capture.speechOptions;
+        if (member(cj, "speechMap")) {
+            auto map = resolved("speechMap");
+            if (!map) return map.error();
+            s.mapPath = map.value();
+        }
+        s.format = *speechFormatFromName(cj.value("speechFormat", "auto"));  // the schema's enum
+        s.attack = cj.value("speechAttack", s.attack);
+        s.release = cj.value("speechRelease", s.release);
+        capture.over = cj.value("over", "");
+    } else {
+        for (const char* f : kSpeechFields)
+            if (member(cj, f))
+                return problem(r.path, child(pointer, f), cj[f], "\"" + std::string(f) + "\" applies to \"speech\" clips only",
+                               kSeeDocs);
+    }
     if (member(cj, "captureMap")) {
         auto map = resolved("captureMap");
         if (!map) return map.error();
@@ -306,11 +331,11 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
         if (!seen.insert(clip.name).second)
             return problem(path, child(pointer, "name"), cj["name"], "duplicate clip name",
                            "each clip becomes a glTF animation and needs its own name");
-        if (cj.contains("capture")) {
+        if (cj.contains("capture") || cj.contains("speech")) {
             if (member(cj, "targets"))
                 return problem(path, child(pointer, "targets"), cj["targets"],
-                               "\"targets\" applies to keys and sequence clips: a capture clip owns the targets "
-                               "its take drives", "leave it out, or map channels away with a capture map");
+                               "\"targets\" applies to keys and sequence clips: a capture or speech clip owns "
+                               "the targets its take or cues drive", "leave it out, or map channels away with a capture map");
             auto capture = captureClip(r, cj, pointer, c, clip.name);
             if (!capture) return capture.error();
             timeline.captures.push_back(std::move(capture.value()));
@@ -320,6 +345,10 @@ Result<Timeline> resolve(const json& doc, const std::string& path, const std::ve
             if (member(cj, name))
                 return problem(path, child(pointer, name), cj[name],
                                "\"" + std::string(name) + "\" applies to \"capture\" clips only", kSeeDocs);
+        for (const char* name : kSpeechFields)
+            if (member(cj, name))
+                return problem(path, child(pointer, name), cj[name],
+                               "\"" + std::string(name) + "\" applies to \"speech\" clips only", kSeeDocs);
         std::set<size_t> owned, named;
         if (const json* t = member(cj, "targets")) {
             for (size_t k = 0; k < t->size(); ++k) {
