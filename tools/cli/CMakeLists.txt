@@ -17,7 +17,8 @@ add_executable(morphkit_cli
   cmd_animate.cpp
   cmd_targets.cpp
   cmd_validate.cpp      # the pinned Khronos validator, run by node (tools/js/validate.mjs)
-  cmd_options.cpp)      # the option table as JSON
+  cmd_options.cpp       # the option table as JSON
+  cmd_batch.cpp)        # manifests of requests, in parallel child processes (docs/batch.md)
 set_target_properties(morphkit_cli PROPERTIES OUTPUT_NAME morphkit RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(morphkit_cli PRIVATE MORPHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(morphkit_cli PRIVATE morphkit::morphkit CLI11::CLI11 nlohmann_json::nlohmann_json)

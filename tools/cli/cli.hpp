@@ -43,5 +43,7 @@ void addTargetsCommand(CLI::App& app, int& exitCode);
 void addValidateCommand(CLI::App& app, int& exitCode);
 // cmd_options.cpp: the option table as JSON.
 void addOptionsCommand(CLI::App& app, int& exitCode);
+// cmd_batch.cpp: a manifest of requests (docs/batch.md).
+void addBatchCommand(CLI::App& app, int& exitCode);
 
 }  // namespace morphkit::cli

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     addTargetsCommand(app, exitCode);
     addValidateCommand(app, exitCode);
     addOptionsCommand(app, exitCode);
+    addBatchCommand(app, exitCode);
     addOutputOptions(app);
     try {
         app.parse(argc, argv);

@@ -1,0 +1,164 @@
+// What makes a batch output up to date (docs/batch.md, "Incremental"): SHA-256 over the morphkit
+// version, the line's request (its JSON, keys sorted) and every input's bytes, recorded in the
+// sidecar OUTPUT.morphkit-hash. A sidecar, not asset.extras: `build` outputs stay byte-identical to
+// a plain build's, extract's output is a folder, and checking needs no glTF reader.
+#include "batch_internal.hpp"
+
+#include "morphkit/morphkit.hpp"
+#include "morphkit/version.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace morphkit::batch {
+namespace {
+
+constexpr uint32_t kRound[64] = {
+    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5, 0xd807aa98,
+    0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786,
+    0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8,
+    0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13,
+    0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819,
+    0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a,
+    0x5b9cca4f, 0x682e6ff3, 0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7,
+    0xc67178f2};
+
+uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+
+// `text` without its comment; the first word after `keyword` (mtllib NAME, map_Kd [options] NAME).
+std::string lastWord(const std::string& line) {
+    const size_t end = line.find_last_not_of(" \t\r");
+    if (end == std::string::npos) return {};
+    const size_t start = line.find_last_of(" \t", end);
+    return line.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1);
+}
+
+// The files named on lines starting with one of `keywords` (the last word of the line), resolved
+// inside `dir` and existing; others are the reader's to warn about.
+std::vector<std::string> namedFiles(const std::string& text, const std::vector<std::string>& keywords,
+                                    const std::string& dir) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (start < text.size()) {
+        size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        const size_t first = text.find_first_not_of(" \t", start);
+        if (first < end) {
+            for (const auto& k : keywords) {
+                if (text.compare(first, k.size(), k) != 0 || first + k.size() >= end) continue;
+                const char after = text[first + k.size()];
+                if (after != ' ' && after != '\t') continue;
+                const std::string name = lastWord(text.substr(first + k.size(), end - first - k.size()));
+                auto p = resolveInside(name, dir, dir, false, "");
+                std::error_code ec;
+                if (p && fs::is_regular_file(p.value(), ec)) out.push_back(p.value());
+            }
+        }
+        start = end + 1;
+    }
+    return out;
+}
+
+}  // namespace
+
+Sha256::Sha256() {
+    const uint32_t init[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                              0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+    std::memcpy(h_, init, sizeof h_);
+}
+
+void Sha256::block(const uint8_t* p) {
+    uint32_t w[64];
+    for (int i = 0; i < 16; ++i)
+        w[i] = uint32_t(p[4 * i]) << 24 | uint32_t(p[4 * i + 1]) << 16 | uint32_t(p[4 * i + 2]) << 8 | p[4 * i + 3];
+    for (int i = 16; i < 64; ++i) {
+        const uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
+        const uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
+        w[i] = w[i - 16] + s0 + w[i - 7] + s1;
+    }
+    uint32_t a = h_[0], b = h_[1], c = h_[2], d = h_[3], e = h_[4], f = h_[5], g = h_[6], h = h_[7];
+    for (int i = 0; i < 64; ++i) {
+        const uint32_t t1 = h + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + kRound[i] + w[i];
+        const uint32_t t2 = (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
+        h = g, g = f, f = e, e = d + t1, d = c, c = b, b = a, a = t1 + t2;
+    }
+    h_[0] += a, h_[1] += b, h_[2] += c, h_[3] += d, h_[4] += e, h_[5] += f, h_[6] += g, h_[7] += h;
+}
+
+void Sha256::add(const void* data, size_t size) {
+    const uint8_t* p = static_cast<const uint8_t*>(data);
+    total_ += size;
+    while (size > 0) {
+        const size_t n = std::min(size, sizeof buf_ - used_);
+        std::memcpy(buf_ + used_, p, n);
+        used_ += n, p += n, size -= n;
+        if (used_ == sizeof buf_) block(buf_), used_ = 0;
+    }
+}
+
+std::string Sha256::hex() {
+    const uint64_t bits = total_ * 8;
+    const uint8_t pad = 0x80;
+    add(&pad, 1);
+    const uint8_t zero = 0;
+    while (used_ != 56) add(&zero, 1);
+    uint8_t len[8];
+    for (int i = 0; i < 8; ++i) len[i] = uint8_t(bits >> (56 - 8 * i));
+    add(len, 8);
+    static const char* digits = "0123456789abcdef";
+    std::string out;
+    for (uint32_t v : h_)
+        for (int s = 28; s >= 0; s -= 4) out += digits[(v >> s) & 15];
+    return out;
+}
+
+std::string relativeTo(const std::string& path, const std::string& root) {
+    if (root.empty() || path.empty()) return path;
+    const std::string prefix = root.back() == '/' ? root : root + "/";
+    if (path.compare(0, prefix.size(), prefix) == 0) return path.substr(prefix.size());
+    return path;
+}
+
+std::vector<std::string> objSideFiles(const std::string& objPath, uint64_t maxBytes) {
+    const std::string dir = fs::path(objPath).parent_path().string();
+    auto text = readInputText(objPath, maxBytes);
+    if (!text) return {};
+    std::vector<std::string> out = namedFiles(text.value(), {"mtllib"}, dir);
+    const size_t libraries = out.size();
+    for (size_t i = 0; i < libraries; ++i) {
+        auto mtl = readInputText(out[i], maxBytes);
+        if (!mtl) continue;
+        const std::string mtlDir = fs::path(out[i]).parent_path().string();
+        for (const auto& t : namedFiles(mtl.value(), {"map_Kd", "map_Ka", "map_Ks", "map_d", "map_Bump", "bump", "norm"}, mtlDir))
+            out.push_back(t);
+    }
+    return out;
+}
+
+}  // namespace morphkit::batch
+
+namespace morphkit {
+
+Result<std::string> jobHash(const BatchJob& job) {
+    batch::Sha256 sha;
+    sha.add(std::string("morphkit ") + kVersion + "\n");
+    sha.add(job.requestKey + "\n");
+    std::vector<std::string> files = job.inputs;
+    // The neutral's material libraries and textures are read by the build: they count too.
+    if (job.command == BatchCommand::Build && !job.build.build.neutral.empty())
+        for (const auto& f : batch::objSideFiles(job.build.build.neutral, job.build.build.build.limits.maxSideFileBytes))
+            files.push_back(f);
+    for (const auto& f : files) {
+        auto bytes = readInputFile(f, uint64_t(1) << 40);  // the job's own limits apply when it runs
+        if (!bytes) return bytes.error();
+        sha.add(batch::relativeTo(f, job.root) + "\n" + std::to_string(bytes.value().size()) + "\n");
+        sha.add(bytes.value().data(), bytes.value().size());
+    }
+    return sha.hex();
+}
+
+}  // namespace morphkit
