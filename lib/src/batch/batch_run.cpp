@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <new>
 #include <thread>
@@ -83,8 +84,10 @@ JobResult reap(const BatchJob& job, Child& c, const BatchRunOptions& options) {
     JobResult r;
     auto parsed = jobResultFromJson(c.data);
     if (c.timedOut) {
-        r = failedJob(job, "took longer than the job's time limit of " + std::to_string(int(options.jobTimeout)) +
-                               " s and was killed", "raise --job-timeout, or split the job");
+        char limit[32];
+        std::snprintf(limit, sizeof limit, "%g", options.jobTimeout);
+        r = failedJob(job, std::string("took longer than the job's time limit of ") + limit + " s and was killed",
+                      "raise --job-timeout, or split the job");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && parsed) {
         r = parsed.value();
     } else if (WIFSIGNALED(status)) {
