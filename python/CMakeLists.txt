@@ -26,13 +26,15 @@ morphkit_warnings(morphkit_python)
 add_custom_command(TARGET morphkit_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/morphkit/__init__.py
           ${CMAKE_CURRENT_BINARY_DIR}/morphkit/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/morphkit/dask.py
+          ${CMAKE_CURRENT_BINARY_DIR}/morphkit/dask.py
   VERBATIM)
 
 set(MORPHKIT_PYTHON_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "Where `cmake --install` puts the morphkit package, relative to the prefix")
 if(MORPHKIT_INSTALL)
   install(TARGETS morphkit_python LIBRARY DESTINATION ${MORPHKIT_PYTHON_DIR}/morphkit)
-  install(FILES morphkit/__init__.py DESTINATION ${MORPHKIT_PYTHON_DIR}/morphkit)
+  install(FILES morphkit/__init__.py morphkit/dask.py DESTINATION ${MORPHKIT_PYTHON_DIR}/morphkit)
 endif()
 
 # pytest (python/tests), from ctest: the README's test command runs it.

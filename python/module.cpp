@@ -2,6 +2,7 @@
 // Each function takes plain Python values (the wrapper has checked their types and shapes) and
 // returns (error, value, warnings): error None or a dict {kind, file, line, message, hint}, so that
 // the wrapper raises the right morphkit.Error subclass and passes warnings to Python's `warnings`.
+#include "morphkit/batch.hpp"
 #include "morphkit/build.hpp"
 #include "morphkit/commands.hpp"
 #include "morphkit/options.hpp"
@@ -425,6 +426,44 @@ py::list optionTable() {
     return rows;
 }
 
+// A batch (docs/batch.md): the manifest file, or `text` (its lines) with paths relative to `root`.
+// Returns (error, [report line JSON, ...] in manifest order, []); the jobs run with the GIL released.
+// `lines`: only those; `cores`: 0 for the hardware's (Dask gives each worker its share).
+py::tuple batch(const std::string& manifest, const std::string& text, const std::string& root, unsigned jobs,
+                bool force, const std::vector<int>& lines, double jobTimeout, uint64_t jobMemory, unsigned cores) {
+    Diagnostics none;
+    Result<BatchPlan> plan = text.empty() ? planBatch(manifest) : Result<BatchPlan>(planBatchText(text, manifest, root));
+    if (!plan) return outcome(plan, py::none(), none);
+    if (plan.value().jobs.empty()) {
+        Error e{ErrorKind::Usage, manifest, 0, "no valid line (" + std::to_string(plan.value().lines) + " lines)",
+                plan.value().invalid.empty() ? "" : plan.value().invalid.front().message};
+        return outcome(Result<Unit>(e), py::none(), none);
+    }
+    BatchRunOptions options;
+    options.jobs = jobs, options.force = force, options.onlyLines = lines;
+    options.jobTimeout = jobTimeout, options.jobMemory = jobMemory, options.cores = cores;
+    std::vector<JobResult> results;
+    {
+        py::gil_scoped_release release;
+        results = runBatch(plan.value(), options);
+    }
+    py::list out;
+    for (const auto& r : results) out.append(jobReportJson(r));
+    return outcome(Result<Unit>(Unit{}), out, none);
+}
+
+// The manifest's valid lines and the invalid lines' report lines (Dask submits one task per valid line).
+py::tuple batchPlan(const std::string& manifest) {
+    Diagnostics none;
+    auto plan = planBatch(manifest);
+    if (!plan) return outcome(plan, py::none(), none);
+    py::list valid, invalid;
+    for (const auto& j : plan.value().jobs) valid.append(j.line);
+    for (const auto& r : runBatch(BatchPlan{plan.value().manifest, plan.value().root, 0, {}, plan.value().invalid}, {}))
+        invalid.append(jobReportJson(r));
+    return outcome(Result<Unit>(Unit{}), py::make_tuple(valid, invalid), none);
+}
+
 PYBIND11_MODULE(_morphkit, m) {
     m.doc() = "morphkit's C++ core; use the `morphkit` package, not this module.";
     m.attr("version") = kVersion;
@@ -439,4 +478,6 @@ PYBIND11_MODULE(_morphkit, m) {
     m.def("targets", &targets);
     m.def("targets_in_dir", &targetsInFolder);
     m.def("failure_report", &failureReport);
+    m.def("batch", &batch);
+    m.def("batch_plan", &batchPlan);
 }

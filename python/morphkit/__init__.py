@@ -31,7 +31,7 @@ except ImportError as _e:  # the arrays API and sample() need it; say how to get
 from . import _morphkit
 
 __version__ = _morphkit.version
-__all__ = ["build", "build_rig", "inspect", "sample", "extract", "animate", "targets", "Error", "UsageError",
+__all__ = ["build", "build_rig", "inspect", "sample", "extract", "animate", "targets", "batch", "Error", "UsageError",
            "InputError", "OutputError", "MorphkitWarning"]
 
 
@@ -489,3 +489,29 @@ def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=()
 build.__doc__ = build.__doc__.replace("{options}", _options_doc(_TABLE))
 build_rig.__doc__ = build_rig.__doc__.replace(
     "{overrides}", _options_doc([row for row in _TABLE if row["rig_override"]]))
+
+
+def batch(manifest, *, jobs=0, force=False, lines=None, job_timeout=0, job_memory=0, root=None, cores=0):
+    """Run a batch manifest as ``morphkit batch`` does (docs/batch.md): every line one request of
+    build, extract, animate or targets, each job in a child process of its own, outputs that are up
+    to date skipped.
+
+    manifest: a .jsonl path (its paths relative to it), or a list of requests (dicts or JSON
+    strings) whose paths are relative to ``root`` (default: the working directory). jobs: at a time
+    (0: one per core). force: rebuild up-to-date outputs. lines: only these manifest lines (1-based).
+    job_timeout: seconds per job (0: none); job_memory: bytes of address space per job (0: none).
+    cores: what jobs x threads stays within (0: the machine's).
+
+    Returns one dict per line in manifest order, the JSON of ``--report``
+    (schema/batch-report-line.schema.json): a failed job is a dict with status "failed", its
+    "message" naming the file and line, not an exception. A manifest with no valid line raises
+    UsageError."""
+    if isinstance(manifest, (list, tuple)):
+        text = "\n".join(r if isinstance(r, str) else _json.dumps(r) for r in manifest) + "\n"
+        name, base = "<list>", os.getcwd() if root is None else _path(root, "root")
+    else:
+        name, text, base = _path(manifest, "manifest"), "", ""
+    wanted = [int(n) for n in (lines or ())]
+    reports = _finish(_morphkit.batch(name, text, base, int(jobs), bool(force), wanted, float(job_timeout),
+                                      int(job_memory), int(cores)))
+    return [_json.loads(line) for line in reports]

@@ -117,6 +117,11 @@ JobResult runBatchJob(const BatchJob& job, unsigned threads, bool force) {
         for (const auto& o : job.outputs) r.files.push_back({batch::relativeTo(o, job.root), sizeOf(o)});
         return finish(JobStatus::Skipped);
     }
+    std::error_code ec;  // the output's folder, made when missing (the plan checked it is inside the manifest's)
+    fs::create_directories(fs::path(job.outputs.front()).parent_path(), ec);
+    if (ec)
+        return fail(Error{ErrorKind::Output, job.outputs.front(), 0, "cannot make the output's folder: " + ec.message(),
+                          "check the folder's permissions"});
     Diagnostics diag;
     auto written = runCommand(job, threads, diag);
     for (auto w : diag.warnings) {

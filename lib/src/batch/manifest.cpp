@@ -57,6 +57,13 @@ std::string nearest(const std::string& word, const std::vector<std::string>& nam
     return best.empty() ? "" : "did you mean \"" + best + "\"?";
 }
 
+// .glb or .gltf; a missing folder is no error: the job makes it (inside the manifest's folder).
+Result<Unit> checkBatchOutput(const std::string& output) {
+    auto ok = checkOutputPath(output);
+    if (!ok && ok.error().kind == ErrorKind::Output) return Unit{};
+    return ok;
+}
+
 // A manifest line's option key is spelled as the key itself.
 std::string keySpelling(const OptionSpec& spec) { return "\"" + spec.key + "\""; }
 
@@ -193,7 +200,7 @@ struct LineReader {
         auto out = path(doc["output"], "output");
         if (!out) return out.error();
         request.build.output = out.value();
-        if (auto ok = checkOutputPath(out.value()); !ok) return ok.error();
+        if (auto ok = checkBatchOutput(out.value()); !ok) return ok.error();
         Diagnostics rules;  // warnings about options are the build's: it gives them again
         if (auto ok = finishBuildRequest(request, rules); !ok) return ok.error();
         job.outputs = plannedOutputs(out.value());
@@ -289,7 +296,7 @@ struct LineReader {
         if (!in) return in.error();
         auto out = path(doc["output"], "output");
         if (!out) return out.error();
-        if (auto ok = checkOutputPath(out.value()); !ok) return ok.error();
+        if (auto ok = checkBatchOutput(out.value()); !ok) return ok.error();
         auto mesh = this->mesh();
         if (!mesh) return mesh.error();
         auto options = this->options([](const OptionSpec& s) { return (s.commands & kAnimateCommand) != 0; });
@@ -336,7 +343,7 @@ struct LineReader {
         if (!in) return in.error();
         auto out = path(doc["output"], "output");
         if (!out) return out.error();
-        if (auto ok = checkOutputPath(out.value()); !ok) return ok.error();
+        if (auto ok = checkBatchOutput(out.value()); !ok) return ok.error();
         auto mesh = this->mesh();
         auto scale = this->scale();
         auto limits = this->limits();
