@@ -1,4 +1,5 @@
-// Transparent huge pages for the heap of the commands that move large arrays (build, sample).
+// Transparent huge pages for the heap of the commands that move large arrays (build, sample, and
+// batch, whose forked jobs inherit them).
 // On the VMs we measure on, a page fault costs microseconds and a rig build touches every page of
 // its buffers once: 25,800 faults on the 57-target ICT-like rig, a quarter of the CPU time. glibc
 // (2.35+) madvises its heap for huge pages when the tunable glibc.malloc.hugetlb=1 is set, and
@@ -20,7 +21,8 @@
 namespace morphkit::cli {
 
 void useHugePages(int argc, char** argv) {
-    if (argc < 2 || (std::strcmp(argv[1], "build") != 0 && std::strcmp(argv[1], "sample") != 0)) return;
+    if (argc < 2 || (std::strcmp(argv[1], "build") != 0 && std::strcmp(argv[1], "sample") != 0 &&
+                      std::strcmp(argv[1], "batch") != 0)) return;
     const char* off = std::getenv("MORPHKIT_HUGE_PAGES");
     if (off && std::strcmp(off, "0") == 0) return;
     const char* old = std::getenv("GLIBC_TUNABLES");

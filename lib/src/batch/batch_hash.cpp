@@ -12,6 +12,12 @@
 #include <cstring>
 #include <filesystem>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <cpuid.h>
+#include <immintrin.h>
+#define MORPHKIT_SHA_NI 1
+#endif
+
 namespace fs = std::filesystem;
 
 namespace morphkit::batch {
@@ -28,6 +34,48 @@ constexpr uint32_t kRound[64] = {
     0xc67178f2};
 
 uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+
+#ifdef MORPHKIT_SHA_NI
+// The x86 SHA extensions: 64-byte blocks at about 1.5 GB/s instead of 0.15 GB/s (the hash reads every
+// input of every job, 5.4 MB for a sample head with six targets). Intel's reference order of
+// sha256rnds2/msg1/msg2, four rounds per step, the message schedule in four registers.
+bool haveShaNi() {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d) || !(b & (1u << 29))) return false;  // SHA
+    return __get_cpuid(1, &a, &b, &c, &d) && (c & (1u << 19));                         // SSE4.1
+}
+
+__attribute__((target("sha,sse4.1,ssse3"))) void blocksShaNi(uint32_t state[8], const uint8_t* p, size_t n) {
+    const __m128i mask = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);  // big-endian words
+    __m128i tmp = _mm_shuffle_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[0])), 0xB1);
+    __m128i s1 = _mm_shuffle_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[4])), 0x1B);
+    __m128i s0 = _mm_alignr_epi8(tmp, s1, 8);  // ABEF
+    s1 = _mm_blend_epi16(s1, tmp, 0xF0);       // CDGH
+    for (; n > 0; --n, p += 64) {
+        const __m128i abef = s0, cdgh = s1;
+        __m128i w[4];
+        for (int g = 0; g < 4; ++g)
+            w[g] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * g)), mask);
+        for (int g = 0; g < 16; ++g) {
+            __m128i msg = _mm_add_epi32(w[g & 3], _mm_loadu_si128(reinterpret_cast<const __m128i*>(&kRound[4 * g])));
+            s1 = _mm_sha256rnds2_epu32(s1, s0, msg);
+            if (g >= 3 && g <= 14) {
+                __m128i& next = w[(g + 1) & 3];
+                next = _mm_sha256msg2_epu32(_mm_add_epi32(next, _mm_alignr_epi8(w[g & 3], w[(g - 1) & 3], 4)), w[g & 3]);
+            }
+            msg = _mm_shuffle_epi32(msg, 0x0E);
+            s0 = _mm_sha256rnds2_epu32(s0, s1, msg);
+            if (g >= 1 && g <= 12) w[(g - 1) & 3] = _mm_sha256msg1_epu32(w[(g - 1) & 3], w[g & 3]);
+        }
+        s0 = _mm_add_epi32(s0, abef);
+        s1 = _mm_add_epi32(s1, cdgh);
+    }
+    tmp = _mm_shuffle_epi32(s0, 0x1B);  // FEBA
+    s1 = _mm_shuffle_epi32(s1, 0xB1);   // DCHG
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[0]), _mm_blend_epi16(tmp, s1, 0xF0));  // DCBA
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[4]), _mm_alignr_epi8(s1, tmp, 8));     // HGFE
+}
+#endif
 
 // `text` without its comment; the first word after `keyword` (mtllib NAME, map_Kd [options] NAME).
 std::string lastWord(const std::string& line) {
@@ -65,7 +113,7 @@ std::vector<std::string> namedFiles(const std::string& text, const std::vector<s
 
 }  // namespace
 
-Sha256::Sha256() {
+Sha256::Sha256(bool portable) : portable_(portable) {
     const uint32_t init[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                               0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
     std::memcpy(h_, init, sizeof h_);
@@ -89,15 +137,28 @@ void Sha256::block(const uint8_t* p) {
     h_[0] += a, h_[1] += b, h_[2] += c, h_[3] += d, h_[4] += e, h_[5] += f, h_[6] += g, h_[7] += h;
 }
 
+void Sha256::blocks(const uint8_t* p, size_t n) {
+#ifdef MORPHKIT_SHA_NI
+    static const bool shaNi = haveShaNi();
+    if (shaNi && !portable_) return blocksShaNi(h_, p, n);
+#endif
+    for (; n > 0; --n, p += 64) block(p);
+}
+
 void Sha256::add(const void* data, size_t size) {
     const uint8_t* p = static_cast<const uint8_t*>(data);
     total_ += size;
-    while (size > 0) {
+    if (used_ > 0) {  // fill the partial block first
         const size_t n = std::min(size, sizeof buf_ - used_);
         std::memcpy(buf_ + used_, p, n);
         used_ += n, p += n, size -= n;
-        if (used_ == sizeof buf_) block(buf_), used_ = 0;
+        if (used_ < sizeof buf_) return;
+        blocks(buf_, 1), used_ = 0;
     }
+    blocks(p, size / 64);  // whole blocks straight from the caller's bytes
+    p += size / 64 * 64, size %= 64;
+    std::memcpy(buf_, p, size);
+    used_ = size;
 }
 
 std::string Sha256::hex() {

@@ -11,17 +11,20 @@ namespace morphkit::batch {
 // SHA-256 of a byte stream, fed in pieces (FIPS 180-4); hex() ends it.
 class Sha256 {
 public:
-    Sha256();
+    // `portable`: never the SHA extensions (the tests compare both paths).
+    explicit Sha256(bool portable = false);
     void add(const void* data, size_t size);
     void add(const std::string& s) { add(s.data(), s.size()); }
     std::string hex();  // 64 lowercase hex digits
 
 private:
-    void block(const uint8_t* p);
+    void block(const uint8_t* p);               // one 64-byte block, portable C++
+    void blocks(const uint8_t* p, size_t n);    // n blocks: the x86 SHA extensions when the CPU has them
     uint32_t h_[8];
     uint8_t buf_[64];
     size_t used_ = 0;
     uint64_t total_ = 0;  // bytes
+    bool portable_ = false;
 };
 
 // `path` relative to `root` when it lies inside it (generic separators), else as it is.
