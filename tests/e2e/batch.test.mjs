@@ -126,17 +126,22 @@ test('batch: a job over its memory or time limit is failed and the batch goes on
     '--expressions', '1'], { encoding: 'utf8' });
   assert.equal(gen.status, 0, gen.stderr);
   const manifest = path.join(dir, 'manifest.jsonl');
+  // A 400 x 400 grid (24 MB of OBJ) needs far more than 32 MiB of address space; a one-target
+  // sample head builds in under 20 MiB (measured: docs/batch.md).
+  const grid = spawnSync(process.execPath, [path.join(ROOT, 'tools/bench/make_grid.mjs'), path.join(dir, 'grid'),
+    '--side', '400'], { encoding: 'utf8' });
+  assert.equal(grid.status, 0, grid.stderr);
   const lines = readFileSync(manifest, 'utf8').trim().split('\n').map((l) => JSON.parse(l));
-  // Four worker threads need their stacks: more address space than 16 MiB leaves.
-  lines[0].options.threads = 4;
+  lines[0] = { command: 'build', neutral: 'grid/neutral.obj', output: 'out/grid.glb' };
+  lines[1].options.threads = 1;
   writeFileSync(manifest, lines.map((l) => JSON.stringify(l)).join('\n') + '\n');
   const report = path.join(dir, 'r.jsonl');
-  const r = morphkit('batch', manifest, '--jobs', '2', '--job-memory', '16', '--report', report);
+  const r = morphkit('batch', manifest, '--jobs', '2', '--job-memory', '32', '--report', report);
   assert.equal(r.code, 1, r.stderr);
   const [mem, ok] = readReport(report);
   assert.equal(mem.status, 'failed');
   assert.equal(mem.exitCode, 1);
-  assert.match(mem.message, /ran out of memory under the job's limit of 16 MiB/);
+  assert.match(mem.message, /ran out of memory under the job's limit of 32 MiB/);
   assert.equal(ok.status, 'ok', 'the other job still ran');
   assertValid(path.join(dir, ok.output));
   assert.ok(!existsSync(path.join(dir, mem.output)), 'no output of the failed job');
@@ -145,6 +150,32 @@ test('batch: a job over its memory or time limit is failed and the batch goes on
   assert.equal(t.code, 1, t.stderr);
   for (const j of readReport(report)) assert.match(j.message, /took longer than the job's time limit of 0.001 s/);
   assert.match(t.stderr, /0 ok, 0 skipped, 2 failed \(lines 1, 2\)/);
+});
+
+test('batch: extract, animate and targets lines, on a batch\'s outputs', () => {
+  const dir = tempDir('morphkit-batch-');
+  const gen = spawnSync(process.execPath, [path.join(ROOT, 'tools/batch_sample.mjs'), dir, '--variants', '2',
+    '--expressions', '1'], { encoding: 'utf8' });
+  assert.equal(gen.status, 0, gen.stderr);
+  assert.equal(morphkit('batch', path.join(dir, 'manifest.jsonl')).code, 0);
+  const edits = [
+    { command: 'extract', input: 'out/j001.glb', output: 'extracted/j001' },
+    { command: 'animate', input: 'out/j002.glb', output: 'edited/anim.glb', replaceClips: true, options: { frames: 12 } },
+    { command: 'targets', input: 'out/j001.glb', output: 'edited/renamed.glb', rename: ['anger=angry'] },
+  ];
+  const manifest = path.join(dir, 'edits.jsonl');
+  writeFileSync(manifest, edits.map((l) => JSON.stringify(l)).join('\n') + '\n');
+  assertSchema('batch-manifest.schema.json', edits.map((l) => JSON.stringify(l)), 'edits.jsonl');
+  const report = path.join(dir, 'edits-report.jsonl');
+  const r = morphkit('batch', manifest, '--jobs', '2', '--report', report);
+  assert.equal(r.code, 0, r.stderr);
+  assertSchema('batch-report-line.schema.json', readFileSync(report, 'utf8').trim().split('\n'), 'edits-report.jsonl');
+  assert.deepEqual(readReport(report).map((j) => [j.command, j.status]), [['extract', 'ok'], ['animate', 'ok'], ['targets', 'ok']]);
+  assert.ok(existsSync(path.join(dir, 'extracted/j001/neutral.obj')));
+  assertValid(path.join(dir, 'edited/anim.glb'), path.join(dir, 'edited/renamed.glb'));
+  const again = morphkit('batch', manifest, '--report', report);
+  assert.equal(again.code, 0, again.stderr);
+  assert.deepEqual(readReport(report).map((j) => j.status), ['skipped', 'skipped', 'skipped']);
 });
 
 test('batch: a manifest with no valid line exits 2', () => {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -149,8 +150,15 @@ void runIsolated(const std::vector<const BatchJob*>& jobs, unsigned parallel, un
             ++next;
         }
         std::vector<pollfd> fds;
-        for (const auto& c : running) fds.push_back({c.fd, POLLIN, 0});
-        ::poll(fds.data(), fds.size(), 100);  // ms: how often time limits are looked at
+        int wait = 1000;  // ms; until the nearest time limit, so a job is killed within a ms of it
+        for (const auto& c : running) {
+            fds.push_back({c.fd, POLLIN, 0});
+            if (options.jobTimeout > 0 && !c.timedOut) {
+                const double left = options.jobTimeout - std::chrono::duration<double>(Clock::now() - c.start).count();
+                wait = std::min(wait, std::max(1, int(std::ceil(left * 1000))));
+            }
+        }
+        ::poll(fds.data(), fds.size(), wait);
         for (size_t i = running.size(); i-- > 0;) {
             Child& c = running[i];
             bool done = false;
@@ -161,7 +169,9 @@ void runIsolated(const std::vector<const BatchJob*>& jobs, unsigned parallel, un
                 else if (n == 0 || errno != EINTR) done = true;
             }
             const double age = std::chrono::duration<double>(Clock::now() - c.start).count();
-            if (!done && !c.timedOut && options.jobTimeout > 0 && age > options.jobTimeout) {
+            // A job whose whole result line has arrived has ended in time; only one still running is killed.
+            const bool complete = !c.data.empty() && c.data.back() == '\n';
+            if (!done && !complete && !c.timedOut && options.jobTimeout > 0 && age > options.jobTimeout) {
                 ::kill(c.pid, SIGKILL);
                 c.timedOut = true;
             }
