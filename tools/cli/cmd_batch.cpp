@@ -58,9 +58,10 @@ int summarize(const BatchPlan& plan, const std::vector<JobResult>& results, doub
         if (!e.advice.empty()) std::fprintf(stderr, "morphkit: hint: %s\n", e.advice.c_str());
     }
     const double rate = seconds > 0 ? double(results.size()) / seconds : 0.0;
-    std::fprintf(stderr, "morphkit: batch %s: %zu ok, %zu skipped, %zu failed%s%s%s in %.2f s (%.1f jobs/s)\n",
-                 plan.manifest.c_str(), ok, skipped, failed, failed == 1 ? " (line " : failed ? " (lines " : "", failedLines.c_str(),
-                 failed ? ")" : "", seconds, rate);
+    if (!output().quiet)
+        std::fprintf(stderr, "morphkit: batch %s: %zu ok, %zu skipped, %zu failed%s%s%s in %.2f s (%.1f jobs/s)\n",
+                     plan.manifest.c_str(), ok, skipped, failed, failed == 1 ? " (line " : failed ? " (lines " : "",
+                     failedLines.c_str(), failed ? ")" : "", seconds, rate);
     return code;
 }
 
@@ -70,6 +71,16 @@ int runBatchCommand(const BatchArgs& args) {
     for (const auto& e : plan.value().invalid)  // with --line, only the lines asked for
         if (args.lines.empty() || std::find(args.lines.begin(), args.lines.end(), e.line) != args.lines.end())
             reportError(e);
+    for (const int line : args.lines) {  // --line names a line that holds a request (valid or not)
+        const auto& p = plan.value();
+        const bool job = std::any_of(p.jobs.begin(), p.jobs.end(), [&](const BatchJob& j) { return j.line == line; });
+        const bool bad = std::any_of(p.invalid.begin(), p.invalid.end(), [&](const Error& e) { return e.line == line; });
+        if (!job && !bad) {
+            std::fprintf(stderr, "morphkit: error: --line %d: %s has no request on that line (%s)\n", line,
+                         args.manifest.c_str(), counted(p.lines, "non-blank line").c_str());
+            return kUsage;
+        }
+    }
     if (plan.value().jobs.empty()) {
         std::fprintf(stderr, "morphkit: error: %s: no valid line (%s)\n", args.manifest.c_str(),
                      counted(plan.value().lines, "line").c_str());
@@ -97,7 +108,8 @@ int runBatchCommand(const BatchArgs& args) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (showProgress) std::fprintf(stderr, "\n");
     for (const auto& r : results)
-        for (const auto& w : r.warnings) std::fprintf(stderr, "morphkit: warning: line %d: %s\n", r.line, w.message.c_str());
+        for (const auto& w : r.warnings)  // through warn(): --warnings-as-errors counts them
+            warn(Warning{plan.value().manifest, r.line, w.message});
     int code = summarize(plan.value(), results, seconds);
     if (!args.report.empty()) {
         std::string text;

@@ -33,8 +33,9 @@ struct Child {
     bool timedOut = false;
 };
 
-JobResult failedJob(const BatchJob& job, const std::string& message, const std::string& advice) {
+JobResult failedJob(const BatchJob& job, const std::string& message, const std::string& advice, unsigned threads = 0) {
     JobResult r;
+    r.threads = job.threadsGiven ? job.build.build.build.threads : threads;
     r.line = job.line;
     r.command = batchCommandName(job.command);
     r.output = batch::relativeTo(job.outputs.front(), job.root);
@@ -63,8 +64,9 @@ JobResult failedJob(const BatchJob& job, const std::string& message, const std::
         const bool outOfMemory = options.jobMemory > 0 || dynamic_cast<const std::bad_alloc*>(&e);
         line = jobReportJson(outOfMemory ? failedJob(job, "ran out of memory under the job's limit of " + memory + " (" +
                                                               e.what() + ")",
-                                                     "raise --job-memory, or split the job")
-                                         : failedJob(job, std::string("internal error: ") + e.what(), "please report this"));
+                                                     "raise --job-memory, or split the job", threads)
+                                         : failedJob(job, std::string("internal error: ") + e.what(), "please report this",
+                                                     threads));
     }
     line += "\n";
     for (size_t at = 0; at < line.size();) {
@@ -76,7 +78,7 @@ JobResult failedJob(const BatchJob& job, const std::string& message, const std::
 }
 
 // The child's result, or why there is none.
-JobResult reap(const BatchJob& job, Child& c, const BatchRunOptions& options) {
+JobResult reap(const BatchJob& job, Child& c, const BatchRunOptions& options, unsigned threads) {
     int status = 0;
     while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
     }
@@ -88,16 +90,17 @@ JobResult reap(const BatchJob& job, Child& c, const BatchRunOptions& options) {
         char limit[32];
         std::snprintf(limit, sizeof limit, "%g", options.jobTimeout);
         r = failedJob(job, std::string("took longer than the job's time limit of ") + limit + " s and was killed",
-                      "raise --job-timeout, or split the job");
+                      "raise --job-timeout, or split the job", threads);
     } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && parsed) {
         r = parsed.value();
     } else if (WIFSIGNALED(status)) {
         const int sig = WTERMSIG(status);
         r = failedJob(job, "the job's process ended on signal " + std::to_string(sig) + " (" + strsignal(sig) + ")",
                       sig == SIGSEGV || sig == SIGABRT ? "a crash: please report it with this manifest line"
-                                                       : "the job's memory limit (--job-memory) or another process killed it");
+                                                       : "the job's memory limit (--job-memory) or another process killed it",
+                      threads);
     } else {
-        r = failedJob(job, "the job's process ended without a result", "please report this");
+        r = failedJob(job, "the job's process ended without a result", "please report this", threads);
     }
     r.seconds = seconds;
     return r;
@@ -176,7 +179,7 @@ void runIsolated(const std::vector<const BatchJob*>& jobs, unsigned parallel, un
                 c.timedOut = true;
             }
             if (!done) continue;
-            results[c.job] = reap(*jobs[c.job], c, options);
+            results[c.job] = reap(*jobs[c.job], c, options, threads);
             ended(results[c.job]);
             running.erase(running.begin() + long(i));
         }
