@@ -9,6 +9,7 @@
 //               morphkit/pointer.hpp   KHR_animation_pointer: per-target weight channels
 //               morphkit/speech.hpp    TTS visemes and lip-sync cues: readers, viseme tables, curves
 //   edit        morphkit/commands.hpp  extract / animate / targets requests (over edit.hpp)
+//   batch       morphkit/batch.hpp     manifests of requests run in parallel, incremental, fault-isolated
 //   look        morphkit/inspect.hpp   inspectFile, readGltfBundle (validate's input)
 //               morphkit/engines.hpp   engine presets and what an engine plays differently
 //   report      morphkit/reports.hpp   the JSON reports, exit codes
@@ -35,6 +36,7 @@
 
 #include "morphkit/commands.hpp"
 #include "morphkit/edit.hpp"
+#include "morphkit/batch.hpp"
 
 #include "morphkit/inspect.hpp"
 #include "morphkit/engines.hpp"

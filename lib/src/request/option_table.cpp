@@ -3,6 +3,8 @@
 // of BuildFileOptions that the stages read; the default is whatever that field's initialiser says, so
 // it lives once, in the struct.
 #include "morphkit/options.hpp"
+#include "morphkit/pointer.hpp"
+#include "morphkit/speech.hpp"
 
 #include "morphkit/engines.hpp"
 

@@ -1,6 +1,8 @@
 // What the option table's rows mean (morphkit/options.hpp): values checked against their row, the
 // rules between options, spellings, the enum name tables and "did you mean".
 #include "morphkit/options.hpp"
+#include "morphkit/pointer.hpp"
+#include "morphkit/speech.hpp"
 
 #include "morphkit/engines.hpp"
 
