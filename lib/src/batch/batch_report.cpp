@@ -15,12 +15,18 @@ const char* kindName(ErrorKind kind) {
         case ErrorKind::Usage: return "usage";
         case ErrorKind::Input: return "input";
         case ErrorKind::Output: return "output";
+        case ErrorKind::MissingTool: return "missing_tool";
+        case ErrorKind::ToolFailed: return "tool_failed";
     }
     return "input";
 }
 
 ErrorKind kindFrom(const std::string& name) {
-    return name == "usage" ? ErrorKind::Usage : name == "output" ? ErrorKind::Output : ErrorKind::Input;
+    return name == "usage"          ? ErrorKind::Usage
+           : name == "output"       ? ErrorKind::Output
+           : name == "missing_tool" ? ErrorKind::MissingTool
+           : name == "tool_failed"  ? ErrorKind::ToolFailed
+                                    : ErrorKind::Input;
 }
 
 // "FILE:LINE: message": the place first, as the CLI prints errors. Option keys as "key".
