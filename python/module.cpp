@@ -19,24 +19,13 @@ using namespace morphkit;
 
 namespace {
 
-const char* kindName(ErrorKind kind) {
-    switch (kind) {
-        case ErrorKind::Usage: return "usage";
-        case ErrorKind::Input: return "input";
-        case ErrorKind::Output: return "output";
-        case ErrorKind::MissingTool: return "missing_tool";
-        case ErrorKind::ToolFailed: return "tool_failed";
-    }
-    return "input";
-}
-
 // Python spells an option by its keyword: position_bits.
 std::string pythonSpelling(const OptionSpec& spec) { return optionPythonName(spec); }
 
 py::dict errorDict(const Error& error) {
     const Error e = spelledError(error, pythonSpelling);
     py::dict d;
-    d["kind"] = kindName(e.kind);
+    d["kind"] = errorKindName(e.kind);
     d["file"] = e.file;
     d["line"] = e.line;
     d["message"] = e.message;
@@ -382,6 +371,7 @@ py::tuple targets(const std::string& input, const std::string& output, const std
                   const std::vector<std::string>& add, const std::vector<std::string>& replace,
                   const std::vector<std::string>& remove, const std::vector<std::string>& rename,
                   const std::vector<std::string>& renameMaps, const std::string& reorder, double scale,
+                  const std::vector<std::string>& combine, const std::vector<std::string>& addVisemes,
                   const py::dict& options) {
     Diagnostics diag;
     auto limits = limitsOf(options);
@@ -390,6 +380,7 @@ py::tuple targets(const std::string& input, const std::string& output, const std
     request.input = input, request.output = output, request.select.mesh = mesh;
     request.add = add, request.replace = replace, request.remove = remove, request.rename = rename;
     request.renameMaps = renameMaps, request.reorder = reorder, request.scale = float(scale);
+    request.combine = combine, request.addVisemes = addVisemes;
     request.limits = limits.value();
     auto r = runTargets(request, diag);
     if (!r) return outcome(r, py::none(), diag);
@@ -402,8 +393,7 @@ py::tuple targets(const std::string& input, const std::string& output, const std
 // The report of a failed build (the same writer as a successful one's): for build(report=...).
 std::string failureReport(const std::string& output, const std::string& kind, const std::string& file, int line,
                           const std::string& message, const std::string& hint) {
-    Error e{kind == "usage" ? ErrorKind::Usage : kind == "output" ? ErrorKind::Output : ErrorKind::Input, file, line,
-            message, hint};
+    Error e{errorKindFromName(kind), file, line, message, hint};
     BuildReportInput in;
     in.output = output;
     in.error = &e;

@@ -490,15 +490,43 @@ def _pairs(value, what):
     return out
 
 
+def _combines(combine):
+    """combine= as the CLI's NAME=W1*A+W2*B specs: a dict {name: {target: weight}} or the specs."""
+    if combine is None:
+        return []
+    if isinstance(combine, str):
+        return [combine]
+    if isinstance(combine, dict):
+        specs = []
+        for name, mix in combine.items():
+            if not isinstance(mix, dict) or not mix:
+                raise UsageError(f"combine[{name!r}] must be a non-empty dict {{target: weight}}, not {mix!r}",
+                                 option="combine")
+            for target, weight in mix.items():
+                if isinstance(weight, bool) or not isinstance(weight, (int, float)):
+                    raise UsageError(f"combine[{name!r}][{target!r}] must be a number, not {weight!r}", option="combine")
+                if any(c in str(target) + str(name) for c in "+*="):
+                    raise UsageError(f"combine[{name!r}]: a name with '+', '*' or '=' cannot be combined from Python "
+                                     "(the spec syntax); rename it first", option="combine")
+            # "1e+20" would split at its '+': exponents are written without it
+            specs.append(f"{name}=" + "+".join(format(float(w), ".17g").replace("e+", "e") + f"*{t}"
+                                               for t, w in mix.items()))
+        return specs
+    return [str(c) for c in combine]
+
+
 def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=(), rename=None, rename_maps=(),
-            reorder=None, scale=1.0, **limits):
+            reorder=None, scale=1.0, combine=None, add_visemes=None, **limits):
     """Edit a mesh's morph targets in an existing glTF file, as ``morphkit targets`` does (in this
     order: replace, remove, rename, add, reorder); clips are remapped, everything else kept.
 
     source: a .glb/.gltf path, or its bytes. output: a .glb or .gltf path; None: nothing is written and
     "glb" holds the .glb's bytes. add, replace: {name: shape OBJ} (extract's neutral topology);
     remove: names; rename: {old: new}; rename_maps: JSON files {"old": "new"}; reorder: every
-    target's name in the new order; scale: the scale the shapes were extracted with.
+    target's name in the new order; scale: the scale the shapes were extracted with. combine: new
+    targets as weighted sums of existing ones, {name: {target: weight}} (or the CLI's
+    "NAME=W1*A+W2*B" specs); add_visemes: "oculus" adds the 15 Oculus visemes made from ARKit
+    targets (docs/speech.md), as ``--combine`` / ``--add-visemes`` do.
 
     Returns a dict: mesh, before, after, clips_remapped, files ({path: bytes}), glb."""
     limits = _check_options(dict(limits), _LIMITS, "targets")
@@ -510,7 +538,8 @@ def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=()
     with _Input(source) as path:
         value = _finish(_morphkit.targets(path, output, "" if mesh is None else str(mesh), _pairs(add, "add"),
                                           _pairs(replace, "replace"), remove, _pairs(rename, "rename"), maps, order,
-                                          float(scale), limits))
+                                          float(scale), _combines(combine),
+                                          [] if add_visemes is None else [str(add_visemes)], limits))
     return _files(value, output)
 
 

@@ -516,3 +516,21 @@ def test_validate_is_the_cli_validate(tmp_path):
     code = f"import morphkit\ntry:\n    morphkit.validate({str(out)!r})\nexcept morphkit.ToolError as e:\n    print('ToolError', e)"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert r.stdout.startswith("ToolError") and "Node.js" in r.stdout, r.stdout + r.stderr
+
+
+def test_targets_combine_and_add_visemes_are_the_cli_options(tmp_path):
+    src = tmp_path / "src.glb"
+    morphkit.build(HEAD / "neutral.obj", HEAD_TARGETS, src)
+    out = tmp_path / "py.glb"
+    r = morphkit.targets(src, out, combine={"both": {"happiness": 0.5, "surprised": -0.25}})
+    assert r["after"] == r["before"] + ["both"]
+    cli("targets", src, "--combine", "both=0.5*happiness+-0.25*surprised", "-o", tmp_path / "cli.glb")
+    assert out.read_bytes() == (tmp_path / "cli.glb").read_bytes()
+    with pytest.raises(morphkit.UsageError, match="combine"):
+        morphkit.targets(src, combine={"x": {"happiness": "lots"}})
+    with pytest.raises(morphkit.UsageError):
+        morphkit.targets(src, combine={"x": {"nothere": 1.0}})
+    # no ARKit targets on the Ekman head: every recipe term is dropped, with warnings, not silently
+    with pytest.warns(morphkit.MorphkitWarning):
+        v = morphkit.targets(src, add_visemes="oculus")
+    assert "viseme_aa" in v["after"]

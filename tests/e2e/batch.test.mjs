@@ -188,3 +188,35 @@ test('batch: a manifest with no valid line exits 2', () => {
   assert.match(r.stderr, /m\.jsonl:2: "bild" is not a batch command/);
   assert.match(r.stderr, /did you mean "build"/);
 });
+
+test('batch: what inputs name in turn counts (a timeline\'s capture take, a .gltf\'s buffer)', () => {
+  const dir = tempDir('morphkit-batch-');
+  const gen = spawnSync(process.execPath, [path.join(ROOT, 'tools/batch_sample.mjs'), dir, '--variants', '1',
+    '--expressions', '1'], { encoding: 'utf8' });
+  assert.equal(gen.status, 0, gen.stderr);
+  writeFileSync(path.join(dir, 'take.csv'), 'time,anger\n0,0\n0.5,0.8\n1,0\n');
+  writeFileSync(path.join(dir, 'tl.json'), JSON.stringify({ clips: [{ name: 'take', capture: 'take.csv' }] }));
+  const lines = [
+    { command: 'build', neutral: 'heads/h001/neutral.obj', targetsDir: 'heads/h001', output: 'out/take.gltf',
+      options: { timeline: 'tl.json' } },
+  ];
+  const manifest = path.join(dir, 'm.jsonl');
+  writeFileSync(manifest, lines.map((l) => JSON.stringify(l)).join('\n') + '\n');
+  const edit = path.join(dir, 'e.jsonl');
+  writeFileSync(edit, JSON.stringify({ command: 'extract', input: 'out/take.gltf', output: 'x' }) + '\n');
+  const report = path.join(dir, 'r.jsonl');
+  const statuses = (m) => {
+    const r = morphkit('batch', m, '--report', report);
+    assert.equal(r.code, 0, r.stderr);
+    return readReport(report).map((j) => j.status);
+  };
+  assert.deepEqual(statuses(manifest), ['ok']);
+  assert.deepEqual(statuses(edit), ['ok']);
+  assert.deepEqual(statuses(manifest), ['skipped']);
+  assert.deepEqual(statuses(edit), ['skipped']);
+  // The take changes: the build runs again; its .bin changes with it, so the extract runs again too.
+  writeFileSync(path.join(dir, 'take.csv'), 'time,anger\n0,0\n0.5,0.6\n1,0\n');
+  assert.deepEqual(statuses(manifest), ['ok']);
+  assert.deepEqual(statuses(edit), ['ok']);
+  assert.deepEqual(statuses(edit), ['skipped']);
+});

@@ -39,5 +39,9 @@ MORPHKIT_API std::string validateReportJson(const ValidateReport& report, int ex
 // The exit code a front end gives an error of this kind (README, "Exit codes"): 2 usage, 3 input,
 // 4 output.
 MORPHKIT_API int exitCodeOf(ErrorKind kind);
+// An error kind's name in the reports and in Python's error dicts ("usage", "input", "output",
+// "missing_tool", "tool_failed"), and back (an unknown name is Input).
+MORPHKIT_API const char* errorKindName(ErrorKind kind);
+MORPHKIT_API ErrorKind errorKindFromName(const std::string& name);
 
 }  // namespace morphkit

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 
@@ -201,6 +202,40 @@ std::vector<std::string> objSideFiles(const std::string& objPath, uint64_t maxBy
     return out;
 }
 
+// The files a timeline names (capture takes and maps, speech files and maps, relative to it): the
+// build reads them, so a change to one must rebuild. Not a timeline, or unreadable: none (the job
+// itself reports the error).
+std::vector<std::string> timelineSideFiles(const std::string& path, uint64_t maxBytes) {
+    auto text = readInputText(path, maxBytes);
+    if (!text) return {};
+    const auto doc = nlohmann::json::parse(text.value(), nullptr, false);
+    if (!doc.is_object() || !doc.contains("clips") || !doc["clips"].is_array()) return {};
+    const fs::path dir = fs::path(path).parent_path();
+    std::vector<std::string> out;
+    for (const auto& clip : doc["clips"]) {
+        if (!clip.is_object()) continue;
+        for (const char* key : {"capture", "captureMap", "speech", "speechMap"})
+            if (clip.contains(key) && clip[key].is_string()) out.push_back((dir / clip[key].get<std::string>()).string());
+    }
+    return out;
+}
+
+// The buffers and images a .gltf input names, with their bytes as readGltfBundle reads them
+// (under the path policy): an edit reads them, so they count. Refused ones are the job's error.
+void addGltfSideFiles(Sha256& sha, const std::string& path, const Limits& limits) {
+    std::string ext = fs::path(path).extension().string();
+    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".gltf") return;
+    Diagnostics diag;
+    auto bundle = readGltfBundle(path, limits, diag);
+    if (!bundle) return;
+    for (const auto& r : bundle.value().resources)
+        if (!r.refused) {
+            sha.add(r.uri + "\n" + std::to_string(r.bytes.size()) + "\n");
+            sha.add(r.bytes.data(), r.bytes.size());
+        }
+}
+
 }  // namespace morphkit::batch
 
 namespace morphkit {
@@ -219,6 +254,17 @@ Result<std::string> jobHash(const BatchJob& job) {
         if (!bytes) return bytes.error();
         sha.add(batch::relativeTo(f, job.root) + "\n" + std::to_string(bytes.value().size()) + "\n");
         sha.add(bytes.value().data(), bytes.value().size());
+    }
+    // What the named inputs name in turn: a timeline's takes and maps (one that cannot be read is
+    // hashed as missing: the job reports it), a .gltf's buffers and images.
+    const Limits limits = job.build.build.build.limits;
+    for (const auto& f : files) {
+        for (const auto& t : batch::timelineSideFiles(f, limits.maxSideFileBytes)) {
+            auto bytes = readInputFile(t, uint64_t(1) << 40);
+            sha.add(batch::relativeTo(t, job.root) + "\n" + (bytes ? std::to_string(bytes.value().size()) : "missing") + "\n");
+            if (bytes) sha.add(bytes.value().data(), bytes.value().size());
+        }
+        batch::addGltfSideFiles(sha, f, limits);
     }
     return sha.hex();
 }

@@ -2,6 +2,7 @@
 // CLI writes these lines to --report, Python parses them into dicts, and a child process sends its
 // parent the same line (jobResultFromJson reads it back).
 #include "batch_internal.hpp"
+#include "morphkit/reports.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -10,24 +11,6 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-const char* kindName(ErrorKind kind) {
-    switch (kind) {
-        case ErrorKind::Usage: return "usage";
-        case ErrorKind::Input: return "input";
-        case ErrorKind::Output: return "output";
-        case ErrorKind::MissingTool: return "missing_tool";
-        case ErrorKind::ToolFailed: return "tool_failed";
-    }
-    return "input";
-}
-
-ErrorKind kindFrom(const std::string& name) {
-    return name == "usage"          ? ErrorKind::Usage
-           : name == "output"       ? ErrorKind::Output
-           : name == "missing_tool" ? ErrorKind::MissingTool
-           : name == "tool_failed"  ? ErrorKind::ToolFailed
-                                    : ErrorKind::Input;
-}
 
 // "FILE:LINE: message": the place first, as the CLI prints errors. Option keys as "key".
 std::string placed(const std::string& file, int line, const std::string& option, const std::string& message) {
@@ -58,7 +41,7 @@ std::string jobReportJson(const JobResult& r) {
     if (r.error) {
         const Error& e = *r.error;
         j["message"] = placed(e.file, e.line, e.option, e.message);
-        j["error"] = ojson{{"kind", kindName(e.kind)}, {"file", e.file},   {"line", e.line},
+        j["error"] = ojson{{"kind", errorKindName(e.kind)}, {"file", e.file},   {"line", e.line},
                            {"option", e.option},       {"message", e.message}, {"advice", e.advice}};
     }
     j["hash"] = r.hash;
@@ -90,7 +73,7 @@ Result<JobResult> jobResultFromJson(const std::string& text) {
         r.output = j["output"].get<std::string>();
         if (j.contains("error")) {
             const auto& e = j["error"];
-            Error err{kindFrom(e["kind"].get<std::string>()), e["file"].get<std::string>(), e["line"].get<int>(),
+            Error err{errorKindFromName(e["kind"].get<std::string>()), e["file"].get<std::string>(), e["line"].get<int>(),
                       e["message"].get<std::string>(), e["advice"].get<std::string>()};
             err.option = e["option"].get<std::string>();
             r.error = err;

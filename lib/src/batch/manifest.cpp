@@ -5,6 +5,7 @@
 // that is an input or another line's output. A bad line becomes an Error naming the manifest and
 // the line; the other lines still run.
 #include "batch_internal.hpp"
+#include "request/similar.hpp"
 
 #include "morphkit/morphkit.hpp"
 
@@ -32,22 +33,6 @@ const std::map<std::string, std::vector<std::string>>& commandMembers() {
                      "options"}},
     };
     return m;
-}
-
-// Levenshtein distance, for "did you mean" among a command's members.
-size_t editDistance(const std::string& a, const std::string& b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-        size_t diag = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= b.size(); ++j) {
-            const size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-            diag = up;
-        }
-    }
-    return row[b.size()];
 }
 
 std::string nearest(const std::string& word, const std::vector<std::string>& names) {

@@ -100,6 +100,23 @@ int exitCodeOf(ErrorKind kind) {
     return 1;
 }
 
+const char* errorKindName(ErrorKind kind) {
+    switch (kind) {
+        case ErrorKind::Usage: return "usage";
+        case ErrorKind::Input: return "input";
+        case ErrorKind::Output: return "output";
+        case ErrorKind::MissingTool: return "missing_tool";
+        case ErrorKind::ToolFailed: return "tool_failed";
+    }
+    return "input";
+}
+
+ErrorKind errorKindFromName(const std::string& name) {
+    for (ErrorKind k : {ErrorKind::Usage, ErrorKind::Input, ErrorKind::Output, ErrorKind::MissingTool, ErrorKind::ToolFailed})
+        if (name == errorKindName(k)) return k;
+    return ErrorKind::Input;
+}
+
 std::string sampleReportJson(const SampleReport& report) {
     nlohmann::json j{{"file", report.file}, {"clips", nlohmann::json::array()}};
     for (const auto& clip : report.clips)

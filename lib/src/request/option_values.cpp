@@ -1,6 +1,7 @@
 // What the option table's rows mean (morphkit/options.hpp): values checked against their row, the
 // rules between options, spellings, the enum name tables and "did you mean".
 #include "morphkit/options.hpp"
+#include "request/similar.hpp"
 #include "morphkit/pointer.hpp"
 #include "morphkit/speech.hpp"
 
@@ -91,6 +92,9 @@ Result<OptionValue> checkNumber(const OptionSpec& spec, double v) {
     return OptionValue(v);
 }
 
+
+}  // namespace
+
 size_t editDistance(const std::string& a, const std::string& b) {
     std::vector<size_t> row(b.size() + 1);
     for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -105,8 +109,6 @@ size_t editDistance(const std::string& a, const std::string& b) {
     }
     return row[b.size()];
 }
-
-}  // namespace
 
 const char* normalsModeName(NormalsMode m) { return kNormals.name(m); }
 std::optional<NormalsMode> normalsModeFromName(const std::string& n) { return kNormals.parse(n); }
