@@ -44,6 +44,35 @@ Error fileError(const std::string& path, const std::string& what) {
     return Error{ErrorKind::Input, path, 0, what, "check the file with the Khronos glTF-Validator"};
 }
 
+// A sampler's mode, key times (checked: SCALAR, finite, strictly increasing, as the evaluator's
+// binary search needs) and output values, as stored. Counts are checked by the caller.
+struct SamplerData {
+    SamplerMode mode = SamplerMode::Linear;
+    std::vector<float> input, output;
+};
+
+Result<SamplerData> readSampler(const tinygltf::Model& model, const tinygltf::AnimationSampler& sampler,
+                                const std::string& where, const std::string& path) {
+    SamplerData d;
+    const auto mode = modeOf(sampler.interpolation);
+    if (!mode) return fileError(path, where + "unknown interpolation '" + sampler.interpolation + "'");
+    d.mode = *mode;
+    int components = 0;
+    auto input = readAccessor(model, sampler.input, components);
+    if (!input) return Error{input.error().kind, path, 0, where + input.error().message, input.error().advice};
+    const std::string inputAt = "/accessors/" + std::to_string(sampler.input);
+    if (components != 1) return fileError(path, where + inputAt + ": sampler input must be SCALAR key times");
+    for (size_t k = 0; k < input.value().size(); ++k)
+        if (!std::isfinite(input.value()[k]) || (k > 0 && !(input.value()[k] > input.value()[k - 1])))
+            return fileError(path, where + inputAt + ": key time " + std::to_string(k) +
+                                       " is not finite or not greater than the one before (times must strictly increase)");
+    auto output = readAccessor(model, sampler.output, components);
+    if (!output) return Error{output.error().kind, path, 0, where + output.error().message, output.error().advice};
+    d.input = std::move(input.value());
+    d.output = std::move(output.value());
+    return d;
+}
+
 Result<WeightTrack> readTrack(const tinygltf::Model& model, const tinygltf::Animation& anim,
                               const tinygltf::AnimationChannel& ch, const std::string& path) {
     const std::string where = "animation '" + anim.name + "': ";
@@ -55,25 +84,13 @@ Result<WeightTrack> readTrack(const tinygltf::Model& model, const tinygltf::Anim
     const auto& mesh = model.meshes[size_t(node.mesh)];
     const auto& sampler = anim.samplers[size_t(ch.sampler)];
     WeightTrack track;
-    const auto mode = modeOf(sampler.interpolation);
-    if (!mode) return fileError(path, where + "unknown interpolation '" + sampler.interpolation + "'");
-    track.mode = *mode;
+    auto data = readSampler(model, sampler, where, path);
+    if (!data) return data.error();
+    track.mode = data.value().mode;
     track.n = mesh.primitives[0].targets.size();  // the count the validator checks against, too
     track.names = targetNamesOf(mesh, track.n);
-    int components = 0;
-    auto input = readAccessor(model, sampler.input, components);
-    if (!input) return Error{input.error().kind, path, 0, where + input.error().message, input.error().advice};
-    // The evaluator's binary search needs what the spec demands: scalar, finite, strictly increasing times.
-    const std::string inputAt = "/accessors/" + std::to_string(sampler.input);
-    if (components != 1) return fileError(path, where + inputAt + ": sampler input must be SCALAR key times");
-    for (size_t k = 0; k < input.value().size(); ++k)
-        if (!std::isfinite(input.value()[k]) || (k > 0 && !(input.value()[k] > input.value()[k - 1])))
-            return fileError(path, where + inputAt + ": key time " + std::to_string(k) +
-                                       " is not finite or not greater than the one before (times must strictly increase)");
-    auto output = readAccessor(model, sampler.output, components);
-    if (!output) return Error{output.error().kind, path, 0, where + output.error().message, output.error().advice};
-    track.input = std::move(input.value());
-    track.output = std::move(output.value());
+    track.input = std::move(data.value().input);
+    track.output = std::move(data.value().output);
     const size_t per = track.mode == SamplerMode::CubicSpline ? 3 : 1;
     if (track.input.empty() || track.output.size() != track.input.size() * track.n * per)
         return fileError(path, where + "sampler output holds " + std::to_string(track.output.size()) +
@@ -91,22 +108,11 @@ Result<ElementTrack> readElement(const tinygltf::Model& model, const tinygltf::A
     const auto& sampler = anim.samplers[size_t(ch.sampler)];
     ElementTrack e;
     e.target = target;
-    const auto mode = modeOf(sampler.interpolation);
-    if (!mode) return fileError(path, where + "unknown interpolation '" + sampler.interpolation + "'");
-    e.mode = *mode;
-    int components = 0;
-    auto input = readAccessor(model, sampler.input, components);
-    if (!input) return Error{input.error().kind, path, 0, where + input.error().message, input.error().advice};
-    const std::string inputAt = "/accessors/" + std::to_string(sampler.input);
-    if (components != 1) return fileError(path, where + inputAt + ": sampler input must be SCALAR key times");
-    for (size_t k = 0; k < input.value().size(); ++k)
-        if (!std::isfinite(input.value()[k]) || (k > 0 && !(input.value()[k] > input.value()[k - 1])))
-            return fileError(path, where + inputAt + ": key time " + std::to_string(k) +
-                                       " is not finite or not greater than the one before (times must strictly increase)");
-    auto output = readAccessor(model, sampler.output, components);
-    if (!output) return Error{output.error().kind, path, 0, where + output.error().message, output.error().advice};
-    e.input = std::move(input.value());
-    e.output = std::move(output.value());
+    auto data = readSampler(model, sampler, where, path);
+    if (!data) return data.error();
+    e.mode = data.value().mode;
+    e.input = std::move(data.value().input);
+    e.output = std::move(data.value().output);
     const size_t per = e.mode == SamplerMode::CubicSpline ? 3 : 1;
     if (e.input.empty() || e.output.size() != e.input.size() * per)
         return fileError(path, where + "the sampler of pointer \"" + pointer + "\" holds " +
