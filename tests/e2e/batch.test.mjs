@@ -87,7 +87,7 @@ test('batch: 40 jobs with --jobs 2, broken ones reported, outputs valid and as b
   assertValid(...outputs);
   const alone = path.join(dir, 'alone');
   mkdirSync(alone);
-  for (const [n, l] of good.slice(0, 6)) {
+  for (const [n, l] of good) {  // every one of them: a build of one expression takes ~0.1 s
     const flags = Object.entries(l.options).flatMap(([k, v]) => (v === true ? [flagOf(k)] : [flagOf(k), String(v)]));
     const out = path.join(alone, path.basename(l.output));
     build(path.join(dir, l.neutral), '--targets-dir', path.join(dir, l.targetsDir), ...flags, '-o', out);
