@@ -13,7 +13,7 @@ import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { ROOT, BIN, HEAD, build, morphkit, tempDir, assertValid, threeLoad } from './lib.mjs';
+import { ROOT, BIN, HEAD, build, morphkit, tempDir, assertValid, threeLoad, sampleByTarget } from './lib.mjs';
 
 const TOL = 1e-4;
 const FPS = 24;
@@ -26,18 +26,7 @@ const ASSIMP = path.join(path.dirname(BIN), 'morphkit_assimp_weights');
 const assimpSkip = existsSync(ASSIMP) ? false
   : `skipped: ${ASSIMP} is absent (built when libassimp-dev from tools/packages.txt is installed)`;
 
-// morphkit sample: { clip: { times, byTarget: { name: [w per frame] } } }.
-function sampled(file) {
-  const r = morphkit('sample', file, '--fps', String(FPS), '--format', 'json');
-  assert.equal(r.code, 0, r.stderr);
-  const out = {};
-  for (const c of JSON.parse(r.stdout).clips) {
-    const byTarget = {};
-    c.targets.forEach((t, i) => { byTarget[t] = c.weights.map((row) => row[i]); });
-    out[c.name] = { times: c.times, byTarget };
-  }
-  return out;
-}
+const sampled = (file) => sampleByTarget(file, FPS);
 
 // Largest |engine - sample| over every clip, frame and target; a clip or target the engine lacks fails.
 function maxDiff(want, got, engine, clips = Object.keys(want)) {

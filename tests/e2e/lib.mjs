@@ -46,3 +46,16 @@ export function threeLoad(file, ...args) {
 
 export const haveIct = existsSync(path.join(ICT, 'generic_neutral_mesh.obj'));
 export const ictSkip = haveIct ? false : `skipped: ${ICT} is absent (real-rig tests need ../shared/data/ict-facekit)`;
+
+// `morphkit sample --format json` at `fps`: { clip: { times, byTarget: { name: [w per frame] } } }.
+export function sampleByTarget(file, fps) {
+  const r = morphkit('sample', file, '--fps', String(fps), '--format', 'json');
+  if (r.code !== 0) throw new Error(`morphkit sample ${file} exited ${r.code}:\n${r.stderr}`);
+  const out = {};
+  for (const c of JSON.parse(r.stdout).clips) {
+    const byTarget = {};
+    c.targets.forEach((t, i) => { byTarget[t] = c.weights.map((row) => row[i]); });
+    out[c.name] = { times: c.times, byTarget };
+  }
+  return out;
+}

@@ -12,7 +12,7 @@ import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { ROOT, BIN, HEAD, build, morphkit, tempDir, assertValid, threeLoad } from './lib.mjs';
+import { ROOT, BIN, HEAD, build, morphkit, tempDir, assertValid, threeLoad, sampleByTarget } from './lib.mjs';
 import { readGlb, writeGlb } from '../../tools/viewer/glb.mjs';
 
 const TOL = 1e-5;
@@ -34,18 +34,7 @@ function pointerBuild(name, ...extra) {
   return file;
 }
 
-// morphkit sample: { clip: { times, byTarget: { name: [w per frame] } } }.
-function sampled(file) {
-  const r = morphkit('sample', file, '--fps', String(FPS), '--format', 'json');
-  assert.equal(r.code, 0, r.stderr);
-  const out = {};
-  for (const c of JSON.parse(r.stdout).clips) {
-    const byTarget = {};
-    c.targets.forEach((t, i) => { byTarget[t] = c.weights.map((row) => row[i]); });
-    out[c.name] = { times: c.times, byTarget };
-  }
-  return out;
-}
+const sampled = (file) => sampleByTarget(file, FPS);
 
 function maxDiff(want, got, label) {
   let worst = 0;
