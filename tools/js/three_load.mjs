@@ -3,10 +3,12 @@
 // engine sees: meshes, morph target names, animations, and optionally the
 // morph weights the AnimationMixer produces frame by frame.
 //
-//   node tools/js/three_load.mjs FILE [--sample] [--fps F] [--clip NAME] [--animation-pointer] [--layered]
+//   node tools/js/three_load.mjs FILE [--sample] [--fps F] [--clip NAME] [--animation-pointer] [--pointer-weights] [--layered]
 //
 // --animation-pointer registers @needle-tools/three-animation-pointer (KHR_animation_pointer,
-// docs/pointer.md); --layered also plays every clip at once, in one mixer, as "samples['*layered*']".
+// docs/pointer.md); --pointer-weights registers tools/viewer/pointer_weights.js, the shim that plays
+// /nodes/{n}/weights/{k} channels (both may be given, registered in the order given); --layered also plays every clip at once, in one
+// mixer, each action at weight 1, as "samples['*layered*']".
 //
 // Output (stdout, JSON):
 //   { "file", "meshes": [ { "name", "targetNames", "targetCount", "vertexCount", "primitives", "consistent" } ],
@@ -14,6 +16,8 @@
 //     "skinned": [ { "name", "bones", "boneInverses" } ],        // every SkinnedMesh (one per primitive)
 //     "samples": { clipName: [ [w0, w1, ...] per frame ] },   // only with --sample
 //     "sampledNodes": { clipName: nodeName },                   // only with --sample
+//     "primitiveSpread": { clipName: d },  // only with --sample: largest difference, over frames and
+//                                          // targets, between the sampled mesh and any other morphed mesh
 //     "warnings": [ "THREE.GLTFLoader: ..." ] }
 // Exit status: 0 loaded, 1 load failed, 2 usage error or unreadable file.
 import { readFileSync } from 'node:fs';
@@ -24,18 +28,19 @@ import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 
 function usage(msg) {
   if (msg) console.error(`three_load: ${msg}`);
-  console.error('usage: node tools/js/three_load.mjs FILE [--sample] [--fps F] [--clip NAME]');
+  console.error('usage: node tools/js/three_load.mjs FILE [--sample] [--fps F] [--clip NAME] [--animation-pointer] [--pointer-weights] [--layered]');
   process.exit(2);
 }
 
-const opts = { file: null, sample: false, fps: 24, clip: null, pointer: false, layered: false };
+const opts = { file: null, sample: false, fps: 24, clip: null, pointer: false, pointerWeights: false, plugins: [], layered: false };
 const argv = process.argv.slice(2);
 for (let i = 0; i < argv.length; i++) {
   const a = argv[i];
   if (a === '--sample') opts.sample = true;
   else if (a === '--fps') opts.fps = Number(argv[++i]);
   else if (a === '--clip') opts.clip = argv[++i];
-  else if (a === '--animation-pointer') opts.pointer = true;
+  else if (a === '--animation-pointer') { opts.pointer = true; opts.plugins.push(a); }
+  else if (a === '--pointer-weights') { opts.pointerWeights = true; opts.plugins.push(a); }
   else if (a === '--layered') opts.layered = opts.sample = true;
   else if (a.startsWith('--')) usage(`unknown option ${a}`);
   else if (opts.file === null) opts.file = a;
@@ -97,9 +102,15 @@ loader.register((parser) => {
   return { name: 'morphkit_node_resources' };
 });
 
-if (opts.pointer) {
-  const { GLTFAnimationPointerExtension } = await import('@needle-tools/three-animation-pointer');
-  loader.register((parser) => new GLTFAnimationPointerExtension(parser));
+// In the order given: the shim puts itself first either way (a test checks both orders).
+for (const plugin of new Set(opts.plugins)) {
+  if (plugin === '--pointer-weights') {
+    const { PointerWeightsPlugin } = await import('../viewer/pointer_weights.js');
+    loader.register((parser) => new PointerWeightsPlugin(parser));
+  } else {
+    const { GLTFAnimationPointerExtension } = await import('@needle-tools/three-animation-pointer');
+    loader.register((parser) => new GLTFAnimationPointerExtension(parser));
+  }
 }
 
 let gltf;
@@ -140,6 +151,16 @@ function firstMorphed() {
   gltf.scene.traverse((o) => { if (!found && o.isMesh && o.morphTargetInfluences?.length) found = o; });
   return found;
 }
+const morphed = [];
+gltf.scene.traverse((o) => { if (o.isMesh && o.morphTargetInfluences?.length) morphed.push(o); });
+// How far the other morphed meshes (a multi-primitive mesh's other primitives) are from `target`.
+function spread(target) {
+  let d = 0;
+  for (const m of morphed)
+    if (m.morphTargetInfluences.length === target.morphTargetInfluences.length)
+      m.morphTargetInfluences.forEach((w, i) => { d = Math.max(d, Math.abs(w - target.morphTargetInfluences[i])); });
+  return d;
+}
 
 // glTF animation names need not be unique; make the keys of "samples" unique.
 const clipKeys = [];
@@ -167,12 +188,13 @@ if (opts.sample) {
   }
   out.samples = {};
   out.sampledNodes = {};
+  out.primitiveSpread = {};
   for (const key of chosen) {
     const clip = gltf.animations[clipKeys.indexOf(key)];
     // Sample the object driven by the clip's first weights track (for a
     // multi-primitive mesh all child meshes get identical tracks).
     const track = clip.tracks.find((t) => t.name.endsWith('.morphTargetInfluences'));
-    if (!track && !opts.pointer) continue;
+    if (!track && !opts.pointer && !opts.pointerWeights) continue;
     // Pointer tracks name their node their own way: the first mesh with morph targets is sampled.
     const nodeName = track ? PropertyBinding.parseTrackName(track.name).nodeName : firstMorphed().name;
     const target = track ? PropertyBinding.findNode(gltf.scene, nodeName) : firstMorphed();
@@ -186,6 +208,7 @@ if (opts.sample) {
     action.clampWhenFinished = true;
     action.play();
     const frames = [];
+    let apart = 0;
     const last = Math.round(clip.duration * opts.fps);
     for (let k = 0; k <= last; k++) {
       // Once a LoopOnce action reaches its end, clampWhenFinished pauses it,
@@ -196,11 +219,13 @@ if (opts.sample) {
       // evaluated at exactly k/fps, with no accumulated rounding.
       mixer.setTime(k / opts.fps);
       frames.push(Array.from(target.morphTargetInfluences));
+      apart = Math.max(apart, spread(target));
     }
     mixer.stopAllAction();
     mixer.uncacheRoot(gltf.scene);
     out.samples[key] = frames;
     out.sampledNodes[key] = nodeName;
+    out.primitiveSpread[key] = apart;
   }
 }
 // Every clip at once in one mixer (each action at full weight), as an engine layers clips.
@@ -216,12 +241,15 @@ if (opts.layered) {
   });
   const duration = Math.max(...gltf.animations.map((c) => c.duration));
   const frames = [];
+  let apart = 0;
   for (let k = 0; k <= Math.round(duration * opts.fps); k++) {
     for (const a of actions) a.reset();
     mixer.setTime(k / opts.fps);
     frames.push(Array.from(target.morphTargetInfluences));
+    apart = Math.max(apart, spread(target));
   }
   out.samples['*layered*'] = frames;
+  out.primitiveSpread['*layered*'] = apart;
 }
 out.warnings = warnings;
 // Indented, but each array of numbers (one frame of weights) on one line.

@@ -2,7 +2,9 @@
 // animation group names, and per target the largest world-space displacement it makes (metres for a
 // file in metres, quantized or not: Babylon applies the node transform). window.babylonResult =
 // { status: 'loaded'|'error', targetNames, meshes, animationNames, displacements, error };
-// window.babylonSample(times) plays the clips (below).
+// window.babylonSample(times) plays the clips (below). Per-target pointer clips
+// (/nodes/{n}/weights/{k}) play through babylon_pointer_weights.js unless ?shims=0 (Babylon alone);
+// the Layers panel plays several clips at once, each at its own weight (docs/viewer.md).
 import { Engine } from '@babylonjs/core/Engines/engine.js';
 import { Scene } from '@babylonjs/core/scene.js';
 import { ArcRotateCamera } from '@babylonjs/core/Cameras/arcRotateCamera.js';
@@ -29,13 +31,19 @@ DracoDecoder.DefaultConfiguration = {
 // KTX2/Basis textures (KHR_texture_basisu): Babylon's decoder module is replaced by a local one
 // (babylon_ktx2.js) built on the Basis transcoder three.js vendors; nothing comes from a CDN.
 import './babylon_ktx2.js';
+import { registerPointerWeights } from './babylon_pointer_weights.js';
+import { overlaps, overlapText } from './layers.js';
+
+const params = new URLSearchParams(location.search);
+const shims = params.get('shims') !== '0';
+if (shims) registerPointerWeights();
 
 const out = document.getElementById('out');
 const canvas = document.getElementById('canvas');
 window.babylonResult = { status: 'loading' };
 
 async function main() {
-  const src = new URLSearchParams(location.search).get('src');
+  const src = params.get('src');
   if (!src) throw new Error('no ?src=URL given');
   const engine = new Engine(canvas, true, { preserveDrawingBuffer: true });
   const scene = new Scene(engine);
@@ -131,8 +139,10 @@ async function main() {
     await scene.whenReadyAsync();  // the materials' shaders are rebuilt without the sampler
     scene.render();
   };
+  buildLayers(scene);
   window.babylonResult = {
     status: 'loaded',
+    pointerWeights: shims,
     targetNames: meshes[0]?.targetNames ?? [],
     meshes,
     animationNames,
@@ -146,3 +156,112 @@ main().catch((e) => {
 }).finally(() => {
   out.textContent = JSON.stringify(window.babylonResult, null, 2);
 });
+
+// ---------------------------------------------------------------------------------------------
+// Layers: several animation groups at once, each with its own weight (AnimationGroup.weight; Babylon
+// blends the groups that drive one influence by weight), and the overlaps between them.
+
+const $ = (id) => document.getElementById(id);
+const layerState = { on: new Map(), playing: false };  // group name -> weight, for groups switched on
+
+function buildLayers(scene) {
+  const groups = scene.animationGroups;
+  // The targets each group drives, as Babylon bound it: the names of the morph targets it animates.
+  const clipTargets = Object.fromEntries(groups.map((g) => [g.name, [...new Set(g.targetedAnimations
+    .filter((ta) => ta.animation.targetProperty === 'influence').map((ta) => ta.target.name))]]));
+  const fpsOf = (g) => g.targetedAnimations[0]?.animation.framePerSecond ?? 60;
+  const duration = Math.max(0, ...groups.map((g) => g.to / fpsOf(g)));
+  const managers = scene.meshes.map((m) => m.morphTargetManager).filter(Boolean);
+  const named = () => {
+    const out = {};
+    const mtm = managers[0];
+    for (let i = 0; mtm && i < mtm.numTargets; i++) out[mtm.getTarget(i).name] = mtm.getTarget(i).influence;
+    return out;
+  };
+  // Largest difference between the first mesh's influences and any other primitive's.
+  const spread = () => {
+    let d = 0;
+    for (const m of managers)
+      for (let i = 0; i < Math.min(m.numTargets, managers[0].numTargets); i++)
+        d = Math.max(d, Math.abs(m.getTarget(i).influence - managers[0].getTarget(i).influence));
+    return d;
+  };
+  const onNames = () => groups.map((g) => g.name).filter((n) => layerState.on.has(n));
+  const showOverlap = () => { $('overlap').textContent = overlapText(clipTargets, onNames()); };
+
+  function apply() {
+    for (const g of groups) {
+      if (!layerState.on.has(g.name)) { g.stop(); continue; }
+      if (!g.isStarted) { g.start(true, 1, g.from, g.to); if (!layerState.playing) g.pause(); }
+      g.weight = layerState.on.get(g.name);
+    }
+    showOverlap();
+  }
+  function set(name, on, weight) {
+    const g = groups.find((x) => x.name === name);
+    if (!g) throw new Error(`no animation group "${name}"`);
+    const w = weight ?? layerState.on.get(name) ?? 1;
+    if (on) layerState.on.set(name, w); else layerState.on.delete(name);
+    const row = document.querySelector(`[data-layer="${CSS.escape(name)}"]`);
+    if (row) { row.querySelector('input[type=checkbox]').checked = !!on; row.querySelector('input[type=range]').value = String(w); }
+    apply();
+  }
+  // Every switched-on group at t seconds (each held at its last frame after its end), one frame drawn.
+  function seek(t) {
+    layerState.playing = false;
+    $('layers-play').textContent = 'Play';
+    for (const g of groups) if (layerState.on.has(g.name)) { g.pause(); g.goToFrame(Math.min(g.to, t * fpsOf(g))); }
+    scene.render();
+    $('layers-time').value = String(t);
+    $('layers-time-label').textContent = `${t.toFixed(3)} s`;
+    return named();
+  }
+  function play() {
+    layerState.playing = !layerState.playing;
+    for (const g of groups) if (layerState.on.has(g.name)) { if (layerState.playing) g.play(true); else g.pause(); }
+    $('layers-play').textContent = layerState.playing ? 'Pause' : 'Play';
+  }
+
+  const box = $('layer-rows');
+  box.replaceChildren();
+  for (const g of groups) {
+    const row = document.createElement('div');
+    row.className = 'layer';
+    row.dataset.layer = g.name;
+    const label = document.createElement('label');
+    const check = document.createElement('input');
+    check.type = 'checkbox';
+    check.setAttribute('aria-label', `${g.name} on`);
+    label.append(check, ` ${g.name}`);
+    const weight = document.createElement('input');
+    Object.assign(weight, { type: 'range', min: '0', max: '1', step: '0.01', value: '1' });
+    weight.setAttribute('aria-label', `${g.name} weight`);
+    check.addEventListener('change', () => set(g.name, check.checked, Number(weight.value)));
+    weight.addEventListener('input', () => { if (check.checked) set(g.name, true, Number(weight.value)); });
+    row.append(label, weight);
+    box.append(row);
+  }
+  $('layers-time').max = String(duration);
+  $('layers-time').addEventListener('input', () => seek(Number($('layers-time').value)));
+  $('layers-play').addEventListener('click', play);
+  $('layers').hidden = groups.length === 0;
+  showOverlap();
+  window.babylonLayers = {
+    clipTargets,
+    set,
+    seek,
+    play,
+    overlaps: () => overlaps(clipTargets, onNames()),
+    get overlapText() { return $('overlap').textContent; },
+    // Each time in `times` (seconds): every target's influence, and how far the primitives are apart.
+    sample(times) {
+      const rows = {};
+      let apart = 0;
+      for (const t of times) {
+        for (const [n, w] of Object.entries(seek(t))) (rows[n] ??= []).push(w);
+        apart = Math.max(apart, spread());
+      }
+      return { rows, spread: apart };
+    },
+  };
+}
