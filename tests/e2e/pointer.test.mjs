@@ -7,6 +7,9 @@
 // 1.0.7, Babylon.js 9.33.1 (headless Chromium), Blender 3.4.1 and assimp 5.2.5 are each asked to play
 // the clips; none of them plays a /nodes/{n}/weights/{k} channel (each test asserts what it saw, so a
 // version that learns to play them fails here and the table is updated from the new figure).
+// With the viewer's shims (tools/viewer/pointer_weights.js for three.js, babylon_pointer_weights.js
+// for Babylon.js) both play each clip within 1e-5 of `morphkit sample` at every frame, on every
+// primitive, and all three clips at once (each at weight 1) give each target its own clip's weight.
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
@@ -123,6 +126,23 @@ test('--bake 30 per channel, and --frames clips own their target', () => {
 // The largest weight a clip keys: what an engine that plays nothing of it is off by.
 const peak = (want, clip) => Math.max(...Object.values(want[clip].byTarget).flat());
 
+// All clips at once: each target follows the clip that owns it (held at its last key after the clip
+// ends, as a clamped action and a group at its last frame do); a target no clip owns stays 0.
+function layeredWant(want, names) {
+  const frames = Math.max(...Object.values(want).map((c) => c.times.length));
+  const out = Object.fromEntries(names.map((n) => [n, new Array(frames).fill(0)]));
+  for (const [clip, targets] of Object.entries(OWNED))
+    for (const t of targets) {
+      const w = want[clip].byTarget[t];
+      out[t] = out[t].map((_, k) => w[Math.min(k, w.length - 1)]);
+    }
+  return out;
+}
+const longestTimes = (want) => Object.values(want).reduce((a, c) => (c.times.length > a.length ? c.times : a), []);
+
+// three.js frames as { target: [weight per frame] } for one clip key of three_load's samples.
+const threeByTarget = (r, key) => Object.fromEntries(r.meshes[0].targetNames.map((n, i) => [n, r.samples[key].map((f) => f[i])]));
+
 test('three.js + @needle-tools/three-animation-pointer 1.0.7: tracks made, weights not played (measured)', () => {
   const want = sampled(file);
   const r = threeLoad(file, '--sample', '--fps', String(FPS), '--animation-pointer', '--layered');
@@ -139,6 +159,67 @@ test('three.js + @needle-tools/three-animation-pointer 1.0.7: tracks made, weigh
     assert.ok(Object.values(got(clip)).flat().every((x) => x === 0), `three.js ${clip} now plays weights: update docs/engines.md`);
   }
   assert.ok(r.samples['*layered*'].flat().every((x) => x === 0), 'three.js layered now plays weights');
+});
+
+test('three.js + tools/viewer/pointer_weights.js: each clip within 1e-5 of morphkit sample on every primitive, and all three layered', () => {
+  const want = sampled(file);
+  const r = threeLoad(file, '--sample', '--fps', String(FPS), '--pointer-weights', '--layered');
+  assert.equal(r.meshes[0].primitives, 5, 'the sample head is a multi-primitive mesh (a Group in three.js)');
+  for (const clip of Object.keys(OWNED)) {
+    const a = r.animations.find((x) => x.name === clip);
+    // One track per channel per primitive.
+    assert.equal(a.tracks, OWNED[clip].length * r.meshes[0].primitives, clip);
+    const d = maxDiff(want[clip].byTarget, threeByTarget(r, clip), `three.js + shim ${clip}`);
+    const interp = readGlb(file).json.animations.find((x) => x.name === clip).samplers[0].interpolation;
+    console.log(`# three.js 0.187.0 + pointer_weights.js, clip ${clip} (${interp}): largest difference to morphkit sample ` +
+      `${d.toExponential(2)} over ${want[clip].times.length} frames; primitives apart by ${r.primitiveSpread[clip]}`);
+    assert.ok(d <= TOL, `three.js + shim ${clip} off by ${d}`);
+    assert.equal(r.primitiveSpread[clip], 0, `${clip}: every primitive plays the same weights`);
+  }
+  const names = r.meshes[0].targetNames;
+  const layered = { '*layered*': { byTarget: layeredWant(want, names) } };
+  const d = maxDiff(layered['*layered*'].byTarget, threeByTarget(r, '*layered*'), 'three.js layered');
+  console.log(`# three.js + pointer_weights.js, blink + talk + worry in one mixer (each action weight 1): ` +
+    `largest difference to each target's own clip ${d.toExponential(2)} over ${r.samples['*layered*'].length} frames`);
+  assert.ok(d <= TOL, `three.js layered off by ${d}`);
+  assert.equal(r.primitiveSpread['*layered*'], 0);
+});
+
+test('three.js: the shim and @needle-tools/three-animation-pointer together, in either order; a whole-array pointer plays too', () => {
+  // A material pointer on blink (the needle plugin's part) beside its two weight channels (the shim's).
+  const j = structuredClone(readGlb(file).json);
+  j.animations[0].channels.push({ sampler: 0, target: { path: 'pointer', extensions: { KHR_animation_pointer: {
+    pointer: '/materials/0/pbrMetallicRoughness/metallicFactor' } } } });
+  const both = path.join(dir, 'with-material.glb');
+  writeGlb(both, { json: j, bin: readGlb(file).bin });
+  assertValid(both);
+  const want = sampled(file);
+  for (const order of [['--pointer-weights', '--animation-pointer'], ['--animation-pointer', '--pointer-weights']]) {
+    const r = threeLoad(both, '--sample', '--fps', String(FPS), ...order);
+    const blink = r.animations.find((a) => a.name === 'blink');
+    assert.equal(blink.tracks, 2 * 5 + 1, `${order}: the shim's 10 weight tracks and the plugin's material track`);
+    for (const clip of Object.keys(OWNED)) {
+      const d = maxDiff(want[clip].byTarget, threeByTarget(r, clip), `${order} ${clip}`);
+      assert.ok(d <= TOL, `${order.join(' ')} ${clip} off by ${d}`);
+    }
+  }
+  // A pointer to the whole array (/nodes/0/weights) is read as a weights channel: the shared-key build,
+  // each weights channel rewritten as that pointer (CUBICSPLINE talk included).
+  const weights = path.join(dir, 'weights-for-array.glb'), array = path.join(dir, 'array-pointer.glb');
+  build(...ARGS, '-o', weights);
+  const w = readGlb(weights);
+  for (const a of w.json.animations)
+    for (const c of a.channels) c.target = { path: 'pointer', extensions: { KHR_animation_pointer: { pointer: `/nodes/${c.target.node}/weights` } } };
+  w.json.extensionsUsed = [...(w.json.extensionsUsed ?? []), 'KHR_animation_pointer'];
+  writeGlb(array, w);
+  assertValid(array);
+  const wantArray = sampled(weights);
+  const r = threeLoad(array, '--sample', '--fps', String(FPS), '--pointer-weights');
+  for (const clip of Object.keys(OWNED)) {
+    const d = maxDiff(wantArray[clip].byTarget, threeByTarget(r, clip), `array pointer ${clip}`);
+    console.log(`# three.js + pointer_weights.js, /nodes/0/weights pointer, clip ${clip}: largest difference ${d.toExponential(2)}`);
+    assert.ok(d <= TOL, `array pointer ${clip} off by ${d}`);
+  }
 });
 
 test('three.js without the plugin: no tracks (measured)', () => {
@@ -158,7 +239,8 @@ test('Babylon.js 9.33.1: every /nodes/0/weights/K channel skipped as an invalid 
   const page = browser.page;
   const logs = [];
   page.on('console', (m) => logs.push(m.text()));
-  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+  // ?shims=0: Babylon alone, without the viewer's babylon_pointer_weights.js.
+  await page.goto(`${srv.url}tools/viewer/babylon.html?shims=0&src=${encodeURIComponent(srv.addModel(file))}`);
   await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
   const res = await page.evaluate(() => window.babylonResult);
   assert.equal(res.status, 'loaded', res.error);
@@ -173,6 +255,39 @@ test('Babylon.js 9.33.1: every /nodes/0/weights/K channel skipped as an invalid 
     console.log(`# ${res.engine}, clip ${clip}: largest difference to morphkit sample ${d.toFixed(4)}`);
     assert.ok(Object.values(got[clip]).flat().every((x) => x === 0), `Babylon ${clip} now plays weights: update docs/engines.md`);
   }
+});
+
+test('Babylon.js + tools/viewer/babylon_pointer_weights.js: each clip within 1e-5 of morphkit sample, and all three layered', async () => {
+  const page = browser.page;
+  const logs = [];
+  page.on('console', (m) => logs.push(m.text()));
+  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
+  const res = await page.evaluate(() => window.babylonResult);
+  assert.equal(res.status, 'loaded', res.error);
+  assert.equal(res.pointerWeights, true);
+  assert.deepEqual(logs.filter((l) => /Invalid pointer/.test(l)), []);
+  assert.equal(res.meshes.length, 5, 'one Babylon mesh per primitive');
+  const want = sampled(file);
+  const times = Object.fromEntries(Object.entries(want).map(([c, v]) => [c, v.times]));
+  const got = await page.evaluate((t) => window.babylonSample(t), times);
+  const clipTargets = await page.evaluate(() => window.babylonLayers.clipTargets);
+  for (const clip of Object.keys(OWNED)) {
+    assert.deepEqual(clipTargets[clip].slice().sort(), OWNED[clip].slice().sort(), `${clip}: the targets Babylon bound`);
+    const d = maxDiff(want[clip].byTarget, got[clip], `Babylon + shim ${clip}`);
+    console.log(`# ${res.engine} + babylon_pointer_weights.js, clip ${clip}: largest difference to morphkit sample ${d.toExponential(2)}`);
+    assert.ok(d <= TOL, `Babylon + shim ${clip} off by ${d}`);
+  }
+  const layered = await page.evaluate((t) => {
+    for (const n of ['blink', 'talk', 'worry']) window.babylonLayers.set(n, true, 1);
+    return { ...window.babylonLayers.sample(t), overlap: window.babylonLayers.overlapText };
+  }, longestTimes(want));
+  const d = maxDiff(layeredWant(want, res.targetNames), layered.rows, 'Babylon layered');
+  console.log(`# ${res.engine} + babylon_pointer_weights.js, blink + talk + worry at once (each group weight 1): ` +
+    `largest difference to each target's own clip ${d.toExponential(2)}; primitives apart by ${layered.spread}`);
+  assert.ok(d <= TOL, `Babylon layered off by ${d}`);
+  assert.equal(layered.spread, 0, 'every primitive plays the same weights');
+  assert.equal(layered.overlap, 'no overlap: each target is driven by one clip');
 });
 
 const haveBlender = !spawnSync('blender', ['--version'], { encoding: 'utf8' }).error;
