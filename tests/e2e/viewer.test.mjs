@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { spawn, spawnSync } from 'node:child_process';
 import { existsSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
 import path from 'node:path';
-import { ROOT, BIN, HEAD, ICT, ictSkip, build, morphkit, tempDir } from './lib.mjs';
+import { ROOT, BIN, HEAD, ICT, ictSkip, build, morphkit, tempDir, assertValid, sampleByTarget } from './lib.mjs';
 import { startServer } from '../../tools/viewer/serve.mjs';
 import { launch, waitLoaded } from '../../tools/viewer/browser.mjs';
 import { readGlb, writeGlb, addWeightClip, sampleWeights } from '../../tools/viewer/glb.mjs';
@@ -598,6 +598,89 @@ test('Babylon.js plays the web preset\'s clips within 1e-4 of morphkit sample, w
     assert.ok(worst <= 1e-4, `Babylon off by ${worst}`);
     if (name === 'exaggerate') assert.ok(lo <= -0.5 + 1e-4 && hi >= 1.5 - 1e-4, `Babylon played ${lo}..${hi}`);
   }
+  assert.deepEqual(pageErrors, []);
+});
+
+// Layered playback (docs/viewer.md, "Layers"): samples/timelines/au/layers.json plus a "squint" clip
+// that shares AU07_lid_tighten with "blink", built with --animation-channels pointer. Both pages
+// switch blink (weight 1) and squint (weight 0.5) on, name the overlap, and play each target as the
+// engine's mixer defines it: a target one clip drives follows it times its weight (the rest is the
+// influence at rest, 0), a target both drive gets the weighted average (1 x blink + 0.5 x squint) / 1.5.
+test('layers: two clips switched on, each with its own weight; the page names their overlap; weights as the mixer blends them', { skip: headSkip || !haveSample }, async () => {
+  const timeline = JSON.parse(readFileSync(path.join(ROOT, 'samples/timelines/au/layers.json'), 'utf8'));
+  timeline.clips.push({ name: 'squint', interpolation: 'linear', targets: ['AU06_cheek_raise', 'AU07_lid_tighten'], keys: [
+    { frame: 0, weights: {} }, { frame: 12, weights: { AU06_cheek_raise: 0.8, AU07_lid_tighten: 0.6 } }, { frame: 36, weights: {} }] });
+  delete timeline.$schema;
+  const tl = path.join(dir, 'layers-overlap.json');
+  writeFileSync(tl, JSON.stringify(timeline));
+  const file = path.join(dir, 'layers-overlap.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', path.join(HEAD, 'au'), '--timeline', tl, '--animation-channels', 'pointer', '-o', file);
+  assertValid(file);
+  const want = sampleByTarget(file, 24);
+  const frames = Math.max(want.blink.times.length, want.squint.times.length);
+  const at = (clip, t, k) => { const w = want[clip].byTarget[t]; return w[Math.min(k, w.length - 1)]; };
+  const expected = (name, k) => {
+    if (name === 'AU07_lid_tighten') return (1 * at('blink', name, k) + 0.5 * at('squint', name, k)) / 1.5;
+    if (name === 'AU06_cheek_raise') return 0.5 * at('squint', name, k);
+    if (name === 'AU05_upper_lid_raise') return at('blink', name, k);
+    return 0;
+  };
+  const worstOf = (rows) => {
+    let worst = 0;
+    for (const [name, ws] of Object.entries(rows)) for (let k = 0; k < frames; k++) worst = Math.max(worst, Math.abs(ws[k] - expected(name, k)));
+    return worst;
+  };
+  const overlapWant = 'blink and squint overlap on AU07_lid_tighten';
+
+  // three.js: the checkboxes clicked, squint's weight slider moved to 0.5.
+  const st = await openViewer(srv.addModel(file));
+  assert.equal(st.status, 'loaded', st.error);
+  const clipTargets = await page.evaluate(() => window.morphkitViewer.clipTargets);
+  assert.deepEqual(clipTargets.squint, ['AU06_cheek_raise', 'AU07_lid_tighten']);
+  assert.deepEqual(clipTargets.blink, ['AU05_upper_lid_raise', 'AU07_lid_tighten']);
+  assert.equal(await page.textContent('#overlap'), 'no clip on');
+  await page.check('[data-layer="blink"] input[type=checkbox]');
+  assert.equal(await page.textContent('#overlap'), 'blink alone');
+  await page.check('[data-layer="squint"] input[type=checkbox]');
+  await page.$eval('[data-layer="squint"] input[type=range]', (el) => { el.value = '0.5'; el.dispatchEvent(new Event('input')); });
+  assert.equal(await page.textContent('#overlap'), overlapWant);
+  assert.deepEqual(await page.evaluate(() => window.morphkitViewer.layers), [{ name: 'blink', weight: 1 }, { name: 'squint', weight: 0.5 }]);
+  const three = await page.evaluate((n) => {
+    const v = window.morphkitViewer, rows = {};
+    let spread = 0;
+    for (let k = 0; k < n; k++) {
+      for (const [t, w] of Object.entries(v.seekLayers(k / 24))) (rows[t] ??= []).push(w);
+      spread = Math.max(spread, v.primitiveSpread());
+    }
+    return { rows, spread };
+  }, frames);
+  const d3 = worstOf(three.rows);
+  console.log(`# viewer (three.js) layers blink 1 + squint 0.5: largest difference to the mixer's blend of morphkit sample ${d3.toExponential(2)} over ${frames} frames`);
+  assert.ok(d3 <= 1e-5, `three.js layers off by ${d3}`);
+  assert.equal(three.spread, 0);
+  assert.ok(Math.max(...three.rows.AU07_lid_tighten) > 0.5, 'the overlapped target moves');
+  // Seeking a single clip leaves layered mode: the boxes clear and the clip plays alone, at weight 1.
+  await page.evaluate(() => window.morphkitViewer.seek('squint', 12));
+  assert.deepEqual(await page.evaluate(() => window.morphkitViewer.layers), []);
+  assert.equal(await page.isChecked('[data-layer="blink"] input[type=checkbox]'), false);
+  const single = await page.evaluate(() => window.morphkitViewer.namedInfluences());
+  assert.ok(Math.abs(single.AU07_lid_tighten - want.squint.byTarget.AU07_lid_tighten[12]) < 1e-6, `squint alone: ${single.AU07_lid_tighten}`);
+
+  // Babylon.js: the same two groups through its page's hooks.
+  await page.goto(`${srv.url}tools/viewer/babylon.html?src=${encodeURIComponent(srv.addModel(file))}`);
+  await page.waitForFunction(() => window.babylonResult && window.babylonResult.status !== 'loading', null, { timeout: 90000 });
+  const bab = await page.evaluate(() => window.babylonResult);
+  assert.equal(bab.status, 'loaded', bab.error);
+  await page.check('[data-layer="blink"] input[type=checkbox]');
+  await page.check('[data-layer="squint"] input[type=checkbox]');
+  await page.$eval('[data-layer="squint"] input[type=range]', (el) => { el.value = '0.5'; el.dispatchEvent(new Event('input')); });
+  assert.equal(await page.textContent('#overlap'), overlapWant);
+  const times = Array.from({ length: frames }, (_, k) => k / 24);
+  const b = await page.evaluate((t) => window.babylonLayers.sample(t), times);
+  const db = worstOf(b.rows);
+  console.log(`# viewer (${bab.engine}) layers blink 1 + squint 0.5: largest difference to the mixer's blend of morphkit sample ${db.toExponential(2)}`);
+  assert.ok(db <= 1e-5, `Babylon layers off by ${db}`);
+  assert.equal(b.spread, 0);
   assert.deepEqual(pageErrors, []);
 });
 

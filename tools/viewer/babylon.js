@@ -210,7 +210,7 @@ function buildLayers(scene) {
   function seek(t) {
     layerState.playing = false;
     $('layers-play').textContent = 'Play';
-    for (const g of groups) if (layerState.on.has(g.name)) { g.pause(); g.goToFrame(Math.min(g.to, t * fpsOf(g))); }
+    for (const g of groups) if (layerState.on.has(g.name)) { g.pause(); g.goToFrame(Math.min(g.to, t * fpsOf(g)), true); }
     scene.render();
     $('layers-time').value = String(t);
     $('layers-time-label').textContent = `${t.toFixed(3)} s`;

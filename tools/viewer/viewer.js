@@ -7,6 +7,8 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
 import { KTX2Loader } from 'three/addons/loaders/KTX2Loader.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
+import { PointerWeightsPlugin } from './pointer_weights.js';
+import { overlaps, overlapText } from './layers.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -65,6 +67,8 @@ const ktx2 = new KTX2Loader(manager);
 ktx2.setTranscoderPath(new URL('libs/basis/', import.meta.resolve('three/addons/')).href);
 ktx2.detectSupport(renderer);
 loader.setKTX2Loader(ktx2);
+// Per-target clips (KHR_animation_pointer on /nodes/{n}/weights/{k}): three.js skips them alone.
+loader.register((parser) => new PointerWeightsPlugin(parser));
 let droppedFiles = null;  // Map: file name -> blob: URL, for the .gltf being loaded from a drop
 manager.setURLModifier((url) => {
   if (!droppedFiles || /^(data|blob):/.test(url)) return url;
@@ -89,6 +93,10 @@ const state = {
   mixer: null,
   lastError: null,
   weights: [],         // slider values (used when no clip drives the mesh)
+  layers: new Map(),   // layered mode: clip index -> weight, for the clips switched on
+  layersPlaying: false,
+  layerTime: 0,        // seconds, the layers' time bar
+  clipTargets: {},     // clip name -> names of the targets its tracks drive
 };
 const timer = new THREE.Timer();
 
@@ -112,8 +120,9 @@ function clearModel() {
     });
   }
   Object.assign(state, { gltf: null, root: null, morphMeshes: [], targetNames: [], clips: [], current: -1,
-                         playing: false, mixer: null, weights: [] });
+                         playing: false, mixer: null, weights: [], layers: new Map(), layersPlaying: false, layerTime: 0, clipTargets: {} });
   $('sliders').replaceChildren();
+  $('layer-rows').replaceChildren();
   $('clip').replaceChildren();
   $('targets-section').hidden = true;
   $('clips-section').hidden = true;
@@ -380,6 +389,7 @@ function buildClips(gltf) {
   });
   $('clips-section').hidden = state.clips.length === 0;
   if (state.clips.length) selectClip(0);
+  buildLayers();
 }
 
 function clipIndex(c) {
@@ -414,6 +424,7 @@ function selectClip(i) {
 $('clip').addEventListener('change', () => selectClip(Number($('clip').value)));
 
 function stopClip() {
+  exitLayers();
   state.playing = false;
   $('play').textContent = 'Play';
   for (const c of state.clips) if (c.action) c.action.stop();
@@ -425,7 +436,9 @@ function play(c = state.current) {
   const i = clipIndex(c);
   selectClip(i);
   const clip = state.clips[i];
+  exitLayers();
   const action = actionOf(clip);
+  action.setEffectiveWeight(1);
   for (const o of state.clips) if (o !== clip && o.action) o.action.stop();
   if (!action.isRunning() && action.time >= clip.clip.duration) action.reset();
   action.paused = false;
@@ -449,7 +462,9 @@ function seek(c, frame) {
   const i = clipIndex(c);
   selectClip(i);
   const clip = state.clips[i];
+  exitLayers();
   const action = actionOf(clip);
+  action.setEffectiveWeight(1);
   for (const o of state.clips) if (o !== clip && o.action) o.action.stop();
   action.enabled = true;
   action.play();
@@ -475,6 +490,145 @@ $('play').addEventListener('click', () => (state.playing ? pause() : play()));
 $('scrub').addEventListener('input', () => seek(state.current, Number($('scrub').value)));
 $('loop').addEventListener('change', () => { const c = state.clips[state.current]; if (c?.action) actionOf(c); });
 $('speed').addEventListener('change', () => { const c = state.clips[state.current]; if (c?.action) actionOf(c); });
+
+// ---------------------------------------------------------------------------------------------
+// Layers: several clips at once in the one mixer, each action at its own effective weight. Where
+// two clips drive one target the mixer averages them by weight; the page lists those overlaps.
+// Playing or seeking a single clip, or moving a target slider, leaves layered mode.
+
+// The targets each clip's tracks drive, as three.js bound them ("mesh.morphTargetInfluences[k]" or
+// the whole "mesh.morphTargetInfluences").
+function trackTargets(clip) {
+  const names = new Set();
+  for (const track of clip.tracks) {
+    const { nodeName, propertyName, propertyIndex } = THREE.PropertyBinding.parseTrackName(track.name);
+    if (propertyName !== 'morphTargetInfluences') continue;
+    const mesh = THREE.PropertyBinding.findNode(state.root, nodeName);
+    if (!mesh?.morphTargetInfluences) continue;
+    const meshNames = meshTargetNames(mesh);
+    if (propertyIndex === undefined) meshNames.forEach((n) => names.add(n));
+    else names.add(/^\d+$/.test(propertyIndex) ? meshNames[Number(propertyIndex)] : propertyIndex);
+  }
+  return state.targetNames.filter((n) => names.has(n));
+}
+
+function buildLayers() {
+  state.clipTargets = Object.fromEntries(state.clips.map((c) => [c.name, trackTargets(c.clip)]));
+  const box = $('layer-rows');
+  state.clips.forEach((c, i) => {
+    const row = document.createElement('div');
+    row.className = 'layer';
+    row.dataset.layer = c.name;
+    const label = document.createElement('label');
+    const check = document.createElement('input');
+    check.type = 'checkbox';
+    check.setAttribute('aria-label', `${c.name} on`);
+    label.append(check, ` ${c.name}`);
+    label.title = `${c.name}: ${state.clipTargets[c.name].join(', ')}`;
+    const weight = document.createElement('input');
+    Object.assign(weight, { type: 'range', min: '0', max: '1', step: '0.01', value: '1' });
+    weight.setAttribute('aria-label', `${c.name} weight`);
+    const out = document.createElement('output');
+    out.textContent = '1';
+    check.addEventListener('change', () => setLayer(i, check.checked, Number(weight.value)));
+    weight.addEventListener('input', () => { out.textContent = weight.value; if (check.checked) setLayer(i, true, Number(weight.value)); });
+    row.append(label, weight, out);
+    box.append(row);
+  });
+  $('layers-time').max = String(Math.max(0, ...state.clips.map((c) => c.clip.duration)));
+  showOverlap();
+}
+
+const layerNames = () => state.clips.filter((_, i) => state.layers.has(i)).map((c) => c.name);
+function showOverlap() { $('overlap').textContent = overlapText(state.clipTargets, layerNames()); }
+
+function layerRow(i) { return $('layer-rows').children[i]; }
+
+// Switches clip `c` on (at `weight`, else its last weight, else 1) or off in layered mode.
+function setLayer(c, on, weight) {
+  const i = clipIndex(c);
+  const w = weight ?? state.layers.get(i) ?? 1;
+  if (!Number.isFinite(w)) throw new Error(`weight ${weight} is not a number`);
+  if (on && state.layers.size === 0) {
+    // Entering layered mode: the single clip stops.
+    state.playing = false;
+    $('play').textContent = 'Play';
+    for (const o of state.clips) if (o.action) o.action.stop();
+  }
+  if (on) state.layers.set(i, w); else state.layers.delete(i);
+  const row = layerRow(i);
+  row.querySelector('input[type=checkbox]').checked = !!on;
+  row.querySelector('input[type=range]').value = String(w);
+  row.querySelector('output').textContent = String(w);
+  const clip = state.clips[i];
+  if (on) {
+    const a = actionOf(clip);
+    a.enabled = true;
+    a.setEffectiveWeight(w);
+    if (!state.layersPlaying) a.setLoop(THREE.LoopOnce, 1);  // held at the time bar, as seekLayers does
+    if (!a.isScheduled()) { a.play(); a.time = Math.min(state.layerTime, clip.clip.duration); }
+    a.paused = !state.layersPlaying;
+  } else if (clip.action) {
+    clip.action.stop();
+  }
+  if (state.layers.size === 0) { state.layersPlaying = false; $('layers-play').textContent = 'Play layers'; applyWeights(); }
+  state.mixer.update(0);
+  showOverlap();
+  syncSliders();
+  renderNow();
+  return true;
+}
+
+function exitLayers() {
+  if (state.layers.size === 0) return;
+  for (const i of [...state.layers.keys()]) {
+    const row = layerRow(i);
+    row.querySelector('input[type=checkbox]').checked = false;
+    state.clips[i].action?.stop();
+  }
+  state.layers.clear();
+  state.layersPlaying = false;
+  $('layers-play').textContent = 'Play layers';
+  showOverlap();
+}
+
+// Every switched-on clip at `t` seconds, each held at its last frame after its end; returns the
+// named influences.
+function seekLayers(t) {
+  state.layersPlaying = false;
+  $('layers-play').textContent = 'Play layers';
+  state.layerTime = t;
+  for (const [i] of state.layers) {
+    const c = state.clips[i];
+    const a = actionOf(c);
+    a.setLoop(THREE.LoopOnce, 1);  // a seek past the end holds the last frame (a repeating action would wrap)
+    a.enabled = true;
+    a.paused = true;
+    a.time = Math.min(Math.max(t, 0), c.clip.duration);
+  }
+  state.mixer.update(0);
+  $('layers-time').value = String(t);
+  $('layers-time-label').textContent = `${t.toFixed(3)} s`;
+  syncSliders();
+  renderNow();
+  return namedInfluences();
+}
+
+function playLayers() {
+  if (state.layers.size === 0) return false;
+  state.layersPlaying = !state.layersPlaying;
+  for (const [i] of state.layers) {
+    const c = state.clips[i];
+    const a = actionOf(c);
+    if (state.layersPlaying && a.time >= c.clip.duration && !$('loop').checked) a.time = 0;
+    a.enabled = true;
+    a.paused = !state.layersPlaying;
+  }
+  $('layers-play').textContent = state.layersPlaying ? 'Pause layers' : 'Play layers';
+  return true;
+}
+$('layers-play').addEventListener('click', playLayers);
+$('layers-time').addEventListener('input', () => seekLayers(Number($('layers-time').value)));
 
 // ---------------------------------------------------------------------------------------------
 // View
@@ -541,6 +695,13 @@ function renderNow() {
 function tick(timestamp) {
   timer.update(timestamp);
   const dt = Math.min(timer.getDelta(), 0.1); // a hidden tab must not jump the clip
+  if (state.layersPlaying && state.mixer) {
+    state.mixer.update(dt);
+    state.layerTime = Math.max(0, ...[...state.layers.keys()].map((i) => state.clips[i].action?.time ?? 0));
+    $('layers-time').value = String(state.layerTime);
+    $('layers-time-label').textContent = `${state.layerTime.toFixed(3)} s`;
+    syncSliders();
+  }
   if (state.playing && state.mixer) {
     state.mixer.update(dt);
     const c = state.clips[state.current];
@@ -596,6 +757,25 @@ window.morphkitViewer = {
   play,
   pause,
   seek,
+  // Layered mode (docs/viewer.md, "Layers").
+  setLayer,
+  seekLayers,
+  playLayers,
+  get layers() { return [...state.layers].map(([i, weight]) => ({ name: state.clips[i].name, weight })); },
+  get layersPlaying() { return state.layersPlaying; },
+  get clipTargets() { return structuredClone(state.clipTargets); },
+  overlaps: () => overlaps(state.clipTargets, layerNames()),
+  get overlapText() { return $('overlap').textContent; },
+  // Largest difference between the first morph mesh's influences and any other's (a multi-primitive
+  // mesh's primitives must agree).
+  primitiveSpread() {
+    const [first, ...rest] = state.morphMeshes;
+    let d = 0;
+    for (const m of rest)
+      for (let k = 0; k < Math.min(m.morphTargetInfluences.length, first.morphTargetInfluences.length); k++)
+        d = Math.max(d, Math.abs(m.morphTargetInfluences[k] - first.morphTargetInfluences[k]));
+    return d;
+  },
   // The first morph mesh's morphTargetInfluences, in its index order.
   influences: () => Array.from(state.morphMeshes[0]?.morphTargetInfluences ?? []),
   namedInfluences,
