@@ -358,6 +358,19 @@ test('a hand-written pointer file without node.weights or mesh.weights samples a
   const r = morphkit('inspect', f, '--json');
   assert.equal(r.code, 0, r.stderr);
   assert.deepEqual(JSON.parse(r.stdout).animations[0].otherPointers, ['/materials/0/pbrMetallicRoughness/metallicFactor']);
+  // The defaults' order: mesh.weights holds a target no channel drives, node.weights overrides it.
+  const jaw = readGlb(file).json.meshes[0].extras.targetNames.indexOf('AU26_jaw_drop');
+  const withDefaults = (meshW, nodeW) => {
+    const k = structuredClone(readGlb(file).json);
+    k.meshes[0].weights = k.meshes[0].weights.map((_, i) => (i === jaw ? meshW : 0));
+    if (nodeW !== undefined) k.nodes[0].weights = k.meshes[0].weights.map((_, i) => (i === jaw ? nodeW : 0));
+    const g = path.join(dir, `defaults-${nodeW}.glb`);
+    writeGlb(g, { json: k, bin: readGlb(file).bin });
+    assertValid(g);
+    return sampled(g).blink.byTarget.AU26_jaw_drop;
+  };
+  assert.ok(withDefaults(0.25).every((x) => Math.abs(x - 0.25) < 1e-7), 'mesh.weights holds an undriven target');
+  assert.ok(withDefaults(0.25, 0.75).every((x) => Math.abs(x - 0.75) < 1e-7), 'node.weights overrides mesh.weights');
 });
 
 test('targets --remove moves each pointer with its target and drops a removed target\'s channel; animate writes pointer clips', () => {
