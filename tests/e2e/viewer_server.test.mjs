@@ -300,7 +300,10 @@ test('the viewer\'s own assets are served (200, the same bytes); the rest of nod
                 '/node_modules/three/examples/jsm/libs/draco/draco_decoder.wasm', '/node_modules/three/examples/jsm/libs/draco/draco_wasm_wrapper.js',
                 '/node_modules/three/examples/jsm/libs/draco/gltf/draco_decoder.wasm', '/node_modules/three/examples/jsm/libs/draco/gltf/draco_decoder.js',
                 '/node_modules/@babylonjs/core/scene.js', '/node_modules/@babylonjs/core/Engines/engine.js',
-                '/node_modules/@babylonjs/loaders/glTF/index.js', '/node_modules/@babylonjs/core/Meshes/Compression/dracoDecoder.js'];
+                '/node_modules/@babylonjs/loaders/glTF/index.js', '/node_modules/@babylonjs/core/Meshes/Compression/dracoDecoder.js',
+                // the needle KHR_animation_pointer plugin the three.js page registers
+                '/node_modules/@needle-tools/three-animation-pointer/src/index.js',
+                '/node_modules/@needle-tools/three-animation-pointer/src/GLTFLoaderAnimationPointer.js'];
   for (const p of must) {
     assert.ok(assets.has(p), `${p} is not on the allow-list`);
     const r = await get(srv, p);
@@ -309,9 +312,9 @@ test('the viewer\'s own assets are served (200, the same bytes); the rest of nod
   }
   assert.match((await get(srv, '/tools/viewer/viewer.js')).headers['content-type'], /^text\/javascript/);
   assert.equal((await get(srv, '/node_modules/three/examples/jsm/libs/draco/draco_decoder.wasm')).headers['content-type'], 'application/wasm');
-  // An explicit list: only files of the viewer and the three engines, only code, CSS, HTML and wasm.
+  // An explicit list: only files of the viewer, the engines and the needle plugin, only code, CSS, HTML and wasm.
   for (const [url, { file }] of assets) {
-    assert.match(url, /^\/(tools\/viewer|node_modules\/(three|@babylonjs\/core|@babylonjs\/loaders))\/[^]*\.(html|m?js|css|wasm)$/, url);
+    assert.match(url, /^\/(tools\/viewer|node_modules\/(three|@babylonjs\/core|@babylonjs\/loaders|@needle-tools\/three-animation-pointer))\/[^]*\.(html|m?js|css|wasm)$/, url);
     assert.ok(!/\/(serve|render|browser|glb)\.mjs$/.test(url), `${url}: a server-side script is served`);
     assert.equal(path.join(ROOT, url), file);
   }

@@ -10,6 +10,7 @@ import { Scene } from '@babylonjs/core/scene.js';
 import { ArcRotateCamera } from '@babylonjs/core/Cameras/arcRotateCamera.js';
 import { HemisphericLight } from '@babylonjs/core/Lights/hemisphericLight.js';
 import { Vector3 } from '@babylonjs/core/Maths/math.vector.js';
+import { Color4 } from '@babylonjs/core/Maths/math.color.js';
 import { LoadAssetContainerAsync } from '@babylonjs/core/Loading/sceneLoader.js';
 import '@babylonjs/loaders/glTF/index.js'; // registers the glTF/GLB loader plugin
 import { MeshoptCompression } from '@babylonjs/core/Meshes/Compression/meshoptCompression.js';
@@ -38,6 +39,11 @@ const params = new URLSearchParams(location.search);
 const shims = params.get('shims') !== '0';
 if (shims) registerPointerWeights();
 
+// The link back to the three.js viewer, on the same file (a blob: URL from a drop there works
+// while the page that made it is open).
+const threeLink = document.getElementById('three-link');
+if (params.get('src')) threeLink.href = `index.html?${new URLSearchParams({ src: params.get('src') })}`;
+
 const out = document.getElementById('out');
 const canvas = document.getElementById('canvas');
 window.babylonResult = { status: 'loading' };
@@ -53,7 +59,8 @@ async function main() {
   const res = await fetch(src);
   if (!res.ok) throw new Error(`HTTP ${res.status} for ${src}`);
   const bytes = new Uint8Array(await res.arrayBuffer());
-  const ext = /\.gltf$/i.test(new URL(src, location.href).pathname) ? '.gltf' : '.glb';
+  // The file type from its name: ?name= (a blob: URL from the three.js page's drop has none), else the URL.
+  const ext = /\.gltf$/i.test(params.get('name') ?? new URL(src, location.href).pathname) ? '.gltf' : '.glb';
   const container = await LoadAssetContainerAsync(bytes, scene, { pluginExtension: ext });
   container.addAllToScene();
   const meshes = [];
@@ -137,6 +144,15 @@ async function main() {
   window.babylonDropTextures = async () => {
     for (const m of scene.materials) { if ('albedoTexture' in m) m.albedoTexture = null; if ('diffuseTexture' in m) m.diffuseTexture = null; }
     await scene.whenReadyAsync();  // the materials' shaders are rebuilt without the sampler
+    scene.render();
+  };
+  // For tests: each material's alpha as Babylon made it from the file (alpha from baseColorFactor,
+  // transparencyMode 0 opaque, 1 alpha test, 2 blend), and the background colour behind the model.
+  window.babylonMaterials = () => scene.materials.filter((m) => m.name !== 'default material' || m.getBindedMeshes().length)
+    .map((m) => ({ name: m.name, alpha: m.alpha, transparencyMode: m.transparencyMode ?? null,
+                   alphaCutOff: m.alphaCutOff ?? null, blend: m.needAlphaBlending(), test: m.needAlphaTesting() }));
+  window.babylonSetBackground = (hex) => {
+    scene.clearColor = Color4.FromHexString(`${hex}ff`);
     scene.render();
   };
   buildLayers(scene);
@@ -248,6 +264,12 @@ function buildLayers(scene) {
   showOverlap();
   window.babylonLayers = {
     clipTargets,
+    // The layers' time in seconds: the furthest switched-on group's frame over its frame rate.
+    get time() {
+      return Math.max(0, ...groups.filter((g) => layerState.on.has(g.name))
+        .map((g) => (g.animatables[0]?.masterFrame ?? g.from) / fpsOf(g)));
+    },
+    get playing() { return layerState.playing; },
     set,
     seek,
     play,

@@ -40,8 +40,10 @@ const TYPES = {
 
 const VIEWER = path.join(ROOT, 'tools/viewer');
 const PAGES = ['index.html', 'babylon.html'];
-// Folders an asset may come from (after realpath): the viewer and the three pinned engines.
-const ASSET_DIRS = ['tools/viewer', 'node_modules/three', 'node_modules/@babylonjs/core', 'node_modules/@babylonjs/loaders'];
+// Folders an asset may come from (after realpath): the viewer, the pinned engines and the needle
+// KHR_animation_pointer plugin the three.js page registers (pointers to materials, lights, ...).
+const ASSET_DIRS = ['tools/viewer', 'node_modules/three', 'node_modules/@babylonjs/core', 'node_modules/@babylonjs/loaders',
+                    'node_modules/@needle-tools/three-animation-pointer'];
 const ASSET_EXTS = new Set(['.html', '.js', '.mjs', '.css', '.wasm']);
 // Loaded by URL at run time (not imported): the Draco decoders three's DRACOLoader (libs/draco/) and
 // babylon.js (libs/draco/gltf/) point at, and KTX2Loader's Basis transcoder.

@@ -7,6 +7,7 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
 import { KTX2Loader } from 'three/addons/loaders/KTX2Loader.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
+import { GLTFAnimationPointerExtension } from '@needle-tools/three-animation-pointer';
 import { PointerWeightsPlugin } from './pointer_weights.js';
 import { overlaps, overlapText } from './layers.js';
 
@@ -68,7 +69,10 @@ ktx2.setTranscoderPath(new URL('libs/basis/', import.meta.resolve('three/addons/
 ktx2.detectSupport(renderer);
 loader.setKTX2Loader(ktx2);
 // Per-target clips (KHR_animation_pointer on /nodes/{n}/weights/{k}): three.js skips them alone.
+// Pointers to anything else (materials, lights, node transforms) go to the needle plugin; the
+// weights plugin puts itself first, whatever the order here (pointer_weights.js).
 loader.register((parser) => new PointerWeightsPlugin(parser));
+loader.register((parser) => new GLTFAnimationPointerExtension(parser));
 let droppedFiles = null;  // Map: file name -> blob: URL, for the .gltf being loaded from a drop
 manager.setURLModifier((url) => {
   if (!droppedFiles || /^(data|blob):/.test(url)) return url;
@@ -97,6 +101,9 @@ const state = {
   layersPlaying: false,
   layerTime: 0,        // seconds, the layers' time bar
   clipTargets: {},     // clip name -> names of the targets its tracks drive
+  frameCount: 0,       // frames drawn by the animation loop (the tests read it)
+  playFrom: null,      // performance.now() of the last Play, until the next frame counts from it
+  babylonUrl: null,    // what the Babylon.js link opens (a blob: URL for a dropped file)
 };
 const timer = new THREE.Timer();
 
@@ -124,6 +131,8 @@ function clearModel() {
   $('sliders').replaceChildren();
   $('layer-rows').replaceChildren();
   $('clip').replaceChildren();
+  $('materials-info').textContent = '';
+  $('materials').hidden = true;
   $('targets-section').hidden = true;
   $('clips-section').hidden = true;
 }
@@ -138,9 +147,34 @@ function parse(buffer, resourcePath) {
   });
 }
 
-// Loads one file. `source` is a label for messages; `resourcePath` resolves a .gltf's side files.
-async function loadBuffer(buffer, source, resourcePath = '') {
+// The "Same file in Babylon.js" link: babylon.html?src=URL (and &name= for the file type), the same
+// tab for a file loaded by URL (its page links back), a new tab for a dropped file (a blob: URL
+// lives only as long as this page). `link` null: nothing Babylon's page can load (a .gltf dropped
+// with its side files), the link is off and says why.
+function setBabylonLink(link, why = 'open a file first') {
+  const a = $('babylon-link');
+  if (state.babylonUrl?.startsWith('blob:')) URL.revokeObjectURL(state.babylonUrl);
+  state.babylonUrl = link?.src ?? null;
+  if (!link) {
+    a.href = 'babylon.html';
+    a.setAttribute('aria-disabled', 'true');
+    a.title = why;
+    a.removeAttribute('target');
+    return;
+  }
+  const q = new URLSearchParams({ src: link.src });
+  if (link.name) q.set('name', link.name);
+  a.href = `babylon.html?${q}`;
+  a.removeAttribute('aria-disabled');
+  a.title = `load ${link.name ?? link.src} in the Babylon.js page`;
+  if (link.newTab) a.target = '_blank'; else a.removeAttribute('target');
+}
+
+// Loads one file. `source` is a label for messages; `resourcePath` resolves a .gltf's side files;
+// `link` is what the Babylon.js link opens once it has loaded (setBabylonLink).
+async function loadBuffer(buffer, source, resourcePath = '', link = null, why = undefined) {
   clearModel();
+  setBabylonLink(null);
   hideError();
   state.status = 'loading';
   state.lastError = null;
@@ -151,6 +185,7 @@ async function loadBuffer(buffer, source, resourcePath = '') {
     const gltf = await parse(buffer, resourcePath);
     install(gltf);
     state.status = 'loaded';
+    setBabylonLink(link, why);
     setStatus(`${source}: ${state.targetNames.length} targets, ${state.clips.length} clips`);
   } catch (e) {
     clearModel();
@@ -180,7 +215,8 @@ async function loadUrl(url) {
     state.loadCount++;
     return;
   }
-  await loadBuffer(buffer, label, new URL('.', abs).href);
+  const src = abs.origin === location.origin ? abs.pathname + abs.search : abs.href;
+  await loadBuffer(buffer, label, new URL('.', abs).href, { src, name: label });
 }
 
 // Several files at once (a .gltf with its .bin and images, or a folder's files): the .glb/.gltf
@@ -194,17 +230,19 @@ async function loadFiles(files) {
     return;
   }
   if (list.length === 1) return loadFile(main);
+  const why = 'the Babylon.js page loads files by URL: serve the .gltf (morphkit view FILE) to open it there';
   const urls = new Map(list.map((f) => [f.name, URL.createObjectURL(f)]));
   droppedFiles = urls;
   try {
-    await loadFile(main);
+    await loadFile(main, why);
   } finally {
     droppedFiles = null;
     for (const u of urls.values()) URL.revokeObjectURL(u);
   }
 }
 
-async function loadFile(file) {
+// `why`: the file came with side files, which the Babylon.js page cannot be given (no link, `why`).
+async function loadFile(file, why = undefined) {
   let buffer;
   try {
     buffer = await file.arrayBuffer();
@@ -214,7 +252,9 @@ async function loadFile(file) {
     state.loadCount++;
     return;
   }
-  await loadBuffer(buffer, file.name);
+  const link = why ? null : { src: URL.createObjectURL(file), name: file.name, newTab: true };
+  await loadBuffer(buffer, file.name, '', link, why);
+  if (state.babylonUrl !== link?.src && link) URL.revokeObjectURL(link.src);  // the load failed
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -237,7 +277,47 @@ function install(gltf) {
   applyWireframe();
   buildSliders();
   buildClips(gltf);
+  showMaterials();
   frameModel();
+}
+
+// Each material as three.js made it from the file: GLTFLoader turns alphaMode BLEND into a
+// transparent material (opacity = baseColorFactor's alpha, times the texture's), MASK into an
+// alphaTest at alphaCutoff (0.5 by default), and OPAQUE ignores the alpha. The panel lists them, so
+// a see-through material is explained by the file, not guessed.
+function materialStates() {
+  const json = state.gltf?.parser?.json ?? {};
+  const assoc = state.gltf?.parser?.associations;
+  const out = new Map();
+  state.root?.traverse((o) => {
+    for (const m of [].concat(o.material ?? [])) {
+      const index = assoc?.get(m)?.materials;
+      const def = json.materials?.[index] ?? {};
+      const key = index ?? m.uuid;
+      if (out.has(key)) continue;
+      out.set(key, {
+        name: m.name || def.name || `material ${index ?? '?'}`,
+        index: index ?? null,
+        alphaMode: def.alphaMode ?? 'OPAQUE',
+        alpha: def.pbrMetallicRoughness?.baseColorFactor?.[3] ?? 1,
+        alphaCutoff: def.alphaMode === 'MASK' ? (def.alphaCutoff ?? 0.5) : null,
+        transparent: m.transparent, opacity: m.opacity, alphaTest: m.alphaTest, depthWrite: m.depthWrite,
+        metalness: m.metalness ?? null,
+      });
+    }
+  });
+  return [...out.values()];
+}
+
+function showMaterials() {
+  const lines = materialStates().map((m) => `${m.name}: ${m.alphaMode}` +
+    (m.alphaMode === 'OPAQUE' ? (m.alpha < 1 ? ` (alpha ${m.alpha} ignored)` : '') :
+      m.alphaMode === 'MASK' ? `, alpha ${m.alpha}, cut-off ${m.alphaCutoff}` : `, alpha ${m.alpha}`));
+  const modes = {};
+  for (const m of materialStates()) modes[m.alphaMode] = (modes[m.alphaMode] ?? 0) + 1;
+  $('materials-summary').textContent = `Materials: ${Object.entries(modes).map(([k, n]) => `${n} ${k}`).join(', ')}`;
+  $('materials-info').textContent = lines.join('\n');
+  $('materials').hidden = lines.length === 0;
 }
 
 // Names in index order (morphTargetDictionary maps name -> index; three falls back to the index
@@ -312,13 +392,20 @@ $('filter').addEventListener('input', () => {
   for (const row of $('sliders').children) row.hidden = q !== '' && !row.dataset.name.toLowerCase().includes(q);
 });
 
+// A weight as its box shows it: rounded to 4 decimals, no trailing zeros (0.352, -0.3521, 1.5);
+// the box's tooltip holds the exact value.
+function formatWeight(w) {
+  const r = Math.round(w * 1e4) / 1e4;
+  return String(Object.is(r, -0) ? 0 : r);
+}
+
 function syncSliders() {
   const inf = namedInfluences();
   for (const row of $('sliders').children) {
     const w = inf[row.dataset.name] ?? 0;
     const input = row.querySelector('input[type=range]'), box = row.querySelector('input.weight');
     if (document.activeElement !== input) input.value = String(w);
-    if (document.activeElement !== box) box.value = String(Math.round(w * 1e4) / 1e4);
+    if (document.activeElement !== box) { box.value = formatWeight(w); box.title = String(w); }
   }
 }
 
@@ -445,6 +532,7 @@ function play(c = state.current) {
   action.enabled = true;
   action.play();
   state.playing = true;
+  state.playFrom = performance.now();
   $('play').textContent = 'Pause';
   return true;
 }
@@ -617,6 +705,7 @@ function seekLayers(t) {
 function playLayers() {
   if (state.layers.size === 0) return false;
   state.layersPlaying = !state.layersPlaying;
+  state.playFrom = performance.now();
   for (const [i] of state.layers) {
     const c = state.clips[i];
     const a = actionOf(c);
@@ -692,9 +781,16 @@ function renderNow() {
   renderer.render(scene, camera);
 }
 
+// The clip's clock is wall time: each frame advances it by the time since the last frame (times
+// the speed), however long that was, so a slow frame skips frames instead of slowing the clip
+// (with a cap of 0.1 s per step, 20 s of wall time at 4 frames/s advanced a clip only 8 s).
+// A hidden tab draws no frames; on its return the clip is where wall time puts it.
 function tick(timestamp) {
   timer.update(timestamp);
-  const dt = Math.min(timer.getDelta(), 0.1); // a hidden tab must not jump the clip
+  let dt = timer.getDelta();
+  // The first step after Play counts from the click, not from the frame before it.
+  if (state.playFrom !== null) { dt = Math.max(0, Math.min(dt, (timestamp - state.playFrom) / 1000)); state.playFrom = null; }
+  state.frameCount++;
   if (state.layersPlaying && state.mixer) {
     state.mixer.update(dt);
     state.layerTime = Math.max(0, ...[...state.layers.keys()].map((i) => state.clips[i].action?.time ?? 0));
@@ -786,6 +882,16 @@ window.morphkitViewer = {
   views: Object.keys(VIEWS),
   screenshotUrl,
   get playing() { return state.playing; },
+  // The selected clip's time in seconds (the layers' time in layered mode), frames drawn so far,
+  // the Babylon.js link's target, each material's alpha state (materialStates) and the background.
+  get clipTime() {
+    if (state.layers.size) return state.layerTime;
+    return state.clips[state.current]?.action?.time ?? 0;
+  },
+  get frameCount() { return state.frameCount; },
+  get babylonHref() { return $('babylon-link').getAttribute('aria-disabled') === 'true' ? null : $('babylon-link').href; },
+  materials: materialStates,
+  setBackground(color) { scene.background = new THREE.Color(color); renderNow(); },
   cameraPosition: () => camera.position.toArray(),
   cameraTarget: () => controls.target.toArray(),
   // Per material with a base-colour map: what three made of it (a KTX2 file: a CompressedTexture).
