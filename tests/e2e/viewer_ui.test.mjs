@@ -7,7 +7,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync, rmSync } from 'node:fs';
 import path from 'node:path';
-import { HEAD, build, tempDir, assertValid } from './lib.mjs';
+import { HEAD, ICT, haveIct, ictSkip, build, tempDir, assertValid } from './lib.mjs';
 import { startServer } from '../../tools/viewer/serve.mjs';
 import { launch, waitLoaded } from '../../tools/viewer/browser.mjs';
 import { readGlb, writeGlb, addWeightClip, readAccessor, evaluateSampler } from '../../tools/viewer/glb.mjs';
@@ -85,6 +85,15 @@ before(async () => {
   ptr.json.materials[0].pbrMetallicRoughness ??= {};
   save('pointer', ptr);
 
+  if (haveIct) {
+    // The ICT rig (issue 25 measured the viewer there): its own frame rate in software rendering.
+    files.ict = path.join(dir, 'ict.glb');
+    build(path.join(ICT, 'generic_neutral_mesh.obj'), '--targets-dir', ICT, '--scale', '0.01', '-o', files.ict);
+    const ict = readGlb(files.ict);
+    const k = ict.json.meshes.find((m) => m.primitives[0].targets).primitives[0].targets.length;
+    addWeightClip(ict, { name: 'long', keys: [{ t: 0, w: new Array(k).fill(0) }, { t: 20, w: new Array(k).fill(1) }] });
+    save('ict', ict);
+  }
   srv = await startServer({ port: 0 });
   browser = await launch({ width: 1100, height: 800 });
   page = browser.page;
@@ -148,12 +157,12 @@ async function measure(p, readTime, seconds) {
            meanGap: gaps.reduce((a, b) => a + b, 0) / Math.max(1, gaps.length), maxGap: Math.max(0, ...gaps) };
 }
 
-function report(label, m, speed = 1, frameTol = 0.01) {
+function report(label, m, speed = 1, frameTol = 0.01, requireSlow = true) {
   console.log(`# ${label}: over ${m.frames} frames (mean ${(m.meanGap * 1000).toFixed(0)} ms, longest ${(m.maxGap * 1000).toFixed(0)} ms) ` +
     `${m.frameSpan.toFixed(3)} s apart, the clip advanced ${m.frameClip.toFixed(3)} s (x${speed}: ${(m.frameClip / speed).toFixed(3)} s); ` +
     `test clock ${m.wall.toFixed(3)} s, clip ${m.clip.toFixed(3)} s (x${speed}: ${(m.clip / speed).toFixed(3)} s)`);
   // A cap of 0.1 s per frame would advance the clip 0.1 s per frame at most: frames must be slower.
-  assert.ok(m.meanGap > 0.15 && m.frames >= 4, `frames were not slow (${m.meanGap} s, ${m.frames} frames)`);
+  if (requireSlow) assert.ok(m.meanGap > 0.15 && m.frames >= 4, `frames were not slow (${m.meanGap} s, ${m.frames} frames)`);
   assert.ok(Math.abs(m.frameClip / speed - m.frameSpan) <= frameTol,
             `${label}: clip ${m.frameClip} s (x${speed}) over frames ${m.frameSpan} s apart`);
   // Against the test's clock: the readings lag by less than two frames each.
@@ -184,6 +193,16 @@ test('playback keeps wall time when every frame takes 200 ms: frames are skipped
   await slowFrames(page, 200, babylonTime);
   await page.evaluate(() => { const L = window.babylonLayers; L.set('long', true, 1); L.set('long2', true, 0.5); L.seek(0); L.play(); });
   report('Babylon.js, two layers', await measure(page, babylonTime, 2), 1, 0.05);
+  assert.deepEqual(pageErrors, []);
+});
+
+test('the ICT rig plays on wall time at its own (software-rendered) frame rate', { skip: skip || ictSkip }, async () => {
+  await openViewer('ict');
+  const clipTime = '() => window.morphkitViewer.clipTime';
+  await slowFrames(page, 0, clipTime);  // only records the frames
+  await page.evaluate(() => window.morphkitViewer.play('long'));
+  report('three.js, ICT rig, one clip at 1x', await measure(page, clipTime, 4), 1, 0.01, false);
+  console.log(`# ICT materials as the file says: ${(await page.textContent('#materials-info')).split('\n').join('; ')}`);
   assert.deepEqual(pageErrors, []);
 });
 
@@ -330,8 +349,11 @@ test('material alpha as the file says: BLEND at 0.3 lets 0.7 of the background t
       assert.ok(Math.abs(m.opacity - 0.3) < 1e-6, `${m.name}: opacity ${m.opacity}`);
       assert.equal(m.alphaTest, mode === 'MASK' ? 0.5 : 0, `${m.name}: alphaTest`);
     }
-    const info = await page.textContent('#materials-info');
-    assert.match(info, new RegExp(`: ${mode}`));
+    // The panel's Materials list says the same, one line per material.
+    const info = (await page.textContent('#materials-info')).split('\n');
+    const line = { OPAQUE: 'OPAQUE (alpha 0.3 ignored)', BLEND: 'BLEND, alpha 0.3', MASK: 'MASK, alpha 0.3, cut-off 0.5' }[mode];
+    assert.deepEqual(info, mats.map((m) => `${m.name}: ${line}`));
+    assert.equal(await page.textContent('#materials-summary'), `Materials: ${mats.length} ${mode}`);
     const region = await page.evaluate(() => {
       const [x0, y0, x1, y1] = window.morphkitViewer.screenBounds();
       const cx = (x0 + x1) / 2, cy = y0 + (y1 - y0) * 0.12;  // the forehead: skin only, nothing behind it
