@@ -401,8 +401,8 @@ std::string failureReport(const std::string& output, const std::string& kind, co
     return buildReportJson(in);
 }
 
-py::list targetsInFolder(const std::string& dir, const std::string& neutral) {
-    auto listed = targetsInDir(dir, neutral);
+py::list targetsInFolder(const std::string& dir, const std::string& neutral, const std::vector<std::string>& exclude) {
+    auto listed = targetsInDir(dir, neutral, exclude);
     py::list out;
     if (!listed) {
         out.append(errorDict(listed.error()));

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <mutex>
 #include <filesystem>
+#include <fnmatch.h>
 #include <set>
 #include <thread>
 #include "obj/obj.hpp"
@@ -128,15 +129,23 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
     return asset;
 }
 
-Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath) {
+Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath,
+                                              const std::vector<std::string>& exclude) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
         return Error{ErrorKind::Input, dir, 0, "{targetsDir} is not a folder", "pass a folder of .obj files"};
     std::vector<fs::path> files;
+    size_t excluded = 0;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         std::string ext = entry.path().extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        if (entry.is_regular_file() && ext == ".obj") files.push_back(entry.path());
+        if (!entry.is_regular_file() || ext != ".obj") continue;  // a symlink to a file is one too
+        const std::string name = entry.path().filename().string();
+        const bool skip = std::any_of(exclude.begin(), exclude.end(), [&](const std::string& glob) {
+            return fnmatch(glob.c_str(), name.c_str(), FNM_PERIOD) == 0;
+        });
+        if (skip) ++excluded;
+        else files.push_back(entry.path());
     }
     if (ec) return Error{ErrorKind::Input, dir, 0, "cannot list folder: " + ec.message(), ""};
     std::sort(files.begin(), files.end());
@@ -146,6 +155,10 @@ Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std:
         if (fs::weakly_canonical(f, ec) == neutral) continue;
         out.push_back({f.stem().string(), f.string()});
     }
+    if (out.empty() && excluded > 0)
+        return Error{ErrorKind::Input, dir, 0,
+                     "{exclude} leaves no target: it matches all " + std::to_string(excluded) + " .obj files of the folder",
+                     "check the patterns: they match file names such as 'identity*.obj'"};
     return out;
 }
 

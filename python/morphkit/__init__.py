@@ -230,7 +230,7 @@ def _target_arrays(name, value):
     return {"name": name, "positions": _array(value, f"target {name!r} positions", _np.float32, 3)}
 
 
-def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, report=None, **options):
+def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, exclude=(), report=None, **options):
     """Build a glTF file with one morph target per expression, as ``morphkit build`` does.
 
     neutral: the neutral OBJ's path, or a dict of numpy arrays:
@@ -249,6 +249,8 @@ def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, repo
     name: of the glTF mesh and node (default: the output's stem, else "mesh").
     targets_dir: a folder (or a list of them) whose every .obj but the neutral is a target, in name
         order, after `targets` (as --targets-dir).
+    exclude: shell globs of file names that targets_dir leaves out, e.g. ["identity*"] (as
+        --exclude); an exclusion that leaves a folder without targets is an InputError.
     report: also write the build report to this JSON file (as --report), on failure too.
 
     Options (the library's option table, as ``morphkit build --help`` shows it; ``captures`` is
@@ -282,8 +284,13 @@ def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, repo
                     raise UsageError(f"target {target_name!r}: a path neutral takes target paths, not arrays")
                 files.append((str(target_name), _path(path, f"target {target_name!r}")))
             dirs = [targets_dir] if isinstance(targets_dir, (str, os.PathLike)) else list(targets_dir or [])
+            globs = [exclude] if isinstance(exclude, str) else list(exclude or [])
+            if not all(isinstance(g, str) for g in globs):
+                raise UsageError("exclude takes file-name globs (strings)", option="exclude")
+            if globs and not dirs:
+                raise UsageError("exclude applies to targets_dir, and none was given", option="exclude")
             for folder in dirs:
-                listed = _morphkit.targets_in_dir(_path(folder, "targets_dir"), neutral_path)
+                listed = _morphkit.targets_in_dir(_path(folder, "targets_dir"), neutral_path, globs)
                 if listed and isinstance(listed[0], dict):
                     _finish((listed[0], None, []))
                 files += [tuple(t) for t in listed]

@@ -454,6 +454,24 @@ def test_targets_dir_target_engine_and_report_are_the_cli_options(tmp_path):
     assert m["ok"] is False and m["exitCode"] == 3 and m["error"]["file"] == str(tmp_path / "missing.obj")
 
 
+def test_exclude_and_materials_are_the_cli_options(tmp_path):
+    """exclude= is --exclude for targets_dir; materials= is the table's --materials."""
+    (tmp_path / "cli").mkdir(), (tmp_path / "py").mkdir()
+    mats = tmp_path / "m.json"
+    mats.write_text(json.dumps({"materials": {"eyes": {"alpha": 0.5, "doubleSided": True}}}))
+    cli("build", HEAD / "neutral.obj", "--targets-dir", HEAD, "--exclude", "s*", "--materials", mats,
+        "-o", tmp_path / "cli" / "h.glb")
+    report = morphkit.build(HEAD / "neutral.obj", targets_dir=HEAD, exclude=["s*"], materials=mats,
+                            output=tmp_path / "py" / "h.glb")
+    assert (tmp_path / "py" / "h.glb").read_bytes() == (tmp_path / "cli" / "h.glb").read_bytes()
+    assert report["counts"]["targets"] == 4  # sadness and surprise left out
+    e = error_of(lambda: morphkit.build(HEAD / "neutral.obj", targets_dir=HEAD, exclude=["*"], output=tmp_path / "x.glb"))
+    assert type(e) is morphkit.InputError and "leaves no target" in str(e)
+    e = error_of(lambda: morphkit.build(HEAD / "neutral.obj", exclude=["*"], output=tmp_path / "x.glb"))
+    assert type(e) is morphkit.UsageError and e.option == "exclude"
+    assert not (tmp_path / "x.glb").exists()
+
+
 def test_extract_animate_targets_are_the_cli_commands(tmp_path):
     """Each editing command gives the CLI's bytes, writes to a path or returns the bytes."""
     src = tmp_path / "src.glb"

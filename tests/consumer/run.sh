@@ -81,7 +81,7 @@ for kind in static shared; do
   export PKG_CONFIG_PATH=$libdir/pkgconfig
   mkdir -p "$work/pc-$kind"
   if [ $kind = static ]; then
-    flags=$(pkg-config --static --cflags --libs morphkit)
+    flags=$(pkg-config --cflags --libs morphkit)  # no --static needed (issue 25)
     # Only the static library is installed in this prefix: -lmorphkit finds libmorphkit.a.
     [ -e "$libdir/libmorphkit.a" ] || fail "no libmorphkit.a in $libdir"
   else

@@ -22,6 +22,7 @@ struct BuildArgs {
     std::string neutral;
     std::vector<std::string> targets;  // NAME=PATH or PATH
     std::vector<std::string> targetDirs;
+    std::vector<std::string> exclude;  // --exclude GLOB: file names of every --targets-dir left out
     std::string output;
     std::string name;  // of the glTF mesh and node; empty: the output's file stem
     std::shared_ptr<GivenOptions> options = std::make_shared<GivenOptions>();  // the option table's flags
@@ -82,7 +83,7 @@ Result<std::vector<TargetInput>> collectTargets(const CLI::App& cmd, const Build
         if (opt->get_name() == "--target" && nextTarget < args.targets.size()) {
             out.push_back(parseTargetSpec(args.targets[nextTarget++]));
         } else if (opt->get_name() == "--targets-dir" && nextDir < args.targetDirs.size()) {
-            auto dir = targetsInDir(args.targetDirs[nextDir++], args.neutral);
+            auto dir = targetsInDir(args.targetDirs[nextDir++], args.neutral, args.exclude);
             if (!dir) return dir.error();
             out.insert(out.end(), dir.value().begin(), dir.value().end());
         }
@@ -206,16 +207,24 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
 void addBuildCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<BuildArgs>();
     CLI::App* cmd = app.add_subcommand("build", "Build a glTF file with one morph target per expression OBJ");
-    cmd->add_option("neutral", args->neutral, "The neutral (rest) OBJ mesh (required unless --rig)");
+    cmd->add_option("neutral", args->neutral, "The neutral (rest) OBJ mesh (required unless --rig)")->type_name("NEUTRAL.obj");
     cmd->add_option("--target", args->targets,
                     "A target OBJ, as NAME=PATH or PATH (the name is then the file stem); repeatable, "
                     "order kept")
         ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->type_name("[NAME=]PATH");
     cmd->add_option("--targets-dir", args->targetDirs,
                     "Add every .obj in DIR except the neutral, in name order, named by file stem")
         ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->type_name("DIR");
+    cmd->add_option("--exclude", args->exclude,
+                    "A shell glob of file names that --targets-dir leaves out (e.g. 'identity*'); repeatable")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->needs("--targets-dir")
+        ->type_name("GLOB");
     cmd->add_option("-o,--output", args->output, "Output file: .glb (binary) or .gltf (JSON + .bin)")->required();
     cmd->add_option("--name", args->name, "Name of the glTF mesh and node (default: the output file's stem)");
     // Every option of the table (morphkit/options.hpp): the flags, their help and defaults.

@@ -57,7 +57,8 @@ void addTargetsCommand(CLI::App& app, int& exitCode) {
                     "NAME=W1*A+W2*B[+...]: a new target, the weighted sum of the file's targets (exact; docs/rig.md)");
     cmd->add_option("--add-visemes", args->addVisemes,
                     "oculus: add the 15 Oculus viseme targets made from the file's ARKit-named ones (docs/speech.md)")
-        ->check(CLI::IsMember({"oculus"}));
+        ->check(CLI::IsMember({"oculus"}).description(""))
+        ->type_name("RECIPE");
     cmd->add_option("--scale", args->scale, "The --scale the shape OBJs were extracted with")
         ->capture_default_str();
     addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kMaxCoordinate | kAllowOutsidePaths);

@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <exception>
+#include <memory>
+#include <sstream>
 
 namespace {
 
@@ -35,6 +37,21 @@ int unknownArguments(const CLI::App& app, const CLI::ExtrasError& e) {
     return morphkit::cli::kUsage;
 }
 
+// CLI11's option column without its "Needs:"/"Excludes:" notes (issue 25: `--progress Excludes:
+// --no-progress` is noise; the help sentence says what goes with what, and the error names it).
+class HelpFormatter : public CLI::Formatter {
+public:
+    std::string make_option_opts(const CLI::Option* opt) const override {
+        std::stringstream out;
+        if (!opt->get_option_text().empty()) return " " + opt->get_option_text();
+        if (opt->get_type_size() == 0) return {};
+        if (!opt->get_type_name().empty()) out << " " << get_label(opt->get_type_name());
+        if (!opt->get_default_str().empty()) out << "=" << opt->get_default_str();
+        if (opt->get_required()) out << " " << get_label("REQUIRED");
+        return out.str();
+    }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,6 +60,7 @@ int main(int argc, char** argv) {
     CLI::App app{"morphkit: turns a neutral OBJ and one OBJ per expression into a glTF 2.0 file with morph "
                  "targets and weight animation.",
                  "morphkit"};
+    app.formatter(std::make_shared<HelpFormatter>());  // before the subcommands: they inherit it
     app.set_version_flag("--version", std::string("morphkit ") + morphkit::kVersion);
     app.require_subcommand(1);
     app.footer("Examples:\n"

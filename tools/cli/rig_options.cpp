@@ -52,7 +52,7 @@ void addRigOptions(CLI::App* cmd, RigArgs& args) {
                     "Add viseme targets made from ARKit-named ones: oculus (the 15 Oculus visemes viseme_sil ... "
                     "viseme_U, docs/speech.md); ARKit shapes the rig lacks are dropped with a warning")
         ->expected(1)
-        ->check(CLI::IsMember({"oculus"}))
+        ->check(CLI::IsMember({"oculus"}).description(""))  // the help names the recipes
         ->type_name("RECIPE");
     cmd->add_option("--write-rig", args.writePath,
                     "After a successful build, write its rig file (paths relative to the file's folder), which "
@@ -62,7 +62,7 @@ void addRigOptions(CLI::App* cmd, RigArgs& args) {
 
 std::vector<std::string> rigFileHolds(const CLI::App& cmd) {
     std::vector<std::string> given;
-    for (const char* name : {"neutral", "--target", "--targets-dir", "--name", "--inbetweens", "--split", "--mirror",
+    for (const char* name : {"neutral", "--target", "--targets-dir", "--exclude", "--name", "--inbetweens", "--split", "--mirror",
                              "--corrective", "--combine", "--add-visemes"})
         if (cmd.count(name) > 0) given.push_back(name);
     return given;

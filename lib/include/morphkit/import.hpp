@@ -30,8 +30,11 @@ struct ImportHooks {
 // on options.threads workers; each keeps only its compact deltas (the OBJ text is dropped).
 MORPHKIT_API Result<Asset> importRig(const std::string& neutralPath, const std::vector<TargetInput>& targets,
                                      const BuildOptions& options, Diagnostics& diag, const ImportHooks& hooks = {});
-// `--targets-dir`: every .obj in `dir` except `neutralPath`, in name order, named by file stem.
-MORPHKIT_API Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath);
+// `--targets-dir`: every .obj in `dir` except `neutralPath` and the files whose name matches one of
+// `exclude` (shell globs, `--exclude 'identity*'`, matched against the file name), in name order,
+// named by file stem. An exclusion that leaves no .obj of a folder that had some is an input error.
+MORPHKIT_API Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std::string& neutralPath,
+                                                           const std::vector<std::string>& exclude = {});
 
 // .glb -> one file; .gltf -> the JSON and a .bin beside it (same stem). Nothing touches the disk.
 MORPHKIT_API Result<std::vector<EncodedFile>> encodeAsset(const Asset& asset, const BuildOptions& options,

@@ -136,6 +136,9 @@ struct Material {
     std::string texturePath;                        // file to embed, empty for none
     std::vector<uint8_t> textureBytes;              // the image file's bytes (PNG or JPEG)
     std::string textureMime;                        // "image/png" or "image/jpeg"
+    std::string alphaMode;                          // OPAQUE, MASK or BLEND; empty: BLEND when alpha < 1
+    double alphaCutoff = 0.5;                       // with MASK
+    bool doubleSided = false;
     // --merge-materials: the names of the OBJ materials merged into this one (same written values),
     // kept in the glTF material's extras.mergedFrom.
     std::vector<std::string> mergedFrom;
@@ -265,6 +268,11 @@ struct BuildOptions {
     // One primitive for all OBJ materials whose glTF materials would be equal but for the name
     // (fewer draw calls; vertices they share weld); the other names go to material.extras.mergedFrom.
     bool mergeMaterials = false;
+    // --materials (docs/materials.md): a JSON file of per-material settings by MTL name, applied
+    // before --merge-materials compares them; a name the mesh lacks is a warning, or an error with
+    // strictMaterials (--strict).
+    std::string materialsFile;
+    bool strictMaterials = false;
     Limits limits;                        // on every file this build reads (docs/limits.md)
     // Worker threads for reading targets and encoding: 0 = std::thread::hardware_concurrency().
     // The output is the same bytes whatever the count.

@@ -26,7 +26,7 @@ namespace {
 // The members each command takes besides "command" (a misspelt one is an error, not ignored).
 const std::map<std::string, std::vector<std::string>>& commandMembers() {
     static const std::map<std::string, std::vector<std::string>> m{
-        {"build", {"neutral", "targets", "targetsDir", "rig", "name", "output", "options"}},
+        {"build", {"neutral", "targets", "targetsDir", "exclude", "rig", "name", "output", "options"}},
         {"extract", {"input", "output", "mesh", "scale", "options"}},
         {"animate", {"input", "output", "mesh", "replaceClips", "options"}},
         {"targets", {"input", "output", "mesh", "add", "replace", "remove", "rename", "renameMap", "reorder", "scale",
@@ -221,12 +221,19 @@ struct LineReader {
                 b.targets.push_back({name, resolved.value()});
             }
         }
+        std::vector<std::string> exclude;
+        if (doc.contains("exclude")) {
+            const json& globs = doc["exclude"];
+            if (!globs.is_array() || !std::all_of(globs.begin(), globs.end(), [](const json& g) { return g.is_string(); }))
+                return usage("\"exclude\" must be an array of file-name globs");
+            exclude = globs.get<std::vector<std::string>>();
+        }
         if (doc.contains("targetsDir")) {
             const json& dirs = doc["targetsDir"];
             for (const auto& d : dirs.is_array() ? dirs : json::array({dirs})) {
                 auto dir = path(d, "targetsDir");
                 if (!dir) return dir.error();
-                auto listed = targetsInDir(dir.value(), b.neutral);
+                auto listed = targetsInDir(dir.value(), b.neutral, exclude);
                 if (!listed) return listed.error();
                 for (const auto& t : listed.value()) b.targets.push_back(t);
             }

@@ -124,7 +124,8 @@ Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag
         if (auto ok = checkOutputPath(options.output); !ok) return ok.error();
     // Every file the build reads that the options name (the .mtl files and textures are known after
     // the import). No input is ever overwritten: refused before any work (docs/limits.md).
-    std::vector<std::string> inputs{options.neutral, options.clips.timelineFile, options.rig.file};
+    std::vector<std::string> inputs{options.neutral, options.clips.timelineFile, options.rig.file,
+                                    options.build.materialsFile};
     for (const auto& t : options.targets) inputs.push_back(t.path);
     for (const auto& c : captureInputs(options.clips, nullptr)) inputs.push_back(c);
     if (auto ok = checkOutputsNotInputs(plannedOutputs(options.output), inputs); !ok) return ok.error();
@@ -198,7 +199,7 @@ Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnosti
     const size_t firstWarning = diag.warnings.size();
     if (!options.output.empty())
         if (auto ok = checkOutputPath(options.output); !ok) return ok.error();
-    std::vector<std::string> inputs{options.clips.timelineFile};
+    std::vector<std::string> inputs{options.clips.timelineFile, options.build.materialsFile};
     for (const auto& c : captureInputs(options.clips, nullptr)) inputs.push_back(c);
     for (const auto& m : options.neutral.materials) inputs.push_back(m.texture);
     if (auto ok = checkOutputsNotInputs(plannedOutputs(options.output), inputs); !ok) return ok.error();

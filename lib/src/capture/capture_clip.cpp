@@ -46,9 +46,6 @@ Result<CaptureClip> loadCaptureClip(const std::string& path, const std::string& 
                       ? fitClipChannels(name, take.value().times, curves, driven, options.fit, options.tolerance,
                                         take.value().fps)
                       : fitClip(name, take.value().times, curves, options.fit, options.tolerance, take.value().fps);
-    if (fitted && options.perTarget && driven.empty())
-        return Error{ErrorKind::Input, path, 0, "the take drives no target, so its per-target clip would be empty",
-                     "map its channels to targets with {captureMap} (docs/capture.md)"};
     if (!fitted) {
         Error e = fitted.error();
         if (e.file.empty()) e.file = path;

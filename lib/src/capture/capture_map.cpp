@@ -217,6 +217,16 @@ Result<CaptureMapping> mapCapture(const CaptureTake& take, const std::vector<std
         if (!driving[c] && !handled[c]) mapping.unmappedChannels.push_back(take.channels[c].name);
     for (size_t t = 0; t < targetNames.size(); ++t)
         if (!driven[t]) mapping.undrivenTargets.push_back(targetNames[t]);
+    // An empty clip is never what was meant (docs/capture.md): a take for another rig, or names that
+    // follow another convention.
+    if (mapping.drives.empty())
+        return Error{ErrorKind::Input, take.file, 0,
+                     "the take drives no target: none of its " + std::to_string(take.channels.size()) +
+                         (take.channels.size() == 1 ? " channel (" : " channels (") +
+                         list(mapping.unmappedChannels) +
+                         ") maps to one of the rig's " + std::to_string(targetNames.size()) + " targets",
+                     "name the channels after the targets (the case and prefix rules of docs/capture.md) or map them "
+                     "with {captureMap}"};
     const std::string strictHint = "map them with {captureMap} (\"ignore\" drops a channel on purpose), or leave out {strict}";
     if (!mapping.unmappedChannels.empty()) {
         const size_t n = mapping.unmappedChannels.size();

@@ -402,7 +402,9 @@ int addMaterial(tinygltf::Model& model, BufferWriter& w, const Material& m, bool
                                                 shortestDecimal(m.baseColor.b), shortestDecimal(m.baseColor.a)};
     gm.pbrMetallicRoughness.metallicFactor = 0.0;  // OBJ has no metalness; glTF's default 1 looks black
     gm.pbrMetallicRoughness.roughnessFactor = 0.8;
-    if (m.baseColor.a < 1.0f) gm.alphaMode = "BLEND";
+    gm.alphaMode = !m.alphaMode.empty() ? m.alphaMode : m.baseColor.a < 1.0f ? "BLEND" : "OPAQUE";
+    if (gm.alphaMode == "MASK") gm.alphaCutoff = shortestDecimal(float(m.alphaCutoff));
+    gm.doubleSided = m.doubleSided;
     if (!m.mergedFrom.empty()) {  // --merge-materials: nothing lost silently
         tinygltf::Value::Array names;
         for (const auto& n : m.mergedFrom) names.emplace_back(n);

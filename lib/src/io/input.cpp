@@ -249,4 +249,17 @@ Result<std::string> resolveInside(const std::string& ref, const std::string& bas
     return real.string();
 }
 
+Result<std::string> resolveNamedBeside(const std::string& ref, const std::string& baseDir, bool allowOutside,
+                                       const std::string& from) {
+    const fs::path base = fs::path(baseDir.empty() ? "." : baseDir).lexically_normal();
+    const fs::path named = (base / ref).lexically_normal();
+    const fs::path rel = named.lexically_relative(base);
+    const bool beside = !fs::path(ref).is_absolute() && !rel.empty() && *rel.begin() != "..";
+    if (!beside) return resolveInside(ref, baseDir, baseDir, allowOutside, from);  // the general rule decides
+    std::error_code ec;
+    const fs::path real = fs::weakly_canonical(named, ec);
+    if (ec) return inputError(from, 0, "cannot resolve '" + ref + "': " + ec.message(), "check the path");
+    return real.string();
+}
+
 }  // namespace morphkit

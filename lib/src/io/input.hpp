@@ -42,6 +42,11 @@ Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const s
 // (the file that names `ref`).
 Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir,
                                                const std::string& root, bool allowOutside, const std::string& from);
+// An OBJ's `mtllib` (docs/limits.md, "Symlinks"): the name as written must stay inside `baseDir`
+// (no "..", not absolute), and a symlink there is then followed wherever it points, as the user
+// who made a folder of links to a rig kept elsewhere meant. Returns the resolved path.
+Result<std::string> resolveNamedBeside(const std::string& ref, const std::string& baseDir, bool allowOutside,
+                                       const std::string& from);
 
 
 Result<std::vector<uint8_t>> readBinaryFile(const std::string& path);

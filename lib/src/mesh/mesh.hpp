@@ -3,12 +3,37 @@
 #pragma once
 
 #include "morphkit/types.hpp"
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace morphkit {
 
 Result<Mesh> buildMesh(const ObjFile& neutral, const BuildOptions& options, Diagnostics& diag);
+// The MIME type the bytes are (PNG or JPEG by signature), empty for anything else.
+std::string imageMimeOfBytes(const std::vector<uint8_t>& bytes);
+
+// --materials (materials_file.cpp, docs/materials.md): what a setting leaves out stays as the MTL says.
+struct MaterialSetting {
+    std::optional<glm::vec4> baseColor;
+    std::optional<float> alpha;
+    std::string alphaMode;  // empty: unchanged
+    std::optional<double> alphaCutoff;
+    std::optional<bool> doubleSided;
+    std::string texturePath, textureMime;  // empty: unchanged
+    std::vector<uint8_t> textureBytes;
+};
+struct MaterialSettings {
+    std::string file;
+    std::map<std::string, MaterialSetting> byName;
+};
+// Empty `file`: no settings.
+Result<MaterialSettings> loadMaterialSettings(const std::string& file, const Limits& limits);
+void applyMaterialSetting(const MaterialSetting& setting, Material& material);
+// Names of the file that no material of the mesh has (`used`): a warning, or an error when `strict`.
+Result<Unit> checkMaterialSettingsUsed(const MaterialSettings& settings, const std::vector<std::string>& used,
+                                       bool strict, Diagnostics& diag);
 // Every triangle of the mesh as OBJ position indices (3 per triangle).
 std::vector<uint32_t> positionTriangles(const Mesh& mesh);
 

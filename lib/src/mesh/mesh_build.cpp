@@ -102,12 +102,19 @@ std::string mimeOfName(const std::string& path) {
     return {};
 }
 
-// The MIME type the bytes are (PNG: 89 'PNG' CR LF 1A LF; JPEG: FF D8 FF), empty for anything else.
-std::string mimeOfBytes(const std::vector<uint8_t>& b) {
-    static const uint8_t png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-    if (b.size() >= 8 && std::equal(png, png + 8, b.begin())) return "image/png";
-    if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
-    return {};
+
+// The inputs' folders an image may come from: the OBJ's (as named, and the real one when it is a
+// symlink) and each material library's real folder, so a folder of links to a rig kept elsewhere
+// embeds that rig's textures; nothing outside them (docs/limits.md). The first root's error is kept.
+Result<std::string> resolveTexture(const ObjFile& obj, const std::string& texturePath, const Limits& limits) {
+    std::error_code ec;
+    std::vector<std::string> roots{fs::path(obj.path).parent_path().string(),
+                                   fs::weakly_canonical(obj.path, ec).parent_path().string()};
+    for (const auto& lib : obj.materialLibraries) roots.push_back(fs::path(lib).parent_path().string());
+    Result<std::string> first = resolveInside(texturePath, "", roots[0], limits.allowOutsidePaths, obj.path);
+    for (size_t i = 1; i < roots.size() && !first; ++i)
+        if (auto r = resolveInside(texturePath, "", roots[i], false, obj.path)) return r;
+    return first;
 }
 
 // map_Kd -> bytes to embed, or a warning and nothing. Untrusted: the path must stay inside the
@@ -119,12 +126,11 @@ void loadTexture(const ObjFile& obj, const ObjMaterial& src, const Limits& limit
     auto skip = [&](const std::string& why) {
         diag.warnings.push_back({obj.path, 0, what + why + "; the material has no texture"});
     };
-    const std::string root = fs::path(obj.path).parent_path().string();
-    auto real = resolveInside(src.texturePath, "", root, limits.allowOutsidePaths, obj.path);
+    auto real = resolveTexture(obj, src.texturePath, limits);
     if (!real) return skip(real.error().message + " (pass {allowOutsidePaths} if you trust it)");
     auto bytes = readInputFile(real.value(), limits.maxSideFileBytes);
     if (!bytes) return skip(real.value() + " " + bytes.error().message);
-    const std::string mime = mimeOfBytes(bytes.value());
+    const std::string mime = imageMimeOfBytes(bytes.value());
     if (mime.empty())
         return skip(real.value() + " is not a PNG or JPEG image (glTF embeds only those; its first bytes are "
                                    "neither signature)");
@@ -183,7 +189,8 @@ Result<Unit> checkScaledPositions(const ObjFile& obj, float scale, double maxCoo
 
 // What the glTF material would hold, the name aside (gltf_build.cpp writes colour and texture).
 bool sameWrittenValues(const Material& a, const Material& b) {
-    return a.baseColor == b.baseColor && a.textureMime == b.textureMime && a.textureBytes == b.textureBytes;
+    return a.baseColor == b.baseColor && a.textureMime == b.textureMime && a.textureBytes == b.textureBytes &&
+           a.alphaMode == b.alphaMode && a.alphaCutoff == b.alphaCutoff && a.doubleSided == b.doubleSided;
 }
 
 // --merge-materials: one warning naming every merge and the vertices it welded (`own` = the vertex
@@ -206,6 +213,14 @@ void warnMerged(const Mesh& mesh, size_t own, const std::string& path, Diagnosti
 
 }  // namespace
 
+// PNG: 89 'PNG' CR LF 1A LF; JPEG: FF D8 FF.
+std::string imageMimeOfBytes(const std::vector<uint8_t>& b) {
+    static const uint8_t png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (b.size() >= 8 && std::equal(png, png + 8, b.begin())) return "image/png";
+    if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+    return {};
+}
+
 Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnostics& diag) {
     if (auto ok = checkScaledPositions(obj, options.scale, options.limits.maxCoordinate); !ok) return ok.error();
     const bool hasTexcoords = allCornersHave(obj, &ObjCorner::texcoord, obj.texcoords.size());
@@ -219,9 +234,13 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
         diag.warnings.push_back({obj.path, 0, "normals in the file ignored: only some face corners have them; "
                                               "smooth normals are computed instead"});
 
+    auto settings = loadMaterialSettings(options.materialsFile, options.limits);
+    if (!settings) return settings.error();
+    std::vector<std::string> usedNames;  // the mesh's material names, for the settings' check
     Mesh mesh;
     mesh.name = fs::path(obj.path).stem().string();
     mesh.sourceFiles = obj.materialLibraries;
+    if (!settings.value().file.empty()) mesh.sourceFiles.push_back(settings.value().file);
     // Primitives in the order their material is first used in the file.
     std::map<int, size_t> primitiveOf;
     VertexIndex vertexOf(obj.positions.size());
@@ -237,6 +256,9 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
         auto it = primitiveOf.find(matId);
         if (it == primitiveOf.end()) {
             Material m = loadMaterial(obj, matId, options.limits, diag);
+            if (const auto set = settings.value().byName.find(m.name); set != settings.value().byName.end())
+                applyMaterialSetting(set->second, m);
+            usedNames.push_back(m.name);
             if (!m.texturePath.empty()) mesh.sourceFiles.push_back(m.texturePath);  // merged or not
             size_t into = mesh.primitives.size();
             if (options.mergeMaterials)
@@ -282,6 +304,8 @@ Result<Mesh> buildMesh(const ObjFile& obj, const BuildOptions& options, Diagnost
             }
         }
     }
+    if (auto ok = checkMaterialSettingsUsed(settings.value(), usedNames, options.strictMaterials, diag); !ok)
+        return ok.error();
     {
         std::string names;
         size_t dropped = 0, welded = 0;

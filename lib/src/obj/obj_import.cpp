@@ -81,7 +81,7 @@ std::string readMaterialLibraries(const obj::ObjScan& scan, const std::string& p
     std::string mtlText;
     for (size_t i = 0; i < scan.mtllibs.size(); ++i) {
         const std::string& name = scan.mtllibs[i];
-        auto resolved = resolveInside(name, dir.string(), dir.string(), limits.allowOutsidePaths, path);
+        auto resolved = resolveNamedBeside(name, dir.string(), limits.allowOutsidePaths, path);
         if (!resolved) {
             diag.warnings.push_back({path, scan.firstMtllibLine, "material library refused: " +
                                                                      resolved.error().message +

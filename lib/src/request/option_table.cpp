@@ -94,6 +94,13 @@ std::vector<OptionSpec> meshRows() {
                             [](B& o, const V& v) { o.build.sparse = *sparseModeFromName(text(v)); }),
                         {"auto", "always", "never"}),
                 kMesh),
+        grouped(row("materials", OptionType::Path, all, "options",
+                    "Set a material's base colour, alpha mode, double-sidedness or texture by its MTL name "
+                    "(schema/materials.schema.json, docs/materials.md); a name the mesh lacks is a warning "
+                    "({strict}: an error)",
+                    [](const B& o) -> V { return o.build.materialsFile; },
+                    [](B& o, const V& v) { o.build.materialsFile = text(v); }),
+                kMesh, "FILE.json"),
         grouped(range(row("deltaEpsilon", OptionType::Number, all, "options",
                           "Delta components with magnitude below this (output units) count as zero",
                           [](const B& o) -> V { return double(o.build.deltaEpsilon); },
@@ -228,7 +235,8 @@ std::vector<OptionSpec> animationRows() {
                 kAnimation, "FILE.json"),
         frames,
         grouped(range(row("fps", OptionType::Number, all, "animation",
-                          "Frames per second of the {frames} clips, and of a {captures} CSV's frame column",
+                          "Frames per second of the {frames} clips (default 24), and of a {captures} CSV's frame column (no default there: "
+                          "give it, since a wrong rate would stretch the take)",
                           [](const B& o) -> V { return o.clips.animation.fps; },
                           [](B& o, const V& v) { o.clips.animation.fps = num(v); }),
                       kMinFps, kMaxFps),
@@ -328,12 +336,11 @@ std::vector<OptionSpec> captureRows() {
                             kMinFps, kMaxFps),
                       "captures", true),
                 kCapture),
-        grouped(needs(row("strict", OptionType::Flag, notRig, "",
-                          "Capture channels that reach no target and targets no channel drives are errors, not "
-                          "warnings",
-                          [](const B& o) -> V { return o.clips.capture.strict; },
-                          [](B& o, const V& v) { o.clips.capture.strict = flag(v); }),
-                      "captures", true),
+        grouped(row("strict", OptionType::Flag, notRig, "",
+                    "Names that match nothing are errors, not warnings: capture and speech channels that reach no "
+                    "target, targets no channel drives, {materials} entries for materials the mesh lacks",
+                    [](const B& o) -> V { return o.clips.capture.strict; },
+                    [](B& o, const V& v) { o.clips.capture.strict = o.build.strictMaterials = flag(v); }),
                 kCapture),
     };
 }

@@ -159,7 +159,7 @@ std::string spellKey(const std::string& key, const OptionSpelling& spell) {
 
 // The commands' own arguments that library messages name: spelled like table keys.
 bool isArgumentKey(const std::string& key) {
-    static const std::set<std::string> keys{"target", "targetsDir", "mesh",   "clip",       "add",
+    static const std::set<std::string> keys{"target", "targetsDir", "exclude", "mesh", "clip", "add",
                                             "replace", "remove",    "rename", "renameMap",  "reorder",
                                             "replaceClips", "keepClips", "split", "mirror", "corrective",
                                             "inbetweens", "combine", "addVisemes"};

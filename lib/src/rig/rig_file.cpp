@@ -64,7 +64,9 @@ struct Reader {
                 out.rig.targetPointers.push_back(pointer);
                 continue;
             }
-            auto listed = targetsInDir(file(t["dir"]), out.neutral);
+            std::vector<std::string> exclude;
+            if (t.contains("exclude")) exclude = t["exclude"].get<std::vector<std::string>>();  // schema-checked
+            auto listed = targetsInDir(file(t["dir"]), out.neutral, exclude);
             if (!listed) {
                 Error e = listed.error();
                 e.message = pointer + "/dir: " + e.message;

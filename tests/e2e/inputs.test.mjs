@@ -1,0 +1,105 @@
+// Inputs as users have them (issue 25 item 4): --exclude for --targets-dir, a folder of symlinks to a
+// rig kept elsewhere, --materials FILE.json, and a capture take that drives no target (an error).
+// Each output goes through the Khronos validator.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { writeFileSync, readFileSync, mkdirSync, symlinkSync, readdirSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { HEAD, build, morphkit, assertValid, tempDir } from './lib.mjs';
+
+// The JSON chunk of a .glb.
+function glbJson(file) {
+  const b = readFileSync(file);
+  const len = b.readUInt32LE(12);
+  return JSON.parse(b.subarray(20, 20 + len).toString('utf8'));
+}
+
+const NEUTRAL = path.join(HEAD, 'neutral.obj');
+
+test('--exclude: identity-like files of a --targets-dir left out; one that leaves none is an error', () => {
+  const dir = tempDir();
+  for (const f of readdirSync(HEAD).filter((f) => f.endsWith('.obj')))
+    symlinkSync(path.join(HEAD, f), path.join(dir, f));
+  symlinkSync(path.join(HEAD, 'anger.obj'), path.join(dir, 'identity000.obj'));
+  symlinkSync(path.join(HEAD, 'fear.obj'), path.join(dir, 'identity001.obj'));
+  const out = path.join(dir, 'out.glb');
+  build(NEUTRAL, '--targets-dir', dir, '--exclude', 'identity*', '-o', out);
+  const names = glbJson(out).meshes[0].extras.targetNames;
+  assert.deepEqual(names, ['anger', 'disgust', 'fear', 'happiness', 'sadness', 'surprise']);
+  assertValid(out);
+  const all = morphkit('build', NEUTRAL, '--targets-dir', dir, '-o', out);
+  assert.equal(all.code, 0);
+  assert.equal(glbJson(out).meshes[0].extras.targetNames.length, 8, 'without --exclude both identity files are targets');
+  const none = morphkit('build', NEUTRAL, '--targets-dir', dir, '--exclude', '*.obj', '-o', path.join(dir, 'none.glb'));
+  assert.equal(none.code, 3, none.stderr);
+  assert.match(none.stderr, /--exclude leaves no target/);
+  assert.ok(!existsSync(path.join(dir, 'none.glb')));
+  const alone = morphkit('build', NEUTRAL, '--exclude', 'x*', '-o', path.join(dir, 'alone.glb'));
+  assert.equal(alone.code, 2, 'exclude without --targets-dir is a usage error');
+});
+
+test('a folder of symlinks to the sample head builds like the head itself (mtllib and texture followed)', () => {
+  const dir = tempDir();
+  for (const f of readdirSync(HEAD)) if (!f.startsWith('au')) symlinkSync(path.join(HEAD, f), path.join(dir, f));
+  const direct = path.join(dir, 'direct.glb'), linked = path.join(dir, 'linked.glb');
+  build(NEUTRAL, '--targets-dir', HEAD, '-o', direct);
+  const r = build(path.join(dir, 'neutral.obj'), '--targets-dir', dir, '-o', linked);
+  assert.doesNotMatch(r.stderr, /refused|white|not embedded/, r.stderr);
+  const a = glbJson(direct), b = glbJson(linked);
+  assert.equal(b.meshes[0].primitives.length, a.meshes[0].primitives.length);
+  assert.deepEqual(b.materials, a.materials);
+  assert.equal(b.images?.length ?? 0, a.images?.length ?? 0, 'the texture behind the link is embedded');
+  assert.ok((a.images?.length ?? 0) > 0);
+  assertValid(linked);
+});
+
+test('--materials: alpha, alpha mode, double-sided and colour by MTL name; unknown names warn, or fail with --strict', () => {
+  const dir = tempDir();
+  const file = path.join(dir, 'materials.json');
+  writeFileSync(file, JSON.stringify({
+    materials: {
+      eyes: { alpha: 0.25, doubleSided: true },
+      teeth: { alphaMode: 'MASK', alphaCutoff: 0.3 },
+      lips: { baseColor: [0.5, 0.1, 0.1] },
+      nosuch: { alpha: 0.5 },
+    },
+  }));
+  const out = path.join(dir, 'out.glb');
+  const r = build(NEUTRAL, '--targets-dir', HEAD, '--materials', file, '-o', out);
+  assert.match(r.stderr, /1 material of the file not in the mesh: nosuch \(ignored\)/);
+  const byName = Object.fromEntries(glbJson(out).materials.map((m) => [m.name, m]));
+  assert.equal(byName.eyes.alphaMode, 'BLEND');
+  assert.equal(byName.eyes.pbrMetallicRoughness.baseColorFactor[3], 0.25);
+  assert.equal(byName.eyes.doubleSided, true);
+  assert.ok(byName.eyes.pbrMetallicRoughness.baseColorTexture, 'the MTL texture is kept');
+  assert.equal(byName.teeth.alphaMode, 'MASK');
+  assert.equal(byName.teeth.alphaCutoff, 0.3);
+  assert.deepEqual(byName.lips.pbrMetallicRoughness.baseColorFactor, [0.5, 0.1, 0.1, 1]);
+  assert.equal(byName.skin.alphaMode, undefined, 'materials the file does not name stay as the MTL says');
+  assertValid(out);
+
+  const strict = morphkit('build', NEUTRAL, '--targets-dir', HEAD, '--materials', file, '--strict', '-o', path.join(dir, 's.glb'));
+  assert.equal(strict.code, 3, strict.stderr);
+  assert.match(strict.stderr, /materials\.json.*--strict: 1 material of the file not in the mesh: nosuch/);
+  assert.ok(!existsSync(path.join(dir, 's.glb')));
+
+  writeFileSync(file, JSON.stringify({ materials: { eyes: { alpha: 2 } } }));
+  const bad = morphkit('build', NEUTRAL, '--materials', file, '-o', path.join(dir, 'b.glb'));
+  assert.equal(bad.code, 3, bad.stderr);
+  assert.match(bad.stderr, /materials\.json.*\/materials\/eyes\/alpha/);
+  writeFileSync(file, JSON.stringify({ materials: { eyes: { texture: '../../etc/passwd' } } }));
+  const outside = morphkit('build', NEUTRAL, '--materials', file, '-o', path.join(dir, 'o.glb'));
+  assert.equal(outside.code, 3, outside.stderr);
+  assert.match(outside.stderr, /\/materials\/eyes\/texture: .*outside/);
+});
+
+test('a capture take that drives no target is an error naming the take, not an empty clip', () => {
+  const dir = tempDir();
+  const take = path.join(dir, 'other-rig.csv');
+  writeFileSync(take, 'time,fooBar,bazQux\n0,0.1,0.2\n0.1,0.3,0.4\n');
+  const out = path.join(dir, 'out.glb');
+  const r = morphkit('build', NEUTRAL, '--targets-dir', HEAD, '--capture', take, '-o', out);
+  assert.equal(r.code, 3, r.stderr);
+  assert.match(r.stderr, /other-rig\.csv: the take drives no target: none of its 2 channels \(fooBar, bazQux\)/);
+  assert.ok(!existsSync(out));
+});
