@@ -4,8 +4,10 @@
 
 #include "head.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <set>
 #include <sstream>
 #include <string>
@@ -236,4 +238,76 @@ TEST_CASE("happiness lifts the mouth corners, surprise drops the jaw", "[headgen
         if (std::string(e.name) == "sadness") CHECK(pos[corner].y < m.positions[corner].y - 0.003);
         if (std::string(e.name) == "surprise") CHECK(pos[chin].y < m.positions[chin].y - 0.01);
     }
+}
+
+TEST_CASE("ARKit shapes: mouth, jaw and lids only, each _R the mirror of its _L", "[headgen]") {
+    const HeadMesh& m = head();
+    const std::size_t nv = m.positions.size();
+    REQUIRE(arkitShapes().size() >= 30);
+    // Mirror twin of each vertex: the same part, x negated (the generator builds the halves symmetric).
+    std::map<std::tuple<long, long, long, int>, std::size_t> at;
+    auto key = [](const Vec3& p, Part part) {
+        return std::make_tuple(std::lround(p.x * 1e7), std::lround(p.y * 1e7), std::lround(p.z * 1e7), int(part));
+    };
+    for (std::size_t i = 0; i < nv; ++i)
+        if (m.lipSide[i] != LipSide::Lower) at[key(m.positions[i], m.part[i])] = i;
+    std::set<std::string> names;
+    for (const ArkitShapeInfo& a : arkitShapes()) {
+        names.insert(a.name);
+        const auto d = arkitDisplacement(m, a.name);
+        REQUIRE(d.size() == nv);
+        const DisplacementStats s = displacementStats(m.positions, arkitPositions(m, a.name));
+        std::printf("headgen: %-26s moved %5zu / %zu vertices, max %.2f mm, %zu faces turned over\n", a.name,
+                    s.moved, nv, s.maxLength * 1000.0, flippedFaces(m, arkitPositions(m, a.name)));
+        INFO(a.name << ": moved " << s.moved << ", max " << s.maxLength * 1000.0 << " mm");
+        CHECK(s.moved > 0);
+        CHECK(s.moved * 4 < nv);
+        CHECK(s.maxLength >= 0.001);
+        CHECK(s.maxLength <= 0.045);
+        // Unlike the action units, a few faces may turn over: a rolled lip and a closing lid fold
+        // their surface in (the lip's red rolls behind the teeth); jawOpen opens further than AU26.
+        const std::size_t flipped = flippedFaces(m, arkitPositions(m, a.name));
+        INFO("flipped faces " << flipped);
+        CHECK(flipped * 300 < m.faces.size());
+        const bool eye = std::string(a.name).rfind("eye", 0) == 0;
+        for (std::size_t i = 0; i < nv; ++i) {
+            if (glm::length(d[i]) == 0.0) continue;
+            const Vec3& p = m.positions[i];
+            if (eye) REQUIRE((p.y > m.landmarks.eyeCenter.y && p.y < 0.03));  // the upper lid
+            else REQUIRE(p.y < -0.03);  // below the nose's base: mouth, jaw, chin
+            REQUIRE((m.part[i] == Part::Skin || m.part[i] == Part::TeethLower || m.part[i] == Part::MouthInterior));
+        }
+        const std::string n = a.name;
+        if (n.size() > 2 && n.compare(n.size() - 2, 2, "_L") == 0) {
+            const auto r = arkitDisplacement(m, n.substr(0, n.size() - 2) + "_R");
+            REQUIRE(r.size() == nv);
+            std::size_t compared = 0;
+            for (std::size_t i = 0; i < nv; ++i) {
+                if (m.lipSide[i] == LipSide::Lower) continue;
+                const Vec3& p = m.positions[i];
+                const auto twin = at.find(key(Vec3(-p.x, p.y, p.z), m.part[i]));
+                if (twin == at.end()) continue;
+                const Vec3 mirrored(-d[twin->second].x, d[twin->second].y, d[twin->second].z);
+                REQUIRE(glm::length(r[i] - mirrored) < 1e-9);
+                ++compared;
+            }
+            CHECK(compared * 10 > nv * 9);
+        }
+    }
+    // What the Oculus viseme recipe (docs/speech.md) and the talking sample need.
+    for (const char* need : {"jawOpen", "mouthClose", "mouthFunnel", "mouthPucker", "mouthSmile_L", "mouthSmile_R",
+                             "mouthStretch_L", "mouthStretch_R", "mouthRollLower", "mouthRollUpper", "mouthShrugUpper",
+                             "mouthShrugLower", "mouthPress_L", "mouthPress_R", "mouthLowerDown_L", "mouthLowerDown_R",
+                             "mouthUpperUp_L", "mouthUpperUp_R", "tongueOut", "eyeBlink_L", "eyeBlink_R"})
+        CHECK(names.count(need) == 1);
+    // jawOpen is AU26's rotation, further: the chin drops; mouthClose brings the lower lip back up.
+    const auto open = arkitPositions(m, "jawOpen");
+    std::vector<Vec3> both = open;
+    const auto close = arkitDisplacement(m, "mouthClose");
+    for (std::size_t i = 0; i < nv; ++i) both[i] += close[i];
+    for (std::size_t i = 0; i < nv; ++i)
+        if (m.lipSide[i] == LipSide::Lower && std::abs(m.positions[i].x) < 0.5 * m.landmarks.mouthCornerX) {
+            CHECK(open[i].y < m.positions[i].y - 0.005);
+            CHECK(std::abs(both[i].y - m.positions[i].y) < 0.001);
+        }
 }

@@ -1,10 +1,10 @@
-# morphkit-headgen: procedural generic head with FACS action units and the six
+# morphkit-headgen: procedural generic head with FACS action units, ARKit shapes and the six
 # Ekman expressions (writes OBJs + PNG renders). Expects glm (and Catch2 for
 # the tests) to have been found by the parent project.
 
 find_path(MORPHKIT_STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
-add_library(morphkit_headgen STATIC head.cpp render.cpp)
+add_library(morphkit_headgen STATIC head.cpp arkit.cpp render.cpp)
 target_include_directories(morphkit_headgen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(morphkit_headgen SYSTEM PRIVATE ${MORPHKIT_STB_INCLUDE_DIR})
 target_link_libraries(morphkit_headgen PUBLIC glm::glm)

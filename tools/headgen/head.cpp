@@ -19,16 +19,17 @@
 #include <cstdio>
 
 namespace morphkit::headgen {
+
+double smoothstep(double e0, double e1, double x) {
+    const double t = std::min(1.0, std::max(0.0, (x - e0) / (e1 - e0)));
+    return t * t * (3.0 - 2.0 * t);
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
 double clamp01(double x) { return std::min(1.0, std::max(0.0, x)); }
-
-double smoothstep(double e0, double e1, double x) {
-    const double t = clamp01((x - e0) / (e1 - e0));
-    return t * t * (3.0 - 2.0 * t);
-}
 
 double smin(double a, double b, double k) {
     const double h = clamp01(0.5 + 0.5 * (b - a) / k);
@@ -570,9 +571,6 @@ const std::vector<Expression>& expressions() {
     return kExpr;
 }
 
-namespace {
-
-// Compact-support falloff: (1 - d^2)^2 inside the ellipsoid, exactly 0 outside.
 double bump(const Vec3& p, const Vec3& c, const Vec3& r) {
     const Vec3 q = (p - c) / r;
     const double d2 = glm::dot(q, q);
@@ -580,6 +578,8 @@ double bump(const Vec3& p, const Vec3& c, const Vec3& r) {
     const double t = 1.0 - d2;
     return t * t;
 }
+
+namespace {
 
 // Adds a mirrored pair of bumps: `c` and `disp` are given for the +x side.
 void addPair(std::vector<Vec3>& d, const HeadMesh& m, const Vec3& c, const Vec3& r,
@@ -595,6 +595,59 @@ void addPair(std::vector<Vec3>& d, const HeadMesh& m, const Vec3& c, const Vec3&
 }
 
 }  // namespace
+
+// The jaw's share of a vertex: 1 on the lower teeth, on the skin 1 below the mouth slit in front of
+// the hinge fading to 0 towards the corners' level, the neck and the cheeks near the ears; the
+// lower lip near the corners lags behind (an oval opening). 0 elsewhere.
+double jawShare(const HeadMesh& m, std::size_t i) {
+    const Landmarks& lm = m.landmarks;
+    if (m.part[i] == Part::TeethLower) return 1.0;
+    if (m.part[i] != Part::Skin) return 0.0;
+    const Vec3& p = m.positions[i];
+    const Vec3 h = lm.jawHinge;
+    const double xc = lm.mouthCornerX, ym = lm.mouthY;
+    const double ax = std::abs(p.x);
+    double psi;
+    if (m.lipSide[i] == LipSide::Upper) psi = kPi;
+    else if (m.lipSide[i] == LipSide::Lower) psi = -kPi;
+    else psi = std::atan2(p.y - lm.mouthY, std::abs(p.x) - lm.mouthCornerX);
+    const double a = 1.0 - smoothstep(-0.55, 0.4, psi);
+    const double b = smoothstep(h.z, h.z + 0.035, p.z);
+    const double c = smoothstep(-0.142, -0.116, p.y);
+    const double side = 1.0 - smoothstep(0.045, 0.064, ax);  // cheeks near the ears stay
+    // lower lip near the corners lags behind the jaw (oval opening)
+    const double q = std::min(1.0, (ax / xc) * (ax / xc));
+    const double band = m.lipSide[i] == LipSide::Lower ? 1.0 : smoothstep(ym - 0.012, ym - 0.001, p.y);
+    const double lat = 1.0 - smoothstep(xc, xc + 0.012, ax);
+    const double lag = 1.0 - 0.6 * q * band * lat;
+    return a * b * c * side * lag;
+}
+
+std::vector<Vec3> jawDrop(const HeadMesh& m, double angle, double lift) {
+    std::vector<Vec3> d(m.positions.size(), Vec3(0.0));
+    const Landmarks& lm = m.landmarks;
+    const Vec3 h = lm.jawHinge;
+    const double xc = lm.mouthCornerX, ym = lm.mouthY;
+    auto rotated = [&](const Vec3& p, double ang) {  // about the hinge axis (X), radians
+        const Vec3 v = p - h;
+        return h + Vec3(v.x, v.y * std::cos(ang) - v.z * std::sin(ang), v.z * std::cos(ang) + v.y * std::sin(ang));
+    };
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        const Vec3& p = m.positions[i];
+        if (m.part[i] == Part::TeethLower) {  // rigid with the jaw
+            d[i] = rotated(p, angle) - p;
+            continue;
+        }
+        if (m.part[i] != Part::Skin) continue;
+        const double ax = std::abs(p.x);
+        // upper lip: centre lifts a little (oval opening)
+        if (m.lipSide[i] != LipSide::Lower && p.y >= ym && ax < xc)
+            d[i].y += lift * (1.0 - (ax / xc) * (ax / xc)) * bump(p, Vec3(0.0, ym, 0.09), Vec3(xc, 0.01, 0.025));
+        const double w = jawShare(m, i);
+        if (w > 0.0) d[i] = rotated(p, angle * w) - p;
+    }
+    return d;
+}
 
 std::vector<Vec3> actionUnitDisplacement(const HeadMesh& m, ActionUnit au) {
     std::vector<Vec3> d(m.positions.size(), Vec3(0.0));
@@ -664,52 +717,9 @@ std::vector<Vec3> actionUnitDisplacement(const HeadMesh& m, ActionUnit au) {
             }
             break;
         }
-        case ActionUnit::AU26: {  // jaw drop: rotate about the hinge axis
-            const double angle = 0.16;
-            const Vec3 h = lm.jawHinge;
-            const double xc = lm.mouthCornerX, ym = lm.mouthY;
-            for (std::size_t i = 0; i < m.positions.size(); ++i) {
-                const Vec3& p = m.positions[i];
-                if (m.part[i] == Part::TeethLower) {  // rigid with the jaw
-                    const Vec3 v = p - h;
-                    const Vec3 rv(v.x, v.y * std::cos(angle) - v.z * std::sin(angle),
-                                  v.z * std::cos(angle) + v.y * std::sin(angle));
-                    d[i] = h + rv - p;
-                    continue;
-                }
-                if (m.part[i] != Part::Skin) continue;
-                const double ax = std::abs(p.x);
-                // upper lip: centre lifts a little (oval opening)
-                if (m.lipSide[i] != LipSide::Lower && p.y >= ym && ax < xc) {
-                    const double lift = 0.0016 * (1.0 - (ax / xc) * (ax / xc)) *
-                                        bump(p, Vec3(0.0, ym, 0.09), Vec3(xc, 0.01, 0.025));
-                    d[i].y += lift;
-                }
-                double psi;
-                if (m.lipSide[i] == LipSide::Upper) psi = kPi;
-                else if (m.lipSide[i] == LipSide::Lower) psi = -kPi;
-                else psi = std::atan2(p.y - lm.mouthY, std::abs(p.x) - lm.mouthCornerX);
-                const double a = 1.0 - smoothstep(-0.55, 0.4, psi);
-                const double b = smoothstep(h.z, h.z + 0.035, p.z);
-                const double c = smoothstep(-0.142, -0.116, p.y);
-                const double side = 1.0 - smoothstep(0.045, 0.064, ax);  // cheeks near the ears stay
-                // lower lip near the corners lags behind the jaw (oval opening)
-                const double q = std::min(1.0, (ax / xc) * (ax / xc));
-                const double band = m.lipSide[i] == LipSide::Lower
-                                        ? 1.0
-                                        : smoothstep(ym - 0.012, ym - 0.001, p.y);
-                const double lat = 1.0 - smoothstep(xc, xc + 0.012, ax);
-                const double lag = 1.0 - 0.6 * q * band * lat;
-                const double w = a * b * c * side * lag;
-                if (w <= 0.0) continue;
-                const double ang = angle * w;
-                const Vec3 v = p - h;
-                const Vec3 rv(v.x, v.y * std::cos(ang) - v.z * std::sin(ang),
-                              v.z * std::cos(ang) + v.y * std::sin(ang));
-                d[i] = h + rv - p;
-            }
+        case ActionUnit::AU26:  // jaw drop: rotate about the hinge axis
+            d = jawDrop(m, 0.16, 0.0016);
             break;
-        }
     }
     return d;
 }

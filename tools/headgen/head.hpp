@@ -95,6 +95,31 @@ HeadMesh generateHead();
 /// outside the unit's region (compact support).
 std::vector<Vec3> actionUnitDisplacement(const HeadMesh& mesh, ActionUnit au);
 
+/// ARKit blend shapes (Apple's ARFaceAnchor.BlendShapeLocation) for the talking sample: the jaw,
+/// mouth and tongue shapes and the blinks, the ones the Oculus viseme recipe and Azure's frames
+/// drive. `_L` is the face's own left, +x (ARKit's and the ICT rig's convention); each `_R` is its
+/// `_L` mirrored in x.
+struct ArkitShapeInfo {
+    const char* name;         ///< file stem and target name, e.g. "mouthSmile_L"
+    const char* description;  ///< what moves, after Apple's description
+};
+/// All ARKit shapes the generator makes: the eyes', then the jaw's, the mouth's and the tongue.
+const std::vector<ArkitShapeInfo>& arkitShapes();
+/// Per-vertex displacement of the named ARKit shape at weight 1 (metres); empty for an unknown name.
+std::vector<Vec3> arkitDisplacement(const HeadMesh& mesh, const std::string& name);
+std::vector<Vec3> arkitPositions(const HeadMesh& mesh, const std::string& name);
+
+// Fields shared by the action units and the ARKit shapes.
+/// Hermite smoothstep of x over [e0, e1]: 0 below, 1 above.
+double smoothstep(double e0, double e1, double x);
+/// Compact-support falloff: (1 - d^2)^2 inside the ellipsoid (centre c, radii r), exactly 0 outside.
+double bump(const Vec3& p, const Vec3& c, const Vec3& r);
+/// The jaw's share (0..1) of vertex i: 1 on the lower teeth and the chin, 0 above the mouth slit.
+double jawShare(const HeadMesh& mesh, std::size_t i);
+/// The jaw rotated down by `angle` radians about the hinge axis (each vertex by angle x its share),
+/// the upper lip's centre lifted by `lift` metres: AU26 and jawOpen.
+std::vector<Vec3> jawDrop(const HeadMesh& mesh, double angle, double lift);
+
 /// neutral + sum of the displacements of the expression's units.
 std::vector<Vec3> expressionPositions(const HeadMesh& mesh, const Expression& e);
 std::vector<Vec3> actionUnitPositions(const HeadMesh& mesh, ActionUnit au);

@@ -1,5 +1,6 @@
 // morphkit-headgen OUTDIR            writes neutral.obj/.mtl, one OBJ per Ekman
-//                                    expression and OUTDIR/au/AUxx_*.obj
+//                                    expression, OUTDIR/au/AUxx_*.obj and
+//                                    OUTDIR/arkit/<ARKit name>.obj
 // morphkit-headgen --render IMGDIR   writes PNG renders (head-*.png,
 //                                    expressions.png, action-units.png)
 // morphkit-headgen --stats           prints mesh and displacement statistics
@@ -34,15 +35,18 @@ int writeObjs(const fs::path& dir) {
     const HeadMesh mesh = generateHead();
     std::error_code ec;
     fs::create_directories(dir / "au", ec);
+    if (!ec) fs::create_directories(dir / "arkit", ec);
     if (ec) {
         std::fprintf(stderr, "morphkit-headgen: cannot create %s: %s\n", dir.string().c_str(),
                      ec.message().c_str());
         return 1;
     }
+    // Each folder is a rig of its own (--targets-dir): its OBJs, the material and its texture.
     const std::string mtl = toMtl(mesh);
-    bool ok = writeFile(dir / "neutral.mtl", mtl) && writeFile(dir / "au" / "neutral.mtl", mtl);
+    bool ok = true;
     const Image eyes = eyeTexture();
-    for (const fs::path& d : {dir, dir / "au"}) {
+    for (const fs::path& d : {dir, dir / "au", dir / "arkit"}) {
+        ok = ok && writeFile(d / "neutral.mtl", mtl);
         const fs::path png = d / kEyeTextureFile;
         if (ok && !writePng(png.string(), eyes)) {
             std::fprintf(stderr, "morphkit-headgen: cannot write %s\n", png.string().c_str());
@@ -56,9 +60,12 @@ int writeObjs(const fs::path& dir) {
     for (const ActionUnitInfo& au : actionUnits())
         ok = ok && writeFile(dir / "au" / (std::string(au.fileStem) + ".obj"),
                              toObj(mesh, actionUnitPositions(mesh, au.id), "neutral.mtl"));
+    for (const ArkitShapeInfo& a : arkitShapes())
+        ok = ok && writeFile(dir / "arkit" / (std::string(a.name) + ".obj"),
+                             toObj(mesh, arkitPositions(mesh, a.name), "neutral.mtl"));
     if (!ok) return 1;
-    std::printf("wrote %zu expressions + %zu action units to %s (%zu vertices, %zu faces)\n",
-                expressions().size(), actionUnits().size(), dir.string().c_str(),
+    std::printf("wrote %zu expressions + %zu action units + %zu ARKit shapes to %s (%zu vertices, %zu faces)\n",
+                expressions().size(), actionUnits().size(), arkitShapes().size(), dir.string().c_str(),
                 mesh.positions.size(), mesh.faces.size());
     return 0;
 }
@@ -142,10 +149,14 @@ int printStats() {
         const auto s = displacementStats(mesh.positions, expressionPositions(mesh, e));
         std::printf("%-26s %8zu %10.2f\n", e.name, s.moved, s.maxLength * 1000.0);
     }
+    for (const ArkitShapeInfo& a : arkitShapes()) {
+        const auto s = displacementStats(mesh.positions, arkitPositions(mesh, a.name));
+        std::printf("%-26s %8zu %10.2f\n", a.name, s.moved, s.maxLength * 1000.0);
+    }
     return 0;
 }
 
-// Debug helper: one large view of a shape (neutral, expression or AU stem).
+// Debug helper: one large view of a shape (neutral, expression, AU stem or ARKit name).
 int writeView(const char* path, const char* shape, double yaw, int size, double half, double cx,
               double cy) {
     const HeadMesh mesh = generateHead();
@@ -154,6 +165,8 @@ int writeView(const char* path, const char* shape, double yaw, int size, double 
         if (std::strcmp(e.name, shape) == 0) pos = expressionPositions(mesh, e);
     for (const ActionUnitInfo& au : actionUnits())
         if (std::strcmp(au.fileStem, shape) == 0) pos = actionUnitPositions(mesh, au.id);
+    for (const ArkitShapeInfo& a : arkitShapes())
+        if (std::strcmp(a.name, shape) == 0) pos = arkitPositions(mesh, a.name);
     RenderOptions o;
     o.size = size;
     o.yawDeg = yaw;
