@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled sample: sets up, builds the CLI, turns samples/head (a generated head
-# with Ekman's six expressions) into build/demo/head.glb, validates it and says how to look at it.
+# with Ekman's six expressions) into build/demo/head.glb, makes the talking head (its ARKit shapes,
+# the Oculus visemes made from them and two speech clips: build/demo/talk.glb), validates them and
+# says how to look at them.
 # One line per step with the time it took; the build shows CMake's own progress.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -12,9 +14,9 @@ demo: the Debian packages and npm modules (tools/setup.sh: everything the tests 
 demo: of it, building the CLI about 3-5 minutes. Later runs take a few seconds.
 TXT
 started=$SECONDS
-steps=7
+steps=8
 n=0
-# step TITLE COMMAND...: "demo: [n/7] TITLE", the command's own output, then "demo: [n/7] done in S s".
+# step TITLE COMMAND...: "demo: [n/8] TITLE", the command's own output, then "demo: [n/8] done in S s".
 step() {
   local title=$1 t=$SECONDS
   shift
@@ -38,13 +40,19 @@ step "samples/head/au -> build/demo/facs.glb (twelve FACS action units)" \
   -o build/demo/facs.glb
 step "samples/rigs/head.rig.json -> build/demo/head-rig.glb (in-between, corrective, splits, mirror)" \
   ./build/morphkit build --rig samples/rigs/head.rig.json -o build/demo/head-rig.glb
-step "validating all three with the Khronos glTF-Validator" \
-  ./build/morphkit validate build/demo/head.glb build/demo/facs.glb build/demo/head-rig.glb
+# The talking head: samples/head/arkit (ARKit jaw, mouth, tongue and blink shapes), the 15 Oculus
+# visemes mixed from them (--add-visemes oculus), and the clips of samples/speech/talk.timeline.json:
+# 'hello' from a Rhubarb Lip Sync file (over a blink clip), 'hello-azure' from Azure TTS blend-shape frames.
+step "samples/rigs/talk.rig.json -> build/demo/talk.glb (ARKit shapes, Oculus visemes, Rhubarb and Azure speech clips)" \
+  ./build/morphkit build --rig samples/rigs/talk.rig.json -o build/demo/talk.glb
+step "validating all four with the Khronos glTF-Validator" \
+  ./build/morphkit validate build/demo/head.glb build/demo/facs.glb build/demo/head-rig.glb build/demo/talk.glb
 step "what build/demo/head.glb holds (morphkit inspect)" ./build/morphkit inspect build/demo/head.glb
 cat <<TXT
 
 demo: finished in $((SECONDS - started)) s.
-The file: $root/build/demo/head.glb (the FACS rig: build/demo/facs.glb; the sample rig: build/demo/head-rig.glb)
+The file: $root/build/demo/head.glb (the FACS rig: build/demo/facs.glb; the sample rig: build/demo/head-rig.glb;
+the talking head: build/demo/talk.glb, clips 'hello' and 'hello-azure')
 Look at it: ./build/morphkit view build/demo/head.glb   (or drop it into tools/viewer/index.html,
 three.js editor, Babylon.js sandbox or Blender's glTF importer)
 TXT
