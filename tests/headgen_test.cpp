@@ -240,10 +240,10 @@ TEST_CASE("happiness lifts the mouth corners, surprise drops the jaw", "[headgen
     }
 }
 
-TEST_CASE("ARKit shapes: mouth, jaw and lids only, each _R the mirror of its _L", "[headgen]") {
+TEST_CASE("ARKit shapes: all 52, each in its region, each _R the mirror of its _L", "[headgen]") {
     const HeadMesh& m = head();
     const std::size_t nv = m.positions.size();
-    REQUIRE(arkitShapes().size() >= 30);
+    REQUIRE(arkitShapes().size() == 52);
     // Mirror twin of each vertex: the same part, x negated (the generator builds the halves symmetric).
     std::map<std::tuple<long, long, long, int>, std::size_t> at;
     auto key = [](const Vec3& p, Part part) {
@@ -269,15 +269,20 @@ TEST_CASE("ARKit shapes: mouth, jaw and lids only, each _R the mirror of its _L"
         const std::size_t flipped = flippedFaces(m, arkitPositions(m, a.name));
         INFO("flipped faces " << flipped);
         CHECK(flipped * 300 < m.faces.size());
-        const bool eye = std::string(a.name).rfind("eye", 0) == 0;
+        // The mouth's shapes move only what is below the nose's base (mouth, jaw, chin, the mouth
+        // cavity and the lower teeth); the eyes' and brows' only what is above it.
+        const std::string n = a.name;
+        const bool lower = n.rfind("jaw", 0) == 0 || n.rfind("mouth", 0) == 0 || n.rfind("tongue", 0) == 0;
+        const bool upper = n.rfind("eye", 0) == 0 || n.rfind("brow", 0) == 0;
         for (std::size_t i = 0; i < nv; ++i) {
             if (glm::length(d[i]) == 0.0) continue;
             const Vec3& p = m.positions[i];
-            if (eye) REQUIRE((p.y > m.landmarks.eyeCenter.y && p.y < 0.03));  // the upper lid
-            else REQUIRE(p.y < -0.03);  // below the nose's base: mouth, jaw, chin
-            REQUIRE((m.part[i] == Part::Skin || m.part[i] == Part::TeethLower || m.part[i] == Part::MouthInterior));
+            if (lower) REQUIRE(p.y < -0.03);
+            if (upper) REQUIRE(p.y > -0.03);
+            const bool eyeball = m.part[i] == Part::EyeLeft || m.part[i] == Part::EyeRight;
+            REQUIRE((m.part[i] == Part::Skin || m.part[i] == Part::TeethLower || m.part[i] == Part::MouthInterior ||
+                     (eyeball && n.rfind("eyeLook", 0) == 0)));
         }
-        const std::string n = a.name;
         if (n.size() > 2 && n.compare(n.size() - 2, 2, "_L") == 0) {
             const auto r = arkitDisplacement(m, n.substr(0, n.size() - 2) + "_R");
             REQUIRE(r.size() == nv);
@@ -300,6 +305,14 @@ TEST_CASE("ARKit shapes: mouth, jaw and lids only, each _R the mirror of its _L"
                              "mouthShrugLower", "mouthPress_L", "mouthPress_R", "mouthLowerDown_L", "mouthLowerDown_R",
                              "mouthUpperUp_L", "mouthUpperUp_R", "tongueOut", "eyeBlink_L", "eyeBlink_R"})
         CHECK(names.count(need) == 1);
+    // The halves of an action unit add up to it: browDown_L + browDown_R is AU04, and so on.
+    for (const auto& [l, au] : std::vector<std::pair<std::string, ActionUnit>>{
+             {"browDown", ActionUnit::AU04}, {"browOuterUp", ActionUnit::AU02}, {"eyeWide", ActionUnit::AU05},
+             {"eyeSquint", ActionUnit::AU07}, {"cheekSquint", ActionUnit::AU06}, {"noseSneer", ActionUnit::AU09}}) {
+        const auto whole = actionUnitDisplacement(m, au);
+        const auto left = arkitDisplacement(m, l + "_L"), right = arkitDisplacement(m, l + "_R");
+        for (std::size_t i = 0; i < nv; ++i) REQUIRE(glm::length(left[i] + right[i] - whole[i]) < 1e-12);
+    }
     // jawOpen is AU26's rotation, further: the chin drops; mouthClose brings the lower lip back up.
     const auto open = arkitPositions(m, "jawOpen");
     std::vector<Vec3> both = open;

@@ -3,8 +3,9 @@
 // <mstts:viseme type="FacialExpression"/> blend-shape frames. No outside data: the viseme IDs and
 // times are written below by hand (Microsoft's en-US viseme table), and the frames are a stand-in
 // for Azure's renderer: per ID a small ARKit pose of this script's own, held for the viseme and
-// smoothed over 9 frames (0.15 s), plus two blinks. 60 fps, 6 decimals, 55 values a frame (the
-// rolls 0), 30 frames an Animation chunk. Deterministic: the same bytes every run.
+// smoothed over 9 frames (0.15 s), plus two blinks and two raises of the inner brows. 60 fps,
+// 6 decimals, 55 values a frame (the rolls 0), 30 frames an Animation chunk. Deterministic: the
+// same bytes every run.
 //   node samples/speech/make_azure.mjs [OUT.json]   (default: next to this script)
 import { writeFileSync } from 'node:fs';
 import path from 'node:path';
@@ -29,6 +30,7 @@ const POSE = {
 };
 const FPS = 60, CHUNK = 30, SMOOTH = 4;  // frames each side of the moving average
 const BLINKS = [0.9, 2.6];               // seconds: the lids' lowest point; each blink 0.2 s
+const BROWS = [[0.5, 0.4], [3.7, 0.3]];  // [seconds, weight]: browInnerUp raised on 'Hello' and 'Bye', 0.6 s each
 
 const end = VISEMES[VISEMES.length - 1][0] / 1000;
 const frames = Math.round(end * FPS);
@@ -41,8 +43,10 @@ for (let k = 0; k < frames; k++) {
   held.push(AZURE.map((name) => pose[name] ?? pose[name.replace(/(Left|Right)$/, '')] ?? 0));
 }
 const blink = (t) => Math.max(0, ...BLINKS.map((b) => 1 - Math.abs(t - b) / 0.1));
+const brow = (t) => Math.max(0, ...BROWS.map(([b, w]) => w * Math.max(0, 1 - ((t - b) / 0.3) ** 2) ** 2));
 const shapes = held.map((_, k) => AZURE.map((name, i) => {
   if (name === 'eyeBlinkLeft' || name === 'eyeBlinkRight') return Number(blink(k / FPS).toFixed(6));
+  if (name === 'browInnerUp') return Number(brow(k / FPS).toFixed(6));
   let sum = 0, n = 0;
   for (let j = Math.max(0, k - SMOOTH); j <= Math.min(frames - 1, k + SMOOTH); j++, n++) sum += held[j][i];
   return Number((sum / n).toFixed(6));

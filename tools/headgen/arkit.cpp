@@ -1,5 +1,6 @@
-// ARKit blend shapes of the generated head (see head.hpp): compact-support displacement fields like
-// the action units, each after Apple's description of the shape. Metres; the head is about 0.22 m
+// ARKit blend shapes of the generated head (see head.hpp), all 52: compact-support displacement
+// fields like the action units, each after Apple's description of the shape; the brow, cheek, nose
+// and lid shapes other than the blink are halves of the matching action units. Metres; the head is about 0.22 m
 // from chin to crown, the mouth about 47 mm wide, so a lip moves a few millimetres at weight 1.
 // Each _L field is written for the +x side with `sx` = +1; its _R is the same code with sx = -1.
 #include "head.hpp"
@@ -131,6 +132,42 @@ Field eyeBlink(double sx) {
     };
 }
 
+// The +x half (sx = 1) or the -x half of the face, with a 12 mm crossfade at the midline: the two
+// halves sum to 1 everywhere, so a shape's _L and _R add up to its two-sided action unit.
+double half(const Vec3& p, double sx) { return smoothstep(-0.006, 0.006, sx * p.x); }
+
+// One half of an action unit (sx = 0: all of it).
+Field actionUnitHalf(ActionUnit au, double sx) {
+    return [=](const HeadMesh& m) {
+        auto d = actionUnitDisplacement(m, au);
+        if (sx != 0.0)
+            for (std::size_t i = 0; i < d.size(); ++i) d[i] *= half(m.positions[i], sx);
+        return d;
+    };
+}
+
+// The +x (sx = 1) eyeball turned rigidly about its centre: `up` and `out` in radians (out: away
+// from the nose). The generator's Part names the eyes as seen by the viewer: +x is Part::EyeRight.
+Field eyeLook(double sx, double up, double out) {
+    return [=](const HeadMesh& m) {
+        const Landmarks& lm = m.landmarks;
+        const Vec3 c(sx * lm.eyeCenter.x, lm.eyeCenter.y, lm.eyeCenter.z);
+        const Part part = sx > 0.0 ? Part::EyeRight : Part::EyeLeft;
+        const double yaw = sx * out;  // about +y: the pupil (+z) towards +x
+        std::vector<Vec3> d(m.positions.size(), Vec3(0.0));
+        for (std::size_t i = 0; i < m.positions.size(); ++i) {
+            if (m.part[i] != part) continue;
+            const Vec3 v = m.positions[i] - c;
+            const Vec3 a(v.x, v.y * std::cos(up) + v.z * std::sin(up), v.z * std::cos(up) - v.y * std::sin(up));
+            const Vec3 b(a.x * std::cos(yaw) + a.z * std::sin(yaw), a.y, a.z * std::cos(yaw) - a.x * std::sin(yaw));
+            d[i] = c + b - m.positions[i];
+        }
+        return d;
+    };
+}
+
+constexpr double kEyeTurn = 0.40;  // radians (23 degrees): an eyeLook shape at weight 1
+
 struct Shape {
     ArkitShapeInfo info;
     Field make;
@@ -144,6 +181,13 @@ const std::vector<Shape>& shapes() {
             s.push_back({{r, what}, f(-1.0)});
         };
         both("eyeBlink_L", "eyeBlink_R", "upper eyelid closed over the eye", eyeBlink);
+        both("eyeLookDown_L", "eyeLookDown_R", "eye turned down", [](double sx) { return eyeLook(sx, -kEyeTurn, 0.0); });
+        both("eyeLookIn_L", "eyeLookIn_R", "eye turned towards the nose", [](double sx) { return eyeLook(sx, 0.0, -kEyeTurn); });
+        both("eyeLookOut_L", "eyeLookOut_R", "eye turned away from the nose", [](double sx) { return eyeLook(sx, 0.0, kEyeTurn); });
+        both("eyeLookUp_L", "eyeLookUp_R", "eye turned up", [](double sx) { return eyeLook(sx, kEyeTurn, 0.0); });
+        both("eyeSquint_L", "eyeSquint_R", "lower lid raised, lids narrowed (AU07's half)",
+             [](double sx) { return actionUnitHalf(ActionUnit::AU07, sx); });
+        both("eyeWide_L", "eyeWide_R", "upper lid raised (AU05's half)", [](double sx) { return actionUnitHalf(ActionUnit::AU05, sx); });
         s.push_back({{"jawForward", "jaw pushed forward"}, jawShift(Vec3(0.0, 0.0, 0.006))});
         s.push_back({{"jawLeft", "jaw moved to the face's left"}, jawShift(Vec3(0.006, 0.0, 0.0))});
         s.push_back({{"jawRight", "jaw moved to the face's right"}, jawShift(Vec3(-0.006, 0.0, 0.0))});
@@ -190,6 +234,23 @@ const std::vector<Shape>& shapes() {
              [](double sx) { return lipMove(false, sx, Vec3(0.0, -0.0045, 0.0006)); });
         both("mouthUpperUp_L", "mouthUpperUp_R", "upper lip raised on one side",
              [](double sx) { return lipMove(true, sx, Vec3(0.0, 0.0045, 0.0006)); });
+        both("browDown_L", "browDown_R", "brow lowered (AU04's half)", [](double sx) { return actionUnitHalf(ActionUnit::AU04, sx); });
+        s.push_back({{"browInnerUp", "inner brows raised (AU01)"}, actionUnitHalf(ActionUnit::AU01, 0.0)});
+        both("browOuterUp_L", "browOuterUp_R", "outer brow raised (AU02's half)",
+             [](double sx) { return actionUnitHalf(ActionUnit::AU02, sx); });
+        s.push_back({{"cheekPuff", "both cheeks puffed out"}, [](const HeadMesh& m) {
+                         std::vector<Vec3> d(m.positions.size(), Vec3(0.0));
+                         for (double sx : {1.0, -1.0}) {
+                             const auto one = field(m, [&](std::size_t i) {
+                                 return bump(m.positions[i], Vec3(sx * 0.043, -0.056, 0.055), Vec3(0.022, 0.022, 0.03)); },
+                                 [&](std::size_t) { return Vec3(sx * 0.009, 0.0, 0.003); });
+                             for (std::size_t i = 0; i < d.size(); ++i) d[i] += one[i];
+                         }
+                         return d;
+                     }});
+        both("cheekSquint_L", "cheekSquint_R", "cheek raised (AU06's half)", [](double sx) { return actionUnitHalf(ActionUnit::AU06, sx); });
+        both("noseSneer_L", "noseSneer_R", "nose wrinkled, its wing raised (AU09's half)",
+             [](double sx) { return actionUnitHalf(ActionUnit::AU09, sx); });
         s.push_back({{"tongueOut", "tongue out (the mouth cavity's lower front pushed forward: the head has no tongue)"},
                      [](const HeadMesh& m) {
                          const Vec3 c(0.0, m.landmarks.mouthY - 0.006, 0.079), r(0.016, 0.012, 0.02);

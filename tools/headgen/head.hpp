@@ -95,15 +95,14 @@ HeadMesh generateHead();
 /// outside the unit's region (compact support).
 std::vector<Vec3> actionUnitDisplacement(const HeadMesh& mesh, ActionUnit au);
 
-/// ARKit blend shapes (Apple's ARFaceAnchor.BlendShapeLocation) for the talking sample: the jaw,
-/// mouth and tongue shapes and the blinks, the ones the Oculus viseme recipe and Azure's frames
-/// drive. `_L` is the face's own left, +x (ARKit's and the ICT rig's convention); each `_R` is its
-/// `_L` mirrored in x.
+/// The 52 ARKit blend shapes (Apple's ARFaceAnchor.BlendShapeLocation) for the talking sample: what
+/// the Oculus viseme recipe mixes and Azure's blend-shape frames drive. `_L` is the face's own
+/// left, +x (ARKit's and the ICT rig's convention); each `_R` is its `_L` mirrored in x.
 struct ArkitShapeInfo {
     const char* name;         ///< file stem and target name, e.g. "mouthSmile_L"
     const char* description;  ///< what moves, after Apple's description
 };
-/// All ARKit shapes the generator makes: the eyes', then the jaw's, the mouth's and the tongue.
+/// All 52, grouped: eyes, jaw, mouth, brows, cheeks, nose, tongue.
 const std::vector<ArkitShapeInfo>& arkitShapes();
 /// Per-vertex displacement of the named ARKit shape at weight 1 (metres); empty for an unknown name.
 std::vector<Vec3> arkitDisplacement(const HeadMesh& mesh, const std::string& name);
