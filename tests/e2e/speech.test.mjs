@@ -68,7 +68,7 @@ const HEAD_ARKIT_TARGETS = existsSync(HEAD_ARKIT) ?
 const headArkitSkip = HEAD_ARKIT_TARGETS.length ? false : 'samples/head/arkit is absent';
 const HEAD_ARKIT_POSES = arkitPoses(HEAD_ARKIT_TARGETS);
 
-// The sample head has no ARKit or viseme targets: a map puts the visemes on its action units.
+// The sample head's action units have no ARKit names: a map puts the visemes on them.
 const HEAD_AUS = ['AU12_lip_corner_pull', 'AU20_lip_stretch', 'AU23_lip_tighten', 'AU26_jaw_drop'];
 const HEAD_MAP = { oculus: {
   aa: { AU26_jaw_drop: 0.8 }, PP: { AU23_lip_tighten: 1 }, U: { AU23_lip_tighten: 0.4, AU26_jaw_drop: 0.2 },
@@ -157,8 +157,9 @@ function checkPlayed(played, cues, poses, key, others = []) {
   // the narrowest crossfade is the attack, the release or the shortest closure (its ramps are cut
   // to its length); the largest weight step is the largest difference between two poses.
   const narrowest = Math.min(ATTACK, RELEASE, ...cues.filter((c) => closure(c.shape)).map((c) => c.end - c.start));
+  const used = [...new Set(cues.map((c) => poses[c.shape]))];
   let maxStep = 0;
-  for (const a of Object.values(poses)) for (const b of Object.values(poses))
+  for (const a of [{}, ...used]) for (const b of used)  // {}: the rest before and after the line
     for (const n of names) maxStep = Math.max(maxStep, Math.abs((a[n] ?? 0) - (b[n] ?? 0)));
   const bound = 1.5 * maxStep / narrowest;
   let fastest = 0;

@@ -1,6 +1,7 @@
 # cmake -DGENERATOR=... -DOUT_DIR=... -DSAMPLES_DIR=... -P check_samples.cmake
 # Regenerates the head samples into OUT_DIR and compares them byte-for-byte
-# with the committed SAMPLES_DIR (same file set, same contents).
+# with the committed SAMPLES_DIR (same file set, same contents), subfolders
+# included: the action units in au/ and the ARKit shapes in arkit/.
 foreach(v GENERATOR OUT_DIR SAMPLES_DIR)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "check_samples.cmake: ${v} not set")
