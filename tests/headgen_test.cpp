@@ -257,7 +257,7 @@ TEST_CASE("ARKit shapes: all 52, each in its region, each _R the mirror of its _
         const auto d = arkitDisplacement(m, a.name);
         REQUIRE(d.size() == nv);
         const DisplacementStats s = displacementStats(m.positions, arkitPositions(m, a.name));
-        std::printf("headgen: %-26s moved %5zu / %zu vertices, max %.2f mm, %zu faces turned over\n", a.name,
+        std::printf("headgen: %-26s moved %5zu / %zu vertices, max %.2f mm, %zu faces turned over\n", a.name.c_str(),
                     s.moved, nv, s.maxLength * 1000.0, flippedFaces(m, arkitPositions(m, a.name)));
         INFO(a.name << ": moved " << s.moved << ", max " << s.maxLength * 1000.0 << " mm");
         CHECK(s.moved > 0);

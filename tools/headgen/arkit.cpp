@@ -1,8 +1,8 @@
 // ARKit blend shapes of the generated head (see head.hpp), all 52: compact-support displacement
-// fields like the action units, each after Apple's description of the shape; the brow, cheek, nose
-// and lid shapes other than the blink are halves of the matching action units. Metres; the head is about 0.22 m
-// from chin to crown, the mouth about 47 mm wide, so a lip moves a few millimetres at weight 1.
-// Each _L field is written for the +x side with `sx` = +1; its _R is the same code with sx = -1.
+// fields like the action units, each after Apple's description of the shape; the brow, squint,
+// wide, cheek-squint and sneer shapes are halves of the matching action units. Metres: the head is
+// about 0.22 m from chin to crown, the mouth about 47 mm wide, so a lip moves a few millimetres at
+// weight 1. Each _L field is written for the +x side (sx = +1); its _R is the same code with sx = -1.
 #include "head.hpp"
 
 #include <algorithm>
@@ -168,95 +168,132 @@ Field eyeLook(double sx, double up, double out) {
 
 constexpr double kEyeTurn = 0.40;  // radians (23 degrees): an eyeLook shape at weight 1
 
+// Both lips moved sideways by `dx` metres (mouthLeft, mouthRight).
+Field mouthShift(double dx) {
+    return [=](const HeadMesh& m) {
+        const Vec3 c(0.0, m.landmarks.mouthY, 0.09), r(0.040, 0.024, 0.036);
+        return field(m, [&](std::size_t i) { return bump(m.positions[i], c, r); },
+                     [&](std::size_t) { return Vec3(dx, 0.0, 0.0); });
+    };
+}
+
+// The lips squeezed towards the slit (thinner) and back, on the +x side (sx = 1).
+Field lipPress(double sx) {
+    return [=](const HeadMesh& m) {
+        const double ym = m.landmarks.mouthY;
+        const Vec3 c(sx * 0.011, ym, 0.09), r(0.02, 0.014, 0.03);
+        return field(m, [&](std::size_t i) { return bump(m.positions[i], c, r); },
+                     [&](std::size_t i) { return Vec3(0.0, -0.4 * (m.positions[i].y - ym), -0.0015); });
+    };
+}
+
+// Both cheeks pushed out 9 mm, between the mouth corners and the cheekbones.
+std::vector<Vec3> cheekPuff(const HeadMesh& m) {
+    std::vector<Vec3> d(m.positions.size(), Vec3(0.0));
+    for (double sx : {1.0, -1.0}) {
+        const Vec3 c(sx * 0.043, -0.056, 0.055), r(0.022, 0.022, 0.03);
+        const auto one = field(m, [&](std::size_t i) { return bump(m.positions[i], c, r); },
+                               [&](std::size_t) { return Vec3(sx * 0.009, 0.0, 0.003); });
+        for (std::size_t i = 0; i < d.size(); ++i) d[i] += one[i];
+    }
+    return d;
+}
+
+// The head has no tongue: the mouth cavity's lower front is pushed 24 mm forward, between the lips.
+std::vector<Vec3> tongueOut(const HeadMesh& m) {
+    const Vec3 c(0.0, m.landmarks.mouthY - 0.006, 0.079), r(0.016, 0.012, 0.02);
+    return field(m, [&](std::size_t i) { return bump(m.positions[i], c, r); },
+                 [](std::size_t) { return Vec3(0.0, -0.002, 0.024); }, Part::MouthInterior);
+}
+
 struct Shape {
     ArkitShapeInfo info;
     Field make;
 };
+using Shapes = std::vector<Shape>;
 
-const std::vector<Shape>& shapes() {
-    static const std::vector<Shape> kShapes = [] {
-        std::vector<Shape> s;
-        auto both = [&](const char* l, const char* r, const char* what, const std::function<Field(double)>& f) {
-            s.push_back({{l, what}, f(1.0)});
-            s.push_back({{r, what}, f(-1.0)});
-        };
-        both("eyeBlink_L", "eyeBlink_R", "upper eyelid closed over the eye", eyeBlink);
-        both("eyeLookDown_L", "eyeLookDown_R", "eye turned down", [](double sx) { return eyeLook(sx, -kEyeTurn, 0.0); });
-        both("eyeLookIn_L", "eyeLookIn_R", "eye turned towards the nose", [](double sx) { return eyeLook(sx, 0.0, -kEyeTurn); });
-        both("eyeLookOut_L", "eyeLookOut_R", "eye turned away from the nose", [](double sx) { return eyeLook(sx, 0.0, kEyeTurn); });
-        both("eyeLookUp_L", "eyeLookUp_R", "eye turned up", [](double sx) { return eyeLook(sx, kEyeTurn, 0.0); });
-        both("eyeSquint_L", "eyeSquint_R", "lower lid raised, lids narrowed (AU07's half)",
-             [](double sx) { return actionUnitHalf(ActionUnit::AU07, sx); });
-        both("eyeWide_L", "eyeWide_R", "upper lid raised (AU05's half)", [](double sx) { return actionUnitHalf(ActionUnit::AU05, sx); });
-        s.push_back({{"jawForward", "jaw pushed forward"}, jawShift(Vec3(0.0, 0.0, 0.006))});
-        s.push_back({{"jawLeft", "jaw moved to the face's left"}, jawShift(Vec3(0.006, 0.0, 0.0))});
-        s.push_back({{"jawRight", "jaw moved to the face's right"}, jawShift(Vec3(-0.006, 0.0, 0.0))});
-        s.push_back({{"jawOpen", "jaw rotated down, mouth open"},
-                     [](const HeadMesh& m) { return jawDrop(m, kJawOpen, kJawLift); }});
-        s.push_back({{"mouthClose", "lips closed whatever the jaw (the lips' part of jawOpen undone)"},
-                     [](const HeadMesh& m) {
-                         const auto open = jawDrop(m, kJawOpen, kJawLift);
-                         return field(m, [&](std::size_t i) { return lipBand(m, i, 0.018); },
-                                      [&](std::size_t i) { return -open[i]; });
-                     }});
-        s.push_back({{"mouthFunnel", "lips rounded into an open funnel"}, rounding(0.22, 0.0035, 0.0055)});
-        s.push_back({{"mouthPucker", "lips pushed out, narrowed and closed"}, rounding(0.38, -0.25, 0.0075)});
-        auto mouthShift = [](double dx) -> Field {
-            return [=](const HeadMesh& m) {
-                const Vec3 c(0.0, m.landmarks.mouthY, 0.09), r(0.040, 0.024, 0.036);
-                return field(m, [&](std::size_t i) { return bump(m.positions[i], c, r); },
-                             [&](std::size_t) { return Vec3(dx, 0.0, 0.0); });
-            };
-        };
-        s.push_back({{"mouthLeft", "both lips moved to the face's left"}, mouthShift(0.0065)});
-        s.push_back({{"mouthRight", "both lips moved to the face's right"}, mouthShift(-0.0065)});
-        both("mouthSmile_L", "mouthSmile_R", "mouth corner up and out",
-             [](double sx) { return cornerPull(sx, Vec3(0.0), Vec3(0.022, 0.020, 0.03), Vec3(0.0045, 0.0060, -0.0025)); });
-        both("mouthFrown_L", "mouthFrown_R", "mouth corner down",
-             [](double sx) { return cornerPull(sx, Vec3(0.0, -0.003, 0.0), Vec3(0.02, 0.02, 0.03), Vec3(0.0008, -0.0058, 0.0)); });
-        both("mouthDimple_L", "mouthDimple_R", "mouth corner back and out",
-             [](double sx) { return cornerPull(sx, Vec3(0.0), Vec3(0.018, 0.016, 0.03), Vec3(0.0025, 0.0005, -0.0045)); });
-        both("mouthStretch_L", "mouthStretch_R", "mouth corner sideways and down",
-             [](double sx) { return cornerPull(sx, Vec3(0.0), Vec3(0.024, 0.018, 0.03), Vec3(0.0056, -0.0025, -0.0018)); });
-        s.push_back({{"mouthRollLower", "lower lip rolled in over the teeth"}, lipMove(false, 0.0, Vec3(0.0, 0.0025, -0.006), 0.011)});
-        s.push_back({{"mouthRollUpper", "upper lip rolled in under the teeth"}, lipMove(true, 0.0, Vec3(0.0, -0.0025, -0.006), 0.011)});
-        s.push_back({{"mouthShrugLower", "lower lip and chin pushed up"}, lipMove(false, 0.0, Vec3(0.0, 0.0035, 0.0015), 0.022)});
-        s.push_back({{"mouthShrugUpper", "upper lip pushed up and out"}, lipMove(true, 0.0, Vec3(0.0, 0.0025, 0.0012), 0.014)});
-        both("mouthPress_L", "mouthPress_R", "lips pressed together on one side", [](double sx) -> Field {
-            return [=](const HeadMesh& m) {
-                const double ym = m.landmarks.mouthY;
-                const Vec3 c(sx * 0.011, ym, 0.09), r(0.02, 0.014, 0.03);
-                return field(m, [&](std::size_t i) { return bump(m.positions[i], c, r); },
-                             [&](std::size_t i) { return Vec3(0.0, -0.4 * (m.positions[i].y - ym), -0.0015); });
-            };
-        });
-        both("mouthLowerDown_L", "mouthLowerDown_R", "lower lip pulled down on one side",
-             [](double sx) { return lipMove(false, sx, Vec3(0.0, -0.0045, 0.0006)); });
-        both("mouthUpperUp_L", "mouthUpperUp_R", "upper lip raised on one side",
-             [](double sx) { return lipMove(true, sx, Vec3(0.0, 0.0045, 0.0006)); });
-        both("browDown_L", "browDown_R", "brow lowered (AU04's half)", [](double sx) { return actionUnitHalf(ActionUnit::AU04, sx); });
-        s.push_back({{"browInnerUp", "inner brows raised (AU01)"}, actionUnitHalf(ActionUnit::AU01, 0.0)});
-        both("browOuterUp_L", "browOuterUp_R", "outer brow raised (AU02's half)",
-             [](double sx) { return actionUnitHalf(ActionUnit::AU02, sx); });
-        s.push_back({{"cheekPuff", "both cheeks puffed out"}, [](const HeadMesh& m) {
-                         std::vector<Vec3> d(m.positions.size(), Vec3(0.0));
-                         for (double sx : {1.0, -1.0}) {
-                             const auto one = field(m, [&](std::size_t i) {
-                                 return bump(m.positions[i], Vec3(sx * 0.043, -0.056, 0.055), Vec3(0.022, 0.022, 0.03)); },
-                                 [&](std::size_t) { return Vec3(sx * 0.009, 0.0, 0.003); });
-                             for (std::size_t i = 0; i < d.size(); ++i) d[i] += one[i];
-                         }
-                         return d;
-                     }});
-        both("cheekSquint_L", "cheekSquint_R", "cheek raised (AU06's half)", [](double sx) { return actionUnitHalf(ActionUnit::AU06, sx); });
-        both("noseSneer_L", "noseSneer_R", "nose wrinkled, its wing raised (AU09's half)",
-             [](double sx) { return actionUnitHalf(ActionUnit::AU09, sx); });
-        s.push_back({{"tongueOut", "tongue out (the mouth cavity's lower front pushed forward: the head has no tongue)"},
-                     [](const HeadMesh& m) {
-                         const Vec3 c(0.0, m.landmarks.mouthY - 0.006, 0.079), r(0.016, 0.012, 0.02);
-                         return field(m, [&](std::size_t i) { return bump(m.positions[i], c, r); },
-                                      [](std::size_t) { return Vec3(0.0, -0.002, 0.024); }, Part::MouthInterior);
-                     }});
+void one(Shapes& s, const char* name, const char* what, Field f) { s.push_back({{name, what}, std::move(f)}); }
+
+// NAME_L (the +x side, sx = 1) and NAME_R (its mirror, sx = -1).
+void both(Shapes& s, const std::string& name, const char* what, const std::function<Field(double)>& f) {
+    s.push_back({{name + "_L", what}, f(1.0)});
+    s.push_back({{name + "_R", what}, f(-1.0)});
+}
+
+std::function<Field(double)> halfOf(ActionUnit au) {
+    return [au](double sx) { return actionUnitHalf(au, sx); };
+}
+
+void eyeShapes(Shapes& s) {
+    both(s, "eyeBlink", "upper eyelid closed over the eye", eyeBlink);
+    both(s, "eyeLookDown", "eye turned down", [](double sx) { return eyeLook(sx, -kEyeTurn, 0.0); });
+    both(s, "eyeLookIn", "eye turned towards the nose", [](double sx) { return eyeLook(sx, 0.0, -kEyeTurn); });
+    both(s, "eyeLookOut", "eye turned away from the nose", [](double sx) { return eyeLook(sx, 0.0, kEyeTurn); });
+    both(s, "eyeLookUp", "eye turned up", [](double sx) { return eyeLook(sx, kEyeTurn, 0.0); });
+    both(s, "eyeSquint", "lower lid raised, lids narrowed (AU07's half)", halfOf(ActionUnit::AU07));
+    both(s, "eyeWide", "upper lid raised (AU05's half)", halfOf(ActionUnit::AU05));
+}
+
+void jawShapes(Shapes& s) {
+    one(s, "jawForward", "jaw pushed forward", jawShift(Vec3(0.0, 0.0, 0.006)));
+    one(s, "jawLeft", "jaw moved to the face's left", jawShift(Vec3(0.006, 0.0, 0.0)));
+    one(s, "jawRight", "jaw moved to the face's right", jawShift(Vec3(-0.006, 0.0, 0.0)));
+    one(s, "jawOpen", "jaw rotated down, mouth open", [](const HeadMesh& m) { return jawDrop(m, kJawOpen, kJawLift); });
+}
+
+void mouthShapes(Shapes& s) {
+    one(s, "mouthClose", "lips closed whatever the jaw (the lips' part of jawOpen undone)", [](const HeadMesh& m) {
+        const auto open = jawDrop(m, kJawOpen, kJawLift);
+        return field(m, [&](std::size_t i) { return lipBand(m, i, 0.018); }, [&](std::size_t i) { return -open[i]; });
+    });
+    one(s, "mouthFunnel", "lips rounded into an open funnel", rounding(0.22, 0.0035, 0.0055));
+    one(s, "mouthPucker", "lips pushed out, narrowed and closed", rounding(0.38, -0.25, 0.0075));
+    one(s, "mouthLeft", "both lips moved to the face's left", mouthShift(0.0065));
+    one(s, "mouthRight", "both lips moved to the face's right", mouthShift(-0.0065));
+    // cornerPull(sx, offset from the corner, radii, displacement), metres.
+    both(s, "mouthSmile", "mouth corner up and out", [](double sx) {
+        return cornerPull(sx, Vec3(0.0), Vec3(0.022, 0.020, 0.03), Vec3(0.0045, 0.0060, -0.0025));
+    });
+    both(s, "mouthFrown", "mouth corner down", [](double sx) {
+        return cornerPull(sx, Vec3(0.0, -0.003, 0.0), Vec3(0.02, 0.02, 0.03), Vec3(0.0008, -0.0058, 0.0));
+    });
+    both(s, "mouthDimple", "mouth corner back and out", [](double sx) {
+        return cornerPull(sx, Vec3(0.0), Vec3(0.018, 0.016, 0.03), Vec3(0.0025, 0.0005, -0.0045));
+    });
+    both(s, "mouthStretch", "mouth corner sideways and down", [](double sx) {
+        return cornerPull(sx, Vec3(0.0), Vec3(0.024, 0.018, 0.03), Vec3(0.0056, -0.0025, -0.0018));
+    });
+    // lipMove(upper lip?, side (0: the whole lip), displacement, vertical reach), metres.
+    one(s, "mouthRollLower", "lower lip rolled in over the teeth",
+        lipMove(false, 0.0, Vec3(0.0, 0.0025, -0.006), 0.011));
+    one(s, "mouthRollUpper", "upper lip rolled in under the teeth",
+        lipMove(true, 0.0, Vec3(0.0, -0.0025, -0.006), 0.011));
+    one(s, "mouthShrugLower", "lower lip and chin pushed up", lipMove(false, 0.0, Vec3(0.0, 0.0035, 0.0015), 0.022));
+    one(s, "mouthShrugUpper", "upper lip pushed up and out", lipMove(true, 0.0, Vec3(0.0, 0.0025, 0.0012), 0.014));
+    both(s, "mouthPress", "lips pressed together on one side", lipPress);
+    both(s, "mouthLowerDown", "lower lip pulled down on one side",
+         [](double sx) { return lipMove(false, sx, Vec3(0.0, -0.0045, 0.0006)); });
+    both(s, "mouthUpperUp", "upper lip raised on one side",
+         [](double sx) { return lipMove(true, sx, Vec3(0.0, 0.0045, 0.0006)); });
+}
+
+void faceShapes(Shapes& s) {
+    both(s, "browDown", "brow lowered (AU04's half)", halfOf(ActionUnit::AU04));
+    one(s, "browInnerUp", "inner brows raised (AU01)", actionUnitHalf(ActionUnit::AU01, 0.0));
+    both(s, "browOuterUp", "outer brow raised (AU02's half)", halfOf(ActionUnit::AU02));
+    one(s, "cheekPuff", "both cheeks puffed out", cheekPuff);
+    both(s, "cheekSquint", "cheek raised (AU06's half)", halfOf(ActionUnit::AU06));
+    both(s, "noseSneer", "nose wrinkled, its wing raised (AU09's half)", halfOf(ActionUnit::AU09));
+    one(s, "tongueOut", "tongue out (the mouth cavity's front pushed forward: the head has no tongue)", tongueOut);
+}
+
+const Shapes& shapes() {
+    static const Shapes kShapes = [] {
+        Shapes s;
+        eyeShapes(s);
+        jawShapes(s);
+        mouthShapes(s);
+        faceShapes(s);
         return s;
     }();
     return kShapes;

@@ -99,7 +99,7 @@ std::vector<Vec3> actionUnitDisplacement(const HeadMesh& mesh, ActionUnit au);
 /// the Oculus viseme recipe mixes and Azure's blend-shape frames drive. `_L` is the face's own
 /// left, +x (ARKit's and the ICT rig's convention); each `_R` is its `_L` mirrored in x.
 struct ArkitShapeInfo {
-    const char* name;         ///< file stem and target name, e.g. "mouthSmile_L"
+    std::string name;         ///< file stem and target name, e.g. "mouthSmile_L"
     const char* description;  ///< what moves, after Apple's description
 };
 /// All 52, grouped: eyes, jaw, mouth, brows, cheeks, nose, tongue.

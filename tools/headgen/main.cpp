@@ -61,7 +61,7 @@ int writeObjs(const fs::path& dir) {
         ok = ok && writeFile(dir / "au" / (std::string(au.fileStem) + ".obj"),
                              toObj(mesh, actionUnitPositions(mesh, au.id), "neutral.mtl"));
     for (const ArkitShapeInfo& a : arkitShapes())
-        ok = ok && writeFile(dir / "arkit" / (std::string(a.name) + ".obj"),
+        ok = ok && writeFile(dir / "arkit" / (a.name + ".obj"),
                              toObj(mesh, arkitPositions(mesh, a.name), "neutral.mtl"));
     if (!ok) return 1;
     std::printf("wrote %zu expressions + %zu action units + %zu ARKit shapes to %s (%zu vertices, %zu faces)\n",
@@ -151,7 +151,7 @@ int printStats() {
     }
     for (const ArkitShapeInfo& a : arkitShapes()) {
         const auto s = displacementStats(mesh.positions, arkitPositions(mesh, a.name));
-        std::printf("%-26s %8zu %10.2f\n", a.name, s.moved, s.maxLength * 1000.0);
+        std::printf("%-26s %8zu %10.2f\n", a.name.c_str(), s.moved, s.maxLength * 1000.0);
     }
     return 0;
 }
@@ -166,7 +166,7 @@ int writeView(const char* path, const char* shape, double yaw, int size, double 
     for (const ActionUnitInfo& au : actionUnits())
         if (std::strcmp(au.fileStem, shape) == 0) pos = actionUnitPositions(mesh, au.id);
     for (const ArkitShapeInfo& a : arkitShapes())
-        if (std::strcmp(a.name, shape) == 0) pos = arkitPositions(mesh, a.name);
+        if (a.name == shape) pos = arkitPositions(mesh, a.name);
     RenderOptions o;
     o.size = size;
     o.yawDeg = yaw;
