@@ -301,10 +301,13 @@ py::tuple sample(const std::string& path, const std::string& clip, double fps, c
 
 // validate(): the library's report as the CLI's --json prints it; exitCode as `morphkit validate`
 // gives it (warningsAsErrors: any warning makes it 5).
-py::tuple validate(const std::vector<std::string>& files, bool warningsAsErrors) {
+py::tuple validate(const std::vector<std::string>& files, bool warningsAsErrors, const py::dict& options) {
     Diagnostics diag;
+    auto limits = limitsOf(options);
+    if (!limits) return outcome(Result<Unit>(limits.error()), py::none(), diag);
     ValidateRequest request;
     request.files = files;
+    request.limits = limits.value();
     Result<ValidateReport> r = Error{};
     {
         py::gil_scoped_release release;

@@ -339,7 +339,9 @@ TEST_CASE("a target reads no vt numbers and no materials", "[obj]") {
     fs::remove_all(dir);
 }
 
-TEST_CASE("an mtllib outside the OBJ's folder, or a link leaving it, is refused with a warning", "[obj]") {
+// A link beside the OBJ is followed wherever it points (a folder of links to a rig kept elsewhere,
+// issue 25; docs/materials.md "Symlinked inputs"); a name that leaves the folder is refused.
+TEST_CASE("an mtllib outside the OBJ's folder is refused with a warning; a link beside the OBJ is followed", "[obj]") {
     const fs::path root = fs::temp_directory_path() / "morphkit_obj_reader_mtllib";
     fs::remove_all(root);
     fs::create_directories(root / "in");
@@ -352,7 +354,7 @@ TEST_CASE("an mtllib outside the OBJ's folder, or a link leaving it, is refused 
         Diagnostics diag;
         auto r = parseObjFile((root / "in/a.obj").string(), diag);
         REQUIRE(r.ok());
-        const bool inside = ref == "inside.mtl";
+        const bool inside = ref != "../outside.mtl";
         CHECK(r.value().faceMaterial[0] == (inside ? 0 : -1));
         bool named = false;
         for (const auto& w : diag.warnings) named |= w.message.find("refused") != std::string::npos &&

@@ -411,7 +411,7 @@ def sample(source, clip=None, fps=None, **limits):
     return {name: (times, list(names), weights) for name, _fps, times, names, weights in clips}
 
 
-def validate(*sources, warnings_as_errors=False):
+def validate(*sources, warnings_as_errors=False, **limits):
     """Checks glTF files with the Khronos glTF-Validator pinned in morphkit's package.json (what
     ``morphkit validate --json`` prints; schema/validate-report.schema.json), as a dict: ok,
     exitCode, validator (its version) and one entry per file with its counts, messages (severity 0
@@ -420,7 +420,9 @@ def validate(*sources, warnings_as_errors=False):
     sources: paths, or a file's bytes. A file with errors does not raise: its entry says so and
     "ok" is False (exitCode 3); warnings_as_errors=True makes warnings do the same (exitCode 5).
     Needs Node.js and the checkout's node_modules (MORPHKIT_VALIDATOR, MORPHKIT_NODE override the
-    paths); raises ToolError when they are missing, InputError for a file that cannot be read."""
+    paths); raises ToolError when they are missing, InputError for a file that cannot be read.
+    Keyword limits (on the files and what a .gltf names): max_input_bytes, max_side_file_bytes,
+    max_json_depth, allow_outside_paths, as for inspect."""
     if len(sources) == 1 and isinstance(sources[0], (list, tuple)):
         sources = tuple(sources[0])
     if not sources:
@@ -429,7 +431,8 @@ def validate(*sources, warnings_as_errors=False):
         raise UsageError(f"warnings_as_errors must be a bool, not {warnings_as_errors!r}", option="warnings_as_errors")
     with _contextlib.ExitStack() as stack:
         paths = [stack.enter_context(_Input(source)) for source in sources]
-        return _json.loads(_finish(_morphkit.validate(paths, warnings_as_errors)))
+        return _json.loads(_finish(_morphkit.validate(paths, warnings_as_errors,
+                                                      _check_options(dict(limits), _LIMITS, "validate"))))
 
 
 def _files(value, output):

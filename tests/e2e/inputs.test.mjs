@@ -5,7 +5,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFileSync, readFileSync, mkdirSync, symlinkSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
-import { HEAD, build, morphkit, assertValid, tempDir } from './lib.mjs';
+import { spawnSync } from 'node:child_process';
+import { HEAD, BIN, build, morphkit, assertValid, tempDir } from './lib.mjs';
 
 // The JSON chunk of a .glb.
 function glbJson(file) {
@@ -102,4 +103,55 @@ test('a capture take that drives no target is an error naming the take, not an e
   assert.equal(r.code, 3, r.stderr);
   assert.match(r.stderr, /other-rig\.csv: the take drives no target: none of its 2 channels \(fooBar, bazQux\)/);
   assert.ok(!existsSync(out));
+});
+
+test('names holding terminal control sequences are printed escaped on a terminal, raw to a pipe', () => {
+  const dir = tempDir();
+  const out = path.join(dir, 'esc.glb');
+  const evil = 'smile\u001b[2J\u001b]52;c;ZXZpbA==\u0007\u009b31m';
+  build(NEUTRAL, '--target', `${evil}=${path.join(HEAD, 'happiness.obj')}`, '-o', out);
+  // script(1) gives the command a pseudo-terminal for stdout and stderr.
+  const r = spawnSync('script', ['-qec', `${JSON.stringify(BIN)} inspect ${JSON.stringify(out)}`, '/dev/null'],
+    { encoding: 'utf8' });
+  assert.equal(r.status, 0, r.stderr);
+  assert.ok(!/[\u001b\u0007\u009b]/.test(r.stdout), 'no raw ESC, BEL or CSI reaches the terminal');
+  assert.match(r.stdout, /target 0 'smile\\x1b\[2J\\x1b\]52;c;ZXZpbA==\\x07\\u009b31m'/);
+  const piped = morphkit('inspect', out);
+  assert.ok(piped.stdout.includes(evil), 'a pipe gets the name as it is');
+});
+
+// Linux file names are bytes: names that are not UTF-8 cannot come from a JS string, so bash makes them.
+function sh(dir, script) {
+  return spawnSync('bash', ['-c', script], { cwd: dir, encoding: 'latin1', env: { ...process.env, M: BIN, HEAD } });
+}
+
+test('paths that are not UTF-8: .gltf outputs, JSON reports and rig files never exit 1', () => {
+  const dir = tempDir();
+  // -o \xff.gltf: the .bin's URI percent-encoded, the mesh named after the stem read as Latin-1.
+  let r = sh(dir, `"$M" build "$HEAD/neutral.obj" --target "$HEAD/anger.obj" -o $'\\xff.gltf' && cp $'\\xff.gltf' out.gltf && cp $'\\xff.bin' %FF.bin`);
+  assert.equal(r.status, 0, r.stderr);
+  const doc = JSON.parse(readFileSync(path.join(dir, 'out.gltf'), 'utf8'));
+  assert.equal(doc.buffers[0].uri, '%FF.bin');
+  assert.equal(doc.meshes[0].name, '\u00ff');
+  assertValid(path.join(dir, 'out.gltf'));  // its URI resolves to the copy named %FF.bin
+  r = sh(dir, `"$M" inspect --json $'\\xff.gltf' > inspect.json && "$M" sample --format json $'\\xff.gltf' --fps 4 > /dev/null`);
+  assert.equal(r.status, 0, r.stderr);
+  assert.equal(JSON.parse(readFileSync(path.join(dir, 'inspect.json'), 'utf8')).file, '\ufffd.gltf');
+  // A rig file cannot hold such a path: a clean output error, no file.
+  r = sh(dir, `mkdir $'\\xfe' && cp "$HEAD/neutral.obj" "$HEAD/anger.obj" $'\\xfe'/ && "$M" build $'\\xfe/neutral.obj' --target $'\\xfe/anger.obj' --write-rig rig.json -o r.glb`);
+  assert.equal(r.status, 4, r.stderr);
+  assert.match(r.stderr, /rig\.json: the rig file cannot hold a path or name that is not UTF-8/);
+  assert.ok(!existsSync(path.join(dir, 'rig.json')));
+});
+
+test('extract: a legal 300-character target name is written under a shortened file name, with a warning', () => {
+  const dir = tempDir();
+  const long = 'brow_' + 'x'.repeat(295);
+  const glb = path.join(dir, 'long.glb');
+  build(NEUTRAL, '--target', `${long}=${path.join(HEAD, 'anger.obj')}`, '--frames', '4', '-o', glb);
+  const r = morphkit('extract', glb, '-o', path.join(dir, 'x'));
+  assert.equal(r.code, 0, r.stderr);
+  const stem = long.slice(0, 200);
+  assert.match(r.stderr, new RegExp(`target '${long}' is written as ${stem}\\.obj`));
+  assert.ok(existsSync(path.join(dir, 'x', `${stem}.obj`)));
 });

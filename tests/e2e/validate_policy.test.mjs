@@ -79,3 +79,16 @@ test('validate under strace: no file outside the input folder is opened for trav
   const outside = opened.filter(isOutside);
   assert.deepEqual(outside, [], `files outside the input folder were opened:\n${outside.join('\n')}`);
 });
+
+test('validate takes the readers\' limits: --max-input-bytes and --max-json-depth refuse before the validator runs', () => {
+  const dir = tempDir('morphkit-validate-limits-');
+  const file = path.join(dir, 'deep.gltf');
+  writeFileSync(file, '{"asset": {"version": "2.0"}, "extras": ' + '['.repeat(40) + ']'.repeat(40) + '}');
+  const big = spawnSync(BIN, ['validate', '--max-input-bytes', '16', file], { encoding: 'utf8' });
+  assert.equal(big.status, 3, big.stderr);
+  assert.match(big.stderr, /deep\.gltf/);
+  assert.match(big.stderr, /max-input-bytes/);
+  const deep = spawnSync(BIN, ['validate', '--max-json-depth', '10', file], { encoding: 'utf8' });
+  assert.equal(deep.status, 3, deep.stderr);
+  assert.match(deep.stderr, /nested deeper than 10/);
+});

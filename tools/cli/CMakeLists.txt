@@ -3,6 +3,7 @@ add_executable(morphkit_cli
   main.cpp
   huge_pages.cpp        # build/sample re-run with glibc.malloc.hugetlb=1 (docs/benchmarks.md)
   report.cpp
+  terminal.cpp          # control characters escaped on a terminal (names from files)
   output_options.cpp    # --quiet, --verbose, --warnings-as-errors (README "Output for scripts and CI")
   cmd_build.cpp
   build_report.cpp      # build --report FILE.json (schema/build-report.schema.json)

@@ -22,6 +22,9 @@ enum ExitCode : int {
 int exitCodeFor(const Error& e);
 // `morphkit: error: FILE:LINE: message`, then the advice, on stderr. Returns the exit code.
 int reportError(const Error& e);
+// When stdout/stderr is a terminal, control characters in what is printed become \x1b-style
+// escapes (names from files cannot drive the terminal; terminal.cpp). Called first thing in main.
+void escapeTerminalControls();
 void reportWarnings(const Diagnostics& diag);
 // What a path names now (stat, following links): for the commands that look for scripts and files.
 bool isFile(const std::string& path);

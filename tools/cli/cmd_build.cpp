@@ -175,7 +175,7 @@ int runBuild(const CLI::App& cmd, BuildArgs& args) {
                    spellOptions(change, cliSpelling).c_str());
     }
     ProgressLine line;
-    if (!output().quiet && (args.progress == 1 || (args.progress < 0 && isatty(fileno(stderr)))))
+    if (!output().quiet && (args.progress == 1 || (args.progress < 0 && isatty(STDERR_FILENO))))
         build.hooks.progress = [&line](const ImportProgress& p) { line.update(p); };
     StageClock clock;
     Diagnostics diag;

@@ -2,6 +2,7 @@
 // package.json, run by node over bytes morphkit read), its verdicts printed as morphkit's messages,
 // or its report as JSON (--json); exit codes from the result.
 #include "cli.hpp"
+#include "limit_options.hpp"
 #include "output_options.hpp"
 
 #include "morphkit/reports.hpp"
@@ -18,6 +19,7 @@ namespace {
 struct ValidateArgs {
     std::vector<std::string> files;
     bool json = false;
+    Limits limits;  // --max-input-bytes, --max-side-file-bytes, --max-json-depth, --allow-outside-paths
 };
 
 std::string located(const ValidateMessage& m) {
@@ -74,7 +76,8 @@ int run(const ValidateArgs& args) {
             return kInput;
         }
     ValidateRequest request;
-    request.files = args.files;  // validate has no limit options: the defaults
+    request.files = args.files;
+    request.limits = args.limits;
     Diagnostics diag;
     auto report = runValidate(request, diag);
     reportWarnings(diag);
@@ -101,6 +104,7 @@ void addValidateCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag("--json", args->json,
                   "Also print the report as JSON on stdout (schema/validate-report.schema.json; the messages stay on "
                   "stderr)");
+    addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kAllowOutsidePaths);
     cmd->footer("Examples:\n"
                 "  morphkit validate head.glb\n"
                 "  morphkit validate --warnings-as-errors out/*.glb   # CI: fail on any warning too\n"

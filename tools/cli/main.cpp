@@ -57,6 +57,7 @@ public:
 int main(int argc, char** argv) {
     using namespace morphkit::cli;
     useHugePages(argc, argv);
+    escapeTerminalControls();
     CLI::App app{"morphkit: turns a neutral OBJ and one OBJ per expression into a glTF 2.0 file with morph "
                  "targets and weight animation.",
                  "morphkit"};

@@ -77,6 +77,7 @@ struct TargetEdits {
     std::vector<std::pair<std::string, std::string>> replace;  // name, OBJ path
     std::vector<std::string> remove;
     std::vector<std::pair<std::string, std::string>> rename;   // old, new
+    std::vector<std::string> renameSource;  // per rename: the --rename-map file it came from; "" for --rename
     std::vector<std::string> reorder;                          // every target's new position (all names)
     float scale = 1.0f;                                        // the --scale the OBJs were extracted with
     // New targets as weighted sums of the input's targets (docs/rig.md "combine"), made first, from

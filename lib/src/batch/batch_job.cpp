@@ -131,7 +131,7 @@ JobResult runBatchJob(const BatchJob& job, unsigned threads, bool force) {
     }
     if (!written) return fail(written.error());
     const nlohmann::json record{{"hash", r.hash}, {"morphkit", kVersion}};
-    const std::string text = record.dump() + "\n";
+    const std::string text = record.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     if (auto ok = writeFilesAtomically({EncodedFile{job.sidecar, std::vector<uint8_t>(text.begin(), text.end())}}); !ok)
         return fail(ok.error());
     written.value().push_back(job.sidecar);

@@ -56,7 +56,7 @@ std::string jobReportJson(const JobResult& r) {
     for (const auto& w : r.warnings) j["warnings"].push_back(placed(w.file, w.line, w.option, w.message));
     j["seconds"] = r.seconds;
     j["threads"] = r.threads;
-    return j.dump();
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // paths need not be UTF-8
 }
 
 Result<JobResult> jobResultFromJson(const std::string& text) {

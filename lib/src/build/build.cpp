@@ -36,9 +36,12 @@ std::vector<std::string> namesOf(const std::vector<TargetInput>& targets) {
     return names;
 }
 
+// The mesh's name: --name, else the output's stem, read as Latin-1 where it is not UTF-8 (a Linux
+// file name is bytes; glTF JSON is UTF-8).
 std::string meshName(const std::string& name, const std::string& output) {
     if (!name.empty()) return name;
-    return output.empty() ? "mesh" : fs::path(output).stem().string();
+    bool latin1 = false;
+    return output.empty() ? "mesh" : toUtf8(fs::path(output).stem().string(), latin1);
 }
 
 // What both builds share after the import: encode (freeing deltas as they go), check the outputs

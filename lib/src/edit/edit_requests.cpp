@@ -124,7 +124,9 @@ Result<TargetsReport> runTargets(const TargetsRequest& request, Diagnostics& dia
     for (const auto& map : request.renameMaps) {
         auto loaded = loadRenameMap(map, request.limits);
         if (!loaded) return loaded.error();
+        e.renameSource.resize(e.rename.size());  // the --rename pairs before: from no file
         e.rename.insert(e.rename.end(), loaded.value().begin(), loaded.value().end());
+        e.renameSource.resize(e.rename.size(), map);
         inputs.push_back(map);
     }
     e.remove = request.remove;

@@ -42,9 +42,19 @@ void putVec(std::string& out, const char* tag, const float* v, int n) {
 
 // A file name for `name`: path separators, control characters and a leading dot replaced, so the
 // file lands in DIR; `build --targets-dir` names the target after the stem.
+// A file name holds at most 255 bytes (NAME_MAX on Linux and macOS): stems are cut to 200, at a
+// UTF-8 character's start, leaving room for "_NN" (uniqueStem) and ".obj"/".json". A glTF name
+// has no length limit (a 300-character target name is legal; issue 24).
+constexpr size_t kMaxStemBytes = 200;
+
 std::string fileStem(const std::string& name, const std::string& fallback) {
     std::string s;
     for (unsigned char c : name) s += (c < 0x20 || c == '/' || c == '\\' || c == 0x7F) ? '_' : char(c);
+    if (s.size() > kMaxStemBytes) {
+        size_t cut = kMaxStemBytes;
+        while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;  // not inside a character
+        s.resize(cut);
+    }
     if (s.empty() || s == "." || s == "..") s = fallback;
     if (s[0] == '.') s[0] = '_';
     return s;

@@ -371,12 +371,16 @@ Result<TargetsReport> editChecked(const std::string& path, const std::string& ou
         if (at < 0) return usage("{remove} " + name + ": no target of that name", slots);
         slots.erase(slots.begin() + at);
     }
-    for (const auto& [from, to] : edits.rename) {
+    for (size_t r = 0; r < edits.rename.size(); ++r) {
+        const auto& [from, to] = edits.rename[r];
+        // Named as the user gave it: --rename, or the --rename-map file the pair came from.
+        const std::string file = r < edits.renameSource.size() ? edits.renameSource[r] : std::string();
+        const std::string by = file.empty() ? "{rename} " + from + "=" + to : "{renameMap} " + file + ": \"" + from + "\"";
         const long at = find(slots, from);
-        if (at < 0) return usage("{rename} " + from + "=" + to + ": no target named '" + from + "'", slots);
-        if (to.empty()) return usage("{rename} " + from + "=: the new name is empty", slots);
+        if (at < 0) return usage(by + ": no target named '" + from + "'", slots);
+        if (to.empty()) return usage(by + ": the new name is empty", slots);
         const long clash = find(slots, to);
-        if (clash >= 0 && clash != at) return usage("{rename} " + from + "=" + to + ": a target is already named '" + to + "'", slots);
+        if (clash >= 0 && clash != at) return usage(by + ": a target is already named '" + to + "'", slots);
         slots[size_t(at)].name = to;
     }
     for (const auto& [name, obj] : edits.add) {

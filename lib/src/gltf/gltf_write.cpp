@@ -110,6 +110,37 @@ Result<Unit> serializeGlbParts(const tinygltf::Model& model, BinParts& bin, Enco
     return Unit{};
 }
 
+// The length of the UTF-8 sequence at s[i] (1-4), 0 when the bytes there are not UTF-8.
+size_t utf8Length(const std::string& s, size_t i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return 0;
+    for (size_t k = 1; k < n; ++k)
+        if ((static_cast<unsigned char>(s[i + k]) >> 6) != 2) return 0;
+    return n;
+}
+
+// A file name as a URI reference (RFC 3986, as glTF's `uri` is read): bytes that are not UTF-8
+// (a Linux name is bytes; JSON text must be UTF-8, issue 24), controls, space, '%', '#', '?' and
+// '\' percent-encoded; UTF-8 letters kept as they are, as other tools write them.
+std::string uriOfFileName(const std::string& name) {
+    std::string out;
+    static const char* hex = "0123456789ABCDEF";
+    for (size_t i = 0; i < name.size();) {
+        const unsigned char c = static_cast<unsigned char>(name[i]);
+        const size_t n = utf8Length(name, i);
+        const bool plain = n > 1 || (n == 1 && c > 0x20 && c != 0x7f && c != '%' && c != '#' && c != '?' && c != '\\');
+        if (plain) {
+            out.append(name, i, n);
+            i += n;
+        } else {
+            out += '%', out += hex[c >> 4], out += hex[c & 15];
+            ++i;
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 // A .gltf output: the .bin holding `data` (the BIN chunk's bytes) and the JSON with buffers[0]
@@ -117,7 +148,7 @@ Result<Unit> serializeGlbParts(const tinygltf::Model& model, BinParts& bin, Enco
 std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> data, const std::string& binPath,
                                           const std::string& outputPath) {
     if (doc.contains("buffers") && !doc["buffers"].empty()) {
-        doc["buffers"][0]["uri"] = fs::path(binPath).filename().string();
+        doc["buffers"][0]["uri"] = uriOfFileName(fs::path(binPath).filename().string());
         doc["buffers"][0]["byteLength"] = data.size();
     }
     const std::string text = doc.dump(2) + "\n";

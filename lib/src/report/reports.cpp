@@ -122,7 +122,7 @@ std::string sampleReportJson(const SampleReport& report) {
     for (const auto& clip : report.clips)
         j["clips"].push_back({{"name", clip.name}, {"fps", clip.fps}, {"duration", clip.duration},
                               {"targets", clip.columns}, {"times", clip.times}, {"weights", clip.rows}});
-    return j.dump(1);
+    return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace);  // non-UTF-8 bytes as U+FFFD (inspectReportJson)
 }
 
 namespace {
@@ -155,7 +155,11 @@ std::string validateReportJson(const ValidateReport& report, int exitCode) {
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-std::string inspectReportJson(const InspectReport& report) { return inspectJson(report).dump(2); }
+// Paths and names need not be UTF-8 (a Linux file name is bytes): the reports write each byte that
+// is not UTF-8 as U+FFFD rather than fail (issue 24); the messages on stderr keep the bytes.
+std::string inspectReportJson(const InspectReport& report) {
+    return inspectJson(report).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 std::string buildReportJson(const BuildReportInput& in) {
     nlohmann::json j{{"reportVersion", kBuildReportVersion}, {"morphkit", kVersion}, {"output", in.output},
@@ -173,7 +177,7 @@ std::string buildReportJson(const BuildReportInput& in) {
     for (const auto& w : in.warnings) j["warnings"].push_back({{"file", w.file}, {"line", w.line}, {"message", w.message}});
     if (!j.contains("timings")) j["timings"] = nlohmann::json::object();
     j["timings"]["total"] = in.totalSeconds;
-    return j.dump(2) + "\n";
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace morphkit

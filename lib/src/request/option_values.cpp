@@ -162,7 +162,7 @@ bool isArgumentKey(const std::string& key) {
     static const std::set<std::string> keys{"target", "targetsDir", "exclude", "mesh", "clip", "add",
                                             "replace", "remove",    "rename", "renameMap",  "reorder",
                                             "replaceClips", "keepClips", "split", "mirror", "corrective",
-                                            "inbetweens", "combine", "addVisemes"};
+                                            "inbetweens", "combine", "addVisemes", "writeRig"};
     return keys.count(key) > 0;
 }
 

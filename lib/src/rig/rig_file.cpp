@@ -253,7 +253,8 @@ Result<std::string> rigFileText(const BuildFileOptions& options, const std::stri
                               "' without in-betweens (in a rig file, NAME@W is an in-between)");
     const fs::path dir = fs::u8path(rigPath).parent_path();
     ojson doc = ojson::object();  // members in the order docs/rig.md lists them
-    doc["$schema"] = "https://morphkit.dev/schema/rig.schema.json";
+    // No "$schema": the schema's $id is a name, not a page (issue 25); docs/rig.md points at
+    // schema/rig.schema.json, which the samples name by relative path.
     doc["neutral"] = relativeTo(o.neutral, dir);
     if (!o.name.empty()) doc["name"] = o.name;
     ojson targets = ojson::array();
@@ -298,7 +299,13 @@ Result<std::string> rigFileText(const BuildFileOptions& options, const std::stri
         ops.push_back({{"combine", {{"name", c.name}, {"mix", mix}}}});
     }
     if (!ops.empty()) doc["operations"] = ops;
-    return doc.dump(2) + "\n";
+    try {
+        return doc.dump(2) + "\n";
+    } catch (const nlohmann::json::type_error&) {  // 316: a path or name that is not UTF-8
+        return Error{ErrorKind::Output, rigPath, 0,
+                     "the rig file cannot hold a path or name that is not UTF-8 (JSON text is UTF-8)",
+                     "rename the file or folder to UTF-8, or build without {writeRig}"};
+    }
 }
 
 }  // namespace morphkit
