@@ -170,3 +170,19 @@ test('summary', () => {
   console.log(`# doc-test: ${counts.found} shell blocks in ${DOCS.length} files: ${counts.ran} ran, ${counts.skipped} skipped by a marker, ${counts.skippedIct} skipped for want of the ICT rig, ${counts.skippedCommands} commands skipped in blocks that ran`);
   assert.ok(counts.ran > 0);
 });
+
+// The committed samples the docs use are what their generators write (a changed generator or
+// fixture means regenerating the sample: the commands in the messages).
+test('samples/gltf/skinned.glb and samples/capture/take.csv match their generators', () => {
+  const dir = tempDir('morphkit-docs-samples-');
+  const glb = spawnSync(process.execPath, ['--input-type=module', '-e',
+    `import { writeSkinnedFixture } from ${JSON.stringify(path.join(ROOT, 'tests/e2e/edit_fixture.mjs'))};
+     writeSkinnedFixture(${JSON.stringify(path.join(dir, 'skinned.glb'))}, { vendor: false });`], { encoding: 'utf8' });
+  assert.equal(glb.status, 0, glb.stderr);
+  assert.ok(readFileSync(path.join(dir, 'skinned.glb')).equals(readFileSync(path.join(ROOT, 'samples/gltf/skinned.glb'))),
+    'samples/gltf/skinned.glb is stale: node samples/gltf/make_skinned.mjs');
+  const take = spawnSync(process.execPath, [path.join(ROOT, 'tools/bench/make_take.mjs'), dir, '--seconds', '3'], { encoding: 'utf8' });
+  assert.equal(take.status, 0, take.stderr);
+  assert.ok(readFileSync(path.join(dir, 'take.csv')).equals(readFileSync(path.join(ROOT, 'samples/capture/take.csv'))),
+    'samples/capture/take.csv is stale: node tools/bench/make_take.mjs DIR --seconds 3, then copy DIR/take.csv');
+});
