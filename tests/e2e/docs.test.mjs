@@ -14,10 +14,10 @@
 //   folder of every shell block of the doc. Every skip is printed with its reason.
 // - A block with a command naming ict/ is skipped (and printed) when the ICT rig is absent.
 // - Every .glb/.gltf a block writes goes through the Khronos validator (assertValid).
-import { test } from 'node:test';
+import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { readFileSync, readdirSync, writeFileSync, mkdirSync, symlinkSync, cpSync, lstatSync, existsSync } from 'node:fs';
+import { readFileSync, readdirSync, writeFileSync, mkdirSync, symlinkSync, cpSync, lstatSync, existsSync, rmSync } from 'node:fs';
 import path from 'node:path';
 
 import { ROOT, BIN, ICT, haveIct, tempDir, assertValid } from './lib.mjs';
@@ -70,8 +70,8 @@ function parseMarkers(block) {
     let r;
     if ((r = /^skip\s+\((.+)\)$/.exec(s))) m.skip = r[1];
     else if ((r = /^skip-lines\s+"([^"]+)"\s+\((.+)\)$/.exec(s))) m.skipLines.push({ text: r[1], reason: r[2] });
-    else if ((r = /^file\s+(\S+)$/.exec(s))) m.file = r[1];
-    else throw new Error(`${block.doc}:${block.line}: unknown doc-test marker '${s}' (skip (REASON), skip-lines "TEXT" (REASON), file NAME)`);
+    else if ((r = /^file\s+(\S+)$/.exec(s)) && !path.isAbsolute(r[1]) && !r[1].split('/').includes('..')) m.file = r[1];
+    else throw new Error(`${block.doc}:${block.line}: unknown doc-test marker '${s}' (skip (REASON), skip-lines "TEXT" (REASON), file NAME: a relative path)`);
   }
   return m;
 }
@@ -119,6 +119,8 @@ const env = { ...process.env, MORPHKIT_BIN: BIN,
   // The validator `morphkit validate` runs: this checkout's (a binary built elsewhere finds its own).
   MORPHKIT_VALIDATOR: process.env.MORPHKIT_VALIDATOR || path.join(ROOT, 'tools/js/validate.mjs') };
 const workRoot = tempDir('morphkit-docs-');
+let unfinished = 0;  // blocks that started and did not pass: their folders are kept (the message names them)
+after(() => { if (!unfinished) rmSync(workRoot, { recursive: true, force: true }); });
 
 for (const doc of DOCS) {
   const docBlocks = all.filter((b) => b.doc === doc);
@@ -136,7 +138,8 @@ for (const doc of DOCS) {
       test(name, { skip }, () => {});
       continue;
     }
-    test(name, { timeout: 120_000 }, (t) => {
+    test(name, { timeout: 120_000 }, () => {
+      unfinished++;
       const kept = [];
       for (const cmd of commands(block)) {
         const rule = markers.skipLines.find((s) => cmd.includes(s.text));
@@ -160,6 +163,7 @@ for (const doc of DOCS) {
       const written = [...gltfFiles(dir)].filter(([f, stamp]) => before.get(f) !== stamp).map(([f]) => f);
       if (written.length) assertValid(...written.map((f) => path.join(dir, f)));
       counts.ran++;
+      unfinished--;
       const run = kept.filter((c) => !/^\s*#/.test(c)).length;
       console.log(`# doc-test: ran ${name}: ${run} commands in ${seconds} s, validated ${written.length} glTF files${written.length ? `: ${written.join(', ')}` : ''}`);
     });
@@ -185,4 +189,5 @@ test('samples/gltf/skinned.glb and samples/capture/take.csv match their generato
   assert.equal(take.status, 0, take.stderr);
   assert.ok(readFileSync(path.join(dir, 'take.csv')).equals(readFileSync(path.join(ROOT, 'samples/capture/take.csv'))),
     'samples/capture/take.csv is stale: node tools/bench/make_take.mjs DIR --seconds 3, then copy DIR/take.csv');
+  rmSync(dir, { recursive: true, force: true });
 });
