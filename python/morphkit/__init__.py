@@ -421,8 +421,8 @@ def validate(*sources, warnings_as_errors=False, **limits):
     "ok" is False (exitCode 3); warnings_as_errors=True makes warnings do the same (exitCode 5).
     Needs Node.js and the checkout's node_modules (MORPHKIT_VALIDATOR, MORPHKIT_NODE override the
     paths); raises ToolError when they are missing, InputError for a file that cannot be read.
-    Keyword limits (on the files and what a .gltf names): max_input_bytes, max_side_file_bytes,
-    max_json_depth, allow_outside_paths, as for inspect."""
+    Keyword limits (on the files and what a .gltf names): max_input_bytes, max_json_depth,
+    allow_outside_paths, as for inspect."""
     if len(sources) == 1 and isinstance(sources[0], (list, tuple)):
         sources = tuple(sources[0])
     if not sources:

@@ -19,7 +19,7 @@ namespace {
 struct ValidateArgs {
     std::vector<std::string> files;
     bool json = false;
-    Limits limits;  // --max-input-bytes, --max-side-file-bytes, --max-json-depth, --allow-outside-paths
+    Limits limits;  // --max-input-bytes, --max-json-depth, --allow-outside-paths (what the glTF reader uses)
 };
 
 std::string located(const ValidateMessage& m) {
@@ -104,7 +104,7 @@ void addValidateCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag("--json", args->json,
                   "Also print the report as JSON on stdout (schema/validate-report.schema.json; the messages stay on "
                   "stderr)");
-    addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kAllowOutsidePaths);
+    addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxJsonDepth | kAllowOutsidePaths);
     cmd->footer("Examples:\n"
                 "  morphkit validate head.glb\n"
                 "  morphkit validate --warnings-as-errors out/*.glb   # CI: fail on any warning too\n"

@@ -36,6 +36,15 @@ struct Segment {
     std::vector<float> in;   // per target: in-tangent of the second key
 };
 
+// The Hermite basis at rows a .. b-1 of one candidate segment, computed once per candidate and shared
+// by every target (the per-target loops were most of the fit's time). Each value is the expression
+// the loops used to compute inline, in the same order, so the keys come out bit for bit the same.
+struct Basis {
+    double d = 0;                        // td(a, b), seconds
+    std::vector<double> s, h00, h01, p, q;  // per row a + k: s, (2s^3 - 3s^2 + 1), (-2s^3 + 3s^2), d(s^3 - 2s^2 + s), d(s^3 - s^2)
+    double pp = 0, pq = 0, qq = 0;       // the normal equations of the inner rows a+1 .. b-1
+};
+
 struct Fitter {
     const std::vector<double>& times;
     const std::vector<std::vector<double>>& curves;  // [target][row]
@@ -47,48 +56,50 @@ struct Fitter {
     double td(size_t a, size_t b) const { return double(keyTimes[b]) - double(keyTimes[a]); }
     double sOf(size_t a, size_t b, size_t j) const { return (times[j] - double(keyTimes[a])) / td(a, b); }
 
-    // Least-squares tangents of the rows strictly between a and b, with a faint pull toward the
-    // chord slope so that a segment with fewer than two inner rows is still determined.
-    Segment tangents(size_t a, size_t b) const {
-        const size_t n = curves.size();
-        Segment seg{std::vector<float>(n), std::vector<float>(n)};
-        const double d = td(a, b);
-        double pp = 0, pq = 0, qq = 0;
-        for (size_t j = a + 1; j < b; ++j) {
-            const double s = sOf(a, b, j), p = d * (s * s * s - 2 * s * s + s), q = d * (s * s * s - s * s);
-            pp += p * p, pq += p * q, qq += q * q;
+    Basis basis(size_t a, size_t b) const {
+        Basis B;
+        B.d = td(a, b);
+        const size_t rows = b - a;
+        B.s.resize(rows), B.h00.resize(rows), B.h01.resize(rows), B.p.resize(rows), B.q.resize(rows);
+        for (size_t k = 0; k < rows; ++k) {
+            const double s = sOf(a, b, a + k), s2 = s * s, s3 = s2 * s;
+            B.s[k] = s, B.h00[k] = 2 * s3 - 3 * s2 + 1, B.h01[k] = -2 * s3 + 3 * s2;
+            B.p[k] = B.d * (s3 - 2 * s2 + s), B.q[k] = B.d * (s3 - s2);
+            if (k > 0) B.pp += B.p[k] * B.p[k], B.pq += B.p[k] * B.q[k], B.qq += B.q[k] * B.q[k];
         }
-        const double lambda = 1e-9 * (pp + qq) + 1e-300;
-        const double det = (pp + lambda) * (qq + lambda) - pq * pq;
-        for (size_t i = 0; i < n; ++i) {
-            const double va = stored[i][a], vb = stored[i][b], chord = (vb - va) / d;
-            double pr = lambda * chord, qr = lambda * chord;
-            for (size_t j = a + 1; j < b; ++j) {
-                const double s = sOf(a, b, j), s2 = s * s, s3 = s2 * s;
-                const double r = curves[i][j] - (2 * s3 - 3 * s2 + 1) * va - (-2 * s3 + 3 * s2) * vb;
-                pr += d * (s3 - 2 * s2 + s) * r, qr += d * (s3 - s2) * r;
-            }
-            seg.out[i] = finiteOrZero(float(((qq + lambda) * pr - pq * qr) / det));
-            seg.in[i] = finiteOrZero(float(((pp + lambda) * qr - pq * pr) / det));
+        return B;
+    }
+
+    // Target i's least-squares tangents of the rows strictly between a and b, with a faint pull
+    // toward the chord slope so that a segment with fewer than two inner rows is still determined.
+    void tangent(size_t i, size_t a, size_t b, const Basis& B, Segment& seg) const {
+        const double lambda = 1e-9 * (B.pp + B.qq) + 1e-300;
+        const double det = (B.pp + lambda) * (B.qq + lambda) - B.pq * B.pq;
+        const double va = stored[i][a], vb = stored[i][b], chord = (vb - va) / B.d;
+        double pr = lambda * chord, qr = lambda * chord;
+        const double* c = curves[i].data() + a;
+        for (size_t k = 1; k < b - a; ++k) {
+            const double r = c[k] - B.h00[k] * va - B.h01[k] * vb;
+            pr += B.p[k] * r, qr += B.q[k] * r;
         }
-        return seg;
+        seg.out[i] = finiteOrZero(float(((B.qq + lambda) * pr - B.pq * qr) / det));
+        seg.in[i] = finiteOrZero(float(((B.pp + lambda) * qr - B.pq * pr) / det));
     }
 
     // Whether target i's segment a -> b reproduces rows a .. b-1 within the tolerance (row b belongs
     // to the next segment). Evaluated as evaluateSampler does, from the float values and tangents.
-    bool rowsWithin(size_t i, size_t a, size_t b, const Segment* seg) const {
-        const double d = td(a, b), va = stored[i][a], vb = stored[i][b];
-        for (size_t j = a; j < b; ++j) {
-            const double s = sOf(a, b, j);
-            double v;
-            if (!seg) {
-                v = va * (1 - s) + vb * s;
-            } else {
-                const double s2 = s * s, s3 = s2 * s;
-                v = (2 * s3 - 3 * s2 + 1) * va + d * (s3 - 2 * s2 + s) * double(seg->out[i]) +
-                    (-2 * s3 + 3 * s2) * vb + d * (s3 - s2) * double(seg->in[i]);
-            }
-            if (!(std::abs(v - curves[i][j]) <= tolerance)) return false;
+    bool rowsWithin(size_t i, size_t a, size_t b, const Basis& B, const Segment* seg) const {
+        const double va = stored[i][a], vb = stored[i][b];
+        const double* c = curves[i].data() + a;
+        if (!seg) {
+            for (size_t k = 0; k < b - a; ++k)
+                if (!(std::abs(va * (1 - B.s[k]) + vb * B.s[k] - c[k]) <= tolerance)) return false;
+            return true;
+        }
+        const double out = double(seg->out[i]), in = double(seg->in[i]);
+        for (size_t k = 0; k < b - a; ++k) {
+            const double v = B.h00[k] * va + B.p[k] * out + B.h01[k] * vb + B.q[k] * in;
+            if (!(std::abs(v - c[k]) <= tolerance)) return false;
         }
         return true;
     }
@@ -147,8 +158,8 @@ struct Fitter {
         seg.out[i] = finiteOrZero(float(alpha * chord)), seg.in[i] = finiteOrZero(float(beta * chord));
     }
 
-    bool pieceFits(size_t i, size_t a, size_t b, const Segment& seg) const {
-        return rowsWithin(i, a, b, &seg) && staysBetween(i, a, b, seg);
+    bool pieceFits(size_t i, size_t a, size_t b, const Basis& B, const Segment& seg) const {
+        return rowsWithin(i, a, b, B, &seg) && staysBetween(i, a, b, seg);
     }
 
     // Target i's largest error over the inner rows with tangents (out, in), in double.
@@ -201,20 +212,30 @@ struct Fitter {
     // Whether a -> b can be one segment for every target. A LINEAR segment lies between its rows'
     // values by construction; a Hermite one tries least squares, then Lawson's refinement where a
     // row is missed, then Fritsch-Carlson limiting where the rows are monotone and it overshoots.
-    bool fits(size_t a, size_t b, Segment& seg) const {
+    // Each target's tangents are made just before its check, so a candidate that fails on an early
+    // target costs no work for the later ones. `complete`: on failure, the later targets still get
+    // their least-squares tangents (the segment a -> a + 1 is kept even when it fails).
+    bool fits(size_t a, size_t b, Segment& seg, bool complete = false) const {
+        const Basis B = basis(a, b);
         if (mode == FitMode::Linear) {
             for (size_t i = 0; i < curves.size(); ++i)
-                if (!rowsWithin(i, a, b, nullptr)) return false;
+                if (!rowsWithin(i, a, b, B, nullptr)) return false;
             return true;
         }
-        seg = tangents(a, b);
+        seg.out.assign(curves.size(), 0.0f), seg.in.assign(curves.size(), 0.0f);
+        auto fail = [&](size_t i) {
+            if (complete)
+                for (size_t later = i + 1; later < curves.size(); ++later) tangent(later, a, b, B, seg);
+            return false;
+        };
         for (size_t i = 0; i < curves.size(); ++i) {
-            if (pieceFits(i, a, b, seg)) continue;
+            tangent(i, a, b, B, seg);
+            if (pieceFits(i, a, b, B, seg)) continue;
             if (innerError(i, a, b, seg.out[i], seg.in[i], nullptr) > tolerance) refine(i, a, b, seg);
-            if (pieceFits(i, a, b, seg)) continue;
-            if (!monotone(i, a, b)) return false;
+            if (pieceFits(i, a, b, B, seg)) continue;
+            if (!monotone(i, a, b)) return fail(i);
             limitMonotone(i, a, b, seg);
-            if (!pieceFits(i, a, b, seg)) return false;
+            if (!pieceFits(i, a, b, B, seg)) return fail(i);
         }
         return true;
     }
@@ -225,7 +246,7 @@ struct Fitter {
         const size_t last = times.size() - 1;
         size_t good = a + 1, bad = 0;
         Segment seg;
-        fits(a, good, best);
+        fits(a, good, best, true);
         for (size_t reach = 2; good < last; reach *= 2) {
             const size_t b = std::min(last, a + reach);
             if (!fits(a, b, seg)) {

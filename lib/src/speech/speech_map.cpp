@@ -165,19 +165,31 @@ struct Resolver {
     }
 
     // A map's pose: its targets by exact name; one the rig lacks is a warning (an error with strict).
-    Result<Unit> addMapped(const std::string& pointer, const std::vector<SpeechWeight>& pose, double scale,
+    Result<Unit> addMapped(const std::string& /*pointer: named by checkMapTargets*/, const std::vector<SpeechWeight>& pose, double scale,
                            SpeechPose& into) {
         for (const auto& w : pose) {
             const auto t = index.exact.find(w.target);
             if (t == index.exact.end()) {
-                const std::string what = pointer + ": target '" + w.target + "' is not in the rig";
-                if (strict)
-                    return Error{ErrorKind::Input, map->file, 0, "{strict}: " + what, "targets: " + list(targets)};
-                diag.warnings.push_back({map->file, 0, what + " (that weight dropped)"});
-                continue;
+                continue;  // checkMapTargets said so, for every entry, before any cue
             }
             into.push_back({t->second, scale * w.weight});
         }
+        return Unit{};
+    }
+
+    // Every target the map names, whether or not this speech file reaches that entry: one the rig
+    // lacks is a warning (an error with strict), so a typo never goes unseen.
+    Result<Unit> checkMapTargets() {
+        if (!map) return Unit{};
+        for (const auto& [section, values] : map->sections)
+            for (const auto& [value, pose] : values)
+                for (const auto& w : pose) {
+                    if (index.exact.count(w.target)) continue;
+                    const std::string what = "/" + section + "/" + value + ": target '" + w.target + "' is not in the rig";
+                    if (strict)
+                        return Error{ErrorKind::Input, map->file, 0, "{strict}: " + what, "targets: " + list(targets)};
+                    diag.warnings.push_back({map->file, 0, what + " (that weight dropped)"});
+                }
         return Unit{};
     }
 
@@ -286,6 +298,7 @@ Result<SpeechMap> loadSpeechMap(const std::string& path, const Limits& limits) {
 Result<SpeechMapping> mapSpeech(const SpeechTrack& track, const std::vector<std::string>& targetNames,
                                 const SpeechMap* map, bool strict, Diagnostics& diag) {
     Resolver r{track, targetNames, map, strict, diag, TargetIndex{targetNames}, {}, {}};
+    if (auto ok = r.checkMapTargets(); !ok) return ok.error();
     std::set<size_t> driven;
     for (const auto& cue : track.cues) {
         if (r.out.poses.count(cue.value)) continue;
