@@ -171,8 +171,8 @@ export async function decodeWorld(file) {
 // units; writers reorder, merge and split vertices, so vertices are matched by position within
 // `radius`. Base error: distance to the nearest reference base position (per axis and in 3D, each
 // its own minimum). Morphed error: against the reference vertex that fits best overall (smallest
-// max of base and morphed per-axis error), so two distinct vertices closer than the quantisation
-// step are not confused. Per-axis maxima (what
+// max of base and morphed per-axis error; for the 3D maximum, the one that fits best in 3D), so two
+// distinct vertices closer than the quantisation step are not confused. Per-axis maxima (what
 // docs/compression.md bounds) plus Euclidean max and RMS.
 export function positionError(got, want, radius = 1e-3) {
   const names = Object.keys(want.morphed).filter((k) => got.morphed[k]);
@@ -206,17 +206,21 @@ export function positionError(got, want, radius = 1e-3) {
           mAx = Math.max(mAx, ax); mMax2 = Math.max(mMax2, e2); mSum2 += e2;
         }
         const score = Math.max(bAx, mAx);
-        if (!best || score < best.score) best = { j, score, mAx, mMax2, mSum2, bAx: best?.bAx, b2: best?.b2 };
+        if (!best || score < best.score) best = { j, score, mAx, mMax2, mSum2, bAx: best?.bAx, b2: best?.b2, score3: best?.score3, m3: best?.m3 };
         // Base error: to the nearest reference base position, per axis and in 3D (each its own minimum).
         best.bAx = Math.min(best.bAx ?? Infinity, bAx);
         best.b2 = Math.min(best.b2 ?? Infinity, b2);
+        // The 3D morphed error likewise from the vertex that fits best in 3D: near the bound, the
+        // best per-axis fit can be a neighbour (a coincident or close vertex) with a larger 3D error.
+        const score3 = Math.max(b2, mMax2);
+        if (best.score3 === undefined || score3 < best.score3) { best.score3 = score3; best.m3 = mMax2; }
       }
     if (!best) { r.unmatched++; continue; }
     covered[best.j] = 1;
     r.base.maxAxis = Math.max(r.base.maxAxis, best.bAx);
     r.base.max = Math.max(r.base.max, Math.sqrt(best.b2));
     r.morphed.maxAxis = Math.max(r.morphed.maxAxis, best.mAx);
-    r.morphed.max = Math.max(r.morphed.max, Math.sqrt(best.mMax2));
+    r.morphed.max = Math.max(r.morphed.max, Math.sqrt(best.m3));
     sumB += best.b2; sumM += best.mSum2; nM += names.length;
   }
   const matched = got.count - r.unmatched;

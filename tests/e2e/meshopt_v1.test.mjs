@@ -267,6 +267,84 @@ test('--meshopt-extension khr: valid, loads in three.js r187 with the weights of
     assert.equal(three.meshes[0].targetNames.length, inspect.meshes[0].targets.length);
   });
 
+// The morph-aware options of issue 26 (docs/compression.md): bounded rounding keeps every base and
+// morphed position within --position-error (3D); --normal-delta-error keeps every morphed normal
+// within max(its bound, the plain rounding's error); the file is smaller; every KHR view decodes to
+// the same bytes in npm meshoptimizer 1.3.0's wasm decoder, its reference JS decoder and morphkit.
+const haveBounded = /bounded/.test(morphkit('build', '--help').stdout || '');
+test('--morph-rounding bounded and --normal-delta-error: within their bounds, smaller, every view decodes the same',
+  { skip: buildSkip || (!haveBounded && 'skipped: no --morph-rounding bounded') || toolSkip }, async () => {
+    const { decodeWorld, positionError } = await import('./glbdecode.mjs');
+    const dir = tempDir('morphkit-bounded-');
+    const base = [path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--name', 'head'];
+    const ref = path.join(dir, 'ref.glb');
+    build(...base, '--sparse', 'never', '-o', ref);
+    const E = 2e-4;  // samples/head units (about 0.25 across): 0.2 mm if metres
+    const khr = ['--quantize', '--compress', 'meshopt', '--meshopt-extension', 'khr', '--position-error', String(E)];
+    const files = {};
+    for (const [name, extra] of [['delta', []], ['bounded', ['--morph-rounding', 'bounded']],
+      ['normals', ['--morph-rounding', 'bounded', '--normal-delta-error', '1']],
+      ['normals2', ['--morph-rounding', 'bounded', '--normal-delta-error', '1', '--threads', '2']]]) {
+      files[name] = path.join(dir, `${name}.glb`);
+      build(...base, ...khr, ...extra, '--threads', extra.includes('--threads') ? '2' : '1', '-o', files[name]);
+    }
+    assert.ok(readFileSync(files.normals).equals(readFileSync(files.normals2)), '--threads 1 and 2 differ');
+    assertValid(files.bounded, files.normals);
+    const want = await decodeWorld(ref);
+    const errors = {};
+    for (const name of ['delta', 'bounded', 'normals']) {
+      const r = positionError(await decodeWorld(files[name]), want);
+      assert.equal(r.unmatched, 0, `${name}: unmatched vertices`);
+      errors[name] = Math.max(r.base.max, r.morphed.max);
+    }
+    const size = (f) => readFileSync(f).length;
+    console.log(`# samples/head at E ${E}: delta ${size(files.delta)} bytes (3D error ${errors.delta.toExponential(3)}), ` +
+      `bounded ${size(files.bounded)} (${errors.bounded.toExponential(3)}), + normal-delta-error 1: ${size(files.normals)}`);
+    // Bounded: the largest 3D error of base and morphed positions within E (float32 decoding aside).
+    assert.ok(errors.bounded <= E * (1 + 1e-5), `bounded: 3D error ${errors.bounded} > ${E}`);
+    assert.ok(errors.normals <= E * (1 + 1e-5));
+    assert.ok(size(files.normals) < size(files.bounded), '--normal-delta-error saved nothing');
+    // Normals: per vertex within max(1 degree, the rounding's own error), so the largest is too
+    // (plus ~0.01 degree: decoders may round the octahedral filter one unit differently).
+    const nerr = (f) => JSON.parse(spawnSync(process.execPath, [path.join(ROOT, 'tools/bench/normal_error.mjs'), ref, f, '--json'],
+      { encoding: 'utf8' }).stdout);
+    const [plain, bounded] = [nerr(files.bounded), nerr(files.normals)];
+    console.log(`# morphed normals, degrees: rounded max ${plain.morphed.max.toFixed(3)} mean ${plain.morphed.mean.toFixed(3)}; ` +
+      `--normal-delta-error 1 max ${bounded.morphed.max.toFixed(3)} mean ${bounded.morphed.mean.toFixed(3)}`);
+    assert.ok(bounded.morphed.max <= Math.max(1, plain.morphed.max) + 0.05);
+    assert.ok(Math.abs(bounded.base.max - plain.base.max) < 1e-9, 'base normals changed');
+    // Every compressed view: morphkit's decoder, the wasm decoder and the reference JS decoder agree.
+    const bytes = readFileSync(files.normals);
+    const json = JSON.parse(bytes.subarray(20, 20 + bytes.readUInt32LE(12)));
+    const binAt = 20 + bytes.readUInt32LE(12) + 8;
+    const jobs = [], views = [];
+    json.bufferViews.forEach((v, i) => {
+      const e = v.extensions?.KHR_meshopt_compression;
+      if (!e) return;
+      const src = bytes.subarray(binAt + (e.byteOffset ?? 0), binAt + (e.byteOffset ?? 0) + e.byteLength);
+      writeFileSync(path.join(dir, `view${i}.bin`), src);
+      jobs.push({ op: 'decode', mode: e.mode, filter: e.filter ?? 'NONE', count: e.count, stride: e.byteStride,
+        in: path.join(dir, `view${i}.bin`), out: path.join(dir, `view${i}.raw`) });
+      views.push({ i, e, src: new Uint8Array(src) });
+    });
+    const r = runTool(dir, jobs);
+    assert.equal(r.code, 0, r.failures.join('\n') + r.stderr);
+    for (const { i, e, src } of views) {
+      const wasm = new Uint8Array(e.count * e.byteStride), refd = new Uint8Array(e.count * e.byteStride);
+      MeshoptDecoder.decodeGltfBuffer(wasm, e.count, e.byteStride, src, e.mode, e.filter ?? 'NONE');
+      ReferenceDecoder.decodeGltfBuffer(refd, e.count, e.byteStride, src.slice(), e.mode, e.filter ?? 'NONE');
+      const ours = new Uint8Array(readFileSync(path.join(dir, `view${i}.raw`)));
+      if (e.filter === 'OCTAHEDRAL') {  // the extension allows one unit in the last place (int8 here)
+        const within1 = (a, b) => a.every((x, k) => Math.abs(((x << 24) >> 24) - ((b[k] << 24) >> 24)) <= 1);
+        assert.ok(within1(wasm, refd) && within1(ours, wasm), `view ${i} (OCTAHEDRAL): decoders differ by more than 1`);
+        continue;
+      }
+      assert.ok(bytesEqual(wasm, refd), `view ${i} (${e.mode}): wasm and reference decoders differ`);
+      assert.ok(bytesEqual(ours, wasm), `view ${i} (${e.mode}): morphkit and wasm decoders differ`);
+    }
+    assert.ok(views.some((v) => v.e.filter === 'OCTAHEDRAL'), 'no octahedral view checked');
+  });
+
 test('corrupt KHR_meshopt_compression streams: exit 3 naming the bufferView, no crash', { skip: buildSkip }, async () => {
   const { readGlb, writeGlb } = await import('../../tools/viewer/glb.mjs');
   const dir = tempDir('morphkit-khr-');

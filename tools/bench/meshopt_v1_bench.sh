@@ -8,7 +8,9 @@
 # targets), also relative to the bounding-box diagonal of the base mesh.
 #   tools/bench/meshopt_v1_bench.sh [RIG_DIR] [-- EXTRA MORPHKIT BUILD OPTIONS]
 #   (default $MORPHKIT_SHARED/data/ict-facekit, MORPHKIT_SHARED defaulting to ../shared as in the
-#   e2e tests; MORPHKIT_BIN overrides the binary)
+#   e2e tests; MORPHKIT_BIN overrides the binary; KEEP=DIR keeps every file measured, e.g. for
+#   tools/bench/meshopt_breakdown.mjs). Normal error: morphed normals' angle against the float
+#   build's, 99.9th percentile / mean, degrees (tools/bench/normal_error.mjs).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 RIG=${MORPHKIT_SHARED:-$ROOT/../shared}/data/ict-facekit
@@ -36,18 +38,23 @@ DIAG=$(node -e '
   const s=(j.nodes.find(x=>x.mesh!==undefined)||{}).scale||[1,1,1];
   console.log(Math.hypot(...[0,1,2].map(k=>(hi[k]-lo[k])*s[k])));' "$REF")
 
-row() { printf '%-58s %10s %11s %10s\n' "$@"; }
+row() { printf '%-58s %10s %11s %10s %16s\n' "$@"; }
+NERR=$ROOT/tools/bench/normal_error.mjs
 measure() {  # label file
-  local r
+  local r n
+  [ -n "${KEEP:-}" ] && mkdir -p "$KEEP" && cp "$2" "$KEEP/"
   r=$(node "$ERR" "$REF" "$2" --json 2>/dev/null || true)
-  if [ -z "$r" ]; then row "$1" "$(stat -c %s "$2")" n/a n/a; return; fi
+  # Morphed normals: 99.9th percentile and mean angle error, degrees (tools/bench/normal_error.mjs).
+  n=$(node "$NERR" "$REF" "$2" --json 2>/dev/null | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{
+    try{const r=JSON.parse(s).morphed;console.log(r.p999.toFixed(2)+"/"+r.mean.toFixed(3))}catch(e){console.log("n/a")}})')
+  if [ -z "$r" ]; then row "$1" "$(stat -c %s "$2")" n/a n/a "$n"; return; fi
   read -r abs rel < <(echo "$r" | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);
     if(r.unmatched){console.log("unmatched -");return;}const e=Math.max(r.base.max,r.morphed.max);
     console.log(e.toExponential(3)+" "+(e/Number(process.argv[1])).toExponential(2))})' "$DIAG")
-  row "$1" "$(stat -c %s "$2")" "$abs" "$rel"
+  row "$1" "$(stat -c %s "$2")" "$abs" "$rel" "$n"
 }
 echo "rig: $RIG (diagonal $DIAG m)"
-row file bytes "max err m" "err/diag"
+row file bytes "max err m" "err/diag" "normal 99.9%/mean"
 ours() {  # label, options...
   local label=$1; shift
   local f
@@ -65,11 +72,21 @@ for E in 2.5e-5 3.54e-5; do  # metres (issue 26's 2.5e-3 / 3.54e-3 at cm scale x
       --position-error "$E"
   done
 done
+# Bounded rounding at gltfpack 1.3.0 -cz's own largest error (3D, base or morphed; less 1% for the
+# decoders' float rounding), with and without normalDeltaError (docs/compression.md).
+node "$GLTFPACK13" -cz -i "$REF" -o "$OUT/gp13-cz.glb" >/dev/null
+GPERR=$(node "$ERR" "$REF" "$OUT/gp13-cz.glb" --json | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{
+  const r=JSON.parse(s);console.log((0.99*Math.max(r.base.max,r.morphed.max)).toExponential(3))})')
+ours "morphkit khr bounded --position-error $GPERR" --meshopt-extension khr --drop-unused-texcoords --merge-materials \
+  --morph-rounding bounded --position-error "$GPERR"
+for A in 0.5 1 2; do
+  ours "morphkit khr bounded, --normal-delta-error $A" --meshopt-extension khr --drop-unused-texcoords \
+    --merge-materials --morph-rounding bounded --position-error "$GPERR" --normal-delta-error "$A"
+done
 if command -v gltfpack >/dev/null; then
   gltfpack -cc -i "$REF" -o "$OUT/gp018-cc.glb" >/dev/null
   measure "gltfpack 0.18 -cc (EXT)" "$OUT/gp018-cc.glb"
 fi
 node "$GLTFPACK13" -cc -i "$REF" -o "$OUT/gp13-cc.glb" >/dev/null
 measure "gltfpack 1.3.0 -cc (EXT)" "$OUT/gp13-cc.glb"
-node "$GLTFPACK13" -cz -i "$REF" -o "$OUT/gp13-cz.glb" >/dev/null
 measure "gltfpack 1.3.0 -cz (KHR, v1)" "$OUT/gp13-cz.glb"

@@ -236,8 +236,11 @@ enum class Compression { None, Meshopt, Draco };
 // (vertex codec version 1: smaller; needs a meshoptimizer 1.x decoder, e.g. three.js r187).
 enum class MeshoptExtension { Ext, Khr };
 // How --quantize rounds a position delta (compress.hpp, quantizeDeltas): delta = round(delta / step),
-// morphed within one step; position = round(target) - round(base), morphed within half a step.
-enum class MorphRounding { Delta, Position };
+// morphed within one step; position = round(target) - round(base), morphed within half a step;
+// bounded = delta rounding, moved by a step where that keeps base + delta within a 3D bound it
+// would otherwise leave (the grid for --position-error E is then 2E / sqrt(3): every base and morphed
+// position within E, Euclidean).
+enum class MorphRounding { Delta, Position, Bounded };
 
 struct BuildOptions {
     float scale = 1.0f;                   // multiplies positions and deltas (cm -> m: 0.01)
@@ -255,6 +258,10 @@ struct BuildOptions {
     // rounding), and positionBits is not used.
     double positionError = 0;
     MorphRounding morphRounding = MorphRounding::Delta;
+    // > 0, with --quantize: normal deltas may move a step from their rounding where that keeps each
+    // morphed normal within this many degrees (or the rounding's own error, if larger) of the float
+    // one, to make the streams smoother (docs/compression.md); 0: rounded.
+    double normalDeltaError = 0;
     bool clampNormalDeltas = true;        // normal deltas always snorm8, components clamped to [-1, 1]
                                           // (false: float when any component leaves [-1, 1])
     Compression compress = Compression::None;

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <thread>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -163,6 +164,35 @@ void mergeViewsByRole(json& doc, std::vector<uint8_t>& bin) {
 
 }  // namespace
 
+// Base normals that already are an 8-bit octahedral decode (quantizeNormalsOct) should get that
+// code back, not a neighbour whose decode differs by a step (a second rounding): where the
+// encoder's code does not decode to the stored snorm8 xyz, the first of its 8 neighbours that does
+// is used. `code`: count x 4 bytes from meshopt_encodeFilterOct; `stored`: the snorm8 normals.
+void keepOctahedralRoundTrip(uint8_t* code, const uint8_t* stored, size_t count) {
+    for (size_t i = 0; i < count; ++i) {
+        uint8_t* c = code + 4 * i;
+        const uint8_t* want = stored + 4 * i;
+        auto decodesTo = [&](int8_t x, int8_t y) {
+            uint8_t t[4] = {uint8_t(x), uint8_t(y), c[2], c[3]};
+            meshopt_decodeFilterOct(t, 1, 4);
+            return t[0] == want[0] && t[1] == want[1] && t[2] == want[2];
+        };
+        const int8_t x = int8_t(c[0]), y = int8_t(c[1]), one = int8_t(c[2]);
+        if (decodesTo(x, y)) continue;
+        bool found = false;
+        for (int dx = -1; dx <= 1 && !found; ++dx)
+            for (int dy = -1; dy <= 1 && !found; ++dy) {
+                const int nx = x + dx, ny = y + dy;
+                if ((dx == 0 && dy == 0) || std::abs(nx) > one || std::abs(ny) > one) continue;
+                if (decodesTo(int8_t(nx), int8_t(ny))) {
+                    c[0] = uint8_t(int8_t(nx));
+                    c[1] = uint8_t(int8_t(ny));
+                    found = true;
+                }
+            }
+    }
+}
+
 Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbBytes, unsigned threads,
                                                 MeshoptExtension extension) {
     const bool khr = extension == MeshoptExtension::Khr;
@@ -274,6 +304,7 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
                             unit[4 * i + k] = std::max(-1.0f, float(int8_t(data[4 * i + k])) / 127.0f);
                     filtered.resize(length);
                     meshopt_encodeFilterOct(filtered.data(), count, 4, 8, unit.data());
+                    keepOctahedralRoundTrip(filtered.data(), data, count);
                     data = filtered.data();
                     e.octahedral = true;
                 }

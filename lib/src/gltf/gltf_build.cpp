@@ -288,6 +288,8 @@ struct Encoder {
     bool clampNormalDeltas = true;
     PositionGrid grid;
     MorphRounding rounding = MorphRounding::Delta;
+    bool octNormals = false;        // base normals go through the meshopt pass's OCTAHEDRAL filter
+    double normalDeltaError = 0;    // degrees; 0: normal deltas rounded (quantizeNormalDeltas)
 
     Stream positions(const std::vector<glm::vec3>& p) const {
         if (!quantize) return floatVec3(p);
@@ -303,17 +305,26 @@ struct Encoder {
             for (size_t k = 0; k < 3; ++k) narrow[i][k] = int8_t(q[i][k]);
         return makeStream(narrow, 3, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC3, false);
     }
-    Stream normals(const std::vector<glm::vec3>& n) const {
+    // Base normals as stored (quantized): snorm8, or what the 8-bit octahedral code the meshopt pass
+    // writes decodes to.
+    std::vector<std::array<int8_t, 4>> normals8(const std::vector<glm::vec3>& n) const {
+        return octNormals ? quantizeNormalsOct(n) : quantizeNormals(n);
+    }
+    Stream normals(const std::vector<glm::vec3>& n, const std::vector<std::array<int8_t, 4>>& q) const {
         if (!quantize) return floatVec3(n);
-        return makeStream(quantizeNormals(n), 3, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC3, true);
+        return makeStream(q, 3, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC3, true);
     }
     // Normal deltas reach [-2, 2]; snorm8 holds [-1, 1]: clamped (the default), or float when any
-    // component leaves [-1, 1] and clampNormalDeltas is off.
-    Stream normalDeltas(const std::vector<glm::vec3>& d) const {
+    // component leaves [-1, 1] and clampNormalDeltas is off. base / base8: the base normals, float
+    // and as stored (normals8), for normalDeltaError.
+    Stream normalDeltas(const std::vector<glm::vec3>& base, const std::vector<std::array<int8_t, 4>>& base8,
+                        const std::vector<glm::vec3>& d) const {
         const bool fits = clampNormalDeltas || std::all_of(d.begin(), d.end(), [](const glm::vec3& v) {
             return std::fabs(v.x) <= 1.0f && std::fabs(v.y) <= 1.0f && std::fabs(v.z) <= 1.0f;
         });
-        return quantize && fits ? normals(d) : floatVec3(d);
+        if (!quantize || !fits) return floatVec3(d);
+        return makeStream(quantizeNormalDeltas(base8, base, d, normalDeltaError), 3, TINYGLTF_COMPONENT_TYPE_BYTE,
+                          TINYGLTF_TYPE_VEC3, true);
     }
     // unorm16 when every coordinate is in [0, 1] (the common case); otherwise float.
     Stream texcoords(const std::vector<glm::vec2>& t) const {
@@ -454,12 +465,14 @@ Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& 
     const Primitive& src = asset.mesh.primitives[p];
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
+    const auto base8 = enc.quantize && !draco ? enc.normals8(src.normals) : std::vector<std::array<int8_t, 4>>{};
     if (draco) {
         if (auto ok = addDracoBase(w, src, prim); !ok) return ok.error();
     } else {
         prim.indices = addIndices(w, src.indices, src.positions.size());
         prim.attributes["POSITION"] = addAttribute(w, enc.positions(src.positions), true);
-        if (!src.normals.empty()) prim.attributes["NORMAL"] = addAttribute(w, enc.normals(src.normals), false);
+        if (!src.normals.empty())
+            prim.attributes["NORMAL"] = addAttribute(w, enc.normals(src.normals, base8), false);
         if (!src.texcoords.empty())
             prim.attributes["TEXCOORD_0"] = addAttribute(w, enc.texcoords(src.texcoords), false);
     }
@@ -489,7 +502,7 @@ Result<Unit> addPrimitive(tinygltf::Model& model, BufferWriter& w, const Asset& 
             nrm[t] = std::move(*fast);
         } else {
             expandDeltas(nd, dense);
-            nrm[t] = encodeDelta(enc.normalDeltas(dense), false, sparse);
+            nrm[t] = encodeDelta(enc.normalDeltas(src.normals, base8, dense), false, sparse);
         }
         if (release) (*release)[t].normalDeltas[p] = DeltaArray{};
     });
@@ -738,6 +751,8 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     enc.quantize = options.quantize;
     enc.clampNormalDeltas = options.clampNormalDeltas;
     enc.rounding = options.morphRounding;
+    enc.octNormals = options.quantize && options.compress == Compression::Meshopt;
+    enc.normalDeltaError = options.normalDeltaError;
     if (enc.quantize) {
         auto grid = positionGrid(asset, options);
         if (!grid) return grid.error();

@@ -122,7 +122,8 @@ std::vector<OptionSpec> compressRows() {
         needs(range(row("positionError", OptionType::Number, all, "options",
                         "With {quantize}, instead of {positionBits}: the largest per-axis error wanted for base and "
                         "morphed positions alike, in output units (after {scale}; 2e-5 = 20 um in metres). The grid "
-                        "step is that ({morphRounding} delta) or twice it (position)",
+                        "step is that ({morphRounding} delta) or twice it (position); with {morphRounding} bounded "
+                        "the largest 3D error instead, step 2/sqrt(3) times it",
                         [](const B& o) -> V { return o.build.positionError; },
                         [](B& o, const V& v) { o.build.positionError = num(v); }),
                     0, kFloatMax, true),
@@ -151,10 +152,12 @@ std::vector<OptionSpec> compressRows() {
                                   "With {quantize}: delta (each delta rounded to whole steps: morphed positions "
                                   "within one step, smallest files at a given step) or position (the target "
                                   "position rounded: morphed within half a step; ~5% larger at the same step, "
-                                  "smaller at the same {positionError})",
+                                  "smaller at the same {positionError}) or bounded (delta rounding, a step moved where "
+                                  "base + delta would leave a 3D bound: every base and morphed position within "
+                                  "{positionError}, Euclidean; the smallest files at a given largest error)",
                                   [](const B& o) -> V { return std::string(morphRoundingName(o.build.morphRounding)); },
                                   [](B& o, const V& v) { o.build.morphRounding = *morphRoundingFromName(text(v)); }),
-                              {"delta", "position"}),
+                              {"delta", "position", "bounded"}),
                       "quantize", false),
                 kCompress),
         grouped(needs(choices(row("normalDeltas", OptionType::Choice, all, "options",
@@ -165,6 +168,16 @@ std::vector<OptionSpec> compressRows() {
                               {"clamp", "float"}),
                       "quantize", false),
                 kCompress),
+        grouped(needs(range(row("normalDeltaError", OptionType::Number, all, "options",
+                                "With {quantize}: normal deltas may move one step from their rounding where each "
+                                "morphed normal stays within this many degrees of its float direction (or the "
+                                "rounding's own error, if larger), chosen for the fewest bits between consecutive "
+                                "vertices (smaller with {compress} meshopt); 0 = rounded",
+                                [](const B& o) -> V { return o.build.normalDeltaError; },
+                                [](B& o, const V& v) { o.build.normalDeltaError = num(v); }),
+                            0, 45),
+                      "quantize", false),
+                kCompress, "DEG"),
         grouped(choices(row("compress", OptionType::Choice, all, "options",
                             "none; meshopt: EXT_meshopt_compression (targets are written dense); draco: "
                             "KHR_draco_mesh_compression of the base mesh only, vertex order kept, targets stay plain "

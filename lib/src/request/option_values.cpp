@@ -35,7 +35,8 @@ const Names<NormalsMode> kNormals{{{NormalsMode::Auto, "auto"}, {NormalsMode::No
 const Names<SparseMode> kSparse{{{SparseMode::Auto, "auto"}, {SparseMode::Always, "always"}, {SparseMode::Never, "never"}}};
 const Names<Compression> kCompression{
     {{Compression::None, "none"}, {Compression::Meshopt, "meshopt"}, {Compression::Draco, "draco"}}};
-const Names<MorphRounding> kRounding{{{MorphRounding::Delta, "delta"}, {MorphRounding::Position, "position"}}};
+const Names<MorphRounding> kRounding{{{MorphRounding::Delta, "delta"}, {MorphRounding::Position, "position"},
+                                   {MorphRounding::Bounded, "bounded"}}};
 const Names<MeshoptExtension> kMeshoptExtension{{{MeshoptExtension::Ext, "ext"}, {MeshoptExtension::Khr, "khr"}}};
 const Names<AnimationChannels> kAnimationChannels{{{AnimationChannels::Weights, "weights"},
                                                     {AnimationChannels::Pointer, "pointer"}}};
