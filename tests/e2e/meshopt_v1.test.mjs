@@ -282,11 +282,11 @@ test('--morph-rounding bounded and --normal-delta-error: within their bounds, sm
     const E = 2e-4;  // samples/head units (about 0.25 across): 0.2 mm if metres
     const khr = ['--quantize', '--compress', 'meshopt', '--meshopt-extension', 'khr', '--position-error', String(E)];
     const files = {};
-    for (const [name, extra] of [['delta', []], ['bounded', ['--morph-rounding', 'bounded']],
-      ['normals', ['--morph-rounding', 'bounded', '--normal-delta-error', '1']],
-      ['normals2', ['--morph-rounding', 'bounded', '--normal-delta-error', '1', '--threads', '2']]]) {
+    for (const [name, threads, extra] of [['delta', 1, []], ['bounded', 1, ['--morph-rounding', 'bounded']],
+      ['normals', 1, ['--morph-rounding', 'bounded', '--normal-delta-error', '1']],
+      ['normals2', 2, ['--morph-rounding', 'bounded', '--normal-delta-error', '1']]]) {
       files[name] = path.join(dir, `${name}.glb`);
-      build(...base, ...khr, ...extra, '--threads', extra.includes('--threads') ? '2' : '1', '-o', files[name]);
+      build(...base, ...khr, ...extra, '--threads', String(threads), '-o', files[name]);
     }
     assert.ok(readFileSync(files.normals).equals(readFileSync(files.normals2)), '--threads 1 and 2 differ');
     assertValid(files.bounded, files.normals);
