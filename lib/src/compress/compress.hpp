@@ -65,7 +65,7 @@ std::vector<std::array<int8_t, 4>> quantizeNormalsOct(const std::vector<glm::vec
 // whose morphed normal, normalize(base8 / 127 + delta / 127), stays within max(maxAngle, the
 // rounding's own error) degrees of the float one, normalize(base + d); of those, the sequence with
 // the fewest zigzag bits between consecutive vertices is kept (a shortest path: the attribute codec
-// stores small steps in fewer bits; ICT rig, 1 degree: normal delta streams 87.5 -> 69 KB). An
+// stores small steps in fewer bits; ICT rig, 1 degree: normal delta streams 87.4 -> 71.2 KB). An
 // unmoved vertex stays 0.
 std::vector<std::array<int8_t, 4>> quantizeNormalDeltas(const std::vector<std::array<int8_t, 4>>& base8,
                                                         const std::vector<glm::vec3>& base,
