@@ -79,7 +79,7 @@ GPERR=$(node "$ERR" "$REF" "$OUT/gp13-cz.glb" --json | node -e 'let s="";process
   const r=JSON.parse(s);console.log((0.99*Math.max(r.base.max,r.morphed.max)).toExponential(3))})')
 ours "morphkit khr bounded --position-error $GPERR" --meshopt-extension khr --drop-unused-texcoords --merge-materials \
   --morph-rounding bounded --position-error "$GPERR"
-for A in 0.5 0.8 1; do
+for A in 0.5 1 1.25; do
   ours "morphkit khr bounded, --normal-delta-error $A" --meshopt-extension khr --drop-unused-texcoords \
     --merge-materials --morph-rounding bounded --position-error "$GPERR" --normal-delta-error "$A"
 done

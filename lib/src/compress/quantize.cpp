@@ -256,19 +256,24 @@ std::vector<std::array<int8_t, 4>> quantizeNormalDeltas(const std::vector<std::a
     // step of it whose morphed normal stays within the bound; an unmoved vertex has only 0.
     using Delta = std::array<int, 3>;
     const double cosLimit = std::cos(maxAngle * (3.14159265358979323846 / 180.0));
+    constexpr double kBitsPerDegree = 2.0;  // measured on the ICT rig (docs/compression.md)
     static const ZigzagBits zigzagBits;
     std::vector<uint32_t> first(d.size() + 1, 0);
     std::vector<Delta> cand;
+    std::vector<double> penalty;  // per candidate: its angle error, degrees, x kBitsPerDegree
     for (size_t i = 0; i < d.size(); ++i) {
         first[i] = uint32_t(cand.size());
         const Delta q0{out[i][0], out[i][1], out[i][2]};
         cand.push_back(q0);
+        penalty.push_back(0.0);
         if (d[i] == glm::vec3(0.0f)) continue;
         const glm::dvec3 shown(base8[i][0], base8[i][1], base8[i][2]);  // x 127
         const glm::dvec3 want = (glm::dvec3(base[i]) + glm::dvec3(d[i])) * 127.0;
         // Within max(maxAngle, the rounding's error): a cosine at least the smaller of theirs.
         auto cosine = [&](const Delta& q) { return cosAngle(shown + glm::dvec3(q[0], q[1], q[2]), want); };
         const double least = std::min(cosLimit, cosine(q0));
+        auto cost = [&](const Delta& q) { return kBitsPerDegree * std::acos(cosine(q)) * (180.0 / 3.14159265358979323846); };
+        penalty.back() = cost(q0);
         for (int a = -1; a <= 1; ++a)
             for (int b = -1; b <= 1; ++b)
                 for (int c = -1; c <= 1; ++c) {
@@ -277,28 +282,31 @@ std::vector<std::array<int8_t, 4>> quantizeNormalDeltas(const std::vector<std::a
                         std::abs(q[2]) > 127 || cosine(q) < least)
                         continue;
                     cand.push_back(q);
+                    penalty.push_back(cost(q));
                 }
     }
     first[d.size()] = uint32_t(cand.size());
     // Shortest path through the candidates: the cost of a step from one vertex's delta to the next
-    // is the zigzag bits of the three byte differences (what the attribute codec stores). Ties keep
-    // the earlier candidate (the rounding first), so the result is deterministic.
-    std::vector<int> cost(cand.size());
+    // is the zigzag bits of the three byte differences (what the attribute codec stores), plus
+    // kBitsPerDegree per degree of the candidate's own error, so that of two near-equal paths the
+    // more accurate one wins (ICT rig, 1 degree: mean morphed error 0.43 -> ~0.40 degrees for ~1%
+    // more normal bytes). Ties keep the earlier candidate (the rounding first): deterministic.
+    std::vector<double> cost(cand.size());
     std::vector<uint32_t> from(cand.size(), 0);
     for (uint32_t u = first[0]; u < first[1]; ++u)
-        cost[u] = zigzagBits(cand[u][0]) + zigzagBits(cand[u][1]) + zigzagBits(cand[u][2]);
+        cost[u] = zigzagBits(cand[u][0]) + zigzagBits(cand[u][1]) + zigzagBits(cand[u][2]) + penalty[u];
     for (size_t i = 1; i < d.size(); ++i)
         for (uint32_t u = first[i]; u < first[i + 1]; ++u) {
-            int best = std::numeric_limits<int>::max();
+            double best = std::numeric_limits<double>::max();
             for (uint32_t v = first[i - 1]; v < first[i]; ++v) {
-                const int c = cost[v] + zigzagBits(cand[u][0] - cand[v][0]) + zigzagBits(cand[u][1] - cand[v][1]) +
-                              zigzagBits(cand[u][2] - cand[v][2]);
+                const double c = cost[v] + zigzagBits(cand[u][0] - cand[v][0]) + zigzagBits(cand[u][1] - cand[v][1]) +
+                                 zigzagBits(cand[u][2] - cand[v][2]);
                 if (c < best) {
                     best = c;
                     from[u] = v;
                 }
             }
-            cost[u] = best;
+            cost[u] = best + penalty[u];
         }
     uint32_t u = first[d.size() - 1];
     for (uint32_t v = u + 1; v < first[d.size()]; ++v)
