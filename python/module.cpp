@@ -433,6 +433,7 @@ py::list optionTable() {
         d["in_rig_file"] = bool(spec.scopes & kRigFile);
         d["rig_override"] = spec.rigOverride;
         d["limit"] = spec.group.rfind("Limits", 0) == 0;
+        d["path"] = spec.type == OptionType::Path;  // str or os.PathLike in Python
         d["animate"] = bool(spec.commands & kAnimateCommand);
         rows.append(d);
     }

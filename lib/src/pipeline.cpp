@@ -139,13 +139,26 @@ Result<std::vector<TargetInput>> targetsInDir(const std::string& dir, const std:
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         std::string ext = entry.path().extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        if (!entry.is_regular_file() || ext != ".obj") continue;  // a symlink to a file is one too
+        if (ext != ".obj") continue;
         const std::string name = entry.path().filename().string();
         const bool skip = std::any_of(exclude.begin(), exclude.end(), [&](const std::string& glob) {
             return fnmatch(glob.c_str(), name.c_str(), FNM_PERIOD) == 0;
         });
-        if (skip) ++excluded;
-        else files.push_back(entry.path());
+        if (skip) {
+            ++excluded;
+            continue;
+        }
+        // A symlink to a file is that file; a link loop, a dangling link, a device, a FIFO or a
+        // folder named .obj is an error naming it, never skipped in silence.
+        std::error_code st;
+        const auto status = entry.status(st);
+        if (st || !fs::is_regular_file(status))
+            return Error{ErrorKind::Input, entry.path().string(), 0,
+                         st ? "cannot be read: " + st.message()
+                            : std::string("is ") + (fs::is_directory(status) ? "a folder" : "not a regular file (a device, FIFO or socket)") +
+                                  ", not an OBJ file",
+                         "remove it from the folder, or leave it out with {exclude}"};
+        files.push_back(entry.path());
     }
     if (ec) return Error{ErrorKind::Input, dir, 0, "cannot list folder: " + ec.message(), ""};
     std::sort(files.begin(), files.end());

@@ -77,6 +77,7 @@ _KINDS = {"usage": UsageError, "input": InputError, "output": OutputError, "miss
 _TABLE = _morphkit.option_table()
 _OPTIONS = {row["name"] for row in _TABLE}
 _LIMITS = {row["name"] for row in _TABLE if row["limit"]}
+_PATHS = {row["name"] for row in _TABLE if row["path"]}
 _RIG_OVERRIDES = {row["name"] for row in _TABLE if row["rig_override"]}
 _ANIMATE = {row["name"] for row in _TABLE if row["animate"]}
 
@@ -137,7 +138,7 @@ def _check_options(options, allowed, call="build"):
         options["captures"] = [captures]
     if isinstance(options.get("timeline"), dict):  # the timeline file's JSON, in memory
         options["timeline_text"] = _json.dumps(options.pop("timeline"))
-    for key in ("timeline", "capture_map"):
+    for key in _PATHS:  # every path row of the table (timeline, capture_map, speech, materials, ...)
         if isinstance(options.get(key), os.PathLike):
             options[key] = os.fspath(options[key])
     if isinstance(options.get("captures"), (list, tuple)):

@@ -245,3 +245,27 @@ test('--rename-map on a facecap-like file: size within 1 %, weights samplers as 
   for (const clip of Object.keys(before))
     for (const [from, to] of Object.entries(names)) assert.deepEqual(after[clip][to], before[clip][from], `${clip}/${to}`);
 });
+
+// --reorder and --remove write each weights sampler's new output over its old one (a plain float
+// accessor read by that sampler alone), so the file does not grow and no accessor is appended.
+test('--reorder keeps the file size and the accessor count; --remove does not grow the file', () => {
+  const dir = tempDir();
+  const input = path.join(dir, 'in.glb'), re = path.join(dir, 're.glb'), rm = path.join(dir, 'rm.glb');
+  build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', path.join(HEAD, '..', 'timelines', 'curves.json'), '-o', input);
+  const names = readGlb(input).json.meshes[0].extras.targetNames;
+  const order = [...names].reverse();
+  run('targets', input, '-o', re, '--reorder', order.join(','));
+  run('targets', input, '-o', rm, '--remove', names[0]);
+  assertValid(re, rm);
+  const [a, b, c] = [input, re, rm].map((f) => statSync(f).size);
+  console.log(`# targets --reorder: ${a} -> ${b} bytes; --remove: ${a} -> ${c} bytes`);
+  assert.equal(b, a, '--reorder: same size');
+  assert.ok(c <= a, '--remove: not larger');
+  assert.equal(readGlb(re).json.accessors.length, readGlb(input).json.accessors.length, 'no accessor appended');
+  const before = weightsByName(input), after = weightsByName(re), removed = weightsByName(rm);
+  for (const clip of Object.keys(before))
+    for (const name of names) {
+      assert.deepEqual(after[clip][name], before[clip][name], `${clip}/${name} reordered`);
+      if (name !== names[0]) assert.deepEqual(removed[clip][name], before[clip][name], `${clip}/${name} after --remove`);
+    }
+});

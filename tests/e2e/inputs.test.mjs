@@ -3,7 +3,7 @@
 // Each output goes through the Khronos validator.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { writeFileSync, readFileSync, mkdirSync, symlinkSync, readdirSync, existsSync } from 'node:fs';
+import { writeFileSync, readFileSync, mkdirSync, symlinkSync, readdirSync, existsSync, unlinkSync } from 'node:fs';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { HEAD, BIN, build, morphkit, assertValid, tempDir } from './lib.mjs';
@@ -108,14 +108,14 @@ test('a capture take that drives no target is an error naming the take, not an e
 test('names holding terminal control sequences are printed escaped on a terminal, raw to a pipe', () => {
   const dir = tempDir();
   const out = path.join(dir, 'esc.glb');
-  const evil = 'smile\u001b[2J\u001b]52;c;ZXZpbA==\u0007\u009b31m';
+  const evil = 'smile\u001b[2J\u001b]52;c;ZXZpbA\u0007\u009b31m';  // no '=': NAME=PATH
   build(NEUTRAL, '--target', `${evil}=${path.join(HEAD, 'happiness.obj')}`, '-o', out);
   // script(1) gives the command a pseudo-terminal for stdout and stderr.
   const r = spawnSync('script', ['-qec', `${JSON.stringify(BIN)} inspect ${JSON.stringify(out)}`, '/dev/null'],
     { encoding: 'utf8' });
   assert.equal(r.status, 0, r.stderr);
   assert.ok(!/[\u001b\u0007\u009b]/.test(r.stdout), 'no raw ESC, BEL or CSI reaches the terminal');
-  assert.match(r.stdout, /target 0 'smile\\x1b\[2J\\x1b\]52;c;ZXZpbA==\\x07\\u009b31m'/);
+  assert.match(r.stdout, /target 0 'smile\\x1b\[2J\\x1b\]52;c;ZXZpbA\\x07\\u009b31m'/);
   const piped = morphkit('inspect', out);
   assert.ok(piped.stdout.includes(evil), 'a pipe gets the name as it is');
 });
@@ -127,13 +127,15 @@ function sh(dir, script) {
 
 test('paths that are not UTF-8: .gltf outputs, JSON reports and rig files never exit 1', () => {
   const dir = tempDir();
-  // -o \xff.gltf: the .bin's URI percent-encoded, the mesh named after the stem read as Latin-1.
-  let r = sh(dir, `"$M" build "$HEAD/neutral.obj" --target "$HEAD/anger.obj" -o $'\\xff.gltf' && cp $'\\xff.gltf' out.gltf && cp $'\\xff.bin' %FF.bin`);
+  // -o \xff.gltf: the .bin and the mesh named after the stem read as Latin-1 (UTF-8 "\u00ff"), so
+  // the JSON names the .bin in UTF-8 and the validator can resolve it.
+  let r = sh(dir, `"$M" build "$HEAD/neutral.obj" --target "$HEAD/anger.obj" --frames 2 -o $'\\xff.gltf' && cp $'\\xff.gltf' out.gltf`);
   assert.equal(r.status, 0, r.stderr);
   const doc = JSON.parse(readFileSync(path.join(dir, 'out.gltf'), 'utf8'));
-  assert.equal(doc.buffers[0].uri, '%FF.bin');
+  assert.equal(doc.buffers[0].uri, '\u00ff.bin');
+  assert.ok(existsSync(path.join(dir, '\u00ff.bin')), 'the .bin is written under its UTF-8 name');
   assert.equal(doc.meshes[0].name, '\u00ff');
-  assertValid(path.join(dir, 'out.gltf'));  // its URI resolves to the copy named %FF.bin
+  assertValid(path.join(dir, 'out.gltf'));
   r = sh(dir, `"$M" inspect --json $'\\xff.gltf' > inspect.json && "$M" sample --format json $'\\xff.gltf' --fps 4 > /dev/null`);
   assert.equal(r.status, 0, r.stderr);
   assert.equal(JSON.parse(readFileSync(path.join(dir, 'inspect.json'), 'utf8')).file, '\ufffd.gltf');
@@ -154,4 +156,25 @@ test('extract: a legal 300-character target name is written under a shortened fi
   const stem = long.slice(0, 200);
   assert.match(r.stderr, new RegExp(`target '${long}' is written as ${stem}\\.obj`));
   assert.ok(existsSync(path.join(dir, 'x', `${stem}.obj`)));
+});
+
+test('--targets-dir: a symlink loop, a dangling link or a device named .obj is an error naming it; --exclude skips it', () => {
+  const dir = tempDir();
+  symlinkSync(path.join(HEAD, 'anger.obj'), path.join(dir, 'anger.obj'));
+  const out = path.join(dir, 'o.glb');
+  for (const [name, make, why] of [
+    ['loop.obj', () => symlinkSync('loop.obj', path.join(dir, 'loop.obj')), /loop\.obj: cannot be read: Too many levels of symbolic links/],
+    ['zero.obj', () => symlinkSync('/dev/zero', path.join(dir, 'zero.obj')), /zero\.obj: is not a regular file/],
+    ['gone.obj', () => symlinkSync('nowhere.obj', path.join(dir, 'gone.obj')), /gone\.obj: cannot be read: No such file/],
+  ]) {
+    make();
+    const r = morphkit('build', NEUTRAL, '--targets-dir', dir, '-o', out);
+    assert.equal(r.code, 3, `${name}: ${r.stderr}`);
+    assert.match(r.stderr, why);
+    assert.ok(!existsSync(out));
+    const skipped = morphkit('build', NEUTRAL, '--targets-dir', dir, '--exclude', name, '-o', out);
+    assert.equal(skipped.code, 0, skipped.stderr);
+    unlinkSync(path.join(dir, name));  // one bad entry at a time: the folder's order is the file system's
+    unlinkSync(out);
+  }
 });

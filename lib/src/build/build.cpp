@@ -11,6 +11,7 @@
 #include <future>
 #include <set>
 #include "obj/obj.hpp"
+#include "gltf/gltf_model.hpp"
 #include "mesh/mesh.hpp"
 #include "io/input.hpp"
 
@@ -100,7 +101,7 @@ Result<BuildReport> finish(Asset& asset, const BuildOptions& build, const std::s
 std::vector<std::string> plannedOutputs(const std::string& output) {
     if (output.empty()) return {};
     if (lowerExtension(output) != ".gltf") return {output};
-    return {output, fs::path(output).replace_extension(".bin").string()};
+    return {output, gltfBinPath(output)};
 }
 
 Result<Unit> checkOutputPath(const std::string& output) {

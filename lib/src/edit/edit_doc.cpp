@@ -488,9 +488,46 @@ int appendDeltas(EditDoc& d, const std::vector<glm::vec3>& deltas, bool bounds) 
     return appendAccessor(d, acc);
 }
 
+namespace {
+
+// Where the sampler's own output accessor can take `count` floats in place: a plain float SCALAR
+// accessor (no sparse, no normalization) in an uncompressed, tightly packed view of buffer 0, read
+// by this sampler alone and at least `count` long. Returns its byte offset in d.bin, or -1.
+long inPlaceOutput(const EditDoc& d, const WeightClip& clip, size_t count) {
+    const json& sampler = d.doc["animations"][size_t(clip.animation)]["samplers"][size_t(clip.sampler)];
+    if (!sampler.contains("output") || !sampler["output"].is_number_unsigned()) return -1;
+    const size_t index = sampler["output"].get<size_t>();
+    size_t readers = 0;
+    for (const auto& anim : d.doc["animations"])
+        for (const auto& s : anim.value("samplers", json::array()))
+            for (const char* k : {"input", "output"})
+                if (s.contains(k) && s[k].is_number_unsigned() && s[k].get<size_t>() == index) ++readers;
+    const json& acc = d.doc["accessors"][index];
+    if (readers != 1 || !acc.contains("bufferView") || acc.contains("sparse") || acc.value("normalized", false) ||
+        acc.value("componentType", 0) != TINYGLTF_COMPONENT_TYPE_FLOAT || acc.value("type", "") != "SCALAR" ||
+        acc.value("count", size_t(0)) < count)
+        return -1;
+    const json& view = d.doc["bufferViews"][acc["bufferView"].get<size_t>()];
+    if (view.value("buffer", 0) != 0 || view.contains("extensions") || view.value("byteStride", 4) != 4) return -1;
+    const size_t at = view.value("byteOffset", size_t(0)) + acc.value("byteOffset", size_t(0));
+    if (at % 4 != 0 || at + count * 4 > d.bin.size()) return -1;
+    return long(at);
+}
+
+}  // namespace
+
+// The new values over the old where they fit (--remove and --reorder keep a file's size, issue 25);
+// otherwise a new accessor, and the old one stays in the file unused (--add).
 void setSamplerOutput(EditDoc& d, const WeightClip& clip, const std::vector<float>& output) {
-    d.doc["animations"][size_t(clip.animation)]["samplers"][size_t(clip.sampler)]["output"] =
-        appendFloats(d, output, false);
+    json& sampler = d.doc["animations"][size_t(clip.animation)]["samplers"][size_t(clip.sampler)];
+    if (const long at = inPlaceOutput(d, clip, output.size()); at >= 0) {
+        std::memcpy(d.bin.data() + at, output.data(), output.size() * 4);
+        json& acc = d.doc["accessors"][sampler["output"].get<size_t>()];
+        acc["count"] = output.size();
+        acc.erase("min"), acc.erase("max");  // not required on an output; the old ones may not hold
+        return;
+    }
+    sampler["output"] = appendFloats(d, output, false);
 }
 
 Result<std::vector<EncodedFile>> encodeEditDoc(EditDoc& d, const std::string& outputPath) {
@@ -505,7 +542,7 @@ Result<std::vector<EncodedFile>> encodeEditDoc(EditDoc& d, const std::string& ou
         b0.erase("uri");                 // a .glb's BIN chunk; a .gltf's .bin is named by gltfFiles
         b0["byteLength"] = d.bin.size();
     }
-    const std::string binPath = fs::path(outputPath).replace_extension(".bin").string();
+    const std::string binPath = gltfBinPath(outputPath);
     // Every file this edit writes against every file it read (the input's .bin and images too):
     // `animate A.gltf -o B.gltf` must not replace A's B.bin.
     std::vector<std::string> outputs{outputPath};

@@ -32,6 +32,10 @@ Result<std::vector<uint8_t>> serializeGlb(const tinygltf::Model& model, BinParts
 
 // A .gltf output: `data` as the .bin at `binPath` (first, so it is renamed into place first), and
 // `doc` with buffers[0] pointing at it (also used by the editing commands, lib/src/edit).
+// The .bin beside a .gltf output: the output's stem, read as Latin-1 where it is not UTF-8 (a
+// Linux name is bytes; the JSON that names the .bin is UTF-8, and the Khronos validator rejects a
+// percent-encoded byte that is not UTF-8), then ".bin". Every writer and the output plan use it.
+std::string gltfBinPath(const std::string& outputPath);
 std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> data, const std::string& binPath,
                                    const std::string& outputPath);
 

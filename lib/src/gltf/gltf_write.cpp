@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <sstream>
 #include "io/input.hpp"
+#include "obj/obj.hpp"
 #include "compress/compress.hpp"
 
 namespace fs = std::filesystem;
@@ -143,6 +144,12 @@ std::string uriOfFileName(const std::string& name) {
 
 }  // namespace
 
+std::string gltfBinPath(const std::string& outputPath) {
+    const fs::path out(outputPath);
+    bool latin1 = false;
+    return (out.parent_path() / (toUtf8(out.stem().string(), latin1) + ".bin")).string();
+}
+
 // A .gltf output: the .bin holding `data` (the BIN chunk's bytes) and the JSON with buffers[0]
 // pointing at it; the .bin comes first, so it is renamed into place before the JSON that needs it.
 std::vector<EncodedFile> gltfFiles(nlohmann::json& doc, std::vector<uint8_t> data, const std::string& binPath,
@@ -170,7 +177,7 @@ Result<std::vector<EncodedFile>> encode(const Asset& asset, std::vector<Target>*
     BinParts bin;
     auto model = assembleModel(asset, options, bin, release);
     if (!model) return model.error();
-    const fs::path binPath = fs::path(outputPath).replace_extension(".bin");
+    const fs::path binPath = gltfBinPath(outputPath);
     if (ext == ".gltf" && options.compress != Compression::Meshopt) {
         // The GLB's JSON with buffers[0] pointing at the .bin, which holds what the BIN chunk would.
         auto json = glbJson(model.value(), bin.size);
