@@ -33,7 +33,7 @@ DracoDecoder.DefaultConfiguration = {
 // (babylon_ktx2.js) built on the Basis transcoder three.js vendors; nothing comes from a CDN.
 import './babylon_ktx2.js';
 import { registerPointerWeights } from './babylon_pointer_weights.js';
-import { overlaps, overlapText } from './layers.js';
+import { overlaps, overlapText, layerControls } from './layers.js';
 
 const params = new URLSearchParams(location.search);
 const shims = params.get('shims') !== '0';
@@ -240,23 +240,7 @@ function buildLayers(scene) {
 
   const box = $('layer-rows');
   box.replaceChildren();
-  for (const g of groups) {
-    const row = document.createElement('div');
-    row.className = 'layer';
-    row.dataset.layer = g.name;
-    const label = document.createElement('label');
-    const check = document.createElement('input');
-    check.type = 'checkbox';
-    check.setAttribute('aria-label', `${g.name} on`);
-    label.append(check, ` ${g.name}`);
-    const weight = document.createElement('input');
-    Object.assign(weight, { type: 'range', min: '0', max: '1', step: '0.01', value: '1' });
-    weight.setAttribute('aria-label', `${g.name} weight`);
-    check.addEventListener('change', () => set(g.name, check.checked, Number(weight.value)));
-    weight.addEventListener('input', () => { if (check.checked) set(g.name, true, Number(weight.value)); });
-    row.append(label, weight);
-    box.append(row);
-  }
+  for (const g of groups) box.append(layerControls(g.name, (on, w) => set(g.name, on, w)).row);
   $('layers-time').max = String(duration);
   $('layers-time').addEventListener('input', () => seek(Number($('layers-time').value)));
   $('layers-play').addEventListener('click', play);

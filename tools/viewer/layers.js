@@ -23,3 +23,24 @@ export function overlapText(clipTargets, on) {
   if (!found.length) return 'no overlap: each target is driven by one clip';
   return found.map((o) => `${o.clips[0]} and ${o.clips[1]} overlap on ${o.targets.join(', ')}`).join('\n');
 }
+
+// One clip's row of the Layers panel, the same on both pages: a checkbox and a weight slider
+// (0..1, start 1). `change(on, weight)` runs when the box flips, and when the slider moves while
+// the clip is on. Returns the row and its parts (a page may add a tooltip or a readout).
+export function layerControls(name, change) {
+  const row = document.createElement('div');
+  row.className = 'layer';
+  row.dataset.layer = name;
+  const label = document.createElement('label');
+  const check = document.createElement('input');
+  check.type = 'checkbox';
+  check.setAttribute('aria-label', `${name} on`);
+  label.append(check, ` ${name}`);
+  const weight = document.createElement('input');
+  Object.assign(weight, { type: 'range', min: '0', max: '1', step: '0.01', value: '1' });
+  weight.setAttribute('aria-label', `${name} weight`);
+  check.addEventListener('change', () => change(check.checked, Number(weight.value)));
+  weight.addEventListener('input', () => { if (check.checked) change(true, Number(weight.value)); });
+  row.append(label, weight);
+  return { row, label, weight };
+}

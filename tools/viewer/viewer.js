@@ -9,7 +9,7 @@ import { KTX2Loader } from 'three/addons/loaders/KTX2Loader.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 import { GLTFAnimationPointerExtension } from '@needle-tools/three-animation-pointer';
 import { PointerWeightsPlugin } from './pointer_weights.js';
-import { overlaps, overlapText } from './layers.js';
+import { overlaps, overlapText, layerControls } from './layers.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -604,23 +604,12 @@ function buildLayers() {
   state.clipTargets = Object.fromEntries(state.clips.map((c) => [c.name, trackTargets(c.clip)]));
   const box = $('layer-rows');
   state.clips.forEach((c, i) => {
-    const row = document.createElement('div');
-    row.className = 'layer';
-    row.dataset.layer = c.name;
-    const label = document.createElement('label');
-    const check = document.createElement('input');
-    check.type = 'checkbox';
-    check.setAttribute('aria-label', `${c.name} on`);
-    label.append(check, ` ${c.name}`);
+    const { row, label, weight } = layerControls(c.name, (on, w) => setLayer(i, on, w));
     label.title = `${c.name}: ${state.clipTargets[c.name].join(', ')}`;
-    const weight = document.createElement('input');
-    Object.assign(weight, { type: 'range', min: '0', max: '1', step: '0.01', value: '1' });
-    weight.setAttribute('aria-label', `${c.name} weight`);
-    const out = document.createElement('output');
+    const out = document.createElement('output');  // the slider's value, shown beside it
     out.textContent = '1';
-    check.addEventListener('change', () => setLayer(i, check.checked, Number(weight.value)));
-    weight.addEventListener('input', () => { out.textContent = weight.value; if (check.checked) setLayer(i, true, Number(weight.value)); });
-    row.append(label, weight, out);
+    weight.addEventListener('input', () => { out.textContent = weight.value; });
+    row.append(out);
     box.append(row);
   });
   $('layers-time').max = String(Math.max(0, ...state.clips.map((c) => c.clip.duration)));
