@@ -16,6 +16,9 @@
 #include "obj/obj.hpp"
 #include "mesh/mesh.hpp"
 #include "io/input.hpp"
+#include "gltf/gltf_model.hpp"
+
+#include <algorithm>
 
 using namespace morphkit;
 namespace fs = std::filesystem;
@@ -449,4 +452,79 @@ TEST_CASE("writing outputs: a target that is a folder is refused before any file
     CHECK(r.error().file == (dir / "out.gltf").string());
     CHECK_FALSE(fs::exists(dir / "out.bin"));  // the .bin (renamed first) was never written
     CHECK(entries(dir) == 1);
+}
+
+namespace {
+
+// Base64 of `bytes` (standard alphabet, padded).
+std::string base64(const std::string& bytes) {
+    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+        uint32_t v = uint32_t(uint8_t(bytes[i])) << 16;
+        if (i + 1 < bytes.size()) v |= uint32_t(uint8_t(bytes[i + 1])) << 8;
+        if (i + 2 < bytes.size()) v |= uint32_t(uint8_t(bytes[i + 2]));
+        out += k[(v >> 18) & 63], out += k[(v >> 12) & 63];
+        out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
+        out += i + 2 < bytes.size() ? k[v & 63] : '=';
+    }
+    return out;
+}
+
+// A one-triangle .gltf whose buffer (the triangle, then `pad` bytes of 0x5A) is a data: URI.
+std::string triangleGltf(size_t pad, const std::string& uriOverride = "") {
+    std::string tri(36, '\0');
+    const float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::memcpy(&tri[0], p, 36);
+    const std::string bytes = tri + std::string(pad, 'Z');
+    const std::string uri = uriOverride.empty() ? "data:application/octet-stream;base64," + base64(bytes) : uriOverride;
+    return "{\"asset\":{\"version\":\"2.0\"},\"extras\":{\"note\":\"a \\\"buffers\\\" key in a string\"},"
+           "\"buffers\":[{\"byteLength\":" + std::to_string(bytes.size()) + ",\"name\":\"b\",\"uri\":\"" + uri + "\"}],"
+           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],"
+           "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"min\":[0,0,0],\"max\":[1,1,0]}],"
+           "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}]}";
+}
+
+}  // namespace
+
+TEST_CASE("a .gltf's base64 buffers are decoded from the text where it lies: the same model at any size", "[limits]") {
+    const fs::path dir = freshDir("base64");
+    Diagnostics diag;
+    // Under and over the size from which the URI is decoded while the JSON is read (64 KiB of text).
+    for (size_t pad : {size_t(0), size_t(1) << 17, (size_t(1) << 17) + 1, (size_t(1) << 17) + 2}) {
+        writeFile(dir / "t.gltf", triangleGltf(pad));
+        auto model = loadModel((dir / "t.gltf").string(), diag);
+        REQUIRE(model.ok());
+        REQUIRE(model.value().buffers.size() == 1);
+        const auto& data = model.value().buffers[0].data;
+        REQUIRE(data.size() >= 36 + pad);
+        float x = 0;
+        std::memcpy(&x, data.data() + 12, 4);
+        CHECK(x == 1.0f);
+        CHECK(std::count(data.begin() + 36, data.begin() + long(36 + pad), 'Z') == long(pad));
+        int comps = 0;
+        CHECK(readAccessor(model.value(), 0, comps).value().size() == 9);
+    }
+    // A large URI that is not base64 is left for the usual check, which names it.
+    writeFile(dir / "bad.gltf", triangleGltf(0, "data:application/octet-stream;base64," + std::string(1 << 17, '!')));
+    auto bad = loadModel((dir / "bad.gltf").string(), diag);
+    REQUIRE_FALSE(bad);
+    CHECK_THAT(bad.error().message, Catch::Contains("/buffers/0/uri") && Catch::Contains("not valid base64"));
+    // The marker that stands for a decoded buffer cannot come from the file.
+    writeFile(dir / "forged.gltf", triangleGltf(0, "morphkit-decoded-buffer:0"));
+    auto forged = loadModel((dir / "forged.gltf").string(), diag);
+    REQUIRE_FALSE(forged);
+    CHECK_THAT(forged.error().message, Catch::Contains("reserves"));
+}
+
+TEST_CASE("a .gltf's JSON syntax error names its line and column", "[limits]") {
+    const fs::path dir = freshDir("syntax");
+    Diagnostics diag;
+    writeFile(dir / "broken.gltf", "{\n  \"asset\": {\"version\": \"2.0\"},\n  \"nodes\": [ {\"mesh\": 0,, } ]\n}\n");
+    auto r = loadModel((dir / "broken.gltf").string(), diag);
+    REQUIRE_FALSE(r);
+    CHECK(r.error().kind == ErrorKind::Input);
+    CHECK(r.error().line == 3);
+    CHECK_THAT(r.error().message, Catch::StartsWith("column 25: not valid JSON: "));
+    INFO(r.error().message);
 }

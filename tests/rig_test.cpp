@@ -364,3 +364,43 @@ TEST_CASE("the embedded rig schema is schema/rig.schema.json, and the sample rig
     REQUIRE(plan);
     CHECK(plan.value().outputs.size() == 14);
 }
+
+TEST_CASE("rig plan: a derived target at most 64 chained operations from its file; many operations plan linearly", "[rig]") {
+    RigOperations ops;
+    ops.enabled = true, ops.file = "rig.json";
+    auto chain = [&](size_t n) {
+        ops.splits.clear();
+        std::string from = "smile";
+        for (size_t i = 0; i < n; ++i) {
+            SplitOp op;
+            op.from = from, op.into[0] = "s" + std::to_string(i) + "_L", op.into[1] = "s" + std::to_string(i) + "_R";
+            op.pointer = "/operations/" + std::to_string(i) + "/split";
+            ops.splits.push_back(op);
+            from = op.into[0];
+        }
+        return makePlan({{"smile", "smile.obj"}}, ops);
+    };
+    REQUIRE(chain(64).ok());
+    // 100,000 chained splits overflowed the stack of the graph walk (signal 11).
+    for (size_t n : {65, 100000}) {
+        auto p = chain(n);
+        REQUIRE_FALSE(p);
+        CHECK(p.error().kind == ErrorKind::Input);
+        CHECK_THAT(p.error().message, Catch::StartsWith("/operations/") && Catch::Contains("more than 64 chained operations"));
+    }
+    // 20,000 independent splits: every exported half is planned, in order.
+    ops.splits.clear();
+    std::vector<TargetInput> targets;
+    for (size_t i = 0; i < 20000; ++i) {
+        const std::string name = "t" + std::to_string(i);
+        targets.push_back({name, name + ".obj"});
+        SplitOp op;
+        op.from = name, op.into[0] = name + "_L", op.into[1] = name + "_R", op.pointer = "/operations/" + std::to_string(i) + "/split";
+        ops.splits.push_back(op);
+    }
+    auto p = makePlan(targets, ops);
+    REQUIRE(p.ok());
+    REQUIRE(p.value().outputs.size() == 40000);
+    CHECK(p.value().outputs[1].name == "t0_R");
+    CHECK(p.value().outputs[39999].name == "t19999_R");
+}

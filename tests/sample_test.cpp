@@ -158,3 +158,33 @@ TEST_CASE("sample: frames 0..round(duration * fps), --clip picks one animation, 
     const SampleReport at60 = roundTrip(exportClips(timeline, AnimationOptions{}).value(), 60);
     CHECK(at60.clips[0].rows.size() == 31);
 }
+
+TEST_CASE("sample: frames x weights over the file's clips are bounded by limits.maxSampleValues, before any frame", "[limits]") {
+    const Timeline timeline = sampleTimeline("seed-linear-12.json");
+    Asset asset = tinyRig();
+    asset.clips = exportClips(timeline, AnimationOptions{}).value();
+    const fs::path out = fs::temp_directory_path() / ("morphkit_sample_limit_" + std::to_string(::getpid()) + ".glb");
+    REQUIRE(writeFilesAtomically(encodeAsset(asset, BuildOptions{}, out.string()).value()).ok());
+    Diagnostics diag;
+    // Six clips of 13 frames x 6 weights (plus a time each): 91 numbers per clip, 546 in all, and
+    // the samplers read before them.
+    Limits limits;
+    limits.maxSampleValues = 100000;
+    REQUIRE(sampleFile(out.string(), SampleOptions{}, diag, limits).ok());
+    limits.maxSampleValues = 300;  // the first clips fit, a later one does not: named, with the count so far
+    auto r = sampleFile(out.string(), SampleOptions{}, diag, limits);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().kind == ErrorKind::Input);
+    CHECK(r.error().file == out.string());
+    CHECK_THAT(r.error().message, Catch::Contains("numbers, more than the limit of 300 with the "));
+    CHECK_THAT(r.error().advice, Catch::Contains("{maxSampleValues}"));
+    // A rate the user chose that asks for too many is theirs to lower: a usage error.
+    limits.maxSampleValues = 100000;
+    SampleOptions fast;
+    fast.fps = 24000;
+    r = sampleFile(out.string(), fast, diag, limits);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().kind == ErrorKind::Usage);
+    CHECK_THAT(r.error().message, Catch::Contains("12001 frames x 6 weights would take"));
+    fs::remove(out);
+}

@@ -178,3 +178,20 @@ test('--targets-dir: a symlink loop, a dangling link or a device named .obj is a
     unlinkSync(out);
   }
 });
+
+test('view -- -x.glb: the file reaches the server after "--", so a name starting with "-" is a file, not an option', () => {
+  const dir = tempDir();
+  writeFileSync(path.join(dir, '-x.glb'), 'not really a glb');
+  // A stand-in for node that records its arguments.
+  const stub = path.join(dir, 'node-stub');
+  writeFileSync(stub, `#!/bin/sh\nprintf '%s\\n' "$@" > "${path.join(dir, 'args.txt')}"\n`, { mode: 0o755 });
+  const r = spawnSync(BIN, ['view', '--no-open', '--', '-x.glb'], { cwd: dir, encoding: 'utf8', env: { ...process.env, MORPHKIT_NODE: stub } });
+  assert.equal(r.status, 0, r.stderr);
+  const args = readFileSync(path.join(dir, 'args.txt'), 'utf8').trim().split('\n');
+  assert.deepEqual(args.slice(1), ['--no-open', '--', '-x.glb']);
+  assert.match(args[0], /serve\.mjs$/);
+  // The server itself takes the name after "--" as the file (here a missing one: exit 3 naming it).
+  const serve = spawnSync(process.execPath, [args[0], '--no-open', '--', '-missing.glb'], { cwd: dir, encoding: 'utf8', timeout: 20000 });
+  assert.equal(serve.status, 3, serve.stderr);
+  assert.match(serve.stderr, /-missing\.glb: cannot read/);
+});

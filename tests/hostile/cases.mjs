@@ -11,8 +11,8 @@
 //            succeeds) }. Rejected cases must match /^morphkit: error: / and `error`, which names the
 //            file and the element or line. code 0 cases must write a valid glTF file.
 //   heavy    the input is large: run once (with an existing output) instead of twice
-import { readdirSync, statSync, writeFileSync, mkdirSync, symlinkSync, openSync, writeSync, closeSync, readFileSync } from 'node:fs';
-import { execFileSync } from 'node:child_process';
+import { readdirSync, statSync, writeFileSync, mkdirSync, symlinkSync, openSync, writeSync, closeSync, readFileSync, copyFileSync, rmSync } from 'node:fs';
+import { execFileSync, spawnSync } from 'node:child_process';
 import path from 'node:path';
 import { readGlb, writeGlb, big } from './glb.mjs';
 
@@ -491,6 +491,7 @@ export function cases() {
   // Round two (issue 24): numbers that overflowed, files read whole before any check, validate
   // reading outside the path policy.
   add(roundTwoCases(UP));
+  add(roundTwoMoreCases());
 
   // Every input a fuzzer crashed on (tests/hostile/fuzz/<target>/), replayed through the CLI: handled
   // (exit 0, a valid file) or refused as input (exit 3, naming the file); never a crash or report.
@@ -704,6 +705,243 @@ function roundTwoCases(UP) {
   return list;
 }
 
+// A .glb of one triangle whose mesh has `targets` morph targets (all one zero-delta accessor),
+// instanced by `nodes` nodes, and one `seconds`-long LINEAR clip whose sampler drives every node's
+// weights: 94 KB for 1,000 x 1,000, yet sampling it at 24 fps is 241 million numbers.
+function wideGlb(file, { targets, nodes, seconds }) {
+  const tri = Buffer.alloc(36);
+  [0, 0, 0, 1, 0, 0, 0, 1, 0].forEach((v, i) => tri.writeFloatLE(v, 4 * i));
+  const times = Buffer.alloc(8);
+  times.writeFloatLE(0, 0), times.writeFloatLE(seconds, 4);
+  const weights = Buffer.alloc(8 * targets);
+  for (let i = 0; i < targets; ++i) weights.writeFloatLE(1, 4 * (targets + i));
+  const bin = Buffer.concat([tri, Buffer.alloc(36), times, weights]);
+  const json = {
+    asset: { version: '2.0' },
+    buffers: [{ byteLength: bin.length }],
+    bufferViews: [{ buffer: 0, byteLength: 36 }, { buffer: 0, byteOffset: 36, byteLength: 36 },
+      { buffer: 0, byteOffset: 72, byteLength: 8 }, { buffer: 0, byteOffset: 80, byteLength: weights.length }],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0] },
+      { bufferView: 1, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [0, 0, 0] },
+      { bufferView: 2, componentType: 5126, count: 2, type: 'SCALAR', min: [0], max: [seconds] },
+      { bufferView: 3, componentType: 5126, count: 2 * targets, type: 'SCALAR' }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, targets: Array.from({ length: targets }, () => ({ POSITION: 1 })) }],
+      weights: new Array(targets).fill(0) }],
+    nodes: Array.from({ length: nodes }, () => ({ mesh: 0 })),
+    scenes: [{ nodes: Array.from({ length: nodes }, (_, i) => i) }], scene: 0,
+    animations: [{ name: 'wide', samplers: [{ input: 2, output: 3, interpolation: 'LINEAR' }],
+      channels: Array.from({ length: nodes }, (_, i) => ({ sampler: 0, target: { node: i, path: 'weights' } })) }],
+  };
+  writeGlb(file, json, bin);
+  return file;
+}
+
+// A .gltf whose one buffer is a base64 data: URI of about `mb` MB: the float base file's bytes
+// followed by zeros no view uses. Written in pieces, never held as one string.
+function bigBase64Gltf(ctx, name, mb) {
+  const { json, bin } = readGlb(ctx.base('float'));
+  const pad = Buffer.alloc(3 << 20);  // 3 MiB of zeros: 4 MiB of base64 ('A'), a multiple of 3 bytes
+  const head = Buffer.concat([bin, Buffer.alloc((3 - (bin.length % 3)) % 3)]);
+  const pieces = Math.ceil((mb << 20) / (4 << 20));
+  json.buffers[0].byteLength = head.length + pieces * pad.length;
+  json.buffers[0].uri = '@URI@';
+  const [before, afterUri] = JSON.stringify(json).split('@URI@');
+  const file = path.join(ctx.dir, name);
+  const fd = openSync(file, 'w');
+  writeSync(fd, before + 'data:application/octet-stream;base64,' + head.toString('base64'));
+  const chunk = pad.toString('base64');
+  for (let i = 0; i < pieces; ++i) writeSync(fd, chunk);
+  writeSync(fd, afterUri);
+  closeSync(fd);
+  return file;
+}
+
+// Round two, continued (issue 24): the issue's remaining cases, each with its outcome.
+function roundTwoMoreCases() {
+  const list = [];
+  // sample of a 94 KB file took 2.1 GB and 31-38 s (more than 8 GB with a 40 s clip): frames x
+  // targets x nodes is now checked against --max-sample-values before any frame is made.
+  for (const seconds of [10, 40])
+    list.push({
+      name: `sample: 1,000 nodes x 1,000 targets, a ${seconds} s clip`, why: 'sample kept 241 million numbers in memory (2.1 GB, 31-38 s)',
+      expect: INPUT(/wide\.glb[^\n]*animation 'wide'[^\n]*numbers/),
+      setup(ctx) {
+        const file = wideGlb(path.join(ctx.dir, 'wide.glb'), { targets: 1000, nodes: 1000, seconds });
+        return { args: ['sample', file], protect: [file] };
+      },
+    });
+  list.push({
+    name: 'sample: 100 nodes x 100 targets, a 1 s clip (control: the wide file is valid)',
+    why: 'the same file, smaller, samples: the limit is the only refusal',
+    expect: { code: 0 },
+    setup(ctx) {
+      const file = wideGlb(path.join(ctx.dir, 'wide.glb'), { targets: 100, nodes: 100, seconds: 1 });
+      return { args: ['sample', file, '--fps', '4'], protect: [file] };
+    },
+  });
+  // A 200 MB .gltf with a base64 buffer took 1.6 GB and 18-40 s in inspect and animate.
+  for (const verb of ['inspect', 'sample', 'animate'])
+    list.push({
+      name: `${verb}: a 200 MB .gltf with one base64 buffer`, why: 'the base64 text was held three times over (1.6 GB, 18-40 s)',
+      heavy: true, expect: { code: 0 },
+      setup(ctx) {
+        const file = bigBase64Gltf(ctx, 'big.gltf', 200);
+        const o = path.join(ctx.dir, 'o');
+        mkdirSync(o);
+        if (verb === 'animate') return { args: ['animate', file, '-o', path.join(o, 'a.glb'), '--frames', '2', '--replace-clips'], protect: [file], outDir: o };
+        return { args: verb === 'sample' ? ['sample', file, '--fps', '4'] : ['inspect', file], protect: [file] };
+      },
+    });
+  // A rig file with 7,000 chained splits (556 KB) took 43 s and 1.6 GB in the campaign (1.1 s and 52 MB
+  // by 2026-12-21); 100,000 of them (8.6 MB) overflowed the stack (signal 11). At most 64 chained now.
+  for (const n of [7000, 100000])
+    list.push({
+      name: `build: rig file with ${n.toLocaleString('en')} chained splits`, why: n > 7000 ? 'the graph walk overflowed the stack (signal 11)' : 'planning took 43 s and 1.6 GB',
+      expect: INPUT(/chain\.json[^\n]*\/operations\/\d+[^\n]*more than 64 chained operations/),
+      setup(ctx) {
+        const r = rig(ctx);
+        const operations = [];
+        let from = 'good';
+        for (let i = 0; i < n; ++i) {
+          operations.push({ split: { from, into: [`s${i}_L`, `s${i}_R`], axis: 'x', falloff: 0.5 } });
+          from = `s${i}_L`;
+        }
+        const file = ctx.file('chain.json', JSON.stringify({ neutral: 'neutral.obj', targets: ['good.obj'], operations }));
+        return { args: ['build', '--rig', file, '-o', r.out], out: r.out, protect: [file, r.neutral, r.good] };
+      },
+    });
+  list.push({
+    name: 'build: rig file with 3,000 targets, each split, and a chain of 60 (control: within the limits, linear)',
+    why: 'many operations build in time linear in their count', expect: { code: 0 },
+    setup(ctx) {
+      const r = rig(ctx);
+      const targets = [], operations = [];
+      for (let i = 0; i < 3000; ++i) {
+        targets.push({ name: `t${i}`, path: 'good.obj' });
+        operations.push({ split: { from: `t${i}`, into: [`t${i}_L`, `t${i}_R`], axis: 'x', falloff: 0.5 } });
+      }
+      let from = 't0_L';
+      for (let i = 0; i < 60; ++i) {
+        operations.push({ split: { from, into: [`c${i}_L`, `c${i}_R`], axis: 'x', falloff: 0.5 } });
+        from = `c${i}_L`;
+      }
+      const file = ctx.file('many.json', JSON.stringify({ neutral: 'neutral.obj', targets, operations }));
+      return { args: ['build', '--rig', file, '-o', r.out], out: r.out, protect: [file, r.neutral, r.good] };
+    },
+  });
+  // Non-UTF-8 paths exited 1 ("json type_error.316") in JSON reports, .gltf outputs and rig files.
+  const ff = (ctx) => {
+    const n = readFileSync(ctx.base('float'));
+    writeFileSync(Buffer.from(path.join(ctx.dir, '\xff.glb'), 'latin1'), n);
+    const o = path.join(ctx.dir, 'o');
+    mkdirSync(o);
+    return o;
+  };
+  list.push({
+    name: 'inspect --json and sample --format json of a non-UTF-8 file name', why: 'exit 1 (json type_error.316)',
+    expect: { code: 0 },
+    setup(ctx) {
+      ff(ctx);
+      return { shell: `inspect --json $'\\xff.glb'`,
+        verify: (r) => { if (JSON.parse(r.stdout).file !== '\ufffd.glb') throw new Error(`inspect --json: file is ${JSON.stringify(JSON.parse(r.stdout).file)}`); } };
+    },
+  });
+  list.push({
+    name: 'sample --format json of a non-UTF-8 file name', why: 'exit 1 (json type_error.316)', expect: { code: 0 },
+    setup(ctx) { ff(ctx); return { shell: `sample --format json --fps 4 $'\\xff.glb'` }; },
+  });
+  for (const verb of ['build', 'animate'])
+    list.push({
+      name: `${verb} -o a non-UTF-8 .gltf name`, why: verb === 'build' ? 'exit 1 (json type_error.316)' : 'exit 3, blaming the input',
+      expect: { code: 0 },
+      setup(ctx) {
+        const o = ff(ctx);
+        const r = rig(ctx);
+        const args = verb === 'build' ? `build ${r.neutral} --target ${r.good} --frames 2` : `animate $'\\xff.glb' --frames 2 --replace-clips`;
+        return { shell: `${args} -o o/$'\\xfe.gltf'`, outDir: o,
+          verify: () => {
+            const names = readdirSync(Buffer.from(o, 'latin1'), { encoding: 'buffer' }).map((b) => b.toString('latin1')).sort();
+            if (JSON.stringify(names) !== JSON.stringify(['\u00c3\u00be.bin', '\xfe.gltf']))
+              throw new Error(`${verb}: wrote ${JSON.stringify(names)}, expected the .gltf and its .bin named in UTF-8`);
+            // The JSON names its .bin in UTF-8, so the validator finds it beside a copy.
+            const copy = path.join(o, 'copy.gltf');
+            copyFileSync(Buffer.from(path.join(o, '\xfe.gltf'), 'latin1'), copy);
+            const v = spawnSync(process.execPath, [VALIDATE, copy], { encoding: 'utf8' });
+            rmSync(copy);
+            if (v.status !== 0) throw new Error(`${verb}: the validator refused the .gltf:\n${v.stdout}${v.stderr}`);
+          } };
+      },
+    });
+  list.push({
+    name: '--write-rig naming a rig that would hold a non-UTF-8 path', why: 'exit 1 (json type_error.316)',
+    expect: { code: 4, error: /rig\.json: the rig file cannot hold a path or name that is not UTF-8/ },
+    setup(ctx) {
+      const r = rig(ctx);
+      const fe = Buffer.from(path.join(ctx.dir, '\xfe'), 'latin1');
+      mkdirSync(fe);
+      for (const f of [r.neutral, r.good]) copyFileSync(f, Buffer.concat([fe, Buffer.from('/' + path.basename(f))]));
+      return { shell: `build $'\\xfe/neutral.obj' --target $'\\xfe/good.obj' --write-rig rig.json -o r.glb` };
+    },
+  });
+  // Option ranges: --position-error 1e308 was accepted while --delta-epsilon 1e308 was refused as
+  // "must be zero or positive"; both are stored as float, so both are refused the same way.
+  for (const [opt, extra] of [['--position-error', ['--quantize']], ['--delta-epsilon', []]])
+    list.push(buildCase(`build: ${opt} 1e308`, 'the value overflowed the float it is stored in, or was refused with the wrong rule',
+      { code: 2, error: new RegExp(`${opt}[^\\n]*(3\\.4|float)`) }, (ctx, r) => ({ args: ['--target', r.good, ...extra, opt, '1e308'] })));
+  // glTF JSON syntax errors gave no line, column or byte.
+  list.push({
+    name: 'inspect: a .gltf with a JSON syntax error on line 3', why: 'the error named no line, column or byte',
+    expect: INPUT(/broken\.gltf:3: column \d+: not valid JSON/),
+    setup(ctx) {
+      const file = ctx.file('broken.gltf', '{\n  "asset": {"version": "2.0"},\n  "nodes": [ {"mesh": 0,, } ]\n}\n');
+      return { args: ['inspect', file], protect: [file] };
+    },
+  });
+  // extract exited 4 after writing the OBJs when x/clips.json was a folder.
+  list.push({
+    name: 'extract: x/clips.json is a folder', why: 'exit 4 after the OBJs were written (partial output)',
+    expect: { code: 4, error: /clips\.json/ },
+    setup(ctx) {
+      const file = ctx.base('float');
+      const o = path.join(ctx.dir, 'o');
+      mkdirSync(path.join(o, 'x', 'clips.json'), { recursive: true });
+      return { args: ['extract', file, '-o', path.join(o, 'x')], protect: [file], outDir: o };
+    },
+  });
+  // A case variant of the extension: -o X.glTF writes X.bin, the input's buffer.
+  list.push({
+    name: "animate: -o MODEL.glTF when MODEL.bin is the input's buffer", why: 'the upper-case extension escaped the output plan',
+    expect: { code: 2, error: /MODEL\.bin/ },
+    setup(ctx) {
+      const { json, bin } = readGlb(ctx.base('float'));
+      const binFile = ctx.file('MODEL.bin', bin);
+      json.buffers[0].uri = 'MODEL.bin';
+      const src = ctx.file('src.gltf', JSON.stringify(json));
+      const out = path.join(ctx.dir, 'MODEL.glTF');
+      return { args: ['animate', src, '-o', out, '--frames', '2', '--replace-clips'], out, protect: [src, binFile] };
+    },
+  });
+  // targets of a .gltf whose image is named tex.bin, to -o tex.gltf: the .bin would replace the image.
+  list.push({
+    name: "targets: -o tex.gltf when the input's image is tex.bin", why: "the input's image was overwritten by the output's buffer",
+    expect: { code: 2, error: /tex\.bin/ },
+    setup(ctx) {
+      const { json, bin } = readGlb(ctx.base('float'));
+      const png = Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]), Buffer.alloc(32)]);
+      const img = ctx.file('tex.bin', png);
+      ctx.file('model.bin', bin);
+      json.buffers[0].uri = 'model.bin';
+      json.images = [{ uri: 'tex.bin', mimeType: 'image/png' }];
+      const src = ctx.file('src.gltf', JSON.stringify(json));
+      const out = path.join(ctx.dir, 'tex.gltf');
+      return { args: ['targets', src, '-o', out, '--rename', 'good=renamed'], out, protect: [src, img] };
+    },
+  });
+  return list;
+}
+
+const VALIDATE = path.join(path.dirname(new URL(import.meta.url).pathname), '../../tools/js/validate.mjs');
 const FUZZ_DIR = path.join(path.dirname(new URL(import.meta.url).pathname), 'fuzz');
 function fuzzCrashCases() {
   const list = [];

@@ -24,9 +24,12 @@ const SANITIZER = /(AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|ru
 
 // One CLI run: { code, signal, stdout, stderr, seconds, rssMb }. `timeout` (coreutils) kills the
 // whole process group at the limit; /usr/bin/time reports the peak RSS of everything below it.
-function run(args, cwd) {
+// `shell`: the arguments as a bash word list instead (for file names that are not UTF-8, which a JS
+// string cannot carry: $'\\xff.glb'); bash execs the CLI, so the limits measure the CLI alone.
+function run(args, cwd, shell) {
   const mem = path.join(tmpdir(), `morphkit-hostile-rss-${process.pid}`);
-  const argv = ['timeout', '-s', 'KILL', String(TIMEOUT), BIN, ...args];
+  const argv = shell ? ['timeout', '-s', 'KILL', String(TIMEOUT), 'bash', '-c', `exec "$0" ${shell}`, BIN]
+    : ['timeout', '-s', 'KILL', String(TIMEOUT), BIN, ...args];
   const cmd = TIME ? [TIME, '-f', '%M', '-o', mem, ...argv] : argv;
   const t0 = process.hrtime.bigint();
   const r = spawnSync(cmd[0], cmd.slice(1), { cwd, encoding: 'utf8', maxBuffer: 1 << 28,
@@ -47,10 +50,20 @@ function run(args, cwd) {
 
 const sha = (p) => createHash('sha256').update(readFileSync(p)).digest('hex');
 const isRegular = (p) => { try { return lstatSync(p).isFile(); } catch { return false; } };
+// Every path under `dir`, as bytes (a case may make names that are not UTF-8), shown as UTF-8 where
+// they are and as Latin-1 where not.
+const UTF8 = new TextDecoder('utf-8', { fatal: true });
+const shown = (b) => { try { return UTF8.decode(b); } catch { return b.toString('latin1'); } };
 const listing = (dir) => {
   const out = [];
-  const walk = (d) => { for (const e of readdirSync(d, { withFileTypes: true })) { const p = path.join(d, e.name); out.push(p); if (e.isDirectory()) walk(p); } };
-  walk(dir);
+  const walk = (d) => {
+    for (const e of readdirSync(d, { withFileTypes: true, encoding: 'buffer' })) {
+      const p = Buffer.concat([d, Buffer.from('/'), e.name]);
+      out.push(shown(p));
+      if (e.isDirectory()) walk(p);
+    }
+  };
+  walk(Buffer.from(dir));
   return out.sort();
 };
 
@@ -125,8 +138,9 @@ for (const c of cases()) {
       for (const label of runs) {
         if (label === 'existing output') writeFileSync(s.out, 'previous output\n');
         const listed = listing(dir);
-        const r = run(s.args, dir);
+        const r = run(s.args, dir, s.shell);
         const outcome = check(c, s, r, label);
+        if (s.verify) s.verify(r);  // the case's own checks of what it wrote (e.g. under a non-UTF-8 name)
         for (const [p, h] of before) assert.equal(sha(p), h, `${c.name} (${label}): input ${path.basename(p)} was changed`);
         if (outcome === 'rejected' && s.out) {
           if (label === 'existing output')

@@ -71,9 +71,10 @@ void addViewCommand(CLI::App& app, int& exitCode) {
         const char* nodeEnv = std::getenv("MORPHKIT_NODE");
         const std::string node = nodeEnv && *nodeEnv ? nodeEnv : "node";
         std::vector<std::string> args{node, script};
-        if (!file->empty()) args.push_back(*file);
         if (*port >= 0) args.insert(args.end(), {"--port", std::to_string(*port)});
         if (*noOpen) args.push_back("--no-open");
+        // The file after "--": a name like "-x.glb" is a file, not an option of the server.
+        if (!file->empty()) args.insert(args.end(), {"--", *file});
         std::vector<char*> argv;
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);

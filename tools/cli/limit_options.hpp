@@ -18,7 +18,8 @@ enum LimitOption : unsigned {
     kMaxKeys = 1u << 5,           // --max-keys
     kAllowOutsidePaths = 1u << 6, // --allow-outside-paths
     kMaxCaptureColumns = 1u << 7, // --max-capture-columns
-    kAllLimits = (1u << 8) - 1,
+    kMaxSampleValues = 1u << 8,   // --max-sample-values
+    kAllLimits = (1u << 9) - 1,
 };
 
 // Binds the chosen options to `limits` (which must outlive the parse), in a "Limits" group.

@@ -86,7 +86,8 @@ void addLimitOptions(CLI::App* cmd, Limits& limits, unsigned which) {
     const std::pair<unsigned, const char*> keys[] = {
         {kMaxInputBytes, "maxInputBytes"}, {kMaxSideFileBytes, "maxSideFileBytes"}, {kMaxJsonDepth, "maxJsonDepth"},
         {kMaxCoordinate, "maxCoordinate"}, {kMaxFrames, "maxFrames"},               {kMaxKeys, "maxKeys"},
-        {kMaxCaptureColumns, "maxCaptureColumns"}, {kAllowOutsidePaths, "allowOutsidePaths"}};
+        {kMaxCaptureColumns, "maxCaptureColumns"}, {kMaxSampleValues, "maxSampleValues"},
+        {kAllowOutsidePaths, "allowOutsidePaths"}};
     for (const auto& [bit, key] : keys) {
         if (!(which & bit)) continue;
         const OptionSpec& spec = *findBuildOption(key);

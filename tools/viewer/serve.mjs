@@ -335,6 +335,11 @@ async function main() {
   let file = null, port = null, open = true;
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
+    if (a === '--') {  // the file after it, even when its name starts with '-' (morphkit view passes it so)
+      if (argv.length - i - 1 > 1 || (file !== null && argv.length - i - 1 === 1)) usage('only one FILE');
+      if (argv.length - i - 1 === 1) file = argv[i + 1];
+      break;
+    }
     if (a === '--no-open') open = false;
     else if (a === '--port') port = argv[++i];
     else if (a.startsWith('--port=')) port = a.slice(7);

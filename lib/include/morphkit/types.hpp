@@ -83,6 +83,11 @@ struct Limits {
     // frames x weights doubles in memory (100,000 x 52 ARKit targets: 42 MB).
     uint64_t maxFrames = 100000;
     uint64_t maxKeys = 10000000;                 // keys in one clip (timeline or glTF sampler)
+    // Numbers `sample` keeps for one file: frames x weights over its clips, and the sampler values it
+    // reads to make them. 10 million doubles are 80 MB as rows (about 400 MB as a JSON report); ARKit's
+    // 52 targets over 100,000 frames are 5.2 million. A 94 KB file of 1,000 nodes x 1,000 targets asks
+    // 241 million for a 10 s clip.
+    uint64_t maxSampleValues = 10000000;
     // Columns of a capture take (CSV header, Audio2Face facsNames): Live Link Face writes 63. Each
     // costs about 100 bytes before any row is read; 32M one-letter columns fit in 64 MiB.
     uint64_t maxCaptureColumns = 10000;

@@ -167,9 +167,27 @@ Result<Unit> checkFrameCount(const SampledClip& clip, bool fpsGiven, const Limit
                  "sample at a lower {fps}, pick one clip with {clip}, or raise {maxFrames} (docs/limits.md)"};
 }
 
+// The numbers sampling keeps (frames x weights, every clip of the file) and the sampler values it
+// read to make them, against one budget: memory then stays within about 8 bytes per number whatever
+// the file asks for (docs/limits.md). `used` carries the count from clip to clip.
+Result<Unit> checkValues(const std::string& clipName, double more, const char* what, uint64_t& used,
+                         const Limits& limits, const std::string& path, bool fpsGiven) {
+    if (more <= double(limits.maxSampleValues - std::min(used, limits.maxSampleValues))) {
+        used += uint64_t(more);
+        return Unit{};
+    }
+    char text[200];
+    std::snprintf(text, sizeof text, "%s %.4g numbers, more than the limit of %llu%s", what, more,
+                  static_cast<unsigned long long>(limits.maxSampleValues),
+                  used ? (" with the " + std::to_string(used) + " read and made before it").c_str() : "");
+    return Error{fpsGiven ? ErrorKind::Usage : ErrorKind::Input, path, 0, "animation '" + clipName + "': " + text,
+                 "pick one clip with {clip}, sample at a lower {fps}, or raise {maxSampleValues} if the file is genuine "
+                 "(docs/limits.md)"};
+}
+
 Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model, const tinygltf::Animation& anim,
                                                    const SampleOptions& options, const std::string& path,
-                                                   const Limits& limits) {
+                                                   const Limits& limits, uint64_t& used) {
     std::vector<WeightTrack> tracks;
     std::vector<std::string> nodeNames;
     for (const auto& channel : anim.channels) {
@@ -190,6 +208,8 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
                          "animation '" + anim.name + "': a sampler has " + std::to_string(track.value().input.size()) +
                              " keys, more than the limit of " + std::to_string(limits.maxKeys),
                          "raise the limit with {maxKeys} if the file is genuine (docs/limits.md)"};
+        const double read = double(track.value().input.size() + track.value().output.size());
+        if (auto ok = checkValues(anim.name, read, "its samplers hold", used, limits, path, false); !ok) return ok.error();
         tracks.push_back(std::move(track.value()));
         const auto& node = model.nodes[size_t(ch.target_node)];
         nodeNames.push_back(node.name.empty() ? "node" + std::to_string(ch.target_node) : node.name);
@@ -216,6 +236,8 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
                          "animation '" + anim.name + "': a sampler has " + std::to_string(e.value().input.size()) +
                              " keys, more than the limit of " + std::to_string(limits.maxKeys),
                          "raise the limit with {maxKeys} if the file is genuine (docs/limits.md)"};
+        const double read = double(e.value().input.size() + e.value().output.size());
+        if (auto ok = checkValues(anim.name, read, "its samplers hold", used, limits, path, false); !ok) return ok.error();
         tracks[it->second].elements.push_back(std::move(e.value()));
     }
     if (tracks.empty()) return std::optional<SampledClip>{};
@@ -227,6 +249,12 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
         for (const auto& name : tracks[c].names) clip.columns.push_back(tracks.size() == 1 ? name : nodeNames[c] + "." + name);
     if (auto ok = checkFrameCount(clip, options.fps > 0, limits, path); !ok) return ok.error();
     const long last = std::lround(clip.duration * clip.fps);
+    char frames[120];
+    std::snprintf(frames, sizeof frames, "%ld frames x %zu weights would take", last + 1, clip.columns.size());
+    if (auto ok = checkValues(anim.name, double(last + 1) * double(clip.columns.size() + 1), frames, used, limits, path,
+                              options.fps > 0);
+        !ok)
+        return ok.error();
     for (long k = 0; k <= last; ++k) {
         const double t = double(k) / clip.fps;
         std::vector<double> row;
@@ -278,10 +306,11 @@ Result<SampleReport> sampleFile(const std::string& path, const SampleOptions& op
     SampleReport report;
     report.file = path;
     std::vector<std::string> names;
+    uint64_t used = 0;  // numbers read and made so far (Limits::maxSampleValues)
     for (const auto& anim : model.value().animations) {
         names.push_back(anim.name);
         if (!options.clip.empty() && anim.name != options.clip) continue;
-        auto clip = sampleAnimation(model.value(), anim, options, path, limits);
+        auto clip = sampleAnimation(model.value(), anim, options, path, limits, used);
         if (!clip) return clip.error();
         if (clip.value()) report.clips.push_back(std::move(*clip.value()));
         else diag.warnings.push_back({path, 0, "animation '" + anim.name + "' has no weights channel (nor a pointer to a weight); skipped"});

@@ -57,13 +57,31 @@ Result<ExtractReport> runExtract(const ExtractRequest& request, Diagnostics& dia
     std::vector<std::string> inputs = r.sourceFiles;
     inputs.push_back(request.input);
     if (auto ok = checkOutputsNotInputs(outputs, inputs); !ok) return ok.error();
+    // The folders the files need, each made here remembered: a failure (a clips.json that is a
+    // folder, a full disk) then takes them away again, and leaves the output folder as it was.
     std::error_code ec;
+    std::vector<fs::path> made;
+    auto unmake = [&]() {
+        for (auto it = made.rbegin(); it != made.rend(); ++it) fs::remove(*it, ec);  // only if still empty
+    };
     for (const auto& f : r.files) {
-        const fs::path parent = fs::path(f.path).parent_path();
-        if (!parent.empty() && !fs::is_directory(parent, ec) && !fs::create_directories(parent, ec) && ec)
-            return Error{ErrorKind::Output, parent.string(), 0, "could not create the folder: " + ec.message(), ""};
+        std::vector<fs::path> missing;
+        for (fs::path p = fs::path(f.path).parent_path(); !p.empty() && !fs::exists(fs::symlink_status(p, ec));
+             p = p.parent_path())
+            missing.push_back(p);
+        for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+            if (!fs::create_directory(*it, ec) && ec) {
+                const std::string why = ec.message();
+                unmake();
+                return Error{ErrorKind::Output, it->string(), 0, "could not create the folder: " + why, ""};
+            }
+            made.push_back(*it);
+        }
     }
-    if (auto ok = writeFilesAtomically(r.files); !ok) return ok.error();
+    if (auto ok = writeFilesAtomically(r.files); !ok) {
+        unmake();
+        return ok.error();
+    }
     return report;
 }
 

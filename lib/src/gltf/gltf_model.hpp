@@ -49,8 +49,12 @@ Result<tinygltf::Model> loadModel(const std::string& path, Diagnostics& diag, co
                                   std::vector<std::string>* externalFiles = nullptr);
 // The JSON text of a .gltf, or the JSON chunk of a .glb (empty when it has none).
 std::string gltfJsonText(const std::vector<uint8_t>& bytes);
+// That JSON parsed (discarded when it does not parse), for readers of the JSON alone (inspect's
+// extension list and view sizes): a large buffer data: URI is not copied nor kept, its string
+// reads "data:," (docs/limits.md, base64 buffers).
+nlohmann::json gltfJsonOnly(const std::vector<uint8_t>& bytes);
 // Safe for any bytes. `path` names the file in errors and is where relative URIs are resolved.
-Result<tinygltf::Model> parseModel(std::vector<uint8_t> bytes, const std::string& path, Diagnostics& diag,
+Result<tinygltf::Model> parseModel(const std::vector<uint8_t>& bytes, const std::string& path, Diagnostics& diag,
                                    const Limits& limits = Limits{}, std::vector<std::string>* externalFiles = nullptr);
 // An accessor's elements as floats (normalized integers mapped per the spec, sparse applied),
 // `components` per element. Errors name the accessor. Safe on any model: bounds are checked first.

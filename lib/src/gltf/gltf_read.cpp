@@ -11,7 +11,10 @@
 #include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <algorithm>
+#include <iterator>
 #include <optional>
+#include <string_view>
 #include "io/input.hpp"
 
 namespace fs = std::filesystem;
@@ -99,7 +102,8 @@ std::optional<std::string> percentDecode(const std::string& uri) {
     return out;
 }
 
-std::optional<std::vector<uint8_t>> base64Decode(const std::string& s, size_t from) {
+// Base64 (standard or URL alphabet, '=' padding) of s[0, n): nullopt on any other character.
+std::optional<std::vector<uint8_t>> base64Decode(const char* s, size_t n) {
     auto value = [](char c) -> int {
         if (c >= 'A' && c <= 'Z') return c - 'A';
         if (c >= 'a' && c <= 'z') return c - 'a' + 26;
@@ -109,11 +113,11 @@ std::optional<std::vector<uint8_t>> base64Decode(const std::string& s, size_t fr
         return -1;
     };
     std::vector<uint8_t> out;
-    out.reserve((s.size() - from) / 4 * 3);
+    out.reserve(n / 4 * 3);
     uint32_t acc = 0;
     int bits = 0;
-    size_t i = from;
-    for (; i < s.size() && s[i] != '='; ++i) {
+    size_t i = 0;
+    for (; i < n && s[i] != '='; ++i) {
         const int v = value(s[i]);
         if (v < 0) return std::nullopt;
         acc = (acc << 6) | uint32_t(v);
@@ -123,9 +127,12 @@ std::optional<std::vector<uint8_t>> base64Decode(const std::string& s, size_t fr
             out.push_back(uint8_t(acc >> bits));
         }
     }
-    for (; i < s.size(); ++i)
+    for (; i < n; ++i)
         if (s[i] != '=') return std::nullopt;
     return out;
+}
+std::optional<std::vector<uint8_t>> base64Decode(const std::string& s, size_t from) {
+    return base64Decode(s.data() + from, s.size() - from);
 }
 
 bool isDataUri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
@@ -157,21 +164,204 @@ Result<std::string> resolveUri(const std::string& uri, const std::string& ptr, c
 
 // Each buffer's bytes: the GLB BIN chunk, a data: URI, or a file beside the glTF (folder policy,
 // regular files only, size bounded). A meshopt fallback buffer holds none.
+// A buffer's base64 data: URI is decoded while the JSON is parsed (parseJsonDecodingBuffers), so the
+// document never holds its text; the URI becomes this marker and the number of the decoded bytes.
+const std::string kDecodedMarker = "morphkit-decoded-buffer:";
+
+struct DecodedUris {
+    std::vector<std::vector<uint8_t>> bytes;  // in the order the URIs appear
+    bool forged = false;                      // the file itself holds the marker's text
+};
+
+std::optional<size_t> decodedIndex(const std::string& uri) {
+    if (uri.compare(0, kDecodedMarker.size(), kDecodedMarker) != 0) return std::nullopt;
+    return size_t(std::stoull(uri.substr(kDecodedMarker.size())));
+}
+
+// Where each /buffers/N/uri string of at least kSpliceBytes lies in the text: a structural scan
+// (strings, objects, arrays; other tokens pass by). [begin, end) runs from its opening quote to just
+// after its closing one. A text that is not valid JSON may give odd spans: the parse then fails on
+// the text around them, and the error is found again on the original text (jsonSyntaxError).
+constexpr size_t kSpliceBytes = 1 << 16;
+struct Span {
+    size_t begin, end;
+};
+std::vector<Span> bufferUriSpans(const uint8_t* t, size_t n) {
+    struct Level {
+        bool object;
+        bool expectKey;
+        std::string key;  // the member being read (keys over 16 bytes are kept as "")
+    };
+    std::vector<Level> stack;
+    std::vector<Span> out;
+    for (size_t i = 0; i < n; ++i) {
+        const uint8_t c = t[i];
+        if (c == '{' || c == '[') {
+            stack.push_back(Level{c == '{', c == '{', ""});
+        } else if (c == '}' || c == ']') {
+            if (!stack.empty()) stack.pop_back();
+        } else if (c == ':') {
+            if (!stack.empty()) stack.back().expectKey = false;
+        } else if (c == ',') {
+            if (!stack.empty() && stack.back().object) stack.back().expectKey = true;
+        } else if (c == '"') {
+            const size_t begin = i++;
+            while (i < n && t[i] != '"') i += t[i] == '\\' ? 2 : 1;
+            if (i >= n) break;  // unterminated: the parse reports it
+            const size_t length = i - begin - 1;
+            if (!stack.empty() && stack.back().object && stack.back().expectKey) {
+                stack.back().key = length <= 16 ? std::string(reinterpret_cast<const char*>(t) + begin + 1, length) : "";
+            } else if (stack.size() == 3 && length >= kSpliceBytes && stack[0].object && stack[0].key == "buffers" &&
+                       !stack[1].object && stack[2].object && stack[2].key == "uri") {
+                out.push_back(Span{begin, i + 1});
+            }
+        }
+    }
+    return out;
+}
+
+// The text with the spans cut out and markers in their place, read through an iterator: nlohmann
+// lexes it without a copy of the text being made.
+class SplicedText {
+public:
+    struct Piece {
+        const char* data;
+        size_t size;
+    };
+    class Iterator {
+    public:
+        using iterator_category = std::forward_iterator_tag;
+        using value_type = char;
+        using difference_type = std::ptrdiff_t;
+        using pointer = const char*;
+        using reference = const char&;
+        Iterator(const std::vector<Piece>* pieces, size_t piece) : pieces_(pieces), piece_(piece) { skipEmpty(); }
+        reference operator*() const { return (*pieces_)[piece_].data[offset_]; }
+        Iterator& operator++() {
+            if (++offset_ == (*pieces_)[piece_].size) ++piece_, offset_ = 0, skipEmpty();
+            return *this;
+        }
+        Iterator operator++(int) {
+            Iterator before = *this;
+            ++*this;
+            return before;
+        }
+        bool operator==(const Iterator& o) const { return piece_ == o.piece_ && offset_ == o.offset_; }
+        bool operator!=(const Iterator& o) const { return !(*this == o); }
+
+    private:
+        void skipEmpty() {
+            while (piece_ < pieces_->size() && (*pieces_)[piece_].size == 0) ++piece_;
+        }
+        const std::vector<Piece>* pieces_;
+        size_t piece_;
+        size_t offset_ = 0;
+    };
+    SplicedText(const uint8_t* text, size_t size, const std::vector<Span>& spans, const std::vector<std::string>& markers) {
+        const char* t = reinterpret_cast<const char*>(text);
+        size_t at = 0;
+        for (size_t k = 0; k < spans.size(); ++k) {
+            pieces_.push_back({t + at, spans[k].begin - at});
+            pieces_.push_back({markers[k].data(), markers[k].size()});
+            at = spans[k].end;
+        }
+        pieces_.push_back({t + at, size - at});
+    }
+    Iterator begin() const { return Iterator(&pieces_, 0); }
+    Iterator end() const { return Iterator(&pieces_, pieces_.size()); }
+
+private:
+    std::vector<Piece> pieces_;
+};
+
+// nlohmann's DOM of the text, except that large /buffers/N/uri base64 data: URIs are decoded from the
+// text where it lies and the DOM gets a short marker instead: a 200 MB .gltf then costs its bytes
+// and the decoded bytes, not also the lexer's copy, a DOM string and a spec copy (it took 1.6 GB and
+// 18-40 s). A URI that is not valid base64 stays as it is, for the usual checks and their errors.
+json parseJsonDecodingBuffers(const uint8_t* text, size_t size, DecodedUris* decoded) {
+    // A file holding the marker's own text could pass a string of its own for a decoded buffer.
+    if (decoded) {
+        decoded->forged = std::search(text, text + size, kDecodedMarker.begin(), kDecodedMarker.end()) != text + size;
+        if (decoded->forged) return json::parse(text, text + size, nullptr, false);
+    }
+    std::vector<Span> spans;
+    std::vector<std::string> markers;
+    for (const Span& span : bufferUriSpans(text, size)) {
+        if (!decoded) {  // the JSON alone: the URI's text is not wanted
+            spans.push_back(span);
+            markers.push_back("\"data:,\"");
+            continue;
+        }
+        const char* uri = reinterpret_cast<const char*>(text) + span.begin + 1;
+        const size_t length = span.end - span.begin - 2;
+        const std::string_view head(uri, std::min<size_t>(length, 256));
+        const size_t comma = head.find(',');
+        if (head.compare(0, 5, "data:") != 0 || comma == std::string_view::npos || comma < 12 ||
+            head.compare(comma - 7, 7, ";base64") != 0)
+            continue;
+        auto bytes = base64Decode(uri + comma + 1, length - comma - 1);
+        if (!bytes) continue;
+        decoded->bytes.push_back(std::move(*bytes));
+        spans.push_back(span);
+        markers.push_back("\"" + kDecodedMarker + std::to_string(decoded->bytes.size() - 1) + "\"");
+    }
+    if (spans.empty()) return json::parse(text, text + size, nullptr, false);
+    const SplicedText spliced(text, size, spans, markers);
+    return json::parse(spliced.begin(), spliced.end(), nullptr, false);
+}
+
+// Where the JSON breaks, by a second pass that builds nothing (only on the error path): the line and
+// column, as the timeline reader gives them.
+Error jsonSyntaxError(const uint8_t* text, size_t size, const std::string& path) {
+    struct Where : nlohmann::json_sax<json> {
+        size_t byte = 0;
+        std::string what;
+        bool null() override { return true; }
+        bool boolean(bool) override { return true; }
+        bool number_integer(number_integer_t) override { return true; }
+        bool number_unsigned(number_unsigned_t) override { return true; }
+        bool number_float(number_float_t, const string_t&) override { return true; }
+        bool string(string_t&) override { return true; }
+        bool binary(binary_t&) override { return true; }
+        bool start_object(std::size_t) override { return true; }
+        bool key(string_t&) override { return true; }
+        bool end_object() override { return true; }
+        bool start_array(std::size_t) override { return true; }
+        bool end_array() override { return true; }
+        bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) override {
+            byte = position, what = e.what();
+            return false;
+        }
+    } where;
+    json::sax_parse(text, text + size, &where);
+    int line = 1, column = 1;
+    for (size_t i = 0; i + 1 < where.byte && i < size; ++i) {
+        if (text[i] == '\n') line++, column = 1;
+        else if ((text[i] & 0xC0) != 0x80) column++;  // UTF-8 continuation bytes are not columns
+    }
+    if (const size_t at = where.what.find(": syntax error"); at != std::string::npos) where.what = where.what.substr(at + 2);
+    if (where.what.empty()) where.what = "it does not parse";
+    return Error{ErrorKind::Input, path, line, "column " + std::to_string(column) + ": not valid JSON: " + where.what,
+                 "fix the JSON syntax (a .gltf file is JSON), or check the file with the Khronos glTF-Validator"};
+}
+
 Result<std::vector<std::vector<uint8_t>>> loadBuffers(const std::vector<BufferSpec>& specs, std::vector<uint8_t> bin,
                                                       bool glb, const std::string& path, const Limits& limits,
-                                                      std::vector<std::string>& files) {
+                                                      std::vector<std::string>& files, DecodedUris& decoded) {
     std::vector<std::vector<uint8_t>> out;
     for (size_t i = 0; i < specs.size(); ++i) {
         const BufferSpec& spec = specs[i];
         const std::string ptr = "/buffers/" + std::to_string(i);
         std::vector<uint8_t> data;
-        if (spec.hasUri && isDataUri(spec.uri)) {
+        if (spec.hasUri && decodedIndex(spec.uri)) {
+            data = std::move(decoded.bytes.at(*decodedIndex(spec.uri)));
+        } else if (spec.hasUri && isDataUri(spec.uri)) {
             const size_t comma = spec.uri.find(',');
             if (comma == std::string::npos || comma < 12 || spec.uri.compare(comma - 7, 7, ";base64") != 0)
                 return pointerError(path, ptr + "/uri", "only base64 data: URIs are supported");
-            auto decoded = base64Decode(spec.uri, comma + 1);
-            if (!decoded) return pointerError(path, ptr + "/uri", "the data: URI is not valid base64");
-            data = std::move(*decoded);
+            auto small = base64Decode(spec.uri, comma + 1);  // under 64 KiB: parsed as JSON text
+            if (!small) return pointerError(path, ptr + "/uri", "the data: URI is not valid base64");
+            data = std::move(*small);
         } else if (spec.hasUri) {
             auto file = resolveUri(spec.uri, ptr + "/uri", path, limits);
             if (!file) return file.error();
@@ -375,25 +565,29 @@ uint64_t bufferBytes(const tinygltf::Model& model) {
 Result<RawGltf> readChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
                             const Limits& limits) {
     const bool glb = b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0;
-    std::string text;
+    std::string glbJson;  // a .gltf is parsed where it lies: its text can be hundreds of MB
     std::vector<uint8_t> bin;
     if (glb) {
         auto chunks = splitGlb(b);
         if (!chunks) return Error{ErrorKind::Input, path, 0, chunks.error().message, "the file is damaged or truncated"};
-        text = std::move(chunks.value().json);
+        glbJson = std::move(chunks.value().json);
         bin = chunks.value().binCopy();
-    } else {
-        text.assign(b.begin(), b.end());
     }
-    if (auto depth = checkJsonDepth(text.data(), text.size(), limits.maxJsonDepth, path); !depth) return depth.error();
+    const uint8_t* text = glb ? reinterpret_cast<const uint8_t*>(glbJson.data()) : b.data();
+    const size_t textSize = glb ? glbJson.size() : b.size();
+    if (auto depth = checkJsonDepth(reinterpret_cast<const char*>(text), textSize, limits.maxJsonDepth, path); !depth)
+        return depth.error();
     RawGltf raw;
     raw.glb = glb;
-    raw.doc = json::parse(text, nullptr, false);
-    if (raw.doc.is_discarded())
-        return Error{ErrorKind::Input, path, 0, "not a glTF file: its JSON does not parse", "pass a .glb or .gltf file"};
+    DecodedUris decoded;
+    raw.doc = parseJsonDecodingBuffers(text, textSize, &decoded);
+    if (raw.doc.is_discarded()) return jsonSyntaxError(text, textSize, path);
+    if (decoded.forged)
+        return Error{ErrorKind::Input, path, 0, "holds the text '" + kDecodedMarker + "', which morphkit reserves",
+                     "it marks buffers decoded while the file is read; rename that string"};
     auto specs = checkTopLevel(raw.doc, path);
     if (!specs) return specs.error();
-    auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits, raw.files);
+    auto buffers = loadBuffers(specs.value(), std::move(bin), glb, path, limits, raw.files, decoded);
     if (!buffers) return buffers.error();
     std::vector<uint64_t> present;
     for (const auto& d : buffers.value()) present.push_back(d.size());
@@ -448,7 +642,7 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
 
 }  // namespace
 
-Result<tinygltf::Model> parseModel(std::vector<uint8_t> b, const std::string& path, Diagnostics& diag,
+Result<tinygltf::Model> parseModel(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
                                    const Limits& limits, std::vector<std::string>* externalFiles) {
     try {
         return parseChecked(b, path, diag, limits, externalFiles);
@@ -590,6 +784,20 @@ std::vector<std::string> targetNamesOf(const tinygltf::Mesh& mesh, size_t count)
         names.push_back(named ? v.Get<std::string>() : unnamedTargetName(i));
     }
     return names;
+}
+
+nlohmann::json gltfJsonOnly(const std::vector<uint8_t>& b) {
+    const uint8_t* text = b.data();
+    size_t size = b.size();
+    if (b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0) {  // the first chunk, as gltfJsonText
+        uint32_t length = 0, type = 0;
+        if (b.size() < 20) return json(json::value_t::discarded);
+        std::memcpy(&length, b.data() + 12, 4);
+        std::memcpy(&type, b.data() + 16, 4);
+        if (type != 0x4E4F534Au || length > b.size() - 20) return json(json::value_t::discarded);
+        text = b.data() + 20, size = length;
+    }
+    return parseJsonDecodingBuffers(text, size, nullptr);
 }
 
 }  // namespace morphkit

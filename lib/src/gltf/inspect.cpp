@@ -239,7 +239,7 @@ StoredJson storedJsonOf(const nlohmann::json& doc) try {
 }
 
 StoredJson storedJson(const std::vector<uint8_t>& bytes) {
-    return storedJsonOf(nlohmann::json::parse(gltfJsonText(bytes), nullptr, false));
+    return storedJsonOf(gltfJsonOnly(bytes));
 }
 
 // The categories of bytesByCategoryOfGlb from the parsed JSON.
@@ -251,13 +251,13 @@ std::map<std::string, size_t> categoriesOf(const nlohmann::json& doc, const std:
 // load (and decode) the file it has just written. A view's stored bytes are its byteLength, or a
 // meshopt view's compressed byteLength; Draco's decoded views are not in the JSON at all.
 Result<std::map<std::string, size_t>> bytesByCategoryOfGlb(const std::vector<uint8_t>& glb) {
-    const nlohmann::json doc = nlohmann::json::parse(gltfJsonText(glb), nullptr, false);
+    const nlohmann::json doc = gltfJsonOnly(glb);
     if (doc.is_discarded() || !doc.is_object()) return Error{ErrorKind::Input, "", 0, "not a glTF file", ""};
     return categoriesOf(doc, storedJsonOf(doc).viewBytes);
 }
 
 Result<GlbSummary> glbSummaryOf(const std::vector<uint8_t>& fileBytes) {
-    const nlohmann::json doc = nlohmann::json::parse(gltfJsonText(fileBytes), nullptr, false);
+    const nlohmann::json doc = gltfJsonOnly(fileBytes);
     if (doc.is_discarded() || !doc.is_object()) return Error{ErrorKind::Input, "", 0, "not a glTF file", ""};
     const StoredJson stored = storedJsonOf(doc);
     return GlbSummary{categoriesOf(doc, stored.viewBytes), stored.quantization};

@@ -438,6 +438,8 @@ std::vector<OptionSpec> limitRows() {
                 kLimits),
         bytes("maxFrames", "Most frames per clip that sample prints or {bake} samples", &Limits::maxFrames),
         bytes("maxKeys", "Most keys in one clip (timeline or glTF sampler)", &Limits::maxKeys),
+        bytes("maxSampleValues", "Most numbers sample makes and reads for one file: frames x weights over its clips",
+              &Limits::maxSampleValues),
         bytes("maxCaptureColumns", "Most columns in a capture take (CSV header or Audio2Face facsNames)",
               &Limits::maxCaptureColumns),
         grouped(row("allowOutsidePaths", OptionType::Flag, scopes, "",

@@ -75,10 +75,14 @@ std::string numberText(double v) {
 
 // "must be 8..16", "must be a positive number (at most 1e+06)".
 std::string rangeWords(const OptionSpec& s) {
-    // Up to the float range, the upper end is not worth saying.
-    if (s.min == 0 && s.minExclusive) return "a positive number" + (s.max < 3e38 ? " up to " + numberText(s.max) : std::string());
+    // A value stored as float says so: 1e308 is refused as beyond 3.4e38, not as "not positive".
+    auto upTo = [&]() -> std::string {
+        if (s.max < 3e38) return " up to " + numberText(s.max);
+        return s.max < 1e300 ? " up to 3.4e38 (it is stored as a float)" : std::string();
+    };
+    if (s.min == 0 && s.minExclusive) return "a positive number" + upTo();
     if (s.type == OptionType::Integer) return numberText(s.min) + ".." + numberText(s.max);
-    if (s.min == 0) return "zero or positive" + (s.max < 3e38 ? " up to " + numberText(s.max) : std::string());
+    if (s.min == 0) return "zero or positive" + upTo();
     return "from " + numberText(s.min) + " to " + numberText(s.max);
 }
 

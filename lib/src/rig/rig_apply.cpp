@@ -94,6 +94,9 @@ struct TargetStage {
     std::vector<Target>& files;
     std::vector<glm::vec3> positions, normals;  // flattened over the primitives
     std::map<std::string, Dense> dense;
+    // The operation that makes each derived name: one lookup per name, not a scan of every operation.
+    std::map<std::string, size_t> splitMaking, mirrorMaking, combineMaking;
+    std::map<std::string, int> splitSide;
 
     const Dense& get(const std::string& name) {
         auto it = dense.find(name);
@@ -166,18 +169,19 @@ struct TargetStage {
                 return makeOrigin("inbetween", {plan.controls[o.column]},
                                     "driver weight " + g(o.nodes[o.node]) + "; in-betweens at " + nodes);
             }
-            case Kind::SplitPart:
-                for (const SplitOp& op : ops.splits)
-                    for (int side = 0; side < 2; ++side)
-                        if (op.into[side] == o.name)
-                            return makeOrigin("split", {op.from}, std::string(axes[op.axis]) + (side ? " < " : " > ") +
-                                                                        g(op.center) + ", falloff " + g(op.falloff));
-                return std::nullopt;
-            case Kind::Mirrored:
-                for (const MirrorOp& op : ops.mirrors)
-                    if (op.to == o.name)
-                        return makeOrigin("mirror", {op.from}, std::string("across ") + axes[op.axis] + " = " + g(op.center));
-                return std::nullopt;
+            case Kind::SplitPart: {
+                const auto it = splitMaking.find(o.name);
+                if (it == splitMaking.end()) return std::nullopt;
+                const SplitOp& op = ops.splits[it->second];
+                return makeOrigin("split", {op.from}, std::string(axes[op.axis]) + (splitSide.at(o.name) ? " < " : " > ") +
+                                                          g(op.center) + ", falloff " + g(op.falloff));
+            }
+            case Kind::Mirrored: {
+                const auto it = mirrorMaking.find(o.name);
+                if (it == mirrorMaking.end()) return std::nullopt;
+                const MirrorOp& op = ops.mirrors[it->second];
+                return makeOrigin("mirror", {op.from}, std::string("across ") + axes[op.axis] + " = " + g(op.center));
+            }
             case Kind::Corrective: {
                 const CorrectiveOp& op = ops.correctives[o.corrective];
                 return makeOrigin("corrective", op.drivers, op.useMin ? "min" : "product");
@@ -202,15 +206,17 @@ struct TargetStage {
             positions.insert(positions.end(), prim.positions.begin(), prim.positions.end());
             normals.insert(normals.end(), prim.normals.begin(), prim.normals.end());
         }
+        for (size_t s = 0; s < ops.splits.size(); ++s)
+            for (int side = 0; side < 2; ++side) splitMaking[ops.splits[s].into[side]] = s, splitSide[ops.splits[s].into[side]] = side;
+        for (size_t m = 0; m < ops.mirrors.size(); ++m) mirrorMaking[ops.mirrors[m].to] = m;
+        for (size_t c = 0; c < plan.combines.size(); ++c) combineMaking[plan.combines[c].name] = c;
+        // Each name is defined once (the plan checked), so at most one of these makes it.
         for (const std::string& name : plan.derivedOrder) {
             if (dense.count(name)) continue;  // the other half of a split made before
-            for (const SplitOp& op : ops.splits)
-                if (op.into[0] == name || op.into[1] == name) split(op);
-            for (const MirrorOp& op : ops.mirrors)
-                if (op.to == name)
-                    if (auto ok = mirror(op); !ok) return ok.error();
-            for (const CombineOp& op : plan.combines)
-                if (op.name == name) combine(op);
+            if (const auto s = splitMaking.find(name); s != splitMaking.end()) split(ops.splits[s->second]);
+            if (const auto m = mirrorMaking.find(name); m != mirrorMaking.end())
+                if (auto ok = mirror(ops.mirrors[m->second]); !ok) return ok.error();
+            if (const auto c = combineMaking.find(name); c != combineMaking.end()) combine(plan.combines[c->second]);
         }
         std::vector<Target> out;
         for (const Output& o : plan.outputs) {
@@ -487,7 +493,7 @@ struct ClipStage {
 Result<std::vector<Target>> applyToTargets(std::vector<Target> fileTargets, const Mesh& mesh, const Plan& plan,
                                            const RigOperations& ops, Diagnostics& diag,
                                            std::vector<RigOpReport>& reports) {
-    TargetStage stage{mesh, plan, ops, diag, reports, fileTargets, {}, {}, {}};
+    TargetStage stage{mesh, plan, ops, diag, reports, fileTargets, {}, {}, {}, {}, {}, {}, {}};
     return stage.run();
 }
 

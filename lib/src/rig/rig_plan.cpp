@@ -21,6 +21,9 @@ std::string pointerToken(const std::string& s) {
 namespace {
 
 const char* const kSeeDocs = "see docs/rig.md";
+// How many operations a derived target may be from its target file (a split of a mirror of a split
+// is 3). Real rigs use 1 to 4; the bound keeps the graph walk's recursion shallow (docs/limits.md).
+constexpr size_t kMaxDerivationDepth = 64;
 
 // What defines a name: a file target, or an operation's output.
 struct Definition {
@@ -41,8 +44,12 @@ struct Planner {
     std::set<std::string> hidden, correctiveShapes, inbetweenShapes;
     Plan plan;
     std::map<std::string, int> state;  // cycle check: 1 in progress, 2 done
+    std::map<std::string, size_t> depth;  // operations between a name and its target files (0: a file)
     std::set<std::string> emitted;
     std::map<std::string, size_t> columnOf;
+    // Each name's operations, looked up once per name: planning stays linear in the operations.
+    std::map<std::string, std::vector<size_t>> splitsOf, mirrorsOf;
+    std::map<std::string, size_t> correctiveOf;
 
     Error problem(const std::string& pointer, const std::string& what, const std::string& advice = kSeeDocs) const {
         // A rig file's mistake is an input error (exit 3); the command line's (--split ...) a usage one.
@@ -206,19 +213,33 @@ struct Planner {
             return problem(d.pointer, "cycle of derived targets: " + cycle + name,
                            "every derived target must come, through its sources, from a target file");
         }
+        if (chain.size() >= kMaxDerivationDepth)
+            return problem(defs.at(chain.front()).pointer, "target '" + chain.front() + "' is made through more than " +
+                                                               std::to_string(kMaxDerivationDepth) + " chained operations",
+                           "a rig chains a few operations (split, mirror, combine); this limit is docs/limits.md's");
         state[name] = 1;
         chain.push_back(name);
+        size_t deepest = 0;
         if (d.by == Definition::Combine) {
             for (const auto& from : d.froms) {
                 if (auto ok = checkSource(from, d.opPointer); !ok) return ok;
                 if (auto ok = visit(from, chain); !ok) return ok;
+                deepest = std::max(deepest, depth[from] + 1);
             }
             plan.derivedOrder.push_back(name);
         } else if (d.by != Definition::File) {
             if (auto ok = checkSource(d.from, d.opPointer + "/from"); !ok) return ok;
             if (auto ok = visit(d.from, chain); !ok) return ok;
+            deepest = depth[d.from] + 1;
             plan.derivedOrder.push_back(name);
         }
+        // The walk's own depth bounds the recursion; this bounds the chains it reached through names
+        // already walked.
+        if (deepest > kMaxDerivationDepth)
+            return problem(d.pointer, "target '" + name + "' is made through more than " +
+                                          std::to_string(kMaxDerivationDepth) + " chained operations",
+                           "a rig chains a few operations (split, mirror, combine); this limit is docs/limits.md's");
+        depth[name] = deepest;
         chain.pop_back();
         state[name] = 2;
         return Unit{};
@@ -240,12 +261,10 @@ struct Planner {
         if (!emitted.insert(name).second) return;
         const Definition& d = defs.at(name);
         if (hidden.count(name)) {
-            for (const SplitOp& op : ops.splits)
-                if (op.from == name) emit(op.into[0]), emit(op.into[1]);
+            for (size_t s : splitsOf[name]) emit(ops.splits[s].into[0]), emit(ops.splits[s].into[1]);
         } else if (correctiveShapes.count(name)) {
             output(name, Kind::Corrective);
-            for (size_t c = 0; c < ops.correctives.size(); ++c)
-                if (ops.correctives[c].shape == name) plan.outputs.back().corrective = c;
+            plan.outputs.back().corrective = correctiveOf.at(name);
         } else {
             const size_t column = control(name);
             const Kind kind = d.by == Definition::Split     ? Kind::SplitPart
@@ -267,11 +286,13 @@ struct Planner {
                 output(name, Kind::Full, column, nodes, shapes.size() + 1);
             }
         }
-        for (const MirrorOp& op : ops.mirrors)
-            if (op.from == name) emit(op.to);
+        for (size_t m : mirrorsOf[name]) emit(ops.mirrors[m].to);
     }
 
     Result<Plan> run() {
+        for (size_t s = 0; s < ops.splits.size(); ++s) splitsOf[ops.splits[s].from].push_back(s);
+        for (size_t m = 0; m < ops.mirrors.size(); ++m) mirrorsOf[ops.mirrors[m].from].push_back(m);
+        for (size_t c = 0; c < ops.correctives.size(); ++c) correctiveOf.emplace(ops.correctives[c].shape, c);
         if (auto ok = readTargets(); !ok) return ok.error();
         if (auto ok = readOperations(); !ok) return ok.error();
         for (const auto& [name, d] : defs) {
@@ -316,7 +337,7 @@ struct Planner {
 }  // namespace
 
 Result<Plan> makePlan(const std::vector<TargetInput>& targets, const RigOperations& ops) {
-    Planner p{targets, ops, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+    Planner p{targets, ops, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
     return p.run();
 }
 
