@@ -442,3 +442,46 @@ test('a capture take: the blender and assimp presets play within 1e-4; the Hermi
   assert.deepEqual(engineWarnings(file('blender'), 'blender'), []);
   assert.deepEqual(engineWarnings(file('assimp'), 'assimp'), []);
 });
+
+// --- normalized weight outputs --------------------------------------------------------------------
+
+// --weight-outputs normalized (docs/compression.md, "Compact animation"): the curves.json clips baked
+// to LINEAR keys at 60 fps (which every engine here plays right when float) with their weights
+// outputs stored as normalized integers (UNSIGNED_BYTE, UNSIGNED_SHORT, SHORT for the Catmull-Rom
+// clip's undershoot). Each engine's weights against morphkit sample, clamped as that engine clamps
+// (Blender to [0, 1], assimp at 0; measured above). What an engine misreads here its preset turns
+// off (--weight-outputs float) and inspect --target-engine warns about.
+test('normalized weight outputs: three.js reads them; Blender and assimp as measured; presets turn them off where misread', () => {
+  const dir = tempDir('morphkit-engines-normalized-');
+  const file = path.join(dir, 'normalized.glb');
+  build(...HEAD_ARGS, '--bake', '60', '--weight-outputs', 'normalized', '-o', file);
+  assertValid(file);
+  const info = JSON.parse(morphkit('inspect', file, '--json').stdout);
+  const normalized = info.animations.filter((a) => a.normalizedOutputs).map((a) => a.name);
+  assert.deepEqual(normalized, info.animations.map((a) => a.name), 'every baked clip is within [-1, 1]');
+  const want = sampled(file), clips = Object.keys(want);
+  const three = maxDiff(want, threeWeights(file), 'three.js normalized');
+  console.log(`# normalized weight outputs, three.js: off by ${three.toExponential(2)} from morphkit sample`);
+  assert.ok(three <= 1e-5, `three.js: ${three}`);
+  assert.deepEqual(engineWarnings(file, 'web'), []);
+  if (haveBlender) {
+    const got = blenderWeights(file, want, dir);
+    const d = maxDiff(clampedTo(want, clips, 0, 1), got, 'Blender normalized');
+    console.log(`# normalized weight outputs, Blender: off by ${d.toExponential(2)} from morphkit sample clamped to [0, 1]`);
+    assert.ok(d <= TOL, `Blender: ${d}`);
+    assert.ok(!engineWarnings(file, 'blender').some((w) => /normalized/.test(w)));
+  }
+  if (!assimpSkip) {
+    const got = assimpWeights(assimpImport(file), want);
+    const d = maxDiff(clampedTo(want, clips, 0, Infinity), got, 'assimp normalized');
+    console.log(`# normalized weight outputs, assimp: off by ${d.toExponential(2)} from morphkit sample clamped at 0`);
+    assert.ok(d > 0.1, `assimp read normalized weight outputs right (${d}): revise docs/engines.md and engines.cpp`);
+    assert.ok(engineWarnings(file, 'assimp').some((w) => /stores its weights as normalized integers: assimp 5\.2\.5 misreads it/.test(w)));
+    const preset = path.join(dir, 'assimp.glb');
+    build(...HEAD_ARGS, '--target-engine', 'assimp', '--weight-outputs', 'normalized', '-o', preset);
+    assertValid(preset);
+    const p = JSON.parse(morphkit('inspect', preset, '--json').stdout);
+    assert.ok(p.animations.every((a) => !a.normalizedOutputs), 'the assimp preset writes float outputs');
+    assert.ok(maxDiff(clampedTo(sampled(preset), Object.keys(sampled(preset)), 0, Infinity), assimpWeights(assimpImport(preset), sampled(preset)), 'assimp preset') <= TOL);
+  }
+});

@@ -573,10 +573,18 @@ test('a .gltf dropped with its .bin and image loads; dropped alone, it fails wit
 // Catmull-Rom, cubic, Hermite) played by Babylon's AnimationGroups, each target's influence within
 // 1e-4 of `morphkit sample` at every frame; quantized and meshopt-compressed, as the web preset allows.
 test('Babylon.js plays the web preset\'s clips within 1e-4 of morphkit sample, weights outside [0, 1] too', { skip: headSkip || !haveSample }, async () => {
-  for (const [name, timeline] of [['curves', CURVES], ['exaggerate', path.join(ROOT, 'samples/timelines/exaggerate.json')]]) {
+  // The third file stores its weights outputs as normalized integers (--weight-outputs normalized:
+  // UNSIGNED_BYTE, UNSIGNED_SHORT, SHORT and float clips; docs/engines.md).
+  for (const [name, timeline, ...extra] of [['curves', CURVES], ['exaggerate', path.join(ROOT, 'samples/timelines/exaggerate.json')],
+    ['curves-normalized', CURVES, '--weight-outputs', 'normalized']]) {
     const file = path.join(dir, `bab-web-${name}.glb`);
     build(path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '--timeline', timeline, '--target-engine', 'web',
-      '--quantize', '--compress', 'meshopt', '-o', file);
+      '--quantize', '--compress', 'meshopt', ...extra, '-o', file);
+    if (extra.length) {
+      assertValid(file);
+      const info = JSON.parse(morphkit('inspect', file, '--json').stdout);
+      assert.ok(info.animations.filter((a) => a.normalizedOutputs).length >= 3, 'normalized outputs written');
+    }
     const r = morphkit('sample', file, '--fps', '24', '--format', 'json');
     assert.equal(r.code, 0, r.stderr);
     const want = JSON.parse(r.stdout).clips;

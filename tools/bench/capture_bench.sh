@@ -8,13 +8,16 @@
 # and the largest overshoot between rows: at 4 points between each pair of rows (sampled at 5x the
 # take's rate), how far the played weight leaves the two rows' range.
 #   tools/bench/capture_bench.sh [SECONDS] [FPS] [NOISE]   (defaults 120 60 0.0002; MORPHKIT_BIN overrides)
+#   CLAMP=1 makes the take with make_take.mjs --clamp: every value within [0, 1], as ARKit writes them.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 BIN=${MORPHKIT_BIN:-$ROOT/build/morphkit}
 SECONDS_=${1:-120}; FPS=${2:-60}; NOISE=${3:-0.0002}
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
-node "$ROOT/tools/bench/make_take.mjs" "$OUT" --seconds "$SECONDS_" --fps "$FPS" --noise "$NOISE"
+CLAMPED=()
+if [ -n "${CLAMP:-}" ]; then CLAMPED=(--clamp); fi
+node "$ROOT/tools/bench/make_take.mjs" "$OUT" --seconds "$SECONDS_" --fps "$FPS" --noise "$NOISE" "${CLAMPED[@]}"
 TAKE=$OUT/take.csv
 now() { date +%s.%N; }
 best_of_3() {  # seconds of the fastest of three runs of "$@"
@@ -29,17 +32,29 @@ anim_bytes() { "$BIN" inspect "$1" | sed -n 's/.*animation \([0-9]*\).*/\1/p' | 
 keys_of() { "$BIN" inspect "$1" | sed -n "s/^animation 0 .*s, \([0-9]*\) keys, \([A-Z]*\).*/\1 \2/p"; }
 error_of() { node "$ROOT/tools/bench/take_error.mjs" "$TAKE" "$1" --fps "$FPS" |
   node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);console.log(`${r.maxError.toExponential(2)} (${r.channel} at ${r.at.toFixed(2)} s)|${r.maxOvershoot.toExponential(2)}${r.maxOvershoot>0?` (${r.overshootChannel} at ${r.overshootAt.toFixed(3)} s)`:""}`)})'; }
-row() { printf '%-26s %8s %8s %17s %11s  %-36s %s\n' "$@"; }
+row() { printf '%-42s %8s %8s %17s %11s  %-36s %s\n' "$@"; }
 fit_seconds() { "$@" 2>/dev/null | sed -n 's/.*fitted in \([0-9.]*\) s/\1/p'; }
 echo "take: $(($(wc -l <"$TAKE") - 1)) rows x 52 channels at $FPS fps, noise +-$NOISE; $(du -h "$TAKE" | cut -f1) of CSV"
 row file build-s fit-s keys anim-bytes max-error-vs-take max-overshoot-between-rows
+# Each fit four ways (docs/compression.md, "Compact animation"): float outputs, --weight-outputs
+# normalized, and each with --compress meshopt --meshopt-extension khr (the animation views compressed).
 for fit in hermite linear none; do
-  f=$OUT/$fit.glb
-  cmd=("$BIN" build "$OUT/rig/neutral.obj" --targets-dir "$OUT/rig" --capture "$TAKE" --fit "$fit" -o "$f")
-  s=$(best_of_3 "${cmd[@]}")
-  fs=$(fit_seconds "${cmd[@]}")
-  IFS='|' read -r err over <<<"$(error_of "$f")"
-  row "morphkit --fit $fit" "$s" "$fs" "$(keys_of "$f")" "$(anim_bytes "$f")" "$err" "$over"
+  for store in float normalized float-khr khr; do
+    f=$OUT/$fit-$store.glb
+    extra=()
+    if [ "$store" = normalized ] || [ "$store" = khr ]; then extra+=(--weight-outputs normalized); fi
+    if [ "$store" != float ] && [ "$store" != normalized ]; then extra+=(--compress meshopt --meshopt-extension khr); fi
+    cmd=("$BIN" build "$OUT/rig/neutral.obj" --targets-dir "$OUT/rig" --capture "$TAKE" --fit "$fit" "${extra[@]}" -o "$f")
+    s=$(best_of_3 "${cmd[@]}")
+    fs=$(fit_seconds "${cmd[@]}")
+    IFS='|' read -r err over <<<"$(error_of "$f")"
+    label="morphkit --fit $fit"
+    if [ "$store" = normalized ]; then label="$label, normalized"; fi
+    if [ "$store" = float-khr ]; then label="$label, khr"; fi
+    if [ "$store" = khr ]; then label="$label, normalized+khr"; fi
+    row "$label" "$s" "$fs" "$(keys_of "$f")" "$(anim_bytes "$f")" "$err" "$over"
+  done
+  if [ "$fit" = none ]; then cp "$OUT/none-float.glb" "$OUT/none.glb"; fi
 done
 if command -v gltfpack >/dev/null; then
   g=$OUT/gltfpack.glb

@@ -5,7 +5,9 @@
 // The curves are deterministic and capture-like: per channel a slow baseline, two or three sines
 // between 0.1 and 2 Hz, blinks (a 150 ms pulse every 2-5 s) on the blink channels, and uniform
 // noise of +-NOISE weight (capture jitter; the default stays below the default fit tolerance).
-//   node tools/bench/make_take.mjs OUTDIR [--seconds 120] [--fps 60] [--noise 0.0002]
+//   node tools/bench/make_take.mjs OUTDIR [--seconds 120] [--fps 60] [--noise 0.0002] [--clamp]
+// --clamp keeps every value within [0, 1], as ARKit and Live Link Face write them (without it the
+// sums of sines and blinks reach -0.3 and 1.3).
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 
@@ -19,6 +21,7 @@ if (!out) {
 }
 const opt = (name, def) => (args.includes(name) ? Number(args[args.indexOf(name) + 1]) : def);
 const seconds = opt('--seconds', 120), fps = opt('--fps', 60), noise = opt('--noise', 0.0002);
+const clamp = args.includes('--clamp');
 
 // A small deterministic generator (mulberry32): the same take every run.
 let seed = 0x5eed;
@@ -40,7 +43,8 @@ const value = (c, t) => {
   let v = c.base + 0.05 * Math.sin(0.05 * t + c.base * 10);
   for (const s of c.sines) v += s.a * Math.sin(2 * Math.PI * s.f * t + s.p);
   for (const b of c.blinks) if (Math.abs(t - b) < 0.15) v += 0.9 * Math.cos(((t - b) / 0.15) * Math.PI / 2) ** 2;
-  return v + noise * (2 * rand() - 1);
+  v += noise * (2 * rand() - 1);
+  return clamp ? Math.min(1, Math.max(0, v)) : v;
 };
 
 mkdirSync(path.join(out, 'rig'), { recursive: true });

@@ -7,6 +7,9 @@
 # position): the largest 3D error of morphed positions (base + each target at weight 1, all
 # targets), also relative to the bounding-box diagonal of the base mesh.
 #   tools/bench/meshopt_v1_bench.sh [RIG_DIR] [-- EXTRA MORPHKIT BUILD OPTIONS]
+#   ANIM="--frames 12 --interpolation hermite" puts those animation options into every build, the
+#   float reference gltfpack is fed included (issue 26's table: 12 frames of Hermite animation);
+#   WEIGHTS=normalized adds --weight-outputs normalized to morphkit's rows (compact animation).
 #   (default $MORPHKIT_SHARED/data/ict-facekit, MORPHKIT_SHARED defaulting to ../shared as in the
 #   e2e tests; MORPHKIT_BIN overrides the binary; KEEP=DIR keeps every file measured, e.g. for
 #   tools/bench/meshopt_breakdown.mjs). Normal error: morphed normals' angle against the float
@@ -17,6 +20,8 @@ RIG=${MORPHKIT_SHARED:-$ROOT/../shared}/data/ict-facekit
 if [ $# -gt 0 ] && [ "$1" != "--" ]; then RIG=$1; shift; fi
 [ "${1:-}" = "--" ] && shift
 EXTRA=("$@")
+read -r -a ANIMATION <<<"${ANIM:-}"
+if [ -n "${WEIGHTS:-}" ]; then EXTRA+=(--weight-outputs "$WEIGHTS"); fi
 BIN=${MORPHKIT_BIN:-$ROOT/build/morphkit}
 ERR=$ROOT/tools/bench/position_error.mjs
 GLTFPACK13=$ROOT/node_modules/gltfpack/cli.js
@@ -28,7 +33,7 @@ trap 'rm -rf "$OUT"' EXIT
 SCALE=${SCALE:-0.01}  # ICT units are centimetres
 
 REF=$OUT/float.glb
-"$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale "$SCALE" --sparse never -o "$REF" >/dev/null
+"$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale "$SCALE" --sparse never "${ANIMATION[@]}" -o "$REF" >/dev/null
 # The base mesh's bounding-box diagonal (metres), from the reference's POSITION min/max.
 DIAG=$(node -e '
   const b=require("fs").readFileSync(process.argv[1]);const n=b.readUInt32LE(12);const j=JSON.parse(b.subarray(20,20+n));
@@ -38,7 +43,9 @@ DIAG=$(node -e '
   const s=(j.nodes.find(x=>x.mesh!==undefined)||{}).scale||[1,1,1];
   console.log(Math.hypot(...[0,1,2].map(k=>(hi[k]-lo[k])*s[k])));' "$REF")
 
-row() { printf '%-58s %10s %11s %10s %16s\n' "$@"; }
+row() { printf '%-58s %10s %11s %10s %16s %10s\n' "$@"; }
+# Animation bytes as `morphkit inspect` counts them (a compressed view: its compressed bytes).
+anim_bytes() { "$BIN" inspect "$1" 2>/dev/null | sed -n 's/.*animation \([0-9]*\).*/\1/p' | tail -1; }
 NERR=$ROOT/tools/bench/normal_error.mjs
 measure() {  # label file
   local r n
@@ -47,19 +54,19 @@ measure() {  # label file
   # Morphed normals: 99.9th percentile and mean angle error, degrees (tools/bench/normal_error.mjs).
   n=$(node "$NERR" "$REF" "$2" --json 2>/dev/null | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{
     try{const r=JSON.parse(s).morphed;console.log(r.p999.toFixed(2)+"/"+r.mean.toFixed(3))}catch(e){console.log("n/a")}})')
-  if [ -z "$r" ]; then row "$1" "$(stat -c %s "$2")" n/a n/a "$n"; return; fi
+  if [ -z "$r" ]; then row "$1" "$(stat -c %s "$2")" n/a n/a "$n" "$(anim_bytes "$2")"; return; fi
   read -r abs rel < <(echo "$r" | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>{const r=JSON.parse(s);
     if(r.unmatched){console.log("unmatched -");return;}const e=Math.max(r.base.max,r.morphed.max);
     console.log(e.toExponential(3)+" "+(e/Number(process.argv[1])).toExponential(2))})' "$DIAG")
-  row "$1" "$(stat -c %s "$2")" "$abs" "$rel" "$n"
+  row "$1" "$(stat -c %s "$2")" "$abs" "$rel" "$n" "$(anim_bytes "$2")"
 }
 echo "rig: $RIG (diagonal $DIAG m)"
-row file bytes "max err m" "err/diag" "normal 99.9%/mean"
+row file bytes "max err m" "err/diag" "normal 99.9%/mean" "anim bytes"
 ours() {  # label, options...
   local label=$1; shift
   local f
   f="$OUT/ours-$(echo "$label" | tr -c 'a-z0-9' '-').glb"
-  "$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale "$SCALE" --quantize --compress meshopt "$@" "${EXTRA[@]}" \
+  "$BIN" build "$NEUTRAL" --targets-dir "$RIG" --scale "$SCALE" --quantize --compress meshopt "$@" "${ANIMATION[@]}" "${EXTRA[@]}" \
     -o "$f" >/dev/null 2>&1
   measure "$label" "$f"
 }

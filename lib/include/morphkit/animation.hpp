@@ -37,6 +37,9 @@ struct AnimationOptions {
     // --target-engine assimp; false keeps STEP samplers.
     bool stepHolds = false;
     AnimationChannels channels = AnimationChannels::Weights;  // --animation-channels
+    // The build writes weights outputs as normalized integers (BuildOptions::weightOutputs, copied
+    // here by buildFile): capture and speech fits then leave room for their rounding.
+    bool normalizedWeights = false;
 };
 
 // "step", "linear", "hermite", "catmull-rom", "cubic"; nullopt for anything else.

@@ -39,6 +39,10 @@ struct CaptureOptions {
     // Fit each driven target on its own (a ClipChannel each, the same tolerance), for
     // AnimationChannels::Pointer; set from AnimationOptions::channels by planClips.
     bool perTarget = false;
+    // The keys will be stored as normalized integers (BuildOptions::weightOutputs): fit within the
+    // tolerance less 16-bit rounding, and keep the clip float where the stored keys would still
+    // leave the tolerance at some row. Set from AnimationOptions::normalizedWeights by planClips.
+    bool normalizedOutputs = false;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -145,6 +149,15 @@ struct FittedClip {
 MORPHKIT_API Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& times,
                                         const std::vector<std::vector<double>>& curves, FitMode mode,
                                         double tolerance, double fps);
+
+// fitClip for a clip whose outputs the build stores as normalized integers (`normalized`, from
+// CaptureOptions::normalizedOutputs; weight_storage.hpp): the keys as stored, rounded, must stay
+// within `tolerance` at every row. Fitted at `tolerance` first; where the rounded keys leave it,
+// fitted again at `tolerance` less 16-bit rounding (1.5e-5); where even those leave it, the first
+// fit is kept with Clip::floatOutputs. The report's maxError is that of the keys as stored.
+MORPHKIT_API Result<FittedClip> fitClipStored(const std::string& name, const std::vector<double>& times,
+                                              const std::vector<std::vector<double>>& curves, FitMode mode,
+                                              double tolerance, double fps, bool normalized);
 // Largest |clip(times[row]) - curves[target][row]|, the clip evaluated by evaluateSampler (the
 // evaluator `morphkit sample` uses); fills worst target and time.
 MORPHKIT_API double clipError(const Clip& clip, const std::vector<double>& times,

@@ -58,6 +58,9 @@ struct InspectAnimation {
     // and the pointers to any other property: kept by the editing commands, not read.
     size_t pointerChannels = 0;
     std::vector<std::string> otherPointers;
+    // A weights sampler output stored as normalized integers (--weight-outputs normalized, or
+    // another tool's quantized animation): the engines that read it as float are in docs/engines.md.
+    bool normalizedOutputs = false;
 };
 // What `build --quantize` measured against the float data and recorded in asset.extras.morphkit.
 struct InspectQuantization {

@@ -144,5 +144,7 @@ MORPHKIT_API const char* morphRoundingName(MorphRounding mode);
 MORPHKIT_API std::optional<MorphRounding> morphRoundingFromName(const std::string& name);
 MORPHKIT_API const char* meshoptExtensionName(MeshoptExtension extension);
 MORPHKIT_API std::optional<MeshoptExtension> meshoptExtensionFromName(const std::string& name);
+MORPHKIT_API const char* weightOutputsName(WeightOutputs outputs);
+MORPHKIT_API std::optional<WeightOutputs> weightOutputsFromName(const std::string& name);
 
 }  // namespace morphkit

@@ -225,6 +225,9 @@ struct Clip {
     // the clip owns, each its own sampler on /nodes/{n}/weights/{target}. When not empty, it is
     // what is written, and times/values/tangents above are empty.
     std::vector<ClipChannel> channels;
+    // With WeightOutputs::Normalized: keep this clip's weights outputs float all the same. Set by a
+    // capture or speech fit whose keys, rounded as stored, would leave its tolerance at some row.
+    bool floatOutputs = false;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -244,6 +247,11 @@ enum class MeshoptExtension { Ext, Khr };
 // would otherwise leave (the grid for --position-error E is then 2E / sqrt(3): every base and morphed
 // position within E, Euclidean).
 enum class MorphRounding { Delta, Position, Bounded };
+// How `weights` animation sampler outputs are stored (docs/compression.md, "Compact animation"):
+// float, or normalized integers where a clip's values (tangents included) allow: UNSIGNED_SHORT
+// when all are in [0, 1], SHORT within [-1, 1] (8-bit where that rounds no worse than 16-bit's
+// half step), float otherwise. The glTF 2.0 core spec allows all four for weights.
+enum class WeightOutputs { Float, Normalized };
 
 struct BuildOptions {
     float scale = 1.0f;                   // multiplies positions and deltas (cm -> m: 0.01)
@@ -269,6 +277,7 @@ struct BuildOptions {
                                           // (false: float when any component leaves [-1, 1])
     Compression compress = Compression::None;
     MeshoptExtension meshoptExtension = MeshoptExtension::Ext;  // with Compression::Meshopt only
+    WeightOutputs weightOutputs = WeightOutputs::Float;        // --weight-outputs
     // Drop TEXCOORD_0 from primitives whose material has no texture, welding the vertices that then
     // coincide (same OBJ position and normal); a warning names what was dropped. gltfpack does this.
     bool dropUnusedTexcoords = false;

@@ -149,7 +149,9 @@ Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag
         if (!p) return p.error();
         plan = std::move(p.value());
     }
-    auto clips = planClips(options.clips, plan ? plan->controls : namesOf(options.targets), options.build.limits,
+    ClipInputs clipInputs = options.clips;  // fits leave room for normalized outputs' rounding
+    clipInputs.animation.normalizedWeights = options.build.weightOutputs == WeightOutputs::Normalized;
+    auto clips = planClips(clipInputs, plan ? plan->controls : namesOf(options.targets), options.build.limits,
                            timeline, diag, report.captures);
     if (!clips) return clips.error();
     if (plan) {
@@ -223,7 +225,9 @@ Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnosti
 
     BuildReport report;
     Timeline timeline;
-    auto clips = planClips(options.clips, names, options.build.limits, timeline, diag, report.captures);
+    ClipInputs clipInputs = options.clips;  // fits leave room for normalized outputs' rounding
+    clipInputs.animation.normalizedWeights = options.build.weightOutputs == WeightOutputs::Normalized;
+    auto clips = planClips(clipInputs, names, options.build.limits, timeline, diag, report.captures);
     if (!clips) return clips.error();
     const auto t0 = Clock::now();
     // The stages importRig runs, on the arrays (one thread: there is no text to parse).

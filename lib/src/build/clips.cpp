@@ -13,9 +13,10 @@ namespace {
 Error usage(const std::string& what, const std::string& advice) { return Error{ErrorKind::Usage, "", 0, what, advice}; }
 
 Result<CaptureSummary> fitTake(const std::string& path, const std::string& name, CaptureOptions options,
-                               AnimationChannels written, const std::vector<std::string>& targetNames,
+                               AnimationChannels written, bool normalized, const std::vector<std::string>& targetNames,
                                const Limits& limits, Diagnostics& diag, Clip& clip) {
     options.perTarget = written == AnimationChannels::Pointer;
+    options.normalizedOutputs = normalized && !options.perTarget;  // pointer clips stay float (gltf_build.cpp)
     auto loaded = loadCaptureClip(path, name, targetNames, options, limits, diag);
     if (!loaded) return loaded.error();
     CaptureClip& c = loaded.value();
@@ -28,10 +29,11 @@ Result<CaptureSummary> fitTake(const std::string& path, const std::string& name,
 }
 
 Result<CaptureSummary> fitSpeech(const std::string& path, const std::string& name, const SpeechOptions& options,
-                                 CaptureOptions fit, AnimationChannels written,
+                                 CaptureOptions fit, AnimationChannels written, bool normalized,
                                  const std::vector<std::string>& targetNames, const Limits& limits, Diagnostics& diag,
                                  const Clip* over, Clip& clip) {
     fit.perTarget = written == AnimationChannels::Pointer;  // keys per target, as a capture take's
+    fit.normalizedOutputs = normalized && !fit.perTarget;
     auto loaded = loadSpeechClip(path, name, targetNames, options, fit, limits, diag, over);
     if (!loaded) return loaded.error();
     SpeechClip& c = loaded.value();
@@ -118,15 +120,18 @@ Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeli
         auto over = overClip(tc, clips);
         if (!over) return over.error();
         auto s = tc.speech ? fitSpeech(tc.path, tc.name, tc.speechOptions, tc.options, in.animation.channels,
+                                       in.animation.normalizedWeights,
                                        targetNames, limits, diag, over.value(), clip)
-                           : fitTake(tc.path, tc.name, tc.options, in.animation.channels, targetNames, limits, diag, clip);
+                           : fitTake(tc.path, tc.name, tc.options, in.animation.channels, in.animation.normalizedWeights,
+                                     targetNames, limits, diag, clip);
         if (!s) return s.error();
         clips.insert(clips.begin() + long(std::min(tc.position, clips.size())), std::move(clip));
         summaries.push_back(s.value());
     }
     for (const auto& take : in.captures) {
         Clip clip;
-        auto s = fitTake(take, in.clipName, in.capture, in.animation.channels, targetNames, limits, diag, clip);
+        auto s = fitTake(take, in.clipName, in.capture, in.animation.channels, in.animation.normalizedWeights,
+                         targetNames, limits, diag, clip);
         if (!s) return s.error();
         clips.push_back(std::move(clip));
         summaries.push_back(s.value());
@@ -134,7 +139,7 @@ Result<std::vector<Clip>> withCaptureClips(std::vector<Clip> clips, const Timeli
     if (!in.speech.empty()) {
         Clip clip;
         auto s = fitSpeech(in.speech, in.captures.empty() ? in.clipName : "", in.speechOptions, in.capture,
-                           in.animation.channels, targetNames, limits, diag, nullptr, clip);
+                           in.animation.channels, in.animation.normalizedWeights, targetNames, limits, diag, nullptr, clip);
         if (!s) return s.error();
         clips.push_back(std::move(clip));
         summaries.push_back(s.value());

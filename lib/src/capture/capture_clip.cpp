@@ -45,7 +45,8 @@ Result<CaptureClip> loadCaptureClip(const std::string& path, const std::string& 
     auto fitted = options.perTarget
                       ? fitClipChannels(name, take.value().times, curves, driven, options.fit, options.tolerance,
                                         take.value().fps)
-                      : fitClip(name, take.value().times, curves, options.fit, options.tolerance, take.value().fps);
+                      : fitClipStored(name, take.value().times, curves, options.fit, options.tolerance, take.value().fps,
+                                      options.normalizedOutputs);
     if (!fitted) {
         Error e = fitted.error();
         if (e.file.empty()) e.file = path;

@@ -12,6 +12,7 @@
 // in the report.
 #include "morphkit/morphkit.hpp"
 #include "io/name_table.hpp"
+#include "anim/weight_storage.hpp"
 
 #include <algorithm>
 #include <array>
@@ -346,6 +347,49 @@ Result<FittedClip> fitClip(const std::string& name, const std::vector<double>& t
     r.maxError = clipError(clip, times, curves, r.worstTarget, r.worstTime);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
+}
+
+namespace {
+
+// The clip as a reader decodes it when stored normalized: values and tangents rounded as
+// gltf_build.cpp stores them (one storage for the whole sampler output).
+bool roundAsStored(Clip& clip, size_t n) {
+    const WeightStorage storage = chooseWeightStorage(samplerOutput(clip, n));
+    if (!storage.normalized()) return false;
+    for (auto* v : {&clip.values, &clip.inTangents, &clip.outTangents})
+        for (float& x : *v) x = storedWeight(x, storage);
+    return true;
+}
+
+}  // namespace
+
+Result<FittedClip> fitClipStored(const std::string& name, const std::vector<double>& times,
+                                 const std::vector<std::vector<double>>& curves, FitMode mode, double tolerance,
+                                 double fps, bool normalized) {
+    auto first = fitClip(name, times, curves, mode, tolerance, fps);
+    if (!first || !normalized) return first;
+    const size_t n = curves.size();
+    // Whether `f`'s keys, as stored, stay within the tolerance; if so its report says what they do.
+    auto storedWithin = [&](FittedClip& f) {
+        Clip stored = f.clip;
+        if (!roundAsStored(stored, n)) return true;  // stays float: nothing rounds
+        size_t worstTarget = 0;
+        double worstTime = 0;
+        const double e = clipError(stored, times, curves, worstTarget, worstTime);
+        if (!(e <= tolerance)) return false;
+        f.report.maxError = e, f.report.worstTarget = worstTarget, f.report.worstTime = worstTime;
+        return true;
+    };
+    if (storedWithin(first.value())) return first;
+    const double room = std::min(tolerance, kSnorm16Rounding);
+    auto second = fitClip(name, times, curves, mode, tolerance - room, fps);
+    if (second && storedWithin(second.value())) {
+        second.value().report.tolerance = tolerance;
+        second.value().report.seconds += first.value().report.seconds;
+        return second;
+    }
+    first.value().clip.floatOutputs = true;
+    return first;
 }
 
 }  // namespace morphkit

@@ -272,6 +272,47 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
         targetOf[v] = views[v].value("target", 0);
         strideOf[v] = views[v].value("byteStride", elementSize[v]);
     }
+    // Animation views (no target): outputs are encoded one key's weights per element (rounded up to
+    // 4 bytes, as gltf_build.cpp lays them out), so each byte position follows one target through
+    // time; 16- and 8-bit outputs need it, since a 2-byte element is not an ATTRIBUTES stride.
+    // Times and anything else keep their element size, or 4 where that is not a stride.
+    {
+        const json& accessors = doc["accessors"];
+        std::vector<size_t> animStride(views.size(), 0);
+        std::vector<bool> conflict(views.size(), false), animation(views.size(), false);
+        auto accessorAt = [&](const json& i) -> const json* {
+            return i.is_number_unsigned() && i.get<size_t>() < accessors.size() ? &accessors[i.get<size_t>()] : nullptr;
+        };
+        for (const auto& anim : doc.value("animations", json::array()))
+            for (const auto& smp : anim.value("samplers", json::array())) {
+                const json* in = smp.contains("input") ? accessorAt(smp["input"]) : nullptr;
+                const json* out = smp.contains("output") ? accessorAt(smp["output"]) : nullptr;
+                for (const json* a : {in, out})
+                    if (a && a->contains("bufferView") && (*a)["bufferView"].get<size_t>() < views.size())
+                        animation[(*a)["bufferView"].get<size_t>()] = true;
+                if (!in || !out || !out->contains("bufferView") || out->contains("sparse")) continue;
+                const size_t v = (*out)["bufferView"];
+                if (v >= views.size()) continue;
+                const size_t keys = in->value("count", size_t(0)), count = out->value("count", size_t(0));
+                const size_t per = smp.value("interpolation", std::string("LINEAR")) == "CUBICSPLINE" ? 3 : 1;
+                const size_t cb = componentBytes(out->value("componentType", 5126u));
+                size_t stride = 0;
+                if (keys > 0 && count % (keys * per) == 0 && out->value("type", std::string()) == "SCALAR") {
+                    const size_t element = count / (keys * per) * cb;
+                    stride = element % 4 == 0 ? element : (2 * element) % 4 == 0 ? 2 * element : 4 * element;
+                    if (stride == 0 || stride > 256) stride = 4;
+                }
+                if (stride == 0 || out->value("byteOffset", size_t(0)) % stride != 0 ||
+                    (animStride[v] != 0 && animStride[v] != stride))
+                    conflict[v] = true;
+                animStride[v] = stride;
+            }
+        for (size_t v = 0; v < views.size(); ++v) {
+            if (!animation[v] || targetOf[v] != 0 || views[v].contains("byteStride") || sparsePart[v]) continue;
+            if (animStride[v] != 0 && !conflict[v] && lengthOf[v] % animStride[v] == 0) strideOf[v] = animStride[v];
+            else if (strideOf[v] % 4 != 0 && lengthOf[v] % 4 == 0) strideOf[v] = 4;
+        }
+    }
     std::atomic<size_t> next{0};
     auto work = [&]() {
         for (size_t v = next++; v < views.size(); v = next++) {

@@ -22,6 +22,7 @@ enum Feature : unsigned {
     kCubicSlopedKeys = 1u << 9,  // CUBICSPLINE keys strictly between their neighbours (Blender: sloped auto handles)
     kStepWeights = 1u << 10,     // STEP weights samplers (assimp's keys carry no interpolation mode)
     kPointerWeights = 1u << 11,  // KHR_animation_pointer channels on weights (--animation-channels pointer)
+    kNormalizedWeights = 1u << 12,  // weights outputs as normalized integers (--weight-outputs normalized)
 };
 
 // Weights computed in float (a sum of products) land within a few float steps of 1 or 0: a
@@ -44,7 +45,8 @@ constexpr EngineInfo kEngines[] = {
          kPointerWeights},
     // Debian's libassimp5 links libdraco: its glTF importer reads KHR_draco_mesh_compression.
     {Engine::Assimp, "assimp", "assimp 5.2.5",
-     kCubicWeights | kStepWeights | kQuantized | kMeshopt | kNegativeWeights | kKtx2Textures | kPointerWeights},
+     kCubicWeights | kStepWeights | kQuantized | kMeshopt | kNegativeWeights | kKtx2Textures | kPointerWeights |
+         kNormalizedWeights},
 };
 
 const EngineInfo& infoOf(Engine engine) {
@@ -70,6 +72,8 @@ const char* effectOf(Feature f, Engine engine) {
             return "KHR_animation_pointer channels on morph weights are not played: per-target clips do not move "
                    "(tests/e2e/pointer.test.mjs)";
         case kQuantized: return "KHR_mesh_quantization positions are read as garbage";
+        case kNormalizedWeights:
+            return "weights outputs stored as normalized integers are not read as weights (tests/e2e/engines.test.mjs)";
         case kMeshopt: return "EXT_meshopt_compression files are refused";
         case kDraco: return "KHR_draco_mesh_compression files are refused";
         case kSparse: return "sparse target accessors are misread";
@@ -142,6 +146,10 @@ Result<std::vector<std::string>> applyEnginePreset(Engine engine, BuildOptions& 
         clips.animation.channels = AnimationChannels::Weights;
         set.push_back("{animationChannels} weights (the engine reads no KHR_animation_pointer channels)");
     }
+    if ((misreads & kNormalizedWeights) && build.weightOutputs == WeightOutputs::Normalized) {
+        build.weightOutputs = WeightOutputs::Float;
+        set.push_back("{weightOutputs} float (the engine does not read normalized weight outputs)");
+    }
     if ((misreads & kStepWeights) && !clips.animation.stepHolds) {
         clips.animation.stepHolds = true;
         set.push_back("STEP clips as LINEAR keys holding each value until the next key");
@@ -191,6 +199,10 @@ std::vector<Warning> engineWarnings(const InspectReport& report, Engine engine) 
                 "animation '" + a.name + "' has " + std::to_string(a.pointerChannels) +
                     " KHR_animation_pointer weight channels",
                 "rebuild with {animationChannels} weights (or {targetEngine}), each clip then holding every target");
+    for (const auto& a : report.animations)
+        if (a.normalizedOutputs)
+            add(kNormalizedWeights, "animation '" + a.name + "' stores its weights as normalized integers",
+                "rebuild with {weightOutputs} float (or {targetEngine})");
     for (const auto& a : report.animations)
         if (has(a, "STEP"))
             add(kStepWeights, "animation '" + a.name + "' is STEP",

@@ -19,6 +19,7 @@
 #include "mesh/mesh.hpp"
 #include "io/input.hpp"
 #include "compress/compress.hpp"
+#include "anim/weight_storage.hpp"
 
 namespace morphkit {
 namespace {
@@ -357,20 +358,6 @@ int addIndices(BufferWriter& w, const std::vector<uint32_t>& idx, size_t vertexC
     return w.addAccessor(std::move(acc));
 }
 
-int addScalars(BufferWriter& w, const std::vector<float>& v, bool withBounds) {
-    tinygltf::Accessor acc;
-    acc.bufferView = w.addView(v.data(), v.size() * 4, 0);
-    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    acc.type = TINYGLTF_TYPE_SCALAR;
-    acc.count = v.size();
-    if (withBounds && !v.empty()) {
-        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-        acc.minValues = {double(*lo)};
-        acc.maxValues = {double(*hi)};
-    }
-    return w.addAccessor(std::move(acc));
-}
-
 // The shortest decimal that reads back as the same float: a .mtl's "Kd 0.6" is written as 0.6,
 // not as 0.6000000238418579 (the float widened to double).
 double shortestDecimal(float f) {
@@ -629,7 +616,74 @@ Result<Unit> addPointerClip(tinygltf::Model& model, BufferWriter& w, const Clip&
     return Unit{};
 }
 
-Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, size_t targets) {
+// The weights clips' data (compact animation, docs/compression.md): every clip's key times in one
+// bufferView, clips with equal times sharing one input accessor, and the outputs in one view per
+// storage type (float, or normalized 16/8-bit, weight_storage.hpp). The views are added after the
+// last clip (`finish`), so the accessors get their bufferView then. Each output starts at a
+// multiple of `stride`: one key's weights rounded up to 4 bytes (at most 256), the element the
+// meshopt pass encodes with, so that each byte position follows one target through time.
+struct AnimationData {
+    struct Part {
+        std::vector<uint8_t> bytes;
+        std::vector<int> accessors;
+        size_t stride = 4;
+    };
+    std::vector<float> inputs;
+    std::vector<int> inputAccessors;
+    std::map<std::vector<float>, int> inputOf;  // key times -> accessor
+    std::map<int, Part> outputs;                // componentType -> part
+
+    static size_t strideOf(size_t targets, size_t bytes) {
+        const size_t element = targets * bytes;
+        const size_t s = element % 4 == 0 ? element : (2 * element) % 4 == 0 ? 2 * element : 4 * element;
+        return s == 0 || s > 256 ? 4 : s;
+    }
+    int input(BufferWriter& w, const std::vector<float>& times) {
+        if (auto it = inputOf.find(times); it != inputOf.end()) return it->second;
+        tinygltf::Accessor acc;
+        acc.byteOffset = inputs.size() * 4;
+        acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+        acc.type = TINYGLTF_TYPE_SCALAR;
+        acc.count = times.size();
+        const auto [lo, hi] = std::minmax_element(times.begin(), times.end());
+        acc.minValues = {double(*lo)};
+        acc.maxValues = {double(*hi)};
+        inputs.insert(inputs.end(), times.begin(), times.end());
+        const int a = w.addAccessor(std::move(acc));
+        inputAccessors.push_back(a);
+        inputOf.emplace(times, a);
+        return a;
+    }
+    int output(BufferWriter& w, const std::vector<float>& values, WeightStorage storage, size_t targets) {
+        Part& p = outputs[storage.componentType];
+        p.stride = strideOf(targets, storage.bytes());
+        p.bytes.resize((p.bytes.size() + p.stride - 1) / p.stride * p.stride, 0);
+        tinygltf::Accessor acc;
+        acc.byteOffset = p.bytes.size();
+        acc.componentType = storage.componentType;
+        acc.normalized = storage.normalized();
+        acc.type = TINYGLTF_TYPE_SCALAR;
+        acc.count = values.size();
+        appendWeights(p.bytes, values, storage);
+        const int a = w.addAccessor(std::move(acc));
+        p.accessors.push_back(a);
+        return a;
+    }
+    void finish(BufferWriter& w) {
+        if (!inputs.empty()) {
+            const int view = w.addView(inputs.data(), inputs.size() * 4, 0);
+            for (int a : inputAccessors) w.model.accessors[size_t(a)].bufferView = view;
+        }
+        for (auto& [type, p] : outputs) {
+            p.bytes.resize((p.bytes.size() + p.stride - 1) / p.stride * p.stride, 0);
+            const int view = w.addView(std::move(p.bytes), 0);
+            for (int a : p.accessors) w.model.accessors[size_t(a)].bufferView = view;
+        }
+    }
+};
+
+Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, AnimationData& data, const Clip& clip, size_t targets,
+                     WeightOutputs outputs) {
     if (!clip.channels.empty()) return addPointerClip(model, w, clip, targets);
     const size_t keys = clip.times.size();
     const bool cubic = clip.interpolation == Interpolation::CubicSpline;
@@ -659,11 +713,13 @@ Result<Unit> addClip(tinygltf::Model& model, BufferWriter& w, const Clip& clip, 
             range(clip.outTangents);
         }
     }
+    const WeightStorage storage =
+        outputs == WeightOutputs::Normalized && !clip.floatOutputs ? chooseWeightStorage(out) : WeightStorage{};
     tinygltf::Animation anim;
     anim.name = clip.name;
     tinygltf::AnimationSampler sampler;
-    sampler.input = addScalars(w, clip.times, true);
-    sampler.output = addScalars(w, out, false);
+    sampler.input = data.input(w, clip.times);
+    sampler.output = data.output(w, out, storage, targets);
     sampler.interpolation = samplerName(clip.interpolation);
     anim.samplers.push_back(sampler);
     tinygltf::AnimationChannel channel;
@@ -768,8 +824,11 @@ Result<tinygltf::Model> assembleModel(const Asset& input, const BuildOptions& op
     for (size_t p = 0; p < asset.mesh.primitives.size(); ++p)
         if (auto ok = addPrimitive(model, w, asset, p, enc, sparse, draco, workerCount(options), release); !ok)
             return ok.error();
+    AnimationData animation;
     for (const Clip& clip : asset.clips)
-        if (auto ok = addClip(model, w, clip, asset.targets.size()); !ok) return ok.error();
+        if (auto ok = addClip(model, w, animation, clip, asset.targets.size(), options.weightOutputs); !ok)
+            return ok.error();
+    animation.finish(w);
     // Not required: an engine without it plays no per-target clip but shows the mesh.
     if (std::any_of(asset.clips.begin(), asset.clips.end(), [](const Clip& c) { return !c.channels.empty(); }))
         model.extensionsUsed.push_back("KHR_animation_pointer");

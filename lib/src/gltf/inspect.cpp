@@ -172,6 +172,8 @@ InspectAnimation inspectAnimation(const tinygltf::Model& model, const tinygltf::
         }
         if (ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size()) continue;
         const auto& s = anim.samplers[size_t(ch.sampler)];
+        if (s.output >= 0 && size_t(s.output) < model.accessors.size() && model.accessors[size_t(s.output)].normalized)
+            out.normalizedOutputs = true;
         int comps = 0;
         auto values = readAccessor(model, s.output, comps);
         if (!values) continue;

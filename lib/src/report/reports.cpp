@@ -51,7 +51,8 @@ nlohmann::json inspectJson(const InspectReport& r) {
                                    {"interpolations", a.interpolations}, {"curve", a.curve}, {"fps", a.fps},
                                    {"channels", a.channels}, {"minWeight", a.minWeight}, {"maxWeight", a.maxWeight},
                                    {"cubicTangents", a.cubicTangents}, {"cubicSlopedKeys", a.cubicSlopedKeys},
-                                   {"pointerChannels", a.pointerChannels}, {"otherPointers", a.otherPointers}});
+                                   {"pointerChannels", a.pointerChannels}, {"otherPointers", a.otherPointers},
+                                   {"normalizedOutputs", a.normalizedOutputs}});
     return j;
 }
 

@@ -204,6 +204,16 @@ std::vector<OptionSpec> compressRows() {
                               {"ext", "khr"}),
                       "compress", false),
                 kCompress),
+        // Compact animation (issue 26): this row, its name pair (option_values.cpp), weight_storage.cpp.
+        grouped(choices(row("weightOutputs", OptionType::Choice, all, "options",
+                            "float, or normalized: weights animation outputs as normalized 16-bit integers where a "
+                            "clip's values and tangents allow (unsigned in [0, 1], signed in [-1, 1]; within "
+                            "7.7e-6 / 1.6e-5 weight), 8-bit where that rounds no worse, else float; fitted takes "
+                            "leave room for the rounding within {fitTolerance} (docs/compression.md)",
+                            [](const B& o) -> V { return std::string(weightOutputsName(o.build.weightOutputs)); },
+                            [](B& o, const V& v) { o.build.weightOutputs = *weightOutputsFromName(text(v)); }),
+                        {"float", "normalized"}),
+                kCompress),
         grouped(row("dropUnusedTexcoords", OptionType::Flag, all, "options",
                     "Drop TEXCOORD_0 from primitives whose material has no texture and weld the vertices that then "
                     "coincide (a warning says what was dropped; gltfpack does this by default)",

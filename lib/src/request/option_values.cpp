@@ -38,6 +38,7 @@ const Names<Compression> kCompression{
 const Names<MorphRounding> kRounding{{{MorphRounding::Delta, "delta"}, {MorphRounding::Position, "position"},
                                    {MorphRounding::Bounded, "bounded"}}};
 const Names<MeshoptExtension> kMeshoptExtension{{{MeshoptExtension::Ext, "ext"}, {MeshoptExtension::Khr, "khr"}}};
+const Names<WeightOutputs> kWeightOutputs{{{WeightOutputs::Float, "float"}, {WeightOutputs::Normalized, "normalized"}}};
 const Names<AnimationChannels> kAnimationChannels{{{AnimationChannels::Weights, "weights"},
                                                     {AnimationChannels::Pointer, "pointer"}}};
 
@@ -121,6 +122,8 @@ const char* morphRoundingName(MorphRounding m) { return kRounding.name(m); }
 std::optional<MorphRounding> morphRoundingFromName(const std::string& n) { return kRounding.parse(n); }
 const char* meshoptExtensionName(MeshoptExtension m) { return kMeshoptExtension.name(m); }
 std::optional<MeshoptExtension> meshoptExtensionFromName(const std::string& n) { return kMeshoptExtension.parse(n); }
+const char* weightOutputsName(WeightOutputs w) { return kWeightOutputs.name(w); }
+std::optional<WeightOutputs> weightOutputsFromName(const std::string& n) { return kWeightOutputs.parse(n); }
 const char* animationChannelsName(AnimationChannels c) { return kAnimationChannels.name(c); }
 std::optional<AnimationChannels> animationChannelsFromName(const std::string& n) { return kAnimationChannels.parse(n); }
 

@@ -177,7 +177,8 @@ Result<SpeechClip> framesClip(const SpeechTrack& track, const std::string& name,
     SpeechCurves rows{take.times, targetCurves(take, mapping.value(), targetNames.size())};
     const std::vector<size_t> drivenList(driven.begin(), driven.end());
     if (over) playOver(rows, drivenList, *over);  // at the frames' times only
-    auto fitted = fitClip(name, rows.times, rows.curves, fit.fit, fit.tolerance, take.fps);
+    auto fitted = fitClipStored(name, rows.times, rows.curves, fit.fit, fit.tolerance, take.fps,
+                                fit.normalizedOutputs && !fit.perTarget);
     if (!fitted) return fitted.error();
     return SpeechClip{std::move(fitted.value()), track.file, track.format, take.times.size(), channels.size(),
                       drivenList};
@@ -209,7 +210,8 @@ Result<SpeechClip> loadSpeechClip(const std::string& path, const std::string& cl
         auto mapping = mapSpeech(track.value(), targetNames, map ? &*map : nullptr, fit.strict, diag);
         if (!mapping) return mapping.error();
         const SpeechCurves rows = curvesAt(track.value(), mapping.value(), targetNames.size(), options, over);
-        auto fitted = fitClip(name, rows.times, rows.curves, fit.fit, fit.tolerance, kSpeechRowsPerSecond);
+        auto fitted = fitClipStored(name, rows.times, rows.curves, fit.fit, fit.tolerance, kSpeechRowsPerSecond,
+                                    fit.normalizedOutputs && !fit.perTarget);
         if (!fitted) clip = fitted.error();
         else
             clip = SpeechClip{std::move(fitted.value()), path, track.value().format, track.value().cues.size(),
