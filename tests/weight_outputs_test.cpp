@@ -30,7 +30,6 @@ Asset quadRig(size_t targets) {
     Primitive p;
     p.material = 0;
     p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
-    p.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
     p.objPosition = p.objCorner = {0, 1, 2, 3};
     p.indices = {0, 1, 3, 0, 3, 2};
     a.mesh.primitives.push_back(p);
@@ -230,7 +229,10 @@ TEST_CASE("a fitted take stored normalized stays within its tolerance at every r
             size_t wt = 0;
             double at = 0;
             const double e = clipError(stored, times, curves, wt, at);
-            CHECK(e <= tolerance + 1e-7);  // float rounding of the key values themselves
+            // Within the tolerance, or (tolerance 0) within what the float keys themselves keep.
+            auto plain = fitClip("take", times, curves, mode, tolerance, 60);
+            REQUIRE(plain.ok());
+            CHECK(e <= std::max(tolerance, plain.value().report.maxError) + 1e-12);
             CHECK(fit.value().report.maxError == Approx(e).margin(1e-9));
             CHECK(fit.value().report.tolerance == tolerance);
             if (tolerance == 1e-3 && mode != FitMode::Hermite) CHECK(s.normalized());  // room to spare

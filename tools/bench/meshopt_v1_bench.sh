@@ -25,7 +25,8 @@ if [ -n "${WEIGHTS:-}" ]; then EXTRA+=(--weight-outputs "$WEIGHTS"); fi
 BIN=${MORPHKIT_BIN:-$ROOT/build/morphkit}
 ERR=$ROOT/tools/bench/position_error.mjs
 GLTFPACK13=$ROOT/node_modules/gltfpack/cli.js
-NEUTRAL=$(ls "$RIG"/generic_neutral_mesh.obj "$RIG"/neutral.obj 2>/dev/null | head -1 || true)
+# NEUTRAL=FILE names the neutral when RIG has none (samples/head/arkit: samples/head/neutral.obj).
+NEUTRAL=${NEUTRAL:-$(ls "$RIG"/generic_neutral_mesh.obj "$RIG"/neutral.obj 2>/dev/null | head -1 || true)}
 [ -n "$NEUTRAL" ] || { echo "meshopt_v1_bench: no generic_neutral_mesh.obj or neutral.obj in $RIG" >&2; exit 2; }
 [ -f "$GLTFPACK13" ] || { echo "meshopt_v1_bench: $GLTFPACK13 is absent (npm ci)" >&2; exit 2; }
 OUT=$(mktemp -d)
