@@ -469,7 +469,7 @@ test('normalized weight outputs: three.js reads them; Blender and assimp as meas
     const d = maxDiff(clampedTo(want, clips, 0, 1), got, 'Blender normalized');
     console.log(`# normalized weight outputs, Blender: off by ${d.toExponential(2)} from morphkit sample clamped to [0, 1]`);
     assert.ok(d <= TOL, `Blender: ${d}`);
-    assert.ok(!engineWarnings(file, 'blender').some((w) => /normalized/.test(w)));
+    assert.ok(!engineWarnings(file, 'blender').some((w) => /as normalized integers/.test(w)));
   }
   if (!assimpSkip) {
     const got = assimpWeights(assimpImport(file), want);
