@@ -184,7 +184,7 @@ TEST_CASE("normalized outputs where a clip allows, float where not; sample reads
         CHECK(one.bytes == two.bytes);
         CHECK(largestDifference(one.sample, c.sample) == 0);  // lossless on top of the rounding
         // Every animation view is compressed (ATTRIBUTES), the 16- and 8-bit ones included, with
-        // one key's weights per element: 6 x 2 = 12 bytes (USHORT), 6 x 1 -> 12 (two keys, UBYTE).
+        // one key's weights per element (6 x 2 = 12 bytes USHORT, 6 x 1 -> 12: two keys, UBYTE) or 4.
         const char* name = e == MeshoptExtension::Khr ? "KHR_meshopt_compression" : "EXT_meshopt_compression";
         std::set<int> compressedTypes;
         for (size_t a = 0; a < want.size(); ++a) {
@@ -195,7 +195,10 @@ TEST_CASE("normalized outputs where a clip allows, float where not; sample reads
             const auto& ext = view["extensions"][name];
             CHECK(ext["mode"] == "ATTRIBUTES");
             const int type = acc["componentType"];
-            CHECK(ext["byteStride"] == (type == kFloat ? 24 : type == kUnsignedByte ? 12 : 12));
+            // One key per element, or 4 bytes where that codes smaller (CUBICSPLINE keys often do).
+            const size_t stride = ext["byteStride"];
+            CHECK((stride == (type == kFloat ? 24u : 12u) || stride == 4u));
+            CHECK(size_t(ext["count"]) * stride == size_t(view["byteLength"]));
             compressedTypes.insert(type);
         }
         CHECK(compressedTypes.size() == 4);

@@ -272,6 +272,7 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
         targetOf[v] = views[v].value("target", 0);
         strideOf[v] = views[v].value("byteStride", elementSize[v]);
     }
+    std::vector<size_t> otherStride(views.size(), 0);  // a second stride to try; the smaller stream is kept
     // Animation views (no target): outputs are encoded one key's weights per element (rounded up to
     // 4 bytes, as gltf_build.cpp lays them out), so each byte position follows one target through
     // time; 16- and 8-bit outputs need it, since a 2-byte element is not an ATTRIBUTES stride.
@@ -309,8 +310,12 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
             }
         for (size_t v = 0; v < views.size(); ++v) {
             if (!animation[v] || targetOf[v] != 0 || views[v].contains("byteStride") || sparsePart[v]) continue;
-            if (animStride[v] != 0 && !conflict[v] && lengthOf[v] % animStride[v] == 0) strideOf[v] = animStride[v];
-            else if (strideOf[v] % 4 != 0 && lengthOf[v] % 4 == 0) strideOf[v] = 4;
+            if (animStride[v] != 0 && !conflict[v] && lengthOf[v] % animStride[v] == 0) {
+                strideOf[v] = animStride[v];
+                if (animStride[v] != 4 && lengthOf[v] % 4 == 0) otherStride[v] = 4;  // whichever is smaller
+            } else if (strideOf[v] % 4 != 0 && lengthOf[v] % 4 == 0) {
+                strideOf[v] = 4;
+            }
         }
     }
     std::atomic<size_t> next{0};
@@ -349,15 +354,23 @@ Result<std::vector<uint8_t>> meshoptCompressGlb(const std::vector<uint8_t>& glbB
                     data = filtered.data();
                     e.octahedral = true;
                 }
-                if (khr) {
-                    e.bytes = encodeVertexStreamV1(data, count, stride);
-                } else {
-                    e.bytes.resize(meshopt_encodeVertexBufferBound(count, stride));
-                    e.bytes.resize(meshopt_encodeVertexBuffer(e.bytes.data(), e.bytes.size(), data, count, stride));
-                }
+                auto encode = [&](size_t n, size_t s) {
+                    if (khr) return encodeVertexStreamV1(data, n, s);
+                    std::vector<uint8_t> b(meshopt_encodeVertexBufferBound(n, s));
+                    b.resize(meshopt_encodeVertexBuffer(b.data(), b.size(), data, n, s));
+                    return b;
+                };
+                e.bytes = encode(count, stride);
                 e.kind = Encoded::Attributes;
                 e.count = count;
                 e.stride = stride;
+                // Animation outputs: one key per element suits LINEAR weights; CUBICSPLINE keys
+                // alternate in-tangents, values and out-tangents, which often code smaller 4 bytes
+                // at a time (neighbouring targets). Both are exact; the smaller is kept.
+                if (const size_t other = otherStride[v]; other != 0) {
+                    auto alt = encode(length / other, other);
+                    if (alt.size() < e.bytes.size()) e.bytes = std::move(alt), e.count = length / other, e.stride = other;
+                }
             }
         }
     };
