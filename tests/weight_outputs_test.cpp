@@ -205,6 +205,48 @@ TEST_CASE("normalized outputs where a clip allows, float where not; sample reads
     }
 }
 
+TEST_CASE("readers: inspect and targets --reorder read normalized outputs as sample does", "[weight_outputs]") {
+    const size_t n = 4;
+    Asset asset = quadRig(n);
+    asset.clips = {linearClip("unit", {0.0f, 1.0f}, randomWeights(2 * n, 0.0f, 1.0f, 8)),
+                   linearClip("signed", {0.0f, 1.0f}, randomWeights(2 * n, -0.9f, 0.9f, 9))};
+    BuildOptions compact;
+    compact.weightOutputs = WeightOutputs::Normalized;
+    const fs::path dir = fs::temp_directory_path() / ("morphkit_weight_readers_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const std::string in = (dir / "in.glb").string(), out = (dir / "out.glb").string();
+    auto files = encodeAsset(asset, compact, in);
+    REQUIRE(files.ok());
+    REQUIRE(writeFilesAtomically(files.value()).ok());
+    Diagnostics diag;
+    auto info = inspectFile(in, diag);
+    REQUIRE(info.ok());
+    REQUIRE(info.value().animations.size() == 2);
+    for (size_t a = 0; a < 2; ++a) {
+        CHECK(info.value().animations[a].normalizedOutputs);
+        float lo = 1, hi = -1;
+        for (float v : asset.clips[a].values) lo = std::min(lo, v), hi = std::max(hi, v);
+        CHECK(info.value().animations[a].minWeight == Approx(lo).margin(kSnorm16Rounding));
+        CHECK(info.value().animations[a].maxWeight == Approx(hi).margin(kSnorm16Rounding));
+    }
+    TargetsRequest r;
+    r.input = in;
+    r.output = out;
+    r.reorder = "t3,t2,t1,t0";
+    auto edited = runTargets(r, diag);
+    REQUIRE(edited.ok());
+    SampleOptions so;
+    so.fps = 10;
+    auto before = sampleFile(in, so, diag), after = sampleFile(out, so, diag);
+    REQUIRE(before.ok());
+    REQUIRE(after.ok());
+    for (size_t c = 0; c < 2; ++c)
+        for (size_t k = 0; k < before.value().clips[c].rows.size(); ++k)
+            for (size_t i = 0; i < n; ++i)
+                CHECK(after.value().clips[c].rows[k][n - 1 - i] == Approx(before.value().clips[c].rows[k][i]).margin(1e-7));
+    fs::remove_all(dir);
+}
+
 TEST_CASE("a fitted take stored normalized stays within its tolerance at every row", "[weight_outputs]") {
     // 6 s at 60 fps, two smooth channels in [0, 1] with a little noise.
     std::vector<double> times;
