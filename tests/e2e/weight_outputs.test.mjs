@@ -71,7 +71,7 @@ test('--weight-outputs normalized: normalized where a clip allows, float where n
       build(...HEAD_ARGS, '--timeline', timeline, '--weight-outputs', 'normalized', '--quantize', '--compress', 'meshopt',
         '--meshopt-extension', 'khr', '--threads', threads, '-o', path.join(f(`t${threads}`), `${stem}-khr-1.glb`));
     }
-    copyFileSync(path.join(f('t1'), `${stem}-khr-1.glb`), f(`${stem}-khr-1.glb`));
+    copyFileSync(path.join(f('t1'), `${stem}-khr-1.glb`), f(`${stem}-khr-1.glb`));  // t2's is the same bytes
     assert.ok(readFileSync(f(`${stem}-khr-1.glb`)).equals(readFileSync(path.join(f('t2'), `${stem}-khr-1.glb`))),
       `${stem}: --threads 1 and 2 differ`);
     assertValid(f(`${stem}-float.glb`), f(`${stem}-norm.glb`), f(`${stem}-khr-1.glb`));
@@ -135,6 +135,7 @@ test('--weight-outputs normalized: normalized where a clip allows, float where n
   const clipsJson = readdirSync(f('x')).includes('clips.json') ? 'clips.json' : readdirSync(f('x')).find((n) => n.endsWith('.json'));
   assert.ok(clipsJson, 'extract wrote a timeline');
   build(path.join(f('x'), 'neutral.obj'), '--targets-dir', f('x'), '--timeline', path.join(f('x'), clipsJson), '-o', f('rebuilt.glb'));
+  assertValid(f('rebuilt.glb'));
   const rebuilt = sampleByTarget(f('rebuilt.glb'), FPS);
   const d = maxDiff(sampled, rebuilt);
   console.log(`# extract -> build: ${d.toExponential(2)} from the normalized file's sample`);
