@@ -6,6 +6,7 @@
 #include "morphkit/build.hpp"
 #include "morphkit/version.hpp"
 #include "morphkit/commands.hpp"
+#include "morphkit/files.hpp"
 #include "morphkit/options.hpp"
 #include "morphkit/reports.hpp"
 #include "morphkit/rig.hpp"
@@ -13,6 +14,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <variant>
 
 namespace py = pybind11;
 using namespace morphkit;
@@ -72,6 +77,15 @@ Error typeError(const OptionSpec& spec, const char* what, const py::handle& valu
     return e;
 }
 
+// A Python int as int64, or beyond int64 as +-infinity, which every range refuses (10**400 has no
+// double either: pybind11's cast would raise).
+std::variant<int64_t, double> intValue(const py::handle& v) {
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+    if (overflow == 0) return int64_t(x);
+    return overflow > 0 ? HUGE_VAL : -HUGE_VAL;
+}
+
 // A keyword argument's value as the option table takes it; a value of the wrong Python type is a
 // usage error naming the keyword (never a pybind11 cast error). The wrapper has turned paths into str.
 Result<OptionValue> valueOf(const OptionSpec& spec, const py::handle& v) {
@@ -81,18 +95,12 @@ Result<OptionValue> valueOf(const OptionSpec& spec, const py::handle& v) {
             if (!isBool) return typeError(spec, "True or False", v);
             return OptionValue(v.cast<bool>());
         case OptionType::Integer:
-            if (isInt) {
-                // Beyond int64 is out of every range; as a double it is refused by the range check.
-                try {
-                    return OptionValue(v.cast<int64_t>());
-                } catch (const py::cast_error&) {
-                    return OptionValue(v.cast<double>());
-                }
-            }
+            if (isInt) return std::visit([](auto x) { return OptionValue(x); }, intValue(v));
             if (py::isinstance<py::float_>(v)) return OptionValue(v.cast<double>());  // checked to be whole
             return typeError(spec, "an int", v);
         case OptionType::Number:
-            if (isInt || py::isinstance<py::float_>(v)) return OptionValue(v.cast<double>());
+            if (isInt) return OptionValue(std::visit([](auto x) { return double(x); }, intValue(v)));
+            if (py::isinstance<py::float_>(v)) return OptionValue(v.cast<double>());
             return typeError(spec, "a number", v);
         case OptionType::PathList: {
             if (!py::isinstance<py::list>(v)) return typeError(spec, "a list of paths", v);
@@ -109,7 +117,8 @@ Result<OptionValue> valueOf(const OptionSpec& spec, const py::handle& v) {
             for (const auto& x : v.cast<py::sequence>()) {
                 if (py::isinstance<py::bool_>(x) || !(py::isinstance<py::int_>(x) || py::isinstance<py::float_>(x)))
                     return typeError(spec, "(start, end) in seconds", v);
-                t.push_back(x.cast<double>());
+                t.push_back(py::isinstance<py::int_>(x) ? std::visit([](auto y) { return double(y); }, intValue(x))
+                                                         : x.cast<double>());
             }
             return OptionValue(t);
         }
@@ -404,6 +413,28 @@ std::string failureReport(const std::string& output, const std::string& kind, co
     return buildReportJson(in);
 }
 
+// build(report=...): the report's path checked before the build, as `morphkit build --report` checks
+// it: its folder exists, it is no folder, no file the build writes and no input. None, or the error.
+py::object checkReport(const std::string& report, const std::string& output, const std::vector<std::string>& inputs) {
+    namespace fs = std::filesystem;
+    auto fail = [](Error e) {
+        e.option = "report";
+        return py::object(errorDict(e));
+    };
+    std::error_code ec;
+    const fs::path dir = fs::path(report).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        return fail({ErrorKind::Output, report, 0, "names a folder that does not exist: " + dir.string(),
+                     "create it first, or write the report elsewhere"});
+    if (fs::is_directory(report, ec))
+        return fail({ErrorKind::Output, report, 0, "is a folder", "name a file, such as build-report.json"});
+    std::vector<std::string> outputs = plannedOutputs(output);
+    outputs.push_back(report);
+    if (auto ok = checkOutputsDistinct(outputs); !ok) return fail(ok.error());
+    if (auto ok = checkOutputsNotInputs({report}, inputs); !ok) return fail(ok.error());
+    return py::none();
+}
+
 py::list targetsInFolder(const std::string& dir, const std::string& neutral, const std::vector<std::string>& exclude) {
     auto listed = targetsInDir(dir, neutral, exclude);
     py::list out;
@@ -443,23 +474,31 @@ py::list optionTable() {
 // A batch (docs/batch.md): the manifest file, or `text` (its lines) with paths relative to `root`.
 // Returns (error, [report line JSON, ...] in manifest order, []); the jobs run with the GIL released.
 // `lines`: only those; `cores`: 0 for the hardware's (Dask gives each worker its share).
-py::tuple batch(const std::string& manifest, const std::string& text, const std::string& root, unsigned jobs,
-                bool force, const std::vector<int>& lines, double jobTimeout, uint64_t jobMemory, unsigned cores) {
+py::tuple batch(const std::string& manifest, const std::string& text, const std::string& root, double jobs,
+                bool force, const std::vector<double>& lines, double jobTimeout, double jobMemory, double cores) {
     Diagnostics none;
+    if (!text.empty()) {
+        std::error_code ec;
+        if (!std::filesystem::is_directory(root, ec)) {
+            Error e{ErrorKind::Input, root, 0, "is not a folder", "give the folder the requests' paths are relative to"};
+            e.option = "root";
+            return outcome(Result<Unit>(e), py::none(), none);
+        }
+    }
     Result<BatchPlan> plan = text.empty() ? planBatch(manifest) : Result<BatchPlan>(planBatchText(text, manifest, root));
     if (!plan) return outcome(plan, py::none(), none);
+    auto options = batchRunOptions(plan.value(), BatchRunNumbers{jobs, cores, jobTimeout, jobMemory, lines});
+    if (!options) return outcome(options, py::none(), none);
     if (plan.value().jobs.empty()) {
         Error e{ErrorKind::Usage, manifest, 0, "no valid line (" + std::to_string(plan.value().lines) + " lines)",
                 plan.value().invalid.empty() ? "" : plan.value().invalid.front().message};
         return outcome(Result<Unit>(e), py::none(), none);
     }
-    BatchRunOptions options;
-    options.jobs = jobs, options.force = force, options.onlyLines = lines;
-    options.jobTimeout = jobTimeout, options.jobMemory = jobMemory, options.cores = cores;
+    options.value().force = force;
     std::vector<JobResult> results;
     {
         py::gil_scoped_release release;
-        results = runBatch(plan.value(), options);
+        results = runBatch(plan.value(), options.value());
     }
     py::list out;
     for (const auto& r : results) out.append(jobReportJson(r));
@@ -493,6 +532,7 @@ PYBIND11_MODULE(_morphkit, m) {
     m.def("targets", &targets);
     m.def("targets_in_dir", &targetsInFolder);
     m.def("failure_report", &failureReport);
+    m.def("check_report", &checkReport);
     m.def("batch", &batch);
     m.def("batch_plan", &batchPlan);
 }

@@ -16,6 +16,7 @@ morphkit.MorphkitWarning.
 import difflib as _difflib
 import contextlib as _contextlib
 import json as _json
+import math as _math
 import tempfile as _tempfile
 import os
 import pathlib
@@ -115,13 +116,69 @@ def _report(value):
 
 
 def _path(value, what):
-    """A str or os.PathLike as str; a UsageError for anything else or a NUL byte in it."""
+    """A str or os.PathLike as str; a UsageError for anything else, an empty path or a NUL byte in it."""
     if not isinstance(value, (str, os.PathLike)):
         raise UsageError(f"{what} must be a path (str or os.PathLike), not {type(value).__name__} {value!r}", option=what)
     text = os.fspath(value)
     if not isinstance(text, str) or "\0" in text:
         raise UsageError(f"{what} must be a str path without NUL bytes", option=what)
+    if not text:
+        raise UsageError(f"{what} must not be an empty path", option=what)
     return text
+
+
+def _text(value, what, empty=True):
+    """A name (of a mesh, clip, target, glob, spec): a str without NUL bytes, else a UsageError."""
+    if not isinstance(value, str):
+        raise UsageError(f"{what} must be a str, not {type(value).__name__} {value!r}", option=what)
+    if "\0" in value:
+        raise UsageError(f"{what} must not contain a NUL byte: {value!r}", option=what)
+    if not empty and not value:
+        raise UsageError(f"{what} must not be empty", option=what)
+    return value
+
+
+def _texts(value, what, empty=True):
+    """A name or a list of names (a list, tuple or other iterable of str; not a mapping) as a list."""
+    if isinstance(value, str):
+        return [_text(value, what, empty)]
+    if isinstance(value, (bytes, bytearray, dict)) or not hasattr(value, "__iter__"):
+        raise UsageError(f"{what} must be a str or a list of str, not {type(value).__name__} {value!r}", option=what)
+    return [_text(v, what, empty) for v in value]
+
+
+def _flag(value, what):
+    if isinstance(value, _np.bool_):
+        value = bool(value)
+    if not isinstance(value, bool):
+        raise UsageError(f"{what} must be True or False, not {type(value).__name__} {value!r}", option=what)
+    return value
+
+
+def _number(value, what):
+    """An int or float as a float for the library to check (an int beyond a double's range becomes
+    +-inf, which every range refuses); bool and other types are a UsageError."""
+    if isinstance(value, _np.generic):  # numpy's scalars: as Python's
+        value = value.item()
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise UsageError(f"{what} must be a number, not {type(value).__name__} {value!r}", option=what)
+    try:
+        return float(value)
+    except OverflowError:
+        return float("inf") if value > 0 else float("-inf")
+
+
+def _mesh(value):
+    """mesh=: None (the only mesh with targets), a name or an index >= 0, as the library takes it."""
+    if value is None:
+        return ""
+    if isinstance(value, _np.integer):
+        value = int(value)
+    if isinstance(value, int) and not isinstance(value, bool):
+        if value < 0:
+            raise UsageError(f"mesh must be a name or an index >= 0, not {value}", option="mesh")
+        return str(value)
+    return _text(value, "mesh", empty=False)
 
 
 def _check_options(options, allowed, call="build"):
@@ -133,6 +190,9 @@ def _check_options(options, allowed, call="build"):
             near += [name for name in sorted(allowed) if name.startswith(key) and name not in near]
             hint = f"did you mean {' or '.join(near[:3])}?" if near else f"see help(morphkit.{call})"
             raise UsageError(f"unknown option {key}", hint=hint, option=key)
+    for key, value in options.items():  # numpy's scalars (np.float32(0.01), np.int64(4), np.bool_) as Python's
+        if isinstance(value, _np.generic):
+            options[key] = value.item()
     captures = options.get("captures")
     if isinstance(captures, (str, os.PathLike)):
         options["captures"] = [captures]
@@ -200,15 +260,34 @@ def _mesh_arrays(neutral):
     if neutral.get("face_materials") is not None:
         out["face_materials"] = _array(neutral["face_materials"], "neutral face_materials", _np.int32)
     materials = []
-    for m in neutral.get("materials") or []:
-        m = {"name": m} if isinstance(m, str) else dict(m)
+    given = neutral.get("materials") or []
+    if not isinstance(given, (list, tuple)):
+        raise UsageError(f"neutral materials must be a list of names or dicts, not {type(given).__name__} {given!r}",
+                         option="neutral['materials']")
+    for m in given:
+        if isinstance(m, str):
+            m = {"name": m}
+        if not isinstance(m, dict):
+            raise UsageError(f"neutral materials: each must be a name or a dict, not {type(m).__name__} {m!r}",
+                             option="neutral['materials']")
+        m = dict(m)
+        unknown = set(m) - {"name", "color", "texture"}
+        if unknown:
+            raise UsageError(f"neutral materials: unknown key(s) {', '.join(sorted(map(str, unknown)))}",
+                             option="neutral['materials']", hint="a material is {name, color, texture}")
+        m["name"] = _text(m.get("name", ""), "neutral['materials'] (a name)")
         if "color" in m:
-            color = [float(c) for c in m["color"]]
-            if len(color) not in (3, 4):
-                raise InputError(f"material {m.get('name', '')!r}: color needs 3 or 4 numbers")
+            color = m["color"]
+            if isinstance(color, (str, bytes, dict)) or not hasattr(color, "__iter__"):
+                raise UsageError(f"neutral material {m['name']!r}: color must be 3 or 4 numbers, not {color!r}",
+                                 option="neutral['materials']")
+            color = [_number(c, "neutral['materials'] (a color)") for c in color]
+            if len(color) not in (3, 4) or not all(_math.isfinite(c) for c in color):
+                raise UsageError(f"neutral material {m['name']!r}: color must be 3 or 4 finite numbers, not {color!r}",
+                                 option="neutral['materials']")
             m["color"] = color + [1.0] * (4 - len(color))
         if m.get("texture") is not None:
-            m["texture"] = os.fspath(m["texture"])
+            m["texture"] = _path(m["texture"], "neutral['materials'] (a texture)")
         materials.append(m)
     out["materials"] = materials
     return out
@@ -268,26 +347,44 @@ def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, excl
     """
     options = _check_options(dict(options), _OPTIONS)
     output = "" if output is None else _path(output, "output")
-    name = "" if name is None else str(name)
-    pairs = list(targets.items()) if isinstance(targets, dict) else list(targets)
+    name = "" if name is None else _text(name, "name")
+    report = None if report is None else _path(report, "report")
+    if isinstance(targets, (str, os.PathLike)):  # one path, as a list of one
+        targets = [targets]
+    if isinstance(targets, dict):
+        pairs = list(targets.items())
+    elif isinstance(targets, (list, tuple)) or (hasattr(targets, "__iter__") and not isinstance(targets, (bytes, bytearray))):
+        pairs = list(targets)
+    else:
+        raise UsageError(f"targets must be a dict, a list of paths or of (name, value) pairs, not "
+                         f"{type(targets).__name__} {targets!r}", option="targets")
     # A list of paths (--target PATH): each named after its file stem.
     pairs = [(pathlib.PurePath(p).stem, p) if isinstance(p, (str, os.PathLike)) else p for p in pairs]
     for pair in pairs:
         if not (isinstance(pair, tuple) and len(pair) == 2):
             raise UsageError(f"targets: each item must be a path or a (name, value) pair, not {pair!r}",
                              option="targets", hint="give a dict {name: path}, a list of paths or of (name, path)")
+        _text(pair[0], "targets (a target's name)")
+    report_checked = False  # a report whose own path is wrong is not written
     try:
         if isinstance(neutral, (str, os.PathLike)):
             neutral_path = _path(neutral, "neutral")
             files = []
             for target_name, path in pairs:
                 if not isinstance(path, (str, os.PathLike)):
-                    raise UsageError(f"target {target_name!r}: a path neutral takes target paths, not arrays")
-                files.append((str(target_name), _path(path, f"target {target_name!r}")))
-            dirs = [targets_dir] if isinstance(targets_dir, (str, os.PathLike)) else list(targets_dir or [])
-            globs = [exclude] if isinstance(exclude, str) else list(exclude or [])
-            if not all(isinstance(g, str) for g in globs):
-                raise UsageError("exclude takes file-name globs (strings)", option="exclude")
+                    raise UsageError(f"target {target_name!r}: a path neutral takes target paths, not "
+                                     f"{type(path).__name__} {path!r}", option="targets")
+                files.append((target_name, _path(path, "targets")))
+            if targets_dir is None:
+                dirs = []
+            elif isinstance(targets_dir, (str, os.PathLike)):
+                dirs = [targets_dir]
+            elif isinstance(targets_dir, (list, tuple)):
+                dirs = list(targets_dir)
+            else:
+                raise UsageError(f"targets_dir must be a folder or a list of folders, not {type(targets_dir).__name__} "
+                                 f"{targets_dir!r}", option="targets_dir")
+            globs = [] if exclude is None else _texts(exclude, "exclude", empty=False)
             if globs and not dirs:
                 raise UsageError("exclude applies to targets_dir, and none was given", option="exclude")
             for folder in dirs:
@@ -295,16 +392,30 @@ def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, excl
                 if listed and isinstance(listed[0], dict):
                     _finish((listed[0], None, []))
                 files += [tuple(t) for t in listed]
+            if report is not None:
+                captures = options.get("captures") if isinstance(options.get("captures"), list) else []
+                inputs = [neutral_path] + [p for _, p in files] + [c for c in captures if isinstance(c, str)]
+                inputs += [options[k] for k in _PATHS if isinstance(options.get(k), str)]
+                _finish((_morphkit.check_report(report, output, inputs), None, []))
+                report_checked = True
             result = _report(_finish(_morphkit.build_files(neutral_path, files, output, name, options)))
         else:
             if not isinstance(neutral, dict):
-                raise UsageError("neutral must be an OBJ path or a dict of arrays (see help(morphkit.build))")
+                raise UsageError("neutral must be an OBJ path or a dict of arrays (see help(morphkit.build)), not "
+                                 f"{type(neutral).__name__} {neutral!r}", option="neutral")
             if targets_dir is not None:
                 raise UsageError("targets_dir takes a path neutral (an OBJ), not arrays", option="targets_dir")
-            arrays = [_target_arrays(str(n), v) for n, v in pairs]
+            if report is not None:
+                _finish((_morphkit.check_report(report, output, []), None, []))
+                report_checked = True
+            for n, v in pairs:
+                if isinstance(v, (str, os.PathLike)):
+                    raise UsageError(f"neutral is a dict of arrays, so target {n!r} must be arrays too, not the path "
+                                     f"{os.fspath(v)!r}", option="targets", hint="give the neutral's OBJ path instead")
+            arrays = [_target_arrays(n, v) for n, v in pairs]
             result = _report(_finish(_morphkit.build_arrays(_mesh_arrays(neutral), arrays, output, name, options)))
     except Error as e:
-        if report is not None:
+        if report is not None and report_checked:
             kind = {UsageError: "usage", InputError: "input", OutputError: "output"}[type(e)]
             _write_report(report, _morphkit.failure_report(output, kind, e.file, e.line, e.message, e.hint))
         raise
@@ -319,9 +430,14 @@ def _write_report(path, text):
     """The library's report text, written next to its name and renamed (never half a file)."""
     path = _path(path, "report")
     tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except OSError as e:
+        with _contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise OutputError(f"could not write the report: {e.strerror}", path, option="report") from None
 
 
 def build_rig(rig, output=None, *, name=None, **options):
@@ -341,7 +457,7 @@ def build_rig(rig, output=None, *, name=None, **options):
     """
     options = _check_options(dict(options), _OPTIONS, "build_rig")
     output = "" if output is None else _path(output, "output")
-    name = "" if name is None else str(name)
+    name = "" if name is None else _text(name, "name")
     result = _report(_finish(_morphkit.build_rig(_path(rig, "rig"), output, name, options)))
     result.pop("json")
     return result
@@ -351,8 +467,8 @@ class _Input:
     """A path as it is, or bytes (a .glb, or a .gltf with embedded data) in a private temporary file
     whose name errors show as "<bytes>"."""
 
-    def __init__(self, source):
-        self.source, self.tmp = source, None
+    def __init__(self, source, what="source"):
+        self.source, self.tmp, self.what = source, None, what
 
     def __enter__(self):
         if isinstance(self.source, (bytes, bytearray, memoryview)):
@@ -364,8 +480,9 @@ class _Input:
                 f.write(data)
             return path
         if not isinstance(self.source, (str, os.PathLike)):
-            raise UsageError(f"expected a path or bytes, not {type(self.source).__name__}")
-        return os.fspath(self.source)
+            raise UsageError(f"{self.what} must be a path or bytes, not {type(self.source).__name__} {self.source!r}",
+                             option=self.what)
+        return _path(self.source, self.what)
 
     def __exit__(self, kind, error, trace):
         if self.tmp is not None:
@@ -401,12 +518,16 @@ def sample(source, clip=None, fps=None, **limits):
     float64 array of seconds, names the target names (one per column), weights a (frames,
     len(names)) float64 array. Raises InputError when the file has no such animation (or none)."""
     limits = _check_options(dict(limits), _LIMITS, "sample")
-    if fps is not None and (isinstance(fps, bool) or not isinstance(fps, (int, float)) or not fps > 0):
-        raise UsageError(f"fps must be a positive number, not {fps!r}", option="fps")
-    if clip is not None and not isinstance(clip, str):
-        raise UsageError(f"clip must be a str, not {clip!r}", option="clip")
+    # 0 is the library's "not given" (each animation's extras.fps): a given fps must be positive; the
+    # library refuses the rest (NaN, infinity) as `morphkit sample --fps` does.
+    if fps is not None:
+        fps = _number(fps, "fps")
+        if fps <= 0:
+            raise UsageError(f"fps must be a positive number, not {fps!r}", option="fps")
+    fps = 0.0 if fps is None else fps
+    clip = "" if clip is None else _text(clip, "clip", empty=False)
     with _Input(source) as path:
-        clips = _finish(_morphkit.sample(path, clip or "", float(fps or 0), limits))
+        clips = _finish(_morphkit.sample(path, clip, fps, limits))
         if not clips:
             raise InputError("no animation " + (f"named {clip!r}" if clip else "with morph weights"), path)
     return {name: (times, list(names), weights) for name, _fps, times, names, weights in clips}
@@ -427,11 +548,10 @@ def validate(*sources, warnings_as_errors=False, **limits):
     if len(sources) == 1 and isinstance(sources[0], (list, tuple)):
         sources = tuple(sources[0])
     if not sources:
-        raise UsageError("validate() needs at least one file")
-    if not isinstance(warnings_as_errors, bool):
-        raise UsageError(f"warnings_as_errors must be a bool, not {warnings_as_errors!r}", option="warnings_as_errors")
+        raise UsageError("validate() needs at least one file", option="sources")
+    _flag(warnings_as_errors, "warnings_as_errors")
     with _contextlib.ExitStack() as stack:
-        paths = [stack.enter_context(_Input(source)) for source in sources]
+        paths = [stack.enter_context(_Input(source, "sources")) for source in sources]
         return _json.loads(_finish(_morphkit.validate(paths, warnings_as_errors,
                                                       _check_options(dict(limits), _LIMITS, "validate"))))
 
@@ -458,8 +578,9 @@ def extract(source, output_dir=None, *, mesh=None, scale=1.0, **limits):
     clip_files, neutral_file, dequantized, files ({path: bytes}, written or not)."""
     limits = _check_options(dict(limits), _LIMITS, "extract")
     output_dir = "" if output_dir is None else _path(output_dir, "output_dir")
+    mesh, scale = _mesh(mesh), _number(scale, "scale")
     with _Input(source) as path:
-        value = _finish(_morphkit.extract(path, output_dir, "" if mesh is None else str(mesh), float(scale), limits))
+        value = _finish(_morphkit.extract(path, output_dir, mesh, scale, limits))
     files = {p: data for p, data in value.pop("files")}
     value["files"] = files
     return value
@@ -480,50 +601,62 @@ def animate(source, output=None, *, mesh=None, replace_clips=False, **options):
         raise UsageError("animate takes a timeline file, not a dict", option="timeline", hint="write it to a file")
     options = _check_options(dict(options), _ANIMATE, "animate")
     output = "" if output is None else _path(output, "output")
-    if not isinstance(replace_clips, bool):
-        raise UsageError(f"replace_clips must be True or False, not {replace_clips!r}", option="replace_clips")
+    _flag(replace_clips, "replace_clips")
+    mesh = _mesh(mesh)
     with _Input(source) as path:
-        value = _finish(_morphkit.animate(path, output, "" if mesh is None else str(mesh), replace_clips, options))
+        value = _finish(_morphkit.animate(path, output, mesh, replace_clips, options))
     return _files(value, output)
 
 
-def _pairs(value, what):
-    """{name: value} or [(name, value), ...] -> ["NAME=VALUE", ...] (the library's spec form)."""
+def _pairs(value, what, paths=True):
+    """{name: value} or [(name, value), ...] -> ["NAME=VALUE", ...] (the library's spec form); each value
+    a path (add, replace) or a name (rename)."""
     if value is None:
         return []
-    items = value.items() if isinstance(value, dict) else value
+    if isinstance(value, dict):
+        items = list(value.items())
+    elif isinstance(value, (list, tuple)):
+        items = list(value)
+    else:
+        raise UsageError(f"{what} must be a dict {{name: {'path' if paths else 'name'}}}, not "
+                         f"{type(value).__name__} {value!r}", option=what)
     out = []
     for item in items:
         if not (isinstance(item, tuple) and len(item) == 2):
             raise UsageError(f"{what}: expected {{name: value}} or (name, value) pairs, not {item!r}", option=what)
         name, v = item
-        out.append(f"{name}={os.fspath(v) if isinstance(v, os.PathLike) else v}")
+        name = _text(name, what, empty=False)
+        if "=" in name:
+            raise UsageError(f"{what}: a name with '=' cannot be given from Python (the spec syntax): {name!r}",
+                             option=what)
+        out.append(f"{name}={_path(v, what) if paths else _text(v, what, empty=False)}")
     return out
 
 
 def _combines(combine):
-    """combine= as the CLI's NAME=W1*A+W2*B specs: a dict {name: {target: weight}} or the specs."""
+    """combine= as the CLI's NAME=W1*A+W2*B specs: a dict {name: {target: weight}} or the specs; the
+    library checks the names and weights as it checks --combine's."""
     if combine is None:
         return []
-    if isinstance(combine, str):
-        return [combine]
     if isinstance(combine, dict):
         specs = []
         for name, mix in combine.items():
+            name = _text(name, "combine", empty=False)
             if not isinstance(mix, dict) or not mix:
                 raise UsageError(f"combine[{name!r}] must be a non-empty dict {{target: weight}}, not {mix!r}",
                                  option="combine")
+            weights = {}
             for target, weight in mix.items():
-                if isinstance(weight, bool) or not isinstance(weight, (int, float)):
-                    raise UsageError(f"combine[{name!r}][{target!r}] must be a number, not {weight!r}", option="combine")
-                if any(c in str(target) + str(name) for c in "+*="):
+                target = _text(target, "combine", empty=False)
+                weights[target] = _number(weight, f"combine[{name!r}][{target!r}]")
+                if any(c in target + name for c in "+*="):
                     raise UsageError(f"combine[{name!r}]: a name with '+', '*' or '=' cannot be combined from Python "
                                      "(the spec syntax); rename it first", option="combine")
             # "1e+20" would split at its '+': exponents are written without it
-            specs.append(f"{name}=" + "+".join(format(float(w), ".17g").replace("e+", "e") + f"*{t}"
-                                               for t, w in mix.items()))
+            specs.append(f"{name}=" + "+".join(format(w, ".17g").replace("e+", "e") + f"*{t}"
+                                               for t, w in weights.items()))
         return specs
-    return [str(c) for c in combine]
+    return _texts(combine, "combine", empty=False)
 
 
 def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=(), rename=None, rename_maps=(),
@@ -542,15 +675,28 @@ def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=()
     Returns a dict: mesh, before, after, clips_remapped, files ({path: bytes}), glb."""
     limits = _check_options(dict(limits), _LIMITS, "targets")
     output = "" if output is None else _path(output, "output")
-    remove = [remove] if isinstance(remove, str) else [str(n) for n in remove]
-    maps = [rename_maps] if isinstance(rename_maps, (str, os.PathLike)) else list(rename_maps)
-    maps = [_path(m, "rename_maps") for m in maps]
-    order = "" if reorder is None else ",".join(str(n) for n in reorder)
+    remove = _texts(remove, "remove", empty=False)
+    if isinstance(rename_maps, (str, os.PathLike)):
+        rename_maps = [rename_maps]
+    if not isinstance(rename_maps, (list, tuple)):
+        raise UsageError(f"rename_maps must be a path or a list of paths, not {type(rename_maps).__name__} "
+                         f"{rename_maps!r}", option="rename_maps")
+    maps = [_path(m, "rename_maps") for m in rename_maps]
+    if reorder is not None and isinstance(reorder, str):
+        raise UsageError(f"reorder must be a list of every target's name, not the str {reorder!r}", option="reorder",
+                         hint=f"reorder=[{reorder!r}, ...]")
+    order = "" if reorder is None else ",".join(_texts(reorder, "reorder", empty=False))
+    if reorder is not None and not order:
+        raise UsageError("reorder must name every target, not none", option="reorder")
+    if any("," in n for n in ([] if reorder is None else reorder)):
+        raise UsageError("reorder: a name with ',' cannot be reordered from Python (the spec syntax); rename it first",
+                         option="reorder")
+    visemes = [] if add_visemes is None else [_text(add_visemes, "add_visemes", empty=False)]
+    mesh, scale = _mesh(mesh), _number(scale, "scale")
     with _Input(source) as path:
-        value = _finish(_morphkit.targets(path, output, "" if mesh is None else str(mesh), _pairs(add, "add"),
-                                          _pairs(replace, "replace"), remove, _pairs(rename, "rename"), maps, order,
-                                          float(scale), _combines(combine),
-                                          [] if add_visemes is None else [str(add_visemes)], limits))
+        value = _finish(_morphkit.targets(path, output, mesh, _pairs(add, "add"), _pairs(replace, "replace"), remove,
+                                          _pairs(rename, "rename", paths=False), maps, order, scale, _combines(combine), visemes,
+                                          limits))
     return _files(value, output)
 
 
@@ -575,11 +721,24 @@ def batch(manifest, *, jobs=0, force=False, lines=None, job_timeout=0, job_memor
     "message" naming the file and line, not an exception. A manifest with no valid line raises
     UsageError."""
     if isinstance(manifest, (list, tuple)):
+        for request in manifest:
+            if not isinstance(request, (str, dict)):
+                raise UsageError(f"manifest: each request must be a dict or a JSON str, not {type(request).__name__} "
+                                 f"{request!r}", option="manifest")
+            if isinstance(request, str):
+                _text(request, "manifest")
         text = "\n".join(r if isinstance(r, str) else _json.dumps(r) for r in manifest) + "\n"
         name, base = "<list>", os.getcwd() if root is None else _path(root, "root")
     else:
         name, text, base = _path(manifest, "manifest"), "", ""
-    wanted = [int(n) for n in (lines or ())]
-    reports = _finish(_morphkit.batch(name, text, base, int(jobs), bool(force), wanted, float(job_timeout),
-                                      int(job_memory), int(cores)))
+    if lines is None:
+        lines = ()
+    elif isinstance(lines, (str, bytes, dict)) or not hasattr(lines, "__iter__"):
+        raise UsageError(f"lines must be a list of manifest line numbers, not {type(lines).__name__} {lines!r}",
+                         option="lines")
+    # Numbers as the library takes them (it checks their ranges, as for `morphkit batch`).
+    wanted = [_number(n, "lines") for n in lines]
+    reports = _finish(_morphkit.batch(name, text, base, _number(jobs, "jobs"), _flag(force, "force"), wanted,
+                                      _number(job_timeout, "job_timeout"), _number(job_memory, "job_memory"),
+                                      _number(cores, "cores")))
     return [_json.loads(line) for line in reports]

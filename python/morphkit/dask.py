@@ -12,7 +12,7 @@ python3-distributed (or ``pip install distributed``).
 import json as _json
 import os as _os
 
-from . import _finish, _morphkit, batch as _batch
+from . import UsageError, _finish, _morphkit, _path, batch as _batch
 
 __all__ = ["run"]
 
@@ -42,8 +42,13 @@ def run(manifest, client, *, force=False, retries=2, job_timeout=0, job_memory=0
     (on top of the scheduler's own rescheduling of tasks on a worker that died). job_timeout,
     job_memory: as morphkit.batch(). cores: what each job's threads x the cluster's worker threads
     stay within (default: this machine's cores divided by the cluster's threads, at least 1)."""
-    manifest = _os.path.abspath(_os.fspath(manifest))
+    manifest = _os.path.abspath(_path(manifest, "manifest"))
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise UsageError(f"retries must be an int >= 0, not {retries!r}", option="retries")
     valid, invalid = _finish(_morphkit.batch_plan(manifest))
+    if not (hasattr(client, "submit") and hasattr(client, "nthreads")):
+        raise UsageError(f"client must be a dask.distributed Client, not {type(client).__name__} {client!r}",
+                         option="client")
     reports = {r["line"]: r for r in map(_json.loads, invalid)}
     if cores is None:
         threads = sum(client.nthreads().values()) or 1

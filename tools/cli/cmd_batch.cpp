@@ -71,16 +71,12 @@ int runBatchCommand(const BatchArgs& args) {
     for (const auto& e : plan.value().invalid)  // with --line, only the lines asked for
         if (args.lines.empty() || std::find(args.lines.begin(), args.lines.end(), e.line) != args.lines.end())
             reportError(e);
-    for (const int line : args.lines) {  // --line names a line that holds a request (valid or not)
-        const auto& p = plan.value();
-        const bool job = std::any_of(p.jobs.begin(), p.jobs.end(), [&](const BatchJob& j) { return j.line == line; });
-        const bool bad = std::any_of(p.invalid.begin(), p.invalid.end(), [&](const Error& e) { return e.line == line; });
-        if (!job && !bad) {
-            std::fprintf(stderr, "morphkit: error: --line %d: %s has no request on that line (%s)\n", line,
-                         args.manifest.c_str(), counted(p.lines, "non-blank line").c_str());
-            return kUsage;
-        }
-    }
+    // The numbers checked by the library, as for Python's batch(): --job-timeout nan or inf, a --line
+    // that holds no request.
+    BatchRunNumbers numbers{double(args.jobs), 0, args.jobTimeout, double(args.jobMemoryMiB) * double(1 << 20), {}};
+    for (const int line : args.lines) numbers.lines.push_back(line);
+    auto checked = batchRunOptions(plan.value(), numbers);
+    if (!checked) return reportError(checked.error());
     if (plan.value().jobs.empty()) {
         std::fprintf(stderr, "morphkit: error: %s: no valid line (%s)\n", args.manifest.c_str(),
                      counted(plan.value().lines, "line").c_str());
@@ -94,12 +90,8 @@ int runBatchCommand(const BatchArgs& args) {
         for (const auto& j : plan.value().jobs) inputs.insert(inputs.end(), j.inputs.begin(), j.inputs.end());
         if (auto ok = checkOutputsNotInputs({args.report}, inputs); !ok) return reportError(ok.error());
     }
-    BatchRunOptions options;
-    options.jobs = args.jobs;
-    options.jobTimeout = args.jobTimeout;
-    options.jobMemory = args.jobMemoryMiB << 20;
+    BatchRunOptions options = checked.value();
     options.force = args.force;
-    options.onlyLines = args.lines;
     const bool showProgress = args.progress && !output().quiet;
     if (showProgress) options.progress = printProgress;
     std::fflush(stdout), std::fflush(stderr);  // nothing buffered is copied into the children

@@ -85,6 +85,17 @@ struct BatchRunOptions {
     std::function<void(const BatchProgress&)> progress;
 };
 
+// A run's numbers as a front end holds them (the CLI's flags, Python's ints and floats, all as
+// doubles), checked against the ranges `morphkit batch` takes, each a usage error naming its argument
+// (option keys jobs, cores, jobTimeout, jobMemory, line): jobs and cores 0..1024 (0: one per core, the
+// machine's), jobTimeout finite seconds >= 0 (0: none), jobMemory 0 (none) or 16 MiB..2^50 bytes,
+// every line a whole number naming a line of `plan` that holds a request (valid or not).
+struct BatchRunNumbers {
+    double jobs = 0, cores = 0, jobTimeout = 0, jobMemory = 0;
+    std::vector<double> lines;
+};
+MORPHKIT_API Result<BatchRunOptions> batchRunOptions(const BatchPlan& plan, const BatchRunNumbers& numbers);
+
 // The {threads} each of `jobs` parallel jobs gets so that jobs x threads <= cores (at least 1).
 MORPHKIT_API unsigned threadsPerJob(unsigned jobs, unsigned cores);
 // The inputs' hash as the sidecar records it, or an error naming the input that cannot be read.

@@ -188,6 +188,42 @@ void runIsolated(const std::vector<const BatchJob*>& jobs, unsigned parallel, un
 
 }  // namespace
 
+Result<BatchRunOptions> batchRunOptions(const BatchPlan& plan, const BatchRunNumbers& n) {
+    auto bad = [](const char* key, std::string message, std::string advice = "") {
+        Error e{ErrorKind::Usage, "", 0, std::move(message), std::move(advice)};
+        e.option = key;
+        return e;
+    };
+    auto text = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        return std::string(buf);
+    };
+    auto whole = [](double v, double max) { return std::isfinite(v) && v >= 0 && v <= max && v == std::floor(v); };
+    if (!whole(n.jobs, 1024)) return bad("jobs", "must be 0..1024 (0: one per core), not " + text(n.jobs));
+    if (!whole(n.cores, 1024)) return bad("cores", "must be 0..1024 (0: the machine's), not " + text(n.cores));
+    if (!std::isfinite(n.jobTimeout) || n.jobTimeout < 0)
+        return bad("jobTimeout", "must be zero (none) or a positive number of seconds, not " + text(n.jobTimeout));
+    constexpr double kMinMemory = double(uint64_t(16) << 20), kMaxMemory = double(uint64_t(1) << 50);
+    if (!whole(n.jobMemory, kMaxMemory) || (n.jobMemory > 0 && n.jobMemory < kMinMemory))
+        return bad("jobMemory", "must be 0 (no limit) or 16 MiB..2^50 bytes, not " + text(n.jobMemory) + " bytes");
+    BatchRunOptions options;
+    options.jobs = unsigned(n.jobs), options.cores = unsigned(n.cores), options.jobTimeout = n.jobTimeout;
+    options.jobMemory = uint64_t(n.jobMemory);
+    for (const double line : n.lines) {
+        if (!whole(line, 2147483647.0) || line < 1)
+            return bad("line", "must be a manifest line number (1, 2, ...), not " + text(line));
+        const int l = int(line);
+        const bool job = std::any_of(plan.jobs.begin(), plan.jobs.end(), [&](const BatchJob& j) { return j.line == l; });
+        const bool invalid = std::any_of(plan.invalid.begin(), plan.invalid.end(), [&](const Error& e) { return e.line == l; });
+        if (!job && !invalid)
+            return bad("line", text(line) + ": " + plan.manifest + " has no request on that line (" +
+                                   std::to_string(plan.lines) + " non-blank lines)");
+        options.onlyLines.push_back(l);
+    }
+    return options;
+}
+
 std::vector<JobResult> runBatch(const BatchPlan& plan, const BatchRunOptions& options) {
     const auto start = Clock::now();
     const unsigned cores = options.cores ? options.cores : std::max(1u, std::thread::hardware_concurrency());

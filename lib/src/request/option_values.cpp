@@ -285,11 +285,16 @@ Result<OptionValue> checkOptionValue(const OptionSpec& spec, const OptionValue& 
             if (!std::holds_alternative<std::string>(value)) return wrongType();
             if (std::get<std::string>(value).find('\0') != std::string::npos)
                 return optionError(spec, "must not contain a NUL byte");
+            // A path given empty names no file: refused, not read as "not given".
+            if (spec.type == OptionType::Path && std::get<std::string>(value).empty())
+                return optionError(spec, "must not be an empty path");
             return value;
         case OptionType::PathList:
             if (!std::holds_alternative<std::vector<std::string>>(value)) return wrongType();
-            for (const auto& p : std::get<std::vector<std::string>>(value))
+            for (const auto& p : std::get<std::vector<std::string>>(value)) {
                 if (p.find('\0') != std::string::npos) return optionError(spec, "must not contain a NUL byte");
+                if (p.empty()) return optionError(spec, "must not hold an empty path");
+            }
             return value;
         case OptionType::Interval: {
             if (!std::holds_alternative<std::vector<double>>(value)) return wrongType();
