@@ -642,6 +642,27 @@ function roundTwoCases(UP) {
       const both = path.join(ctx.dir, 'both.json');
       return { args: ['--target', r.good, '--report', both, '--write-rig', both], absent: [both] };
     }));
+  // Found by the Python argument audit (python/tests/test_arguments.py), the same gaps in the CLI.
+  list.push(buildCase('build: --report names a folder', 'out.glb was written, then exit 4 "cannot write the build report: Success"',
+    { code: 4, error: /rep[^\n]*--report names a folder/ }, (ctx, r) => {
+      const folder = path.join(ctx.dir, 'rep');
+      mkdirSync(folder);
+      return { args: ['--target', r.good, '--report', folder] };
+    }));
+  for (const flag of ['--timeline', '--materials', '--speech', '--capture'])
+    list.push(buildCase(`build: ${flag} ""`, 'an empty path was read as "not given": exit 0, the option silently dropped',
+      { code: 2, error: new RegExp(`${flag} must not (be|hold) an empty path`) }, (ctx, r) => ({ args: ['--target', r.good, flag, ''] })));
+  for (const value of ['nan'])  // (inf: CLI11's range already refuses it)
+    list.push({
+      name: `batch: --job-timeout ${value}`, why: 'NaN passed CLI11\'s PositiveNumber and meant "no timeout"',
+      expect: { code: 2, error: /--job-timeout must be zero \(none\) or a positive number of seconds/ },
+      setup(ctx) {
+        const r = rig(ctx);
+        const manifest = ctx.file('m.jsonl', JSON.stringify({ command: 'build', neutral: 'neutral.obj', targets: ['good.obj'],
+          output: 'b.glb' }) + '\n');
+        return { args: ['batch', manifest, '--job-timeout', value], protect: [manifest, r.neutral, r.good] };
+      },
+    });
   // Key times beyond float range were clamped to 3.4e38 s without a word.
   list.push(buildCase('build: timeline frame 1e308', 'the key time was clamped to 3.4e38 s',
     INPUT(/far\.json[^\n]*\/clips\/0\/keys\/1\/frame/), (ctx, r) => {

@@ -218,7 +218,7 @@ Result<BatchRunOptions> batchRunOptions(const BatchPlan& plan, const BatchRunNum
         const bool invalid = std::any_of(plan.invalid.begin(), plan.invalid.end(), [&](const Error& e) { return e.line == l; });
         if (!job && !invalid)
             return bad("line", text(line) + ": " + plan.manifest + " has no request on that line (" +
-                                   std::to_string(plan.lines) + " non-blank lines)");
+                                   std::to_string(plan.lines) + (plan.lines == 1 ? " non-blank line)" : " non-blank lines)"));
         options.onlyLines.push_back(l);
     }
     return options;
