@@ -282,8 +282,8 @@ def _mesh_arrays(neutral):
                 raise UsageError(f"neutral material {m['name']!r}: color must be 3 or 4 numbers, not {color!r}",
                                  option="neutral['materials']")
             color = [_number(c, "neutral['materials'] (a color)") for c in color]
-            if len(color) not in (3, 4) or not all(_math.isfinite(c) for c in color):
-                raise UsageError(f"neutral material {m['name']!r}: color must be 3 or 4 finite numbers, not {color!r}",
+            if len(color) not in (3, 4):  # (the library refuses NaN and infinity)
+                raise UsageError(f"neutral material {m['name']!r}: color must be 3 or 4 numbers, not {color!r}",
                                  option="neutral['materials']")
             m["color"] = color + [1.0] * (4 - len(color))
         if m.get("texture") is not None:

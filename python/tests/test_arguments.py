@@ -209,7 +209,7 @@ def arguments(env):
          ("material name int", arrays(materials=[{"name": 1}]), (U,)),
          ("material name NUL", arrays(materials=[NUL]), (U,)),
          ("material color str", arrays(materials=[{"name": "m", "color": "red"}]), (U,)),
-         ("material color NaN", arrays(materials=[{"name": "m", "color": [NAN, 0, 0]}]), (U,)),
+         ("material color NaN", arrays(materials=[{"name": "m", "color": [NAN, 0, 0]}]), (I,)),
          ("material texture int", arrays(materials=[{"name": "m", "texture": 1}]), (U,)),
          ("material texture NUL", arrays(materials=[{"name": "m", "texture": str(e.root / NUL)}]), (U,)),
          ("material unknown key", arrays(materials=[{"name": "m", "shine": 1}]), (U,)),
@@ -388,8 +388,11 @@ def test_every_function_refuses_every_wrong_argument(env):
                 failures.append(f"{where}: left {left} in the output folder")
                 for p in sorted(env.out.rglob("*"), reverse=True):
                     p.rmdir() if p.is_dir() else p.unlink()
-    changed = [p.name for p, data in env.inputs.items() if not p.exists() or p.read_bytes() != data]
-    assert not changed, f"inputs changed: {changed}"
+            changed = [p.name for p, data in env.inputs.items() if not p.is_file() or p.read_bytes() != data]
+            if changed:
+                failures.append(f"{where}: changed the input(s) {changed}")
+                for p in changed:
+                    (env.root / p).write_bytes(env.inputs[env.root / p])
     COUNTS.update(functions=len(functions), arguments=len({(f, a) for f, a, *_ in cases}), values=checked)
     print(f"\n{len(functions)} functions, {COUNTS['arguments']} arguments, {checked} wrong values")
     assert not failures, f"{len(failures)} of {checked}:\n" + "\n".join(failures)

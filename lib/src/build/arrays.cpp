@@ -110,6 +110,12 @@ Result<ObjFile> objFromArrays(const MeshArrays& mesh, const Limits& limits) {
             return bad(file, f + 1, "face " + n(f + 1) + " names material " + std::to_string(mesh.faceMaterials[f]) +
                                         " of " + n(mesh.materials.size()),
                        "material indices are 0-based; -1 for none");
+    for (size_t k = 0; k < mesh.materials.size(); ++k)  // NaN or infinity would be written as JSON null
+        for (int c = 0; c < 4; ++c)
+            if (!std::isfinite(mesh.materials[k].baseColor[c]))
+                return bad(file, 0, "material " + n(k) + " ('" + mesh.materials[k].name + "'): color component " +
+                                        n(size_t(c)) + " is not a finite number",
+                           "give colours as numbers from 0 to 1");
     if (auto ok = checkNumbers(mesh.positions, 3, "position", file, limits.maxCoordinate); !ok) return ok.error();
     if (auto ok = checkNumbers(mesh.normals, 3, "normal", file, limits.maxCoordinate); !ok) return ok.error();
     if (auto ok = checkNumbers(mesh.texcoords, 2, "texcoord", file, limits.maxCoordinate); !ok) return ok.error();
