@@ -663,6 +663,28 @@ function roundTwoCases(UP) {
         return { args: ['batch', manifest, '--job-timeout', value], protect: [manifest, r.neutral, r.good] };
       },
     });
+  // A "\u0000" in a path of a manifest line or a rig file: the system cut the path there and read
+  // neutral.obj instead (exit 0).
+  list.push({
+    name: 'batch: a manifest path holding \\u0000', why: '"neutral.obj\\u0000x" was read as neutral.obj: exit 0',
+    expect: { code: 2, error: /m\.jsonl:1:[^\n]*NUL byte/ },
+    setup(ctx) {
+      const r = rig(ctx);
+      const manifest = ctx.file('m.jsonl', JSON.stringify({ command: 'build', neutral: 'neutral.obj\u0000x', targets: ['good.obj'],
+        output: 'b.glb' }) + '\n');
+      return { args: ['batch', manifest], protect: [manifest, r.neutral, r.good] };
+    },
+  });
+  list.push({
+    name: 'build: a rig file path holding \\u0000', why: '"neutral.obj\\u0000x" was read as neutral.obj: exit 0',
+    expect: INPUT(/neutral\.obj\\0x[^\n]*NUL byte/),
+    setup(ctx) {
+      const r = rig(ctx);
+      const file = ctx.file('nul.rig.json', JSON.stringify({ neutral: 'neutral.obj\u0000x', targets: ['good.obj'] }));
+      const out = path.join(ctx.dir, 'out.glb');
+      return { args: ['build', '--rig', file, '-o', out], out, protect: [file, r.neutral, r.good] };
+    },
+  });
   // Key times beyond float range were clamped to 3.4e38 s without a word.
   list.push(buildCase('build: timeline frame 1e308', 'the key time was clamped to 3.4e38 s',
     INPUT(/far\.json[^\n]*\/clips\/0\/keys\/1\/frame/), (ctx, r) => {

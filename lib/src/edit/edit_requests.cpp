@@ -48,6 +48,8 @@ std::vector<std::string> commaList(const std::string& text) {
 Result<ExtractReport> runExtract(const ExtractRequest& request, Diagnostics& diag) {
     if (!(request.options.scale > 0.0f) || !std::isfinite(request.options.scale))
         return argumentError("scale", "must be a positive number");
+    if (request.outputDir.find('\0') != std::string::npos)  // its folders are made before the files are written
+        return argumentError("output", "the folder's path holds a NUL byte");
     auto report = extractGltf(request.input, request.outputDir, request.options, diag);
     if (!report) return report.error();
     ExtractReport& r = report.value();

@@ -179,6 +179,9 @@ Result<Unit> writeFilesAtomically(const std::vector<EncodedFile>& files, bool fl
     // A target that is a folder would fail its rename only after the files before it were renamed
     // into place (-o out.gltf naming a folder left out.bin): refused before anything is written.
     for (const auto& f : files) {
+        if (const std::string shown = pathWithNul(f.path); !shown.empty())
+            return Error{ErrorKind::Usage, shown, 0, "the output path holds a NUL byte",
+                         "remove it: the system would write another file"};
         struct stat st {};
         if (::lstat(f.path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
             return Error{ErrorKind::Output, f.path, 0, "is a folder: the output cannot replace it",
@@ -245,6 +248,8 @@ Result<Unit> checkOutputsDistinct(const std::vector<std::string>& outputs) {
 }
 
 Result<std::vector<uint8_t>> readBinaryFile(const std::string& path) {
+    if (const std::string shown = pathWithNul(path); !shown.empty())
+        return Error{ErrorKind::Input, shown, 0, "the path holds a NUL byte", "remove it"};
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return Error{ErrorKind::Input, path, 0, std::string("cannot open file: ") + std::strerror(errno),

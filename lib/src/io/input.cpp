@@ -31,6 +31,8 @@ std::string kindOf(mode_t mode) {
 // Opens `path` and checks it is a regular file of at most maxBytes; returns the fd and its size.
 // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused by fstat right after.
 Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t maxBytes) {
+    if (const std::string shown = pathWithNul(path); !shown.empty())
+        return inputError(shown, 0, "the path holds a NUL byte", "remove it: the system would read another file");
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0)
         return inputError(path, 0, "cannot open file: " + std::string(std::strerror(errno)), "check the path");
@@ -82,6 +84,13 @@ Result<Buffer> readAll(const std::string& path, uint64_t maxBytes) {
 }
 
 }  // namespace
+
+std::string pathWithNul(const std::string& path) {
+    if (path.find('\0') == std::string::npos) return "";
+    std::string shown;
+    for (char c : path) shown += c == '\0' ? std::string("\\0") : std::string(1, c);
+    return shown;
+}
 
 Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes) {
     return readAll<std::vector<uint8_t>>(path, maxBytes);
@@ -228,6 +237,8 @@ Result<Unit> checkJsonDepth(const char* text, size_t size, int maxDepth, const s
 
 Result<std::string> resolveInside(const std::string& ref, const std::string& baseDir, const std::string& root,
                                   bool allowOutside, const std::string& from) {
+    if (const std::string shown = pathWithNul(ref); !shown.empty())  // the system would resolve another file
+        return inputError(from.empty() ? shown : from, 0, "'" + shown + "': the path holds a NUL byte", "remove it");
     std::error_code ec;
     const fs::path joined = fs::path(baseDir.empty() ? "." : baseDir) / ref;
     // weakly_canonical resolves every symlink of the part that exists: a link inside the folder that
@@ -251,6 +262,8 @@ Result<std::string> resolveInside(const std::string& ref, const std::string& bas
 
 Result<std::string> resolveNamedBeside(const std::string& ref, const std::string& baseDir, bool allowOutside,
                                        const std::string& from) {
+    if (const std::string shown = pathWithNul(ref); !shown.empty())  // the system would resolve another file
+        return inputError(from.empty() ? shown : from, 0, "'" + shown + "': the path holds a NUL byte", "remove it");
     const fs::path base = fs::path(baseDir.empty() ? "." : baseDir).lexically_normal();
     const fs::path named = (base / ref).lexically_normal();
     const fs::path rel = named.lexically_relative(base);

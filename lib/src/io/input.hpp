@@ -9,6 +9,10 @@
 
 namespace morphkit {
 
+// A path holding a NUL byte (a JSON "\u0000", a Python str): the system would cut it there and open
+// another file, so every read and write refuses it. The path with the NUL shown as \0, or "" if none.
+std::string pathWithNul(const std::string& path);
+
 // Every input file is read through this: it must be a regular file (a FIFO, device or folder is an
 // input error before any byte is read) of at most `maxBytes` bytes.
 Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
