@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -122,4 +123,29 @@ TEST_CASE("batch: jobs x threads stays within the cores", "[batch]") {
     CHECK(threadsPerJob(1, 8) == 8);
     CHECK(threadsPerJob(3, 8) == 2);
     CHECK(threadsPerJob(16, 4) == 1);
+}
+
+TEST_CASE("batch: the run's numbers are checked as morphkit batch checks them", "[batch]") {
+    const fs::path dir = quadFolder();
+    const BatchPlan plan = planBatchText(std::string(kGood) + "\n{oops\n", "m.jsonl", dir.string());
+    REQUIRE(plan.jobs.size() == 1);
+    auto ok = batchRunOptions(plan, {4, 2, 1.5, double(64 << 20), {1, 2}});  // line 2: a bad line, still a line
+    REQUIRE(ok);
+    CHECK(ok.value().jobs == 4);
+    CHECK(ok.value().cores == 2);
+    CHECK(ok.value().jobMemory == uint64_t(64) << 20);
+    CHECK(ok.value().onlyLines == std::vector<int>{1, 2});
+    const double nan = std::nan(""), inf = HUGE_VAL;
+    for (const auto& [numbers, option] : std::vector<std::pair<BatchRunNumbers, std::string>>{
+             {{-1, 0, 0, 0, {}}, "jobs"}, {{2.5, 0, 0, 0, {}}, "jobs"}, {{2000, 0, 0, 0, {}}, "jobs"},
+             {{nan, 0, 0, 0, {}}, "jobs"}, {{0, -1, 0, 0, {}}, "cores"}, {{0, inf, 0, 0, {}}, "cores"},
+             {{0, 0, nan, 0, {}}, "jobTimeout"}, {{0, 0, inf, 0, {}}, "jobTimeout"}, {{0, 0, -1, 0, {}}, "jobTimeout"},
+             {{0, 0, 0, 1, {}}, "jobMemory"}, {{0, 0, 0, 2.5e6, {}}, "jobMemory"}, {{0, 0, 0, 1e300, {}}, "jobMemory"},
+             {{0, 0, 0, 0, {0}}, "line"}, {{0, 0, 0, 0, {1.5}}, "line"}, {{0, 0, 0, 0, {3}}, "line"},
+             {{0, 0, 0, 0, {1e30}}, "line"}}) {
+        auto r = batchRunOptions(plan, numbers);
+        REQUIRE_FALSE(r);
+        CHECK(r.error().kind == ErrorKind::Usage);
+        CHECK(r.error().option == option);
+    }
 }
