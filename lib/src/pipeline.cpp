@@ -59,6 +59,8 @@ Result<Asset> importRig(const std::string& neutralPath, const std::vector<Target
                          "name it with {target} NAME=PATH, NAME in UTF-8"};
         if (t.name.empty())
             return Error{ErrorKind::Usage, t.path, 0, "target has an empty name", "use {target} NAME=PATH"};
+        if (t.name.find('\0') != std::string::npos)  // a manifest's or rig file's "\u0000"
+            return Error{ErrorKind::Usage, t.path, 0, "target name holds a NUL byte", "use {target} NAME=PATH"};
         if (!names.insert(t.name).second)
             return Error{ErrorKind::Usage, t.path, 0, "duplicate target name '" + t.name + "'",
                          "give each target a unique name with {target} NAME=PATH"};

@@ -675,6 +675,17 @@ function roundTwoCases(UP) {
       return { args: ['batch', manifest], protect: [manifest, r.neutral, r.good] };
     },
   });
+  for (const [what, line] of [['mesh name', { name: 'a\u0000b', targets: ['good.obj'] }],
+    ['target name', { targets: [{ name: 'a\u0000b', path: 'good.obj' }] }]])
+    list.push({
+      name: `batch: a manifest ${what} holding \\u0000`, why: 'the NUL reached the glTF JSON: exit 0',
+      expect: { code: 2, error: new RegExp(`m\\.jsonl:1:[^\\n]*${what} holds a NUL byte`) },
+      setup(ctx) {
+        const r = rig(ctx);
+        const manifest = ctx.file('m.jsonl', JSON.stringify({ command: 'build', neutral: 'neutral.obj', output: 'b.glb', ...line }) + '\n');
+        return { args: ['batch', manifest], protect: [manifest, r.neutral, r.good] };
+      },
+    });
   list.push({
     name: 'build: a rig file path holding \\u0000', why: '"neutral.obj\\u0000x" was read as neutral.obj: exit 0',
     expect: INPUT(/neutral\.obj\\0x[^\n]*NUL byte/),

@@ -116,7 +116,14 @@ Result<Unit> checkOutputPath(const std::string& output) {
     return Unit{};
 }
 
+// The glTF mesh's and node's name (a manifest's or rig file's "\u0000" would reach the JSON).
+static Result<Unit> checkMeshName(const std::string& name) {
+    if (name.find('\0') == std::string::npos) return Unit{};
+    return Error{ErrorKind::Usage, "", 0, "the mesh name holds a NUL byte", "name the mesh without one"};
+}
+
 Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag) {
+    if (auto ok = checkMeshName(options.name); !ok) return ok.error();
     if (!options.targetEngine.empty()) {  // the preset first, as finishBuildRequest applies it
         BuildFileOptions preset = options;
         if (auto applied = applyTargetEngine(preset); !applied) return applied.error();
@@ -193,6 +200,7 @@ Result<BuildReport> buildFile(const BuildFileOptions& options) {
 }
 
 Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnostics& diag) {
+    if (auto ok = checkMeshName(options.name); !ok) return ok.error();
     {
         BuildFileOptions ranges;  // the table's rows read a BuildFileOptions
         ranges.build = options.build;
@@ -214,6 +222,8 @@ Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnosti
         toUtf8(t.name, latin1);
         const std::string where = "<target " + t.name + ">";
         if (t.name.empty()) return Error{ErrorKind::Usage, where, 0, "target has an empty name", "name every target"};
+        if (t.name.find('\0') != std::string::npos)
+            return Error{ErrorKind::Usage, where, 0, "target name holds a NUL byte", "name every target without one"};
         if (latin1) return Error{ErrorKind::Usage, where, 0, "target name '" + t.name + "' is not UTF-8", ""};
         if (!unique.insert(t.name).second)
             return Error{ErrorKind::Usage, where, 0, "duplicate target name '" + t.name + "'",
