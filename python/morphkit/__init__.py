@@ -197,7 +197,11 @@ def _check_options(options, allowed, call="build"):
     if isinstance(captures, (str, os.PathLike)):
         options["captures"] = [captures]
     if isinstance(options.get("timeline"), dict):  # the timeline file's JSON, in memory
-        options["timeline_text"] = _json.dumps(options.pop("timeline"))
+        try:
+            options["timeline_text"] = _json.dumps(options.pop("timeline"), allow_nan=False)
+        except (TypeError, ValueError, RecursionError) as e:  # object(), NaN, nested past Python's stack
+            raise UsageError(f"timeline (a dict) is not JSON: {type(e).__name__}: {e}", option="timeline",
+                             hint="a timeline dict holds what a timeline file holds (docs/timeline.md)") from None
     for key in _PATHS:  # every path row of the table (timeline, capture_map, speech, materials, ...)
         if isinstance(options.get(key), os.PathLike):
             options[key] = os.fspath(options[key])
@@ -320,7 +324,7 @@ def build(neutral, targets=(), output=None, *, name=None, targets_dir=None, excl
         texcoord_indices give one index per corner; face_materials (F,) int (-1: none) into
         materials, a list of names or dicts {"name", "color": (r, g, b[, a]), "texture": path}.
     targets: a dict name -> the target's OBJ path (with a path neutral), a list of paths (each named
-        after its file stem, as --target PATH), or name -> (N, 3) positions,
+        after its file stem, as --target PATH) or one path, or name -> (N, 3) positions,
         or name -> {"indices": (K,), "deltas": (K, 3)} (sparse offsets from the neutral) with
         optional "normals" (M, 3) (with an array neutral). A list of (name, value) pairs keeps
         its order too.

@@ -200,6 +200,14 @@ def arguments(env):
     for row in rows(lambda r: True):
         add("build", row["name"], lambda v, n=row["name"]: morphkit.build(e.neutral, {"up": e.up}, out, **{n: v}),
             row_values(e, row))
+    deep = []
+    for _ in range(100000):
+        deep = [deep]
+    add("build", "timeline", lambda v: morphkit.build(e.neutral, {"up": e.up}, out, timeline=v),
+        [("object", {"clips": object()}, (U,)), ("NaN", {"fps": NAN, "clips": []}, (U,)),
+         ("100000 deep", {"clips": deep}, (U,)), ("bytes key", {b"clips": []}, (U,)),
+         ("no clips", {"fps": 24}, (I,)), ("unknown target", {"clips": [{"name": "c", "keys": [
+             {"time": 0, "weights": {"nobody": 1}}]}]}, (I,))])
     arrays = lambda **kw: dict(e.arrays, **kw)  # noqa: E731
     add("build(arrays)", "neutral", lambda v: morphkit.build(v, {"up": QUAD}, out),
         [("positions None", arrays(positions=None), (I,)), ("positions str", arrays(positions="x"), (I,)),
@@ -341,14 +349,16 @@ def arguments(env):
 COUNTS = {}
 
 
-def strings_in(value):
+def strings_in(value, depth=0):
     """The paths and names inside a value (a dict's keys and values, a list's items)."""
+    if depth > 20:
+        return []
     if isinstance(value, (str, os.PathLike)):
         return [os.fspath(value)] if str(value) and "\0" not in str(value) else []
     if isinstance(value, dict):
-        return [s for k, v in value.items() for s in strings_in(k) + strings_in(v)]
+        return [s for k, v in value.items() for s in strings_in(k, depth + 1) + strings_in(v, depth + 1)]
     if isinstance(value, (list, tuple)):
-        return [s for v in value for s in strings_in(v)]
+        return [s for v in value for s in strings_in(v, depth + 1)]
     return []
 
 
