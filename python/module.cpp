@@ -413,26 +413,15 @@ std::string failureReport(const std::string& output, const std::string& kind, co
     return buildReportJson(in);
 }
 
-// build(report=...): the report's path checked before the build, as `morphkit build --report` checks
-// it: its folder exists, it is no folder, no file the build writes and no input. None, or the error.
+// build(report=...): the report's path checked before the build as `morphkit build --report`'s is
+// (checkReportPath), and against the inputs. None, or the error.
 py::object checkReport(const std::string& report, const std::string& output, const std::vector<std::string>& inputs) {
-    namespace fs = std::filesystem;
-    auto fail = [](Error e) {
-        e.option = "report";
-        return py::object(errorDict(e));
-    };
-    std::error_code ec;
-    const fs::path dir = fs::path(report).parent_path();
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-        return fail({ErrorKind::Output, report, 0, "names a folder that does not exist: " + dir.string(),
-                     "create it first, or write the report elsewhere"});
-    if (fs::is_directory(report, ec))
-        return fail({ErrorKind::Output, report, 0, "is a folder", "name a file, such as build-report.json"});
-    std::vector<std::string> outputs = plannedOutputs(output);
-    outputs.push_back(report);
-    if (auto ok = checkOutputsDistinct(outputs); !ok) return fail(ok.error());
-    if (auto ok = checkOutputsNotInputs({report}, inputs); !ok) return fail(ok.error());
-    return py::none();
+    auto ok = checkReportPath(report, output);
+    if (ok) ok = checkOutputsNotInputs({report}, inputs);
+    if (ok) return py::none();
+    Error e = ok.error();
+    e.option = "report";
+    return errorDict(e);
 }
 
 py::list targetsInFolder(const std::string& dir, const std::string& neutral, const std::vector<std::string>& exclude) {

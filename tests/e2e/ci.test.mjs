@@ -110,7 +110,7 @@ test('build --report: counts, bytes, warnings, timings and quantization error, a
   assert.equal(same.code, 2, same.stderr);
   const nowhere = morphkit('build', ...HEAD_ARGS, '--report', path.join(dir, 'no/such/r.json'), '-o', out);
   assert.equal(nowhere.code, 4, nowhere.stderr);
-  assert.match(nowhere.stderr, /--report: the folder .*no\/such does not exist/);
+  assert.match(nowhere.stderr, /--report names a folder that does not exist: .*no\/such/);
 });
 
 test('inspect --target-engine: what the engine misreads, as warnings (exit 5 with --warnings-as-errors)', () => {

@@ -24,25 +24,6 @@ void addBuildReportOption(CLI::App* cmd, std::string& reportFile) {
         ->group("Output (for scripts and CI)");
 }
 
-Result<Unit> checkReportPath(const std::string& reportFile, const std::string& output) {
-    if (reportFile.empty()) return Unit{};
-    std::error_code ec;
-    const fs::path dir = fs::path(reportFile).parent_path();
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-        return Error{ErrorKind::Output, reportFile, 0, "--report: the folder " + dir.string() + " does not exist",
-                     "create it first, or write the report elsewhere"};
-    // A folder is refused before the build, so that nothing is written (it failed after the build,
-    // leaving the glTF file, with "cannot write the build report").
-    if (fs::is_directory(reportFile, ec))
-        return Error{ErrorKind::Output, reportFile, 0, "--report names a folder",
-                     "name a file, such as build-report.json"};
-    for (const auto& planned : plannedOutputs(output))
-        if (fs::weakly_canonical(planned, ec) == fs::weakly_canonical(reportFile, ec))
-            return Error{ErrorKind::Usage, reportFile, 0, "--report names a file the build writes",
-                         "give the report its own name, such as build-report.json"};
-    return Unit{};
-}
-
 Result<Unit> writeBuildReport(const std::string& reportFile, const std::string& outputPath,
                               const BuildFileOptions* request, const BuildReport* report, const Error* error,
                               double totalSeconds, int exitCode) {

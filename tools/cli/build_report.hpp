@@ -11,8 +11,8 @@
 namespace morphkit::cli {
 
 void addBuildReportOption(CLI::App* cmd, std::string& reportFile);
-// Before any work: the report's folder exists and it is not the glTF output. `output` as given.
-Result<Unit> checkReportPath(const std::string& reportFile, const std::string& output);
+// (Before any work, morphkit::checkReportPath: the report's folder exists, it is no folder and not
+// the glTF output.)
 // Written whether the build succeeded or not (`error` set), replacing the file atomically, by the
 // library's writer (buildReportJson); `totalSeconds` is the wall time of the whole command so far,
 // `exitCode` the process's result before --warnings-as-errors. Warnings: output().warnings.

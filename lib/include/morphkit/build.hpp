@@ -93,6 +93,10 @@ MORPHKIT_API std::vector<std::string> plannedOutputs(const std::string& output);
 
 // `output` ends in .glb or .gltf (any case) and its folder exists.
 MORPHKIT_API Result<Unit> checkOutputPath(const std::string& output);
+// A build report's path (the CLI's --report, Python's report=), before any work: its folder exists
+// (else an output error), it is no folder (output error) and none of the files `output` writes (usage
+// error); the errors' option is "report". Empty: no report, nothing to check.
+MORPHKIT_API Result<Unit> checkReportPath(const std::string& report, const std::string& output);
 // The whole build. Warnings also go to `diag` as they happen, so a caller sees them when the build
 // fails too; errors name the file and line as the CLI's do.
 MORPHKIT_API Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag);

@@ -116,6 +116,29 @@ Result<Unit> checkOutputPath(const std::string& output) {
     return Unit{};
 }
 
+Result<Unit> checkReportPath(const std::string& report, const std::string& output) {
+    if (report.empty()) return Unit{};
+    auto bad = [&](ErrorKind kind, std::string message, std::string advice) {
+        Error e{kind, report, 0, std::move(message), std::move(advice)};
+        e.option = "report";
+        return e;
+    };
+    std::error_code ec;
+    const fs::path dir = fs::path(report).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        return bad(ErrorKind::Output, "names a folder that does not exist: " + dir.string(),
+                   "create it first, or write the report elsewhere");
+    // A folder is refused before the build, so that nothing is written (it failed after the build,
+    // leaving the glTF file, with "cannot write the build report").
+    if (fs::is_directory(report, ec))
+        return bad(ErrorKind::Output, "names a folder", "name a file, such as build-report.json");
+    for (const auto& planned : plannedOutputs(output))
+        if (fs::weakly_canonical(planned, ec) == fs::weakly_canonical(report, ec))
+            return bad(ErrorKind::Usage, "names a file the build writes",
+                       "give the report its own name, such as build-report.json");
+    return Unit{};
+}
+
 // The glTF mesh's and node's name (a manifest's or rig file's "\u0000" would reach the JSON).
 static Result<Unit> checkMeshName(const std::string& name) {
     if (name.find('\0') == std::string::npos) return Unit{};
