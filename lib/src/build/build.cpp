@@ -116,7 +116,37 @@ Result<Unit> checkOutputPath(const std::string& output) {
     return Unit{};
 }
 
+Result<Unit> checkReportPath(const std::string& report, const std::string& output) {
+    if (report.empty()) return Unit{};
+    auto bad = [&](ErrorKind kind, std::string message, std::string advice) {
+        Error e{kind, report, 0, std::move(message), std::move(advice)};
+        e.option = "report";
+        return e;
+    };
+    std::error_code ec;
+    const fs::path dir = fs::path(report).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        return bad(ErrorKind::Output, "names a folder that does not exist: " + dir.string(),
+                   "create it first, or write the report elsewhere");
+    // A folder is refused before the build, so that nothing is written (it failed after the build,
+    // leaving the glTF file, with "cannot write the build report").
+    if (fs::is_directory(report, ec))
+        return bad(ErrorKind::Output, "names a folder", "name a file, such as build-report.json");
+    for (const auto& planned : plannedOutputs(output))
+        if (fs::weakly_canonical(planned, ec) == fs::weakly_canonical(report, ec))
+            return bad(ErrorKind::Usage, "names a file the build writes",
+                       "give the report its own name, such as build-report.json");
+    return Unit{};
+}
+
+// The glTF mesh's and node's name (a manifest's or rig file's "\u0000" would reach the JSON).
+static Result<Unit> checkMeshName(const std::string& name) {
+    if (name.find('\0') == std::string::npos) return Unit{};
+    return Error{ErrorKind::Usage, "", 0, "the mesh name holds a NUL byte", "name the mesh without one"};
+}
+
 Result<BuildReport> buildFile(const BuildFileOptions& options, Diagnostics& diag) {
+    if (auto ok = checkMeshName(options.name); !ok) return ok.error();
     if (!options.targetEngine.empty()) {  // the preset first, as finishBuildRequest applies it
         BuildFileOptions preset = options;
         if (auto applied = applyTargetEngine(preset); !applied) return applied.error();
@@ -195,6 +225,7 @@ Result<BuildReport> buildFile(const BuildFileOptions& options) {
 }
 
 Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnostics& diag) {
+    if (auto ok = checkMeshName(options.name); !ok) return ok.error();
     {
         BuildFileOptions ranges;  // the table's rows read a BuildFileOptions
         ranges.build = options.build;
@@ -216,6 +247,8 @@ Result<BuildReport> buildFromArrays(const BuildArraysOptions& options, Diagnosti
         toUtf8(t.name, latin1);
         const std::string where = "<target " + t.name + ">";
         if (t.name.empty()) return Error{ErrorKind::Usage, where, 0, "target has an empty name", "name every target"};
+        if (t.name.find('\0') != std::string::npos)
+            return Error{ErrorKind::Usage, where, 0, "target name holds a NUL byte", "name every target without one"};
         if (latin1) return Error{ErrorKind::Usage, where, 0, "target name '" + t.name + "' is not UTF-8", ""};
         if (!unique.insert(t.name).second)
             return Error{ErrorKind::Usage, where, 0, "duplicate target name '" + t.name + "'",
