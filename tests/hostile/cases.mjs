@@ -825,6 +825,16 @@ function roundTwoMoreCases() {
         return { args: ['sample', file], protect: [file] };
       },
     });
+  // Under `ulimit -v 500000` the same file with the limit lifted exited 1 with std::bad_alloc.
+  list.push({
+    name: 'sample: the wide file with --max-sample-values lifted, under ulimit -v 500000', unsanitized: true,
+    why: "exit 1 ('internal error: std::bad_alloc') where running out of memory is the input's size",
+    expect: { code: 3, error: /out of memory: the input needs more memory than this process may use/ },
+    setup(ctx) {
+      const file = wideGlb(path.join(ctx.dir, 'wide.glb'), { targets: 1000, nodes: 1000, seconds: 10 });
+      return { args: ['sample', file, '--max-sample-values', '1000000000000'], protect: [file], virtualKb: 500000 };
+    },
+  });
   list.push({
     name: 'sample: 100 nodes x 100 targets, a 1 s clip (control: the wide file is valid)',
     why: 'the same file, smaller, samples: the limit is the only refusal',
@@ -936,6 +946,21 @@ function roundTwoMoreCases() {
       mkdirSync(fe);
       for (const f of [r.neutral, r.good]) copyFileSync(f, Buffer.concat([fe, Buffer.from('/' + path.basename(f))]));
       return { shell: `build $'\\xfe/neutral.obj' --target $'\\xfe/good.obj' --write-rig rig.json -o r.glb` };
+    },
+  });
+  // A legal 300-character target name: extract exited 4 (the file name was too long).
+  list.push({
+    name: 'extract: a 300-character target name', why: 'exit 4: the OBJ file name passed the 255-byte limit',
+    expect: { code: 0, warn: /is written as b{200}\.obj/ },
+    setup(ctx) {
+      const { json, bin } = readGlb(ctx.base('float'));
+      json.meshes[0].extras = { ...(json.meshes[0].extras || {}), targetNames: ['b'.repeat(300)] };
+      const file = path.join(ctx.dir, 'long.glb');
+      writeGlb(file, json, bin);
+      const o = path.join(ctx.dir, 'o');
+      mkdirSync(o);
+      return { args: ['extract', file, '-o', path.join(o, 'x')], protect: [file], outDir: o,
+        verify: () => { if (!readdirSync(path.join(o, 'x')).includes(`${'b'.repeat(200)}.obj`)) throw new Error('no shortened OBJ'); } };
     },
   });
   // Option ranges: --position-error 1e308 was accepted while --delta-epsilon 1e308 was refused as

@@ -26,9 +26,12 @@ const SANITIZER = /(AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|ru
 // whole process group at the limit; /usr/bin/time reports the peak RSS of everything below it.
 // `shell`: the arguments as a bash word list instead (for file names that are not UTF-8, which a JS
 // string cannot carry: $'\\xff.glb'); bash execs the CLI, so the limits measure the CLI alone.
-function run(args, cwd, shell) {
+// `virtualKb`: run under `ulimit -v` (not for a sanitizer build, which reserves terabytes of address space).
+function run(args, cwd, shell, virtualKb) {
   const mem = path.join(tmpdir(), `morphkit-hostile-rss-${process.pid}`);
-  const argv = shell ? ['timeout', '-s', 'KILL', String(TIMEOUT), 'bash', '-c', `exec "$0" ${shell}`, BIN]
+  if (virtualKb) shell = args.map((a) => `'${a.replace(/'/g, "'\\''")}'`).join(' ');
+  const limit = virtualKb ? `ulimit -v ${virtualKb}; ` : '';
+  const argv = shell ? ['timeout', '-s', 'KILL', String(TIMEOUT), 'bash', '-c', `${limit}exec "$0" ${shell}`, BIN]
     : ['timeout', '-s', 'KILL', String(TIMEOUT), BIN, ...args];
   const cmd = TIME ? [TIME, '-f', '%M', '-o', mem, ...argv] : argv;
   const t0 = process.hrtime.bigint();
@@ -118,9 +121,10 @@ function base(name) {
   return bases[name];
 }
 
+const SANITIZED = spawnSync('grep', ['-q', '__asan_init', BIN]).status === 0;
 for (const c of cases()) {
   if (ONLY && !ONLY.test(c.name)) continue;
-  test(c.name, () => {
+  test(c.name, { skip: c.unsanitized && SANITIZED ? 'ulimit -v cannot bound a sanitizer build' : false }, () => {
     const dir = mkdtempSync(path.join(tmpdir(), 'morphkit-hostile-'));
     const ctx = {
       dir, base,
@@ -138,7 +142,7 @@ for (const c of cases()) {
       for (const label of runs) {
         if (label === 'existing output') writeFileSync(s.out, 'previous output\n');
         const listed = listing(dir);
-        const r = run(s.args, dir, s.shell);
+        const r = run(s.args, dir, s.shell, s.virtualKb);
         const outcome = check(c, s, r, label);
         if (s.verify) s.verify(r);  // the case's own checks of what it wrote (e.g. under a non-UTF-8 name)
         for (const [p, h] of before) assert.equal(sha(p), h, `${c.name} (${label}): input ${path.basename(p)} was changed`);

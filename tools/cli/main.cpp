@@ -97,6 +97,14 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "morphkit: error: %s\nmorphkit: hint: see '%s'\n", e.what(), commandHelp(app).c_str());
         return kUsage;
+    } catch (const std::bad_alloc&) {
+        // Not a bug: the input asked for more memory than this process may have (ulimit -v, a
+        // container's limit). Outputs are written through temporaries, so none is left half-written.
+        std::fprintf(stderr,
+                     "morphkit: error: out of memory: the input needs more memory than this process may use\n"
+                     "morphkit: hint: raise the memory limit (ulimit -v, the container's), or keep the input limits "
+                     "at their defaults (docs/limits.md)\n");
+        return kInput;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "morphkit: internal error: %s (please report this)\n", e.what());
         return kInternal;

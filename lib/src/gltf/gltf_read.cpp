@@ -112,8 +112,9 @@ std::optional<std::vector<uint8_t>> base64Decode(const char* s, size_t n) {
         if (c == '/' || c == '_') return 63;
         return -1;
     };
-    std::vector<uint8_t> out;
-    out.reserve(n / 4 * 3);
+    // Written into place, not pushed: a 200 MB URI decodes in a fraction of a second.
+    std::vector<uint8_t> out(n / 4 * 3 + 3);
+    size_t o = 0;
     uint32_t acc = 0;
     int bits = 0;
     size_t i = 0;
@@ -124,11 +125,12 @@ std::optional<std::vector<uint8_t>> base64Decode(const char* s, size_t n) {
         bits += 6;
         if (bits >= 8) {
             bits -= 8;
-            out.push_back(uint8_t(acc >> bits));
+            out[o++] = uint8_t(acc >> bits);
         }
     }
     for (; i < n; ++i)
         if (s[i] != '=') return std::nullopt;
+    out.resize(o);
     return out;
 }
 std::optional<std::vector<uint8_t>> base64Decode(const std::string& s, size_t from) {
@@ -206,7 +208,19 @@ std::vector<Span> bufferUriSpans(const uint8_t* t, size_t n) {
             if (!stack.empty() && stack.back().object) stack.back().expectKey = true;
         } else if (c == '"') {
             const size_t begin = i++;
-            while (i < n && t[i] != '"') i += t[i] == '\\' ? 2 : 1;
+            // To the closing quote: one not preceded by an odd run of backslashes (memchr jumps).
+            for (;;) {
+                const void* q = i < n ? std::memchr(t + i, '"', n - i) : nullptr;
+                if (!q) {
+                    i = n;
+                    break;
+                }
+                i = size_t(static_cast<const uint8_t*>(q) - t);
+                size_t slashes = 0;
+                while (slashes < i - begin - 1 && t[i - 1 - slashes] == '\\') ++slashes;
+                if (slashes % 2 == 0) break;
+                ++i;
+            }
             if (i >= n) break;  // unterminated: the parse reports it
             const size_t length = i - begin - 1;
             if (!stack.empty() && stack.back().object && stack.back().expectKey) {
