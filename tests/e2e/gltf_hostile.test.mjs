@@ -124,7 +124,7 @@ test('types, strides, references, JSON member types', () => {
   assertRefused('JSON nested 100000 deep', writeCase('{"a": ' + '['.repeat(100000) + ']'.repeat(100000) + '}'), '', 'nested deeper');
   // Not an object at all: refused from its first byte (docs/limits.md), before any depth check or parse.
   assertRefused('a top-level array', writeCase('['.repeat(100000) + ']'.repeat(100000)), '', 'not a glTF file: byte 0 is 0x5B');
-  assertRefused('not JSON', writeCase('{"asset":'), '', 'does not parse');
+  assertRefused('not JSON', writeCase('{"asset":'), '', 'not valid JSON');
 });
 
 test('URIs: outside the folder, symlinks out, folders, schemes', () => {
