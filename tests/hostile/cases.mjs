@@ -697,6 +697,18 @@ function roundTwoCases(UP) {
       return { args: ['build', '--rig', file, '-o', out], out, protect: [file, r.neutral, r.good] };
     },
   });
+  // The names a rig's operations make: a split's half holding \u0000 reached the glTF JSON.
+  list.push({
+    name: 'build: a rig split into a name holding \\u0000', why: "an operation's output name was not checked for NUL",
+    expect: INPUT(/nulop\.rig\.json[^\n]*\/operations\/0\/split\/into\/0[^\n]*NUL byte/),
+    setup(ctx) {
+      const r = rig(ctx);
+      const file = ctx.file('nulop.rig.json', JSON.stringify({ neutral: 'neutral.obj', targets: ['good.obj'],
+        operations: [{ split: { from: 'good', into: ['good\u0000L', 'good_R'], axis: 'x' } }] }));
+      const out = path.join(ctx.dir, 'out.glb');
+      return { args: ['build', '--rig', file, '-o', out], out, protect: [file, r.neutral, r.good] };
+    },
+  });
   // Key times beyond float range were clamped to 3.4e38 s without a word.
   list.push(buildCase('build: timeline frame 1e308', 'the key time was clamped to 3.4e38 s',
     INPUT(/far\.json[^\n]*\/clips\/0\/keys\/1\/frame/), (ctx, r) => {

@@ -62,6 +62,10 @@ struct Planner {
     }
 
     Result<Unit> define(const std::string& name, Definition d) {
+        // Every name an operation makes passes here; a NUL would reach the glTF JSON's targetNames.
+        if (name.empty() || name.find('\0') != std::string::npos)
+            return problem(d.pointer, name.empty() ? "the name is empty" : "the name holds a NUL byte",
+                           "give every target and operation output a name without one");
         const auto it = defs.find(name);
         if (it != defs.end())
             return problem(d.pointer, "target '" + name + "' is already defined (at " +
