@@ -74,6 +74,15 @@ test('morphkit v1 vertex streams decode bit-exactly with npm meshoptimizer 1.3.0
           writeFileSync(path.join(dir, `${name}.raw`), raw);
           cases.push({ name, kind, count, stride, raw });
         }
+    // Animation outputs keep one key's weights per element (--weight-outputs normalized: 52 ARKit
+    // targets at 16 bits are 104 bytes), up to the codec's 256-byte stride.
+    for (const stride of [104, 128, 256])
+      for (const count of [1, 17, 257]) {
+        const raw = makeStream('animation', count, stride, seed++);
+        const name = `animation-${stride}-${count}`;
+        writeFileSync(path.join(dir, `${name}.raw`), raw);
+        cases.push({ name, kind: 'animation', count, stride, raw });
+      }
     const r = runTool(dir, cases.map((c) => ({ op: 'encode', mode: 'ATTRIBUTES', count: c.count, stride: c.stride,
       in: path.join(dir, `${c.name}.raw`), out: path.join(dir, `${c.name}.v1`) })));
     assert.equal(r.code, 0, r.failures.join('\n') + r.stderr);
