@@ -124,6 +124,16 @@ const INPUT = (re) => ({ code: 3, error: re });
 // Draco's or meshopt's view of the first POSITION accessor, whatever index it has.
 const firstMeshoptView = (json) => json.bufferViews.findIndex((v) => v.extensions?.EXT_meshopt_compression?.mode === 'ATTRIBUTES');
 
+// The float base file as a .gltf (`gltfName`) whose buffer is the file `binName` beside it: the
+// editing commands' output-plan cases. `more(json)` may add to the JSON first.
+function gltfWithBufferFile(ctx, binName, gltfName, more = () => {}) {
+  const { json, bin } = readGlb(ctx.base('float'));
+  const binFile = ctx.file(binName, bin);
+  json.buffers[0].uri = path.basename(binName);
+  more(json);
+  return { src: ctx.file(gltfName, JSON.stringify(json)), binFile };
+}
+
 export function cases() {
   const list = [];
   const add = (...c) => list.push(...c.flat());
@@ -746,10 +756,7 @@ function roundTwoCases(UP) {
     name: "extract: -o the input's folder when its buffer is named neutral.obj", why: "the input's buffer was overwritten by the neutral OBJ",
     expect: { code: 2, error: /neutral\.obj/ },
     setup(ctx) {
-      const { json, bin } = readGlb(ctx.base('float'));
-      const binFile = ctx.file('m/neutral.obj', bin);
-      json.buffers[0].uri = 'neutral.obj';
-      const src = ctx.file('m/in.gltf', JSON.stringify(json));
+      const { src, binFile } = gltfWithBufferFile(ctx, 'm/neutral.obj', 'm/in.gltf');
       return { args: ['extract', src, '-o', path.join(ctx.dir, 'm')], protect: [src, binFile] };
     },
   });
@@ -759,10 +766,7 @@ function roundTwoCases(UP) {
       name: `${verb}: -o X.gltf when X.bin is the input's buffer`, why: "the input's .bin was rewritten (the input no longer loaded)",
       expect: { code: 2, error: /model\.bin/ },
       setup(ctx) {
-        const { json, bin } = readGlb(ctx.base('float'));
-        const binFile = ctx.file('model.bin', bin);
-        json.buffers[0].uri = 'model.bin';
-        const src = ctx.file('src.gltf', JSON.stringify(json));
+        const { src, binFile } = gltfWithBufferFile(ctx, 'model.bin', 'src.gltf');
         const out = path.join(ctx.dir, 'model.gltf');
         const edit = verb === 'animate' ? ['--frames', '2', '--replace-clips'] : ['--rename', 'good=renamed'];
         return { args: [verb, src, '-o', out, ...edit], out, protect: [src, binFile] };
@@ -1005,10 +1009,7 @@ function roundTwoMoreCases() {
     name: "animate: -o MODEL.glTF when MODEL.bin is the input's buffer", why: 'the upper-case extension escaped the output plan',
     expect: { code: 2, error: /MODEL\.bin/ },
     setup(ctx) {
-      const { json, bin } = readGlb(ctx.base('float'));
-      const binFile = ctx.file('MODEL.bin', bin);
-      json.buffers[0].uri = 'MODEL.bin';
-      const src = ctx.file('src.gltf', JSON.stringify(json));
+      const { src, binFile } = gltfWithBufferFile(ctx, 'MODEL.bin', 'src.gltf');
       const out = path.join(ctx.dir, 'MODEL.glTF');
       return { args: ['animate', src, '-o', out, '--frames', '2', '--replace-clips'], out, protect: [src, binFile] };
     },
@@ -1018,13 +1019,9 @@ function roundTwoMoreCases() {
     name: "targets: -o tex.gltf when the input's image is tex.bin", why: "the input's image was overwritten by the output's buffer",
     expect: { code: 2, error: /tex\.bin/ },
     setup(ctx) {
-      const { json, bin } = readGlb(ctx.base('float'));
       const png = Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]), Buffer.alloc(32)]);
       const img = ctx.file('tex.bin', png);
-      ctx.file('model.bin', bin);
-      json.buffers[0].uri = 'model.bin';
-      json.images = [{ uri: 'tex.bin', mimeType: 'image/png' }];
-      const src = ctx.file('src.gltf', JSON.stringify(json));
+      const { src } = gltfWithBufferFile(ctx, 'model.bin', 'src.gltf', (json) => { json.images = [{ uri: 'tex.bin', mimeType: 'image/png' }]; });
       const out = path.join(ctx.dir, 'tex.gltf');
       return { args: ['targets', src, '-o', out, '--rename', 'good=renamed'], out, protect: [src, img] };
     },
