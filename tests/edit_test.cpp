@@ -4,6 +4,7 @@
 #include "morphkit/import.hpp"
 
 #include <catch2/catch.hpp>
+#include "fixtures.hpp"
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -23,15 +24,7 @@ namespace {
 
 // A quad with three targets (one corner each, so sparse) and a LINEAR clip of two keys.
 Asset quadRig() {
-    Asset a;
-    a.mesh.name = "quad";
-    a.mesh.materials.push_back(Material{});
-    Primitive p;
-    p.material = 0;
-    p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
-    p.objPosition = p.objCorner = {0, 1, 2, 3};
-    p.indices = {0, 1, 3, 0, 3, 2};
-    a.mesh.primitives.push_back(p);
+    Asset a = fixtures::quadAsset();
     for (int i = 0; i < 3; ++i) {
         Target t;
         t.name = std::string("t") + char('a' + i);

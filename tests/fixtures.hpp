@@ -13,6 +13,21 @@
 
 namespace fixtures {
 
+// An asset of one unit quad (two triangles, one material) and no targets: the smallest mesh
+// encodeAsset takes; each test adds its own targets and clips.
+inline morphkit::Asset quadAsset() {
+    morphkit::Asset a;
+    a.mesh.name = "quad";
+    a.mesh.materials.push_back(morphkit::Material{});
+    morphkit::Primitive p;
+    p.material = 0;
+    p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    p.objPosition = p.objCorner = {0, 1, 2, 3};
+    p.indices = {0, 1, 3, 0, 3, 2};
+    a.mesh.primitives.push_back(p);
+    return a;
+}
+
 // Bytes as base64, for data: URIs of glTF files built in a test.
 inline std::string base64(const std::vector<uint8_t>& b) {
     static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

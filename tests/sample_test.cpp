@@ -2,6 +2,7 @@
 #include "morphkit/morphkit.hpp"
 
 #include <catch2/catch.hpp>
+#include "fixtures.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -19,15 +20,7 @@ const fs::path kRoot = fs::path(__FILE__).parent_path().parent_path();
 
 // A quad with one target per Ekman name, each moving one corner: the smallest rig encodeAsset takes.
 Asset tinyRig() {
-    Asset a;
-    a.mesh.name = "quad";
-    a.mesh.materials.push_back(Material{});
-    Primitive p;
-    p.material = 0;
-    p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
-    p.objPosition = p.objCorner = {0, 1, 2, 3};
-    p.indices = {0, 1, 3, 0, 3, 2};
-    a.mesh.primitives.push_back(p);
+    Asset a = fixtures::quadAsset();
     for (size_t i = 0; i < kEkman.size(); ++i) {
         Target t;
         t.name = kEkman[i];

@@ -5,6 +5,7 @@
 #include "morphkit/morphkit.hpp"
 
 #include <catch2/catch.hpp>
+#include "fixtures.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -24,15 +25,7 @@ namespace {
 constexpr int kFloat = 5126, kByte = 5120, kUnsignedByte = 5121, kShort = 5122, kUnsignedShort = 5123;
 
 Asset quadRig(size_t targets) {
-    Asset a;
-    a.mesh.name = "quad";
-    a.mesh.materials.push_back(Material{});
-    Primitive p;
-    p.material = 0;
-    p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
-    p.objPosition = p.objCorner = {0, 1, 2, 3};
-    p.indices = {0, 1, 3, 0, 3, 2};
-    a.mesh.primitives.push_back(p);
+    Asset a = fixtures::quadAsset();
     for (size_t i = 0; i < targets; ++i) {
         Target t;
         t.name = "t" + std::to_string(i);
