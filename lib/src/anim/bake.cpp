@@ -66,13 +66,14 @@ Result<Unit> checkBakeFrames(const TimelineClip& clip, double fps, const Limits&
     };
     // Each sample is a weight per target: 1,000 targets at --bake 1000 over a minute is 6e7 numbers.
     const double numbers = count * double(clip.keys.empty() ? 0 : clip.keys.front().weights.size());
-    if (count <= double(limits.maxFrames) && !(numbers > double(limits.maxSampleValues))) return Unit{};
-    if (count <= double(limits.maxFrames))
+    if (count <= double(limits.maxFrames)) {  // false for NaN too
+        if (!(numbers > double(limits.maxSampleValues))) return Unit{};
         return Error{ErrorKind::Usage, "", 0,
                      "{bake} " + g(fps) + ": clip '" + clip.name + "' would take " + g(count) + " samples of " +
                          std::to_string(clip.keys.front().weights.size()) + " weights, " + g(numbers) +
                          " numbers, more than the limit of " + std::to_string(limits.maxSampleValues),
                      "bake at a lower rate (30 is plenty for most engines), or raise {maxSampleValues} (docs/limits.md)"};
+    }
     const std::string message = "{bake} " + g(fps) + ": clip '" + clip.name + "' (" +
                                 g(clip.keys.back().time - clip.keys.front().time) + " s) would take " + g(count) +
                                 " samples, more than the limit of " + std::to_string(limits.maxFrames);

@@ -188,6 +188,17 @@ Result<Unit> checkValues(const std::string& clipName, double more, const char* w
 Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model, const tinygltf::Animation& anim,
                                                    const SampleOptions& options, const std::string& path,
                                                    const Limits& limits, uint64_t& used) {
+    // Every sampler read (a weights track or one pointer element): its keys, and its numbers
+    // against the file's budget.
+    auto admit = [&](const std::vector<float>& input, const std::vector<float>& output) -> Result<Unit> {
+        if (input.size() > limits.maxKeys)
+            return Error{ErrorKind::Input, path, 0,
+                         "animation '" + anim.name + "': a sampler has " + std::to_string(input.size()) +
+                             " keys, more than the limit of " + std::to_string(limits.maxKeys),
+                         "raise the limit with {maxKeys} if the file is genuine (docs/limits.md)"};
+        return checkValues(anim.name, double(input.size() + output.size()), "its samplers hold", used, limits, path,
+                           false);
+    };
     std::vector<WeightTrack> tracks;
     std::vector<std::string> nodeNames;
     for (const auto& channel : anim.channels) {
@@ -203,13 +214,7 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
         if (ch.target_path != "weights") continue;
         auto track = readTrack(model, anim, ch, path);
         if (!track) return track.error();
-        if (track.value().input.size() > limits.maxKeys)
-            return Error{ErrorKind::Input, path, 0,
-                         "animation '" + anim.name + "': a sampler has " + std::to_string(track.value().input.size()) +
-                             " keys, more than the limit of " + std::to_string(limits.maxKeys),
-                         "raise the limit with {maxKeys} if the file is genuine (docs/limits.md)"};
-        const double read = double(track.value().input.size() + track.value().output.size());
-        if (auto ok = checkValues(anim.name, read, "its samplers hold", used, limits, path, false); !ok) return ok.error();
+        if (auto ok = admit(track.value().input, track.value().output); !ok) return ok.error();
         tracks.push_back(std::move(track.value()));
         const auto& node = model.nodes[size_t(ch.target_node)];
         nodeNames.push_back(node.name.empty() ? "node" + std::to_string(ch.target_node) : node.name);
@@ -231,13 +236,7 @@ Result<std::optional<SampledClip>> sampleAnimation(const tinygltf::Model& model,
         }
         auto e = readElement(model, anim, ch, *wp->target, ext.Get("pointer").Get<std::string>(), path);
         if (!e) return e.error();
-        if (e.value().input.size() > limits.maxKeys)
-            return Error{ErrorKind::Input, path, 0,
-                         "animation '" + anim.name + "': a sampler has " + std::to_string(e.value().input.size()) +
-                             " keys, more than the limit of " + std::to_string(limits.maxKeys),
-                         "raise the limit with {maxKeys} if the file is genuine (docs/limits.md)"};
-        const double read = double(e.value().input.size() + e.value().output.size());
-        if (auto ok = checkValues(anim.name, read, "its samplers hold", used, limits, path, false); !ok) return ok.error();
+        if (auto ok = admit(e.value().input, e.value().output); !ok) return ok.error();
         tracks[it->second].elements.push_back(std::move(e.value()));
     }
     if (tracks.empty()) return std::optional<SampledClip>{};

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string_view>
 #include "io/input.hpp"
+#include "io/json_input.hpp"
 
 namespace fs = std::filesystem;
 
@@ -348,11 +349,9 @@ Error jsonSyntaxError(const uint8_t* text, size_t size, const std::string& path)
         }
     } where;
     json::sax_parse(text, text + size, &where);
-    int line = 1, column = 1;
-    for (size_t i = 0; i + 1 < where.byte && i < size; ++i) {
-        if (text[i] == '\n') line++, column = 1;
-        else if ((text[i] & 0xC0) != 0x80) column++;  // UTF-8 continuation bytes are not columns
-    }
+    // nlohmann reports the byte after the bad token, as the timeline reader's lineColumn expects.
+    const auto [line, column] =
+        jsonin::lineColumn(reinterpret_cast<const char*>(text), size, where.byte > 0 ? where.byte - 1 : 0);
     if (const size_t at = where.what.find(": syntax error"); at != std::string::npos) where.what = where.what.substr(at + 2);
     if (where.what.empty()) where.what = "it does not parse";
     return Error{ErrorKind::Input, path, line, "column " + std::to_string(column) + ": not valid JSON: " + where.what,

@@ -95,8 +95,12 @@ std::string shortDump(const json& v) {
 }
 
 std::pair<int, int> lineColumn(const std::string& text, size_t byte) {
+    return lineColumn(text.data(), text.size(), byte);
+}
+
+std::pair<int, int> lineColumn(const char* text, size_t size, size_t byte) {
     int line = 1, column = 1;
-    for (size_t i = 0; i < byte && i < text.size(); ++i) {
+    for (size_t i = 0; i < byte && i < size; ++i) {
         if (text[i] == '\n') line++, column = 1;
         else column++;
     }

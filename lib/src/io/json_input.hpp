@@ -21,6 +21,7 @@ Result<nlohmann::json> parseText(const std::string& text, const std::string& pat
 std::string shortDump(const nlohmann::json& v);
 // 1-based line and column of a byte offset (nlohmann reports the byte after the bad token).
 std::pair<int, int> lineColumn(const std::string& text, size_t byte);
+std::pair<int, int> lineColumn(const char* text, size_t size, size_t byte);
 // An embedded JSON Schema (draft 7), compiled; keep it in a function-local static (parsed once).
 std::unique_ptr<valijson::Schema> compileSchema(const char* schemaText);
 
