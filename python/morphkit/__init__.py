@@ -76,8 +76,10 @@ _KINDS = {"usage": UsageError, "input": InputError, "output": OutputError, "miss
 # The library's option table (morphkit/options.hpp): every keyword of build(), its default, its
 # help; the values are checked by the library, not here.
 _TABLE = _morphkit.option_table()
-_OPTIONS = {row["name"] for row in _TABLE}
-_LIMITS = {row["name"] for row in _TABLE if row["limit"]}
+_OPTIONS = {row["name"] for row in _TABLE if "build" in row["commands"]}
+# Each command's limit keywords: the rows that name it (the CLI's --help shows the same ones).
+_LIMITS = {command: {row["name"] for row in _TABLE if row["limit"] and command in row["commands"]}
+           for command in ("inspect", "sample", "validate", "extract", "targets")}
 _PATHS = {row["name"] for row in _TABLE if row["path"]}
 _RIG_OVERRIDES = {row["name"] for row in _TABLE if row["rig_override"]}
 _ANIMATE = {row["name"] for row in _TABLE if row["animate"]}
@@ -503,9 +505,8 @@ def inspect(source, **limits):
     (schema/inspect-report.schema.json) as a dict: file, fileBytes, generator, extensionsUsed,
     extensionsRequired, bytes, quantization, meshes (name, primitives, targets with derived),
     animations. source: a path, or the file's bytes (what build(output=None) returns in "glb").
-    Keyword limits: max_input_bytes, max_json_depth, allow_outside_paths. Raises InputError for a
-    missing or malformed file."""
-    limits = _check_options(dict(limits), _LIMITS, "inspect")
+    {limits} Raises InputError for a missing or malformed file."""
+    limits = _check_options(dict(limits), _LIMITS["inspect"], "inspect")
     with _Input(source) as path:
         return _json.loads(_finish(_morphkit.inspect(path, limits)))
 
@@ -520,8 +521,9 @@ def sample(source, clip=None, fps=None, **limits):
 
     Returns a dict {clip name: (times, names, weights)}, in the file's order: times a (frames,)
     float64 array of seconds, names the target names (one per column), weights a (frames,
-    len(names)) float64 array. Raises InputError when the file has no such animation (or none)."""
-    limits = _check_options(dict(limits), _LIMITS, "sample")
+    len(names)) float64 array. Raises InputError when the file has no such animation (or none).
+    {limits}"""
+    limits = _check_options(dict(limits), _LIMITS["sample"], "sample")
     # 0 is the library's "not given" (each animation's extras.fps): a given fps must be positive; the
     # library refuses the rest (NaN, infinity) as `morphkit sample --fps` does.
     if fps is not None:
@@ -547,8 +549,7 @@ def validate(*sources, warnings_as_errors=False, **limits):
     "ok" is False (exitCode 3); warnings_as_errors=True makes warnings do the same (exitCode 5).
     Needs Node.js and the checkout's node_modules (MORPHKIT_VALIDATOR, MORPHKIT_NODE override the
     paths); raises ToolError when they are missing, InputError for a file that cannot be read.
-    Keyword limits (on the files and what a .gltf names): max_input_bytes, max_json_depth,
-    allow_outside_paths, as for inspect."""
+    {limits} They bound the files and what a .gltf names."""
     if len(sources) == 1 and isinstance(sources[0], (list, tuple)):
         sources = tuple(sources[0])
     if not sources:
@@ -557,7 +558,7 @@ def validate(*sources, warnings_as_errors=False, **limits):
     with _contextlib.ExitStack() as stack:
         paths = [stack.enter_context(_Input(source, "sources")) for source in sources]
         return _json.loads(_finish(_morphkit.validate(paths, warnings_as_errors,
-                                                      _check_options(dict(limits), _LIMITS, "validate"))))
+                                                      _check_options(dict(limits), _LIMITS["validate"], "validate"))))
 
 
 def _files(value, output):
@@ -575,12 +576,11 @@ def extract(source, output_dir=None, *, mesh=None, scale=1.0, **limits):
 
     source: a .glb/.gltf path, or its bytes. output_dir: the folder to write into (created when
     missing); None: nothing is written. mesh: by name or index (default: the only mesh with targets).
-    scale: multiplies the positions and deltas written. Keyword limits: max_input_bytes,
-    max_side_file_bytes, max_json_depth, allow_outside_paths.
+    scale: multiplies the positions and deltas written. {limits}
 
     Returns a dict: mesh, primitives, vertices, targets (names in the file's order), target_files,
     clip_files, neutral_file, dequantized, files ({path: bytes}, written or not)."""
-    limits = _check_options(dict(limits), _LIMITS, "extract")
+    limits = _check_options(dict(limits), _LIMITS["extract"], "extract")
     output_dir = "" if output_dir is None else _path(output_dir, "output_dir")
     mesh, scale = _mesh(mesh), _number(scale, "scale")
     with _Input(source) as path:
@@ -676,8 +676,8 @@ def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=()
     "NAME=W1*A+W2*B" specs); add_visemes: "oculus" adds the 15 Oculus visemes made from ARKit
     targets (docs/speech.md), as ``--combine`` / ``--add-visemes`` do.
 
-    Returns a dict: mesh, before, after, clips_remapped, files ({path: bytes}), glb."""
-    limits = _check_options(dict(limits), _LIMITS, "targets")
+    Returns a dict: mesh, before, after, clips_remapped, files ({path: bytes}), glb. {limits}"""
+    limits = _check_options(dict(limits), _LIMITS["targets"], "targets")
     output = "" if output is None else _path(output, "output")
     remove = _texts(remove, "remove", empty=False)
     if isinstance(rename_maps, (str, os.PathLike)):
@@ -704,7 +704,10 @@ def targets(source, output=None, *, mesh=None, add=None, replace=None, remove=()
     return _files(value, output)
 
 
-build.__doc__ = build.__doc__.replace("{options}", _options_doc(_TABLE))
+build.__doc__ = build.__doc__.replace("{options}", _options_doc([row for row in _TABLE if "build" in row["commands"]]))
+for _call in (inspect, sample, validate, extract, targets):  # the limit rows that name the command
+    _call.__doc__ = _call.__doc__.replace(
+        "{limits}", f"Keyword limits (docs/limits.md): {', '.join(sorted(_LIMITS[_call.__name__]))}.")
 build_rig.__doc__ = build_rig.__doc__.replace(
     "{overrides}", _options_doc([row for row in _TABLE if row["rig_override"]]))
 

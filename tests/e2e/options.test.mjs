@@ -31,7 +31,7 @@ test('the table has every option once, each key spelled one way per front end', 
 });
 
 test('every command-line option is a build flag with the table default in --help', () => {
-  for (const r of table.filter((x) => x.commandLine)) {
+  for (const r of table.filter((x) => x.commandLine && x.commands.includes('build'))) {
     const line = help.split('\n').find((l) => new RegExp(`^\\s+${r.flag}\\b`).test(l));
     assert.ok(line, `build --help lacks ${r.flag}`);
     const shown = { integer: String(r.default), number: String(r.default), choice: r.default }[r.type];
@@ -99,15 +99,43 @@ test('the build report echoes every option with the table default', () => {
   assertValid(path.join(dir, 'r.glb'));
 });
 
+// The limit rows name the commands they bound; each command's --help has exactly those (and build's
+// every other row, checked above).
+test('each command takes exactly the limits its table rows name', () => {
+  const limits = table.filter((x) => x.commandLine && x.group.startsWith('Limits'));
+  assert.ok(limits.some((x) => x.key === 'maxValidateBytes' && x.commands.join() === 'validate'));
+  for (const command of ['build', 'animate', 'inspect', 'sample', 'validate', 'extract', 'targets']) {
+    const text = morphkit(command, '--help').stdout;
+    const shown = limits.filter((x) => new RegExp(`^\\s+${x.flag}\\b`, 'm').test(text)).map((x) => x.key);
+    const named = limits.filter((x) => x.commands.includes(command)).map((x) => x.key);
+    assert.deepEqual(shown, named, `${command} --help`);
+  }
+});
+
+test("docs/limits.md names each limit's commands as the table does", () => {
+  const doc = readFileSync(path.join(ROOT, 'docs/limits.md'), 'utf8').split('\n');
+  for (const r of table.filter((x) => x.group.startsWith('Limits'))) {
+    const line = doc.find((l) => l.startsWith('| ') && l.split(' | ')[2]?.startsWith(`\`${r.flag}`));
+    assert.ok(line, `docs/limits.md lacks ${r.flag}`);
+    const cell = line.split(' | ')[3].replace(/\([^)]*\)/g, '');
+    assert.deepEqual(cell.split(',').map((c) => c.trim()), r.commands, `docs/limits.md: ${r.flag}`);
+  }
+});
+
 test('every Python keyword is a table row, with the same default and a docstring line', { skip: pySkip }, () => {
   const r = python(`import json, morphkit
 rows = morphkit._morphkit.option_table()
-print(json.dumps({"rows": [[x["name"], x["default"]] for x in rows], "doc": morphkit.build.__doc__}))`);
+print(json.dumps({"rows": [[x["name"], x["default"], x["commands"]] for x in rows], "doc": morphkit.build.__doc__,
+                  "validate": morphkit.validate.__doc__}))`);
   assert.equal(r.status, 0, r.stderr);
-  const { rows, doc } = JSON.parse(r.stdout);
-  const want = table.filter((x) => x.pythonKeyword).map((x) => [x.python, x.default]);
+  const { rows, doc, validate } = JSON.parse(r.stdout);
+  const want = table.filter((x) => x.pythonKeyword).map((x) => [x.python, x.default, x.commands]);
   assert.deepEqual(rows, want);
-  for (const [name] of rows) assert.match(doc, new RegExp(`\\n\\s+${name}\\b`), `build() docstring lacks ${name}`);
+  for (const [name, , commands] of rows) {
+    if (commands.includes('build')) assert.match(doc, new RegExp(`\\n\\s+${name}\\b`), `build() docstring lacks ${name}`);
+    else assert.doesNotMatch(doc, new RegExp(`\\n\\s+${name}\\b`), `build() docstring lists ${name}`);
+  }
+  assert.match(validate, /Keyword limits \(docs\/limits\.md\): allow_outside_paths, max_input_bytes, max_json_depth, max_validate_bytes\./);
 });
 
 test('every CLI command has its Python function', { skip: pySkip }, () => {

@@ -630,6 +630,38 @@ function roundTwoCases(UP) {
       return { args: ['validate', file] };
     },
   });
+  // A truthful GLB over the validate limit (512 MiB): the validator would hold about three copies
+  // (7.4 GB and 65 s for this one before the limit); refused from its header, before any byte is read.
+  list.push({
+    name: 'validate: a truthful 2.5 GB GLB (sparse)', why: 'read whole and piped to node: 65 s, 7.4 GB',
+    expect: INPUT(/huge\.glb: is 2500000100 bytes, more than the 536870912 bytes validate hands[^\n]*\n[^\n]*--max-validate-bytes/),
+    setup(ctx) {
+      const file = path.join(ctx.dir, 'huge.glb');
+      const total = 2_500_000_100;
+      const json = Buffer.from(JSON.stringify({ asset: { version: '2.0' }, buffers: [{ byteLength: 2_500_000_004 }] }));
+      const text = Buffer.concat([json, Buffer.alloc((4 - (json.length % 4)) % 4, 0x20)]);
+      const binLength = total - 12 - 8 - text.length - 8;
+      const head = Buffer.alloc(12 + 8);
+      head.writeUInt32LE(0x46546c67, 0), head.writeUInt32LE(2, 4), head.writeUInt32LE(total, 8);
+      head.writeUInt32LE(text.length, 12), head.writeUInt32LE(0x4e4f534a, 16);
+      const binHead = Buffer.alloc(8);
+      binHead.writeUInt32LE(binLength, 0), binHead.writeUInt32LE(0x004e4942, 4);
+      writeFileSync(file, Buffer.concat([head, text, binHead]));
+      execFileSync('truncate', ['-s', String(total), file]);
+      return { args: ['validate', file], protect: [file] };
+    },
+  });
+  list.push({
+    name: 'validate: a .gltf whose .bin passes the validate limit', why: 'every file a .gltf names counts toward the bytes sent',
+    expect: INPUT(/pair\.gltf: \/buffers\/1\/uri: [^\n]*pair\.bin brings the file and what it names to 4136 bytes, more than the 4096 bytes/),
+    setup(ctx) {
+      ctx.file('pair.bin', Buffer.alloc(2048));
+      const json = triangleGltf({ buffers: [{ uri: 'pair.bin', byteLength: 2048 }] });
+      const text = JSON.stringify(json);
+      const file = ctx.file('pair.gltf', text + ' '.repeat(2088 - text.length));
+      return { args: ['validate', file, '--max-validate-bytes', '4096'], protect: [file, path.join(ctx.dir, 'pair.bin')] };
+    },
+  });
   list.push({
     name: 'validate: a report of 3,000 errors (over 64 KiB)', why: 'reports over 64 KiB were cut in the pipe: exit 6, "without a report"',
     expect: { code: 3, error: /many\.gltf: \/nodes\/2999\/mesh: UNRESOLVED_REFERENCE/ },

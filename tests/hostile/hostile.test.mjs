@@ -7,7 +7,7 @@
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, readdirSync, existsSync, lstatSync, statSync, rmSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, readdirSync, existsSync, lstatSync, statSync, rmSync, openSync, readSync, closeSync } from 'node:fs';
 import { createHash } from 'node:crypto';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
@@ -51,7 +51,16 @@ function run(args, cwd, shell, virtualKb) {
   return { code: r.status, signal, stdout: r.stdout, stderr: r.stderr, seconds, rssMb };
 }
 
-const sha = (p) => createHash('sha256').update(readFileSync(p)).digest('hex');
+// In 16 MiB blocks: a protected input may be larger than readFileSync's 2 GiB.
+function sha(p) {
+  const h = createHash('sha256'), block = Buffer.alloc(16 << 20), fd = openSync(p, 'r');
+  try {
+    for (let n; (n = readSync(fd, block, 0, block.length, null)) > 0;) h.update(block.subarray(0, n));
+  } finally {
+    closeSync(fd);
+  }
+  return h.digest('hex');
+}
 const isRegular = (p) => { try { return lstatSync(p).isFile(); } catch { return false; } };
 // Every path under `dir`, as bytes (a case may make names that are not UTF-8), shown as UTF-8 where
 // they are and as Latin-1 where not.

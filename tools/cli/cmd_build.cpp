@@ -228,7 +228,7 @@ void addBuildCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("-o,--output", args->output, "Output file: .glb (binary) or .gltf (JSON + .bin)")->required();
     cmd->add_option("--name", args->name, "Name of the glTF mesh and node (default: the output file's stem)");
     // Every option of the table (morphkit/options.hpp): the flags, their help and defaults.
-    addTableOptions(cmd, args->options, [](const OptionSpec&) { return true; });
+    addTableOptions(cmd, args->options, [](const OptionSpec& s) { return (s.commands & kBuildCommand) != 0; });
     // Two flags, not CLI11's "!--no-progress" (its help then reads "--progress,--no-progress{false}").
     CLI::Option* progress = cmd->add_flag_function(
         "--progress", [args](int64_t) { args->progress = 1; },

@@ -52,7 +52,7 @@ void addExtractCommand(CLI::App& app, int& exitCode) {
                     "The mesh, by name or index (default: the only mesh with morph targets)");
     cmd->add_option("--scale", args->options.scale, "Multiplies positions and deltas written")
         ->capture_default_str();
-    addLimitOptions(cmd, args->options.limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kAllowOutsidePaths);
+    addLimitOptions(cmd, args->options.limits, kExtractCommand);
     cmd->callback([args, &exitCode]() { exitCode = runExtractCommand(*args); });
 }
 

@@ -103,7 +103,7 @@ void addInspectCommand(CLI::App& app, int& exitCode) {
     addEngineOption(cmd, *engine,
                     "Also warn about each feature of the file this engine misreads (docs/engines.md); with "
                     "--warnings-as-errors, exit 5 when there is one");
-    addLimitOptions(cmd, *limits, kMaxInputBytes | kMaxJsonDepth | kAllowOutsidePaths);
+    addLimitOptions(cmd, *limits, kInspectCommand);
     cmd->callback([file, json, limits, engine, &exitCode]() {
         Diagnostics diag;
         auto report = inspectFile(*file, diag, *limits);

@@ -36,6 +36,7 @@ nlohmann::json rowJson(const OptionSpec& s) {
                      {"rigSection", s.rigSection},
                      {"rigOverride", s.rigOverride},
                      {"animate", (s.commands & kAnimateCommand) != 0},
+                     {"commands", optionCommandNames(s.commands)},
                      {"help", optionHelp(s, cliSpelling)},
                      // A rig file names the other options by their keys (its own members).
                      {"rigHelp", optionHelp(s, [](const OptionSpec& o) { return "\"" + o.key + "\""; })},

@@ -69,8 +69,7 @@ void addSampleCommand(CLI::App& app, int& exitCode) {
                 "  morphkit sample face.glb --clip smile --fps 60 --format json\n"
                 "Unnamed targets are target0, target1, ... (as in inspect). A file without a weights animation "
                 "is an error (exit 3).");
-    addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxJsonDepth | kMaxFrames | kMaxKeys | kMaxSampleValues |
-                                              kAllowOutsidePaths);
+    addLimitOptions(cmd, args->limits, kSampleCommand);
     cmd->callback([args, &exitCode]() {
         Diagnostics diag;
         auto report = sampleFile(args->file, args->options, diag, args->limits);

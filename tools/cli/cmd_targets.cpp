@@ -61,7 +61,7 @@ void addTargetsCommand(CLI::App& app, int& exitCode) {
         ->type_name("RECIPE");
     cmd->add_option("--scale", args->scale, "The --scale the shape OBJs were extracted with")
         ->capture_default_str();
-    addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxSideFileBytes | kMaxJsonDepth | kMaxCoordinate | kAllowOutsidePaths);
+    addLimitOptions(cmd, args->limits, kTargetsCommand);
     cmd->callback([args, &exitCode]() { exitCode = runTargetsCommand(*args); });
 }
 

@@ -104,7 +104,7 @@ void addValidateCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag("--json", args->json,
                   "Also print the report as JSON on stdout (schema/validate-report.schema.json; the messages stay on "
                   "stderr)");
-    addLimitOptions(cmd, args->limits, kMaxInputBytes | kMaxJsonDepth | kAllowOutsidePaths);
+    addLimitOptions(cmd, args->limits, kValidateCommand);
     cmd->footer("Examples:\n"
                 "  morphkit validate head.glb\n"
                 "  morphkit validate --warnings-as-errors out/*.glb   # CI: fail on any warning too\n"

@@ -81,16 +81,11 @@ void addTableOptions(CLI::App* cmd, const std::shared_ptr<GivenOptions>& given,
     }
 }
 
-// The limit options of inspect, sample and the edit commands: the build table's limit rows.
-void addLimitOptions(CLI::App* cmd, Limits& limits, unsigned which) {
-    const std::pair<unsigned, const char*> keys[] = {
-        {kMaxInputBytes, "maxInputBytes"}, {kMaxSideFileBytes, "maxSideFileBytes"}, {kMaxJsonDepth, "maxJsonDepth"},
-        {kMaxCoordinate, "maxCoordinate"}, {kMaxFrames, "maxFrames"},               {kMaxKeys, "maxKeys"},
-        {kMaxCaptureColumns, "maxCaptureColumns"}, {kMaxSampleValues, "maxSampleValues"},
-        {kAllowOutsidePaths, "allowOutsidePaths"}};
-    for (const auto& [bit, key] : keys) {
-        if (!(which & bit)) continue;
-        const OptionSpec& spec = *findBuildOption(key);
+// The limit options of inspect, sample, validate, extract and targets: the table's limit rows that
+// name the command.
+void addLimitOptions(CLI::App* cmd, Limits& limits, OptionCommand command) {
+    for (const auto& spec : buildOptionTable()) {
+        if (!(spec.commands & command) || !(spec.scopes & kCommandLine)) continue;
         Limits* target = &limits;
         addOption(cmd, spec, [spec, target](const OptionValue& v) {
             BuildFileOptions holder;  // the row binds to a build's limits

@@ -106,31 +106,53 @@ function applyPointerCheck(report, bytes) {
 }
 
 // The bundle on stdin (see the top): [{ uri, bytes, readResource }], every byte already read.
+// Each file's bytes go straight into an array of the size the header gives, so node holds one copy
+// of them (the validator makes its own: docs/limits.md), not the chunks and their concatenation.
 async function stdinInputs() {
-  const chunks = [];
-  for await (const c of process.stdin) chunks.push(c);
-  const all = Buffer.concat(chunks);
-  const nl = all.indexOf(0x0a);
-  if (nl < 0) usage('--stdin: no bundle header');
-  const header = JSON.parse(all.toString('utf8', 0, nl));
-  let at = nl + 1;
-  const take = (n) => {
-    if (at + n > all.length) usage('--stdin: the bundle is shorter than its header says');
-    const b = new Uint8Array(all.buffer, all.byteOffset + at, n);
-    at += n;
-    return b;
+  const chunks = process.stdin[Symbol.asyncIterator]();
+  let pending = Buffer.alloc(0);
+  const more = async () => {
+    const { value, done } = await chunks.next();
+    if (done) usage('--stdin: the bundle is shorter than its header says');
+    pending = value;
   };
-  return header.files.map((f) => {
-    const bytes = take(f.size);
-    const resources = new Map(f.resources.map((r) => [r.uri, r.refused === undefined ? take(r.size) : new Error(r.refused)]));
+  const head = [];
+  for (;;) {
+    const { value, done } = await chunks.next();
+    if (done) usage('--stdin: no bundle header');
+    pending = value;
+    const nl = pending.indexOf(0x0a);
+    if (nl < 0) { head.push(pending); continue; }
+    head.push(pending.subarray(0, nl));
+    pending = pending.subarray(nl + 1);
+    break;
+  }
+  const header = JSON.parse(Buffer.concat(head).toString('utf8'));
+  const take = async (n) => {
+    const out = new Uint8Array(n);
+    for (let at = 0; at < n;) {
+      if (pending.length === 0) await more();
+      const k = Math.min(n - at, pending.length);
+      out.set(pending.subarray(0, k), at);
+      pending = pending.subarray(k);
+      at += k;
+    }
+    return out;
+  };
+  const inputs = [];
+  for (const f of header.files) {
+    const bytes = await take(f.size);
+    const resources = new Map();
+    for (const r of f.resources) resources.set(r.uri, r.refused === undefined ? await take(r.size) : new Error(r.refused));
     // Only what morphkit read: any other URI, or a refused one, is not loaded (the validator reports it).
     const readResource = async (uri) => {
       const r = resources.get(uri);
       if (r instanceof Uint8Array) return r;
       throw r || new Error(`${uri}: not read by morphkit`);
     };
-    return { uri: f.uri, bytes, readResource };
-  });
+    inputs.push({ uri: f.uri, bytes, readResource });
+  }
+  return inputs;
 }
 
 async function fileInputs() {

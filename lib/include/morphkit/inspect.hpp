@@ -99,8 +99,11 @@ struct GltfBundle {
     std::vector<GltfResource> resources;   // empty when the JSON does not parse (the validator says so)
     size_t refusedCount = 0;
 };
-// Errors: the file itself (not a regular file, too large, not a glTF file, JSON nested too deep).
-MORPHKIT_API Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits, Diagnostics& diag);
+// Errors: the file itself (not a regular file, too large, not a glTF file, JSON nested too deep),
+// or the file and what it names coming to more than maxTotalBytes (validate passes
+// Limits::maxValidateBytes; asked before each file is read).
+MORPHKIT_API Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits, Diagnostics& diag,
+                                               uint64_t maxTotalBytes = UINT64_MAX);
 
 // ---------------------------------------------------------------------------------------------
 // validate: the Khronos glTF-Validator pinned in package.json (npm gltf-validator), run by node

@@ -26,11 +26,20 @@ enum OptionScope : unsigned {
     kEveryFrontEnd = kCommandLine | kRigFile | kPython,
 };
 
-// Which commands take an option (a bit set): build takes every row; animate its clip and limit rows.
+// Which commands take an option (a bit set): build takes every row but validate's limit; animate
+// its clip and limit rows; the other commands only the limits that bound what they read. Each front
+// end asks the row (CLI flags, Python keywords, batch manifest members), so a limit is named once.
 enum OptionCommand : unsigned {
     kBuildCommand = 1u,
     kAnimateCommand = 2u,
+    kInspectCommand = 4u,
+    kSampleCommand = 8u,
+    kValidateCommand = 16u,
+    kExtractCommand = 32u,
+    kTargetsCommand = 64u,
 };
+// The commands' names ("build", "animate", ...) of a bit set, in the enum's order.
+MORPHKIT_API std::vector<std::string> optionCommandNames(unsigned commands);
 
 enum class OptionType {
     Flag,      // true/false; a flag on the command line

@@ -92,6 +92,10 @@ struct Limits {
     // costs about 100 bytes before any row is read; 32M one-letter columns fit in 64 MiB.
     uint64_t maxCaptureColumns = 10000;
     bool allowOutsidePaths = false;              // mtllib, map_Kd, glTF URIs may leave the input's folder
+    // Bytes `validate` hands the validator at once: a file and every file it names, checked before
+    // each is read. The validator holds about three copies of them in node and morphkit one while
+    // it sends them (docs/limits.md measures it): 512 MiB costs about 2 GB.
+    uint64_t maxValidateBytes = uint64_t(512) << 20;
 };
 
 // ---------------------------------------------------------------------------------------------

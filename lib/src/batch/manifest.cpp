@@ -161,7 +161,7 @@ struct LineReader {
 
     Result<Unit> build() {
         BuildRequest& request = job.build;
-        auto options = this->options([](const OptionSpec&) { return true; });
+        auto options = this->options([](const OptionSpec& s) { return (s.commands & kBuildCommand) != 0; });
         if (!options) return options.error();
         if (doc.contains("rig")) {
             for (const char* m : {"neutral", "targets", "targetsDir"})
@@ -241,9 +241,9 @@ struct LineReader {
         return Unit{};
     }
 
-    // The limit rows ("options") of extract and targets.
-    Result<Limits> limits() {
-        auto options = this->options([](const OptionSpec& s) { return s.group.rfind("Limits on input", 0) == 0; });
+    // The limit rows ("options") that bound `command` (extract, targets).
+    Result<Limits> limits(OptionCommand command) {
+        auto options = this->options([command](const OptionSpec& s) { return (s.commands & command) != 0; });
         if (!options) return options.error();
         BuildRequest scratch;
         for (const auto& [key, value] : options.value())
@@ -272,7 +272,7 @@ struct LineReader {
         if (!out) return out.error();
         auto mesh = this->mesh();
         auto scale = this->scale();
-        auto limits = this->limits();
+        auto limits = this->limits(kExtractCommand);
         if (!mesh) return mesh.error();
         if (!scale) return scale.error();
         if (!limits) return limits.error();
@@ -339,7 +339,7 @@ struct LineReader {
         if (auto ok = checkBatchOutput(out.value()); !ok) return ok.error();
         auto mesh = this->mesh();
         auto scale = this->scale();
-        auto limits = this->limits();
+        auto limits = this->limits(kTargetsCommand);
         auto add = list("add", true), replace = list("replace", true), remove = list("remove", false),
              rename = list("rename", false);
         for (const Result<std::vector<std::string>>* r : {&add, &replace, &remove, &rename})

@@ -704,8 +704,26 @@ std::vector<std::pair<std::string, std::string>> externalUris(const json& doc) {
 
 }  // namespace
 
-Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits, Diagnostics& diag) {
-    auto bytes = readGltfInput(path, limits.maxInputBytes, diag);
+Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits, Diagnostics& diag,
+                                  uint64_t maxTotalBytes) {
+    // The budget is asked before each file is read, so a file too large costs no memory.
+    uint64_t total = 0;
+    bool overBudget = false;
+    auto admit = [&](const std::string& file, const std::string& pointer) {
+        return [&, file, pointer](uint64_t size) -> Result<Unit> {
+            if (size <= maxTotalBytes - std::min(total, maxTotalBytes)) return total += size, Unit{};
+            overBudget = true;
+            const std::string what = pointer.empty() ? "is " + std::to_string(size) + " bytes"
+                                                     : pointer + ": " + file + " brings the file and what it names to " +
+                                                           std::to_string(total + size) + " bytes";
+            return Error{ErrorKind::Input, path, 0,
+                         what + ", more than the " + std::to_string(maxTotalBytes) +
+                             " bytes validate hands the validator at once (it holds about three copies in memory)",
+                         "if the machine has about four times that memory, raise the limit with {maxValidateBytes} "
+                         "(docs/limits.md)"};
+        };
+    };
+    auto bytes = readGltfInput(path, limits.maxInputBytes, diag, admit(path, ""));
     if (!bytes) return bytes.error();
     GltfBundle bundle;
     bundle.path = path;
@@ -726,8 +744,9 @@ Result<GltfBundle> readGltfBundle(const std::string& path, const Limits& limits,
         r.uri = uri, r.pointer = pointer;
         auto file = resolveUri(uri, pointer, path, limits);
         if (file) {
-            auto data = readInputFile(file.value(), limits.maxInputBytes);
+            auto data = readInputFile(file.value(), limits.maxInputBytes, admit(file.value(), pointer));
             if (data) r.bytes = std::move(data.value());
+            else if (overBudget) return data.error();  // not the validator's to judge: the file is too large to send
             else r.refused = pointerError(path, pointer, file.value() + " " + data.error().message);
         } else {
             r.refused = file.error();

@@ -18,6 +18,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,7 +73,9 @@ bool feed(int fd, const std::vector<Chunk>& input, size_t& chunk, size_t& at) {
 // no shell, so no quoting. stdin is written while stdout is read (poll), so neither pipe's 64 KiB
 // buffer can stall the other; SIGPIPE is ignored meanwhile, so a child that exits early is its
 // status, not our death.
-Run runCaptured(std::vector<std::string> args, const std::vector<Chunk>& input) {
+// `sent` is called once the whole input is written, before the child's answer is awaited (the
+// caller frees the bytes then, while the validator works).
+Run runCaptured(std::vector<std::string> args, const std::vector<Chunk>& input, const std::function<void()>& sent) {
     Run run;
     int out[2], in[2], report[2];  // report: the child writes errno here when exec fails
     if (::pipe2(out, O_CLOEXEC) != 0) return run.failure = std::strerror(errno), run;
@@ -112,6 +116,7 @@ Run runCaptured(std::vector<std::string> args, const std::vector<Chunk>& input) 
         if (writeFd >= 0 && (fds[1].revents & (POLLOUT | POLLERR | POLLHUP)) && !feed(writeFd, input, chunk, at)) {
             ::close(writeFd);  // all written (or the child is gone): its end of file
             writeFd = -1;
+            sent();
         }
         if (fds[0].revents & (POLLIN | POLLHUP | POLLERR)) {
             const ssize_t n = ::read(out[0], buf, sizeof buf);
@@ -205,49 +210,90 @@ std::string packageVersion(const std::string& moduleJson) {
 
 }  // namespace
 
-Result<ValidateReport> runValidate(const ValidateRequest& request, Diagnostics& diag) {
-    if (request.files.empty()) return Error{ErrorKind::Usage, "", 0, "validate needs at least one file", ""};
-    ValidateReport report;
-    std::vector<GltfBundle> bundles;
-    for (const auto& f : request.files) {
-        auto b = readGltfBundle(f, request.limits, diag);
-        if (!b) return b.error();
-        bundles.push_back(std::move(b.value()));
-    }
-    const std::string script =
-        !request.validatorScript.empty() ? request.validatorScript
-                                         : fromEnv("MORPHKIT_VALIDATOR", std::string(MORPHKIT_SOURCE_DIR) + "/tools/js/validate.mjs");
-    if (!isRegularFile(script))
-        return missingTool("tools/js/validate.mjs (looked at " + script + ")",
-                           "run it from a morphkit checkout, or set MORPHKIT_VALIDATOR to its tools/js/validate.mjs");
-    const std::string module = script.substr(0, script.rfind('/')) + "/../../node_modules/gltf-validator/package.json";
-    if (!isRegularFile(module))
-        return missingTool("the npm module gltf-validator (looked for " + module + ")",
-                           "run 'npm ci' in the morphkit checkout (tools/setup.sh does)");
-    report.validatorVersion = packageVersion(module);
-    report.validatorModule = module;
+namespace {
+
+struct Validator {
+    std::string node, script;
+};
+
+uint64_t bundleBytes(const GltfBundle& b) {
+    uint64_t n = b.bytes.size();
+    for (const auto& r : b.resources) n += r.bytes.size();
+    return n;
+}
+
+// One run of the validator over `bundles`, whose bytes are freed once sent: a report per file.
+Result<Unit> validateGroup(const Validator& v, std::vector<GltfBundle>& bundles, const std::vector<std::string>& files,
+                           ValidateReport& report) {
     const std::string header = bundleHeader(bundles);
     std::vector<Chunk> input{{reinterpret_cast<const uint8_t*>(header.data()), header.size()}};
     for (const auto& b : bundles) {
         input.push_back({b.bytes.data(), b.bytes.size()});
         for (const auto& r : b.resources) input.push_back({r.bytes.data(), r.bytes.size()});
     }
-    const std::string node = !request.node.empty() ? request.node : fromEnv("MORPHKIT_NODE", "node");
-    const Run run = runCaptured({node, script, "--json", "--stdin"}, input);
+    const Run run = runCaptured({v.node, v.script, "--json", "--stdin"}, input, [&bundles] {
+        for (auto& b : bundles) {
+            std::vector<uint8_t>().swap(b.bytes);
+            for (auto& r : b.resources) std::vector<uint8_t>().swap(r.bytes);
+        }
+    });
     if (run.status < 0)
-        return missingTool("Node.js: cannot run '" + node + "': " + run.failure,
+        return missingTool("Node.js: cannot run '" + v.node + "': " + run.failure,
                            "install Node.js 20 (tools/setup.sh), or set MORPHKIT_NODE to its path");
     const auto answers = nlohmann::json::parse(run.stdoutText, nullptr, false);
-    if (!answers.is_array() || answers.size() != bundles.size() || run.status > 1) return toolFailed(script, run);
+    if (!answers.is_array() || answers.size() != bundles.size() || run.status > 1) return toolFailed(v.script, run);
     for (size_t i = 0; i < bundles.size(); ++i) {
         ValidateFile file;
-        file.file = request.files[i];
+        file.file = files[i];
         // A URI the checks refused reached the validator as a resource it could not load: an error
         // of the file, with the reason, whatever the validator made of it.
         for (const auto& r : bundles[i].resources)
             if (r.refused) file.refused.push_back(*r.refused);
-        if (!readFileReport(answers[i], file)) return toolFailed(script, run);
+        if (!readFileReport(answers[i], file)) return toolFailed(v.script, run);
         report.files.push_back(std::move(file));
+    }
+    return Unit{};
+}
+
+}  // namespace
+
+Result<ValidateReport> runValidate(const ValidateRequest& request, Diagnostics& diag) {
+    if (request.files.empty()) return Error{ErrorKind::Usage, "", 0, "validate needs at least one file", ""};
+    ValidateReport report;
+    Validator v;
+    v.script = !request.validatorScript.empty()
+                   ? request.validatorScript
+                   : fromEnv("MORPHKIT_VALIDATOR", std::string(MORPHKIT_SOURCE_DIR) + "/tools/js/validate.mjs");
+    if (!isRegularFile(v.script))
+        return missingTool("tools/js/validate.mjs (looked at " + v.script + ")",
+                           "run it from a morphkit checkout, or set MORPHKIT_VALIDATOR to its tools/js/validate.mjs");
+    const std::string module = v.script.substr(0, v.script.rfind('/')) + "/../../node_modules/gltf-validator/package.json";
+    if (!isRegularFile(module))
+        return missingTool("the npm module gltf-validator (looked for " + module + ")",
+                           "run 'npm ci' in the morphkit checkout (tools/setup.sh does)");
+    report.validatorVersion = packageVersion(module);
+    report.validatorModule = module;
+    v.node = !request.node.empty() ? request.node : fromEnv("MORPHKIT_NODE", "node");
+    // Files go to the validator in groups of at most maxValidateBytes, each group one node run, so
+    // memory follows the limit, not the number of files (each file is within it by itself).
+    const uint64_t budget = request.limits.maxValidateBytes;
+    std::vector<GltfBundle> group;
+    std::vector<std::string> names;
+    uint64_t groupBytes = 0;
+    for (size_t i = 0; i <= request.files.size(); ++i) {
+        std::optional<GltfBundle> next;
+        if (i < request.files.size()) {
+            auto b = readGltfBundle(request.files[i], request.limits, diag, budget);
+            if (!b) return b.error();
+            next = std::move(b.value());
+        }
+        const uint64_t size = next ? bundleBytes(*next) : 0;
+        if (!group.empty() && (!next || groupBytes + size > budget)) {
+            if (auto ok = validateGroup(v, group, names, report); !ok) return ok.error();
+            group.clear(), names.clear(), groupBytes = 0;
+        }
+        if (!next) break;
+        group.push_back(std::move(*next)), names.push_back(request.files[i]), groupBytes += size;
     }
     return report;
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -54,10 +55,16 @@ Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t m
 }
 
 template <class Buffer>
-Result<Unit> readAllInto(const std::string& path, uint64_t maxBytes, Buffer& out) {
+Result<Unit> readAllInto(const std::string& path, uint64_t maxBytes, Buffer& out,
+                         const std::function<Result<Unit>(uint64_t)>& admit = {}) {
     auto opened = openRegular(path, maxBytes);
     if (!opened) return opened.error();
     const auto [fd, size] = opened.value();
+    if (admit)
+        if (auto ok = admit(size); !ok) {
+            ::close(fd);
+            return ok.error();
+        }
     out.resize(size_t(size));
     size_t done = 0;
     while (done < out.size()) {
@@ -94,6 +101,13 @@ std::string pathWithNul(const std::string& path) {
 
 Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes) {
     return readAll<std::vector<uint8_t>>(path, maxBytes);
+}
+
+Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes,
+                                           const std::function<Result<Unit>(uint64_t)>& admit) {
+    std::vector<uint8_t> out;
+    if (auto ok = readAllInto(path, maxBytes, out, admit); !ok) return ok.error();
+    return out;
 }
 
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes) {
@@ -172,10 +186,17 @@ Result<uint64_t> gltfLength(int fd, uint64_t size, const std::string& path, Diag
 }  // namespace
 
 Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag) {
+    return readGltfInput(path, maxBytes, diag, {});
+}
+
+Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag,
+                                           const std::function<Result<Unit>(uint64_t)>& admit) {
     auto opened = openRegular(path, maxBytes);
     if (!opened) return opened.error();
     const auto [fd, size] = opened.value();
     auto length = gltfLength(fd, size, path, diag);
+    if (length && admit)
+        if (auto ok = admit(length.value()); !ok) length = ok.error();
     if (!length) {
         ::close(fd);
         return length.error();

@@ -419,45 +419,62 @@ OptionSpec engineRow() {
                    kRun);
 }
 
-// The limits (types.hpp's Limits); inspect, sample and the edit commands take a subset of them.
+// The limits (types.hpp's Limits). Each row names the commands it bounds: build and animate take
+// all but validate's; inspect, sample, validate, extract and targets the ones their readers use.
 std::vector<OptionSpec> limitRows() {
     const unsigned scopes = kCommandLine | kPython;
-    auto bytes = [&](const char* key, const char* help, uint64_t Limits::*field) {
-        return grouped(range(row(key, OptionType::Integer, scopes, "", help,
-                                 [field](const B& o) -> V { return int64_t(o.build.limits.*field); },
-                                 [field](B& o, const V& v) { o.build.limits.*field = uint64_t(whole(v)); }),
-                             1, kInt64Max),
-                       kLimits);
+    const unsigned building = kBuildCommand | kAnimateCommand;
+    const unsigned everyReader = building | kInspectCommand | kSampleCommand | kValidateCommand | kExtractCommand |
+                                 kTargetsCommand;
+    auto bounds = [](OptionSpec r, unsigned commands) {
+        r.commands = commands;
+        return r;
+    };
+    auto bytes = [&](const char* key, const char* help, uint64_t Limits::*field, unsigned commands) {
+        return bounds(grouped(range(row(key, OptionType::Integer, scopes, "", help,
+                                        [field](const B& o) -> V { return int64_t(o.build.limits.*field); },
+                                        [field](B& o, const V& v) { o.build.limits.*field = uint64_t(whole(v)); }),
+                                    1, kInt64Max),
+                              kLimits),
+                      commands);
     };
     std::vector<OptionSpec> rows{
         bytes("maxInputBytes", "Largest mesh or glTF input file (OBJ, .glb, .gltf, .bin), in bytes",
-              &Limits::maxInputBytes),
+              &Limits::maxInputBytes, everyReader),
         bytes("maxSideFileBytes", "Largest .mtl, texture image, timeline, capture take or map, speech file or map, in bytes",
-              &Limits::maxSideFileBytes),
-        grouped(range(row("maxJsonDepth", OptionType::Integer, scopes, "",
-                          "Deepest nesting of arrays/objects in a JSON input (timeline, glTF)",
-                          [](const B& o) -> V { return int64_t(o.build.limits.maxJsonDepth); },
-                          [](B& o, const V& v) { o.build.limits.maxJsonDepth = int(whole(v)); }),
-                      1, 10000),
-                kLimits),
-        grouped(range(row("maxCoordinate", OptionType::Number, scopes, "",
-                          "Largest |coordinate| accepted in an OBJ (non-finite ones never are)",
-                          [](const B& o) -> V { return o.build.limits.maxCoordinate; },
-                          [](B& o, const V& v) { o.build.limits.maxCoordinate = num(v); }),
-                      0, DBL_MAX, true),
-                kLimits),
-        bytes("maxFrames", "Most frames per clip that sample prints or {bake} samples", &Limits::maxFrames),
-        bytes("maxKeys", "Most keys in one clip (timeline or glTF sampler)", &Limits::maxKeys),
+              &Limits::maxSideFileBytes, building | kExtractCommand | kTargetsCommand),
+        bounds(grouped(range(row("maxJsonDepth", OptionType::Integer, scopes, "",
+                                 "Deepest nesting of arrays/objects in a JSON input (timeline, glTF)",
+                                 [](const B& o) -> V { return int64_t(o.build.limits.maxJsonDepth); },
+                                 [](B& o, const V& v) { o.build.limits.maxJsonDepth = int(whole(v)); }),
+                             1, 10000),
+                       kLimits),
+               everyReader),
+        bounds(grouped(range(row("maxCoordinate", OptionType::Number, scopes, "",
+                                 "Largest |coordinate| accepted in an OBJ (non-finite ones never are)",
+                                 [](const B& o) -> V { return o.build.limits.maxCoordinate; },
+                                 [](B& o, const V& v) { o.build.limits.maxCoordinate = num(v); }),
+                             0, DBL_MAX, true),
+                       kLimits),
+               kBuildCommand | kTargetsCommand),  // the OBJ readers: build's meshes, targets' shapes
+        bytes("maxFrames", "Most frames per clip that sample prints or {bake} samples", &Limits::maxFrames,
+              building | kSampleCommand),
+        bytes("maxKeys", "Most keys in one clip (timeline or glTF sampler)", &Limits::maxKeys, building | kSampleCommand),
         bytes("maxSampleValues", "Most numbers sample makes and reads for one file: frames x weights over its clips",
-              &Limits::maxSampleValues),
+              &Limits::maxSampleValues, building | kSampleCommand),
         bytes("maxCaptureColumns", "Most columns in a capture take (CSV header or Audio2Face facsNames)",
-              &Limits::maxCaptureColumns),
-        grouped(row("allowOutsidePaths", OptionType::Flag, scopes, "",
-                    "Let mtllib, map_Kd and glTF URIs name files outside the input's folder tree (symlinks "
-                    "resolved); off: such files are refused",
-                    [](const B& o) -> V { return o.build.limits.allowOutsidePaths; },
-                    [](B& o, const V& v) { o.build.limits.allowOutsidePaths = flag(v); }),
-                kLimits),
+              &Limits::maxCaptureColumns, building),
+        bytes("maxValidateBytes",
+              "Most bytes validate hands the validator at once: a file and the files it names, in bytes (the "
+              "validator holds about three copies; docs/limits.md)",
+              &Limits::maxValidateBytes, kValidateCommand),
+        bounds(grouped(row("allowOutsidePaths", OptionType::Flag, scopes, "",
+                           "Let mtllib, map_Kd and glTF URIs name files outside the input's folder tree (symlinks "
+                           "resolved); off: such files are refused",
+                           [](const B& o) -> V { return o.build.limits.allowOutsidePaths; },
+                           [](B& o, const V& v) { o.build.limits.allowOutsidePaths = flag(v); }),
+                       kLimits),
+               everyReader),
     };
     for (auto& r : rows) r.rigOverride = true;
     return rows;
@@ -479,8 +496,7 @@ std::vector<OptionSpec> makeTable() {
     add(limitRows());
     for (auto& r : all) {
         // The clips and the limits are animate's options too (it adds clips as build makes them).
-        if (r.group == kAnimation || r.group == kCapture || r.group == kSpeech || r.group == kLimits)
-            r.commands |= kAnimateCommand;
+        if (r.group == kAnimation || r.group == kCapture || r.group == kSpeech) r.commands |= kAnimateCommand;
         if (!r.flag.empty()) continue;
         for (char c : r.key) {
             if (c >= 'A' && c <= 'Z') r.flag += '-', r.flag += char(c - 'A' + 'a');
@@ -491,6 +507,14 @@ std::vector<OptionSpec> makeTable() {
 }
 
 }  // namespace
+
+std::vector<std::string> optionCommandNames(unsigned commands) {
+    static const char* const kNames[] = {"build", "animate", "inspect", "sample", "validate", "extract", "targets"};
+    std::vector<std::string> out;
+    for (unsigned i = 0; i < sizeof kNames / sizeof *kNames; ++i)
+        if (commands & (1u << i)) out.push_back(kNames[i]);
+    return out;
+}
 
 const std::vector<OptionSpec>& buildOptionTable() {
     static const std::vector<OptionSpec> table = makeTable();
