@@ -92,3 +92,36 @@ test('validate takes the readers\' limits: --max-input-bytes and --max-json-dept
   assert.equal(deep.status, 3, deep.stderr);
   assert.match(deep.stderr, /nested deeper than 10/);
 });
+
+// Several files go to the validator in groups within --max-validate-bytes (one node run each), so
+// memory follows the limit, not the file count; each verdict stays with its file, in order.
+test('validate sends several files in groups within --max-validate-bytes, each verdict with its file', () => {
+  const dir = tempDir('morphkit-validate-groups-');
+  const good = '{"asset": {"version": "2.0"}}';
+  const bad = '{"asset": {"version": "2.0"}, "nodes": [{"mesh": 7}], "scenes": [{"nodes": [0]}]}';
+  const files = ['a.gltf', 'b.gltf', 'c.gltf'].map((n) => path.join(dir, n));
+  [good, bad, good].forEach((text, i) => writeFileSync(files[i], text));
+  // A stand-in node that counts its runs, then runs node.
+  const log = path.join(dir, 'runs.log'), node = path.join(dir, 'node.sh');
+  writeFileSync(node, `#!/bin/sh\necho run >> '${log}'\nexec '${process.execPath}' "$@"\n`, { mode: 0o755 });
+  const verdicts = (limit) => {
+    writeFileSync(log, '');
+    const r = spawnSync(BIN, ['validate', ...(limit ? ['--max-validate-bytes', String(limit)] : []), ...files],
+      { encoding: 'utf8', env: { ...process.env, MORPHKIT_NODE: node } });
+    assert.equal(r.status, 3, r.stderr);
+    const runs = readFileSync(log, 'utf8').split('\n').filter(Boolean).length;
+    return [runs, `${r.stdout}${r.stderr}`.split('\n').filter((l) => /: \d+ errors/.test(l))];
+  };
+  const [runsTogether, together] = verdicts(0), [runsApart, apart] = verdicts(bad.length);
+  assert.equal(runsTogether, 1, 'the default limit holds all three files: one node run');
+  assert.equal(runsApart, 3, 'a limit of the largest file: one node run per file');
+  assert.equal(apart.length, 3, apart.join('\n'));
+  assert.deepEqual(apart, together);
+  assert.match(apart[0], /a\.gltf: 0 errors/);
+  assert.match(apart[1], /b\.gltf: [1-9]\d* errors/);
+  assert.match(apart[2], /c\.gltf: 0 errors/);
+  // A file larger than the limit by itself is refused before it is read, naming it.
+  const one = spawnSync(BIN, ['validate', '--max-validate-bytes', String(bad.length - 1), ...files], { encoding: 'utf8' });
+  assert.equal(one.status, 3, one.stderr);
+  assert.match(one.stderr, /b\.gltf: is \d+ bytes, more than the \d+ bytes validate hands the validator/);
+});
