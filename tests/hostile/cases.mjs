@@ -1025,6 +1025,47 @@ function roundTwoMoreCases() {
       return { args: ['inspect', file], protect: [file] };
     },
   });
+  // A full disk (a 64 KiB tmpfs on the output folder, in a private mount namespace): exit 4 naming
+  // the file and the cause, and nothing left on it, folders included (#24 item 1). The bundled
+  // head (about 490 KB as a .glb) does not fit. `ulimit -f`: the same through EFBIG, not SIGXFSZ.
+  const HEAD = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../samples/head');
+  const headGlb = (ctx) => {
+    const file = path.join(ctx.dir, 'head.glb');
+    execFileSync(process.env.MORPHKIT_BIN || 'morphkit', ['build', path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD,
+      '--frames', '4', '-q', '-o', file]);
+    return file;
+  };
+  const fullDisk = (name, why, expect, make) => list.push({
+    name: `${name} on a full disk`, why, expect, fullDisk: true,
+    setup(ctx) {
+      const mount = path.join(ctx.dir, 'disk');
+      mkdirSync(mount);
+      const { args, protect } = make(ctx, mount);
+      return { args, protect, fullDisk: { mount, kb: 64 } };
+    },
+  });
+  const NOSPACE = { code: 4, error: /No space left on device\n[^\n]*hint: free space on the output's file system/ };
+  fullDisk('extract: the head into a folder', 'no catalogue case filled a disk; a failed extract left folders behind',
+    NOSPACE, (ctx, mount) => {
+      const file = headGlb(ctx);
+      return { args: ['extract', file, '-o', path.join(mount, 'x')], protect: [file] };
+    });
+  fullDisk('build: the head as .gltf + .bin', 'the .bin and the .gltf are two outputs: neither may be left',
+    NOSPACE, (ctx, mount) => ({
+      args: ['build', path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '-o', path.join(mount, 'head.gltf')], protect: [] }));
+  fullDisk('animate: the head', 'an edit writes through the same temporaries', NOSPACE, (ctx, mount) => {
+    const file = headGlb(ctx);
+    return { args: ['animate', file, '--frames', '8', '--replace-clips', '-o', path.join(mount, 'a.glb')], protect: [file] };
+  });
+  list.push({
+    name: 'build: the head under ulimit -f 64', why: 'SIGXFSZ would kill the process mid-write (a crash, temporaries left)',
+    expect: { code: 4, error: /File too large\n[^\n]*hint: the output passes the file size/ },
+    setup(ctx) {
+      const out = path.join(ctx.dir, 'head.glb');
+      return { args: ['build', path.join(HEAD, 'neutral.obj'), '--targets-dir', HEAD, '-o', out], out, fileSizeKb: 64,
+        protect: [] };
+    },
+  });
   // extract exited 4 after writing the OBJs when x/clips.json was a folder.
   list.push({
     name: 'extract: x/clips.json is a folder', why: 'exit 4 after the OBJs were written (partial output)',

@@ -27,11 +27,20 @@ const SANITIZER = /(AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|ru
 // `shell`: the arguments as a bash word list instead (for file names that are not UTF-8, which a JS
 // string cannot carry: $'\\xff.glb'); bash execs the CLI, so the limits measure the CLI alone.
 // `virtualKb`: run under `ulimit -v` (not for a sanitizer build, which reserves terabytes of address space).
-function run(args, cwd, shell, virtualKb) {
+// `fileSizeKb`: under `ulimit -f`. `fullDisk` ({ mount, kb }): a tmpfs of kb KiB is mounted on the
+// folder `mount` in a private mount namespace (unshare -rm) for the run; what is left in it after
+// the run is returned as `left` (the mount is gone once the namespace ends).
+const quoted = (a) => `'${a.replace(/'/g, "'\\''")}'`;
+function run(args, cwd, { shell, virtualKb, fileSizeKb, fullDisk } = {}) {
   const mem = path.join(tmpdir(), `morphkit-hostile-rss-${process.pid}`);
-  if (virtualKb) shell = args.map((a) => `'${a.replace(/'/g, "'\\''")}'`).join(' ');
-  const limit = virtualKb ? `ulimit -v ${virtualKb}; ` : '';
-  const argv = shell ? ['timeout', '-s', 'KILL', String(TIMEOUT), 'bash', '-c', `${limit}exec "$0" ${shell}`, BIN]
+  const leftFile = path.join(tmpdir(), `morphkit-hostile-left-${process.pid}`);
+  if (!shell && (virtualKb || fileSizeKb || fullDisk)) shell = args.map(quoted).join(' ');
+  const limit = (virtualKb ? `ulimit -v ${virtualKb}; ` : '') + (fileSizeKb ? `ulimit -f ${fileSizeKb}; ` : '');
+  const body = fullDisk
+    ? `mount -t tmpfs -o size=${fullDisk.kb}k tmpfs ${quoted(fullDisk.mount)} || exit 90; ${limit}"$0" ${shell}; rc=$?; ` +
+      `find ${quoted(fullDisk.mount)} -mindepth 1 > ${quoted(leftFile)}; exit $rc`
+    : `${limit}exec "$0" ${shell}`;
+  const argv = shell ? ['timeout', '-s', 'KILL', String(TIMEOUT), ...(fullDisk ? ['unshare', '-rm'] : []), 'bash', '-c', body, BIN]
     : ['timeout', '-s', 'KILL', String(TIMEOUT), BIN, ...args];
   const cmd = TIME ? [TIME, '-f', '%M', '-o', mem, ...argv] : argv;
   const t0 = process.hrtime.bigint();
@@ -48,7 +57,13 @@ function run(args, cwd, shell, virtualKb) {
   }
   // timeout(1): 137 = killed at the limit; 128+N = the CLI died of signal N.
   if (!signal && r.status >= 128) signal = r.status === 137 ? 'killed at the time limit' : `signal ${r.status - 128}`;
-  return { code: r.status, signal, stdout: r.stdout, stderr: r.stderr, seconds, rssMb };
+  let left;
+  if (fullDisk) {
+    assert.notEqual(r.status, 90, `cannot mount a tmpfs on ${fullDisk.mount}:\n${r.stderr}`);
+    left = readFileSync(leftFile, 'utf8').split('\n').filter(Boolean);
+    rmSync(leftFile, { force: true });
+  }
+  return { code: r.status, signal, stdout: r.stdout, stderr: r.stderr, seconds, rssMb, left };
 }
 
 // In 16 MiB blocks: a protected input may be larger than readFileSync's 2 GiB.
@@ -131,9 +146,14 @@ function base(name) {
 }
 
 const SANITIZED = spawnSync('grep', ['-q', '__asan_init', BIN]).status === 0;
+// Full-disk cases mount a small tmpfs in a private mount namespace (util-linux unshare; a user
+// namespace where the kernel allows it, so root is not needed).
+const MOUNTS = spawnSync('unshare', ['-rm', 'bash', '-c', 'd=$(mktemp -d) && mount -t tmpfs -o size=64k tmpfs "$d"; r=$?; umount "$d" 2>/dev/null; rmdir "$d"; exit $r']).status === 0;
 for (const c of cases()) {
   if (ONLY && !ONLY.test(c.name)) continue;
-  test(c.name, { skip: c.unsanitized && SANITIZED ? 'ulimit -v cannot bound a sanitizer build' : false }, () => {
+  const skip = c.unsanitized && SANITIZED ? 'ulimit -v cannot bound a sanitizer build'
+    : c.fullDisk && !MOUNTS ? 'cannot mount a tmpfs in a private mount namespace here (unshare -rm)' : false;
+  test(c.name, { skip }, () => {
     const dir = mkdtempSync(path.join(tmpdir(), 'morphkit-hostile-'));
     const ctx = {
       dir, base,
@@ -151,7 +171,8 @@ for (const c of cases()) {
       for (const label of runs) {
         if (label === 'existing output') writeFileSync(s.out, 'previous output\n');
         const listed = listing(dir);
-        const r = run(s.args, dir, s.shell, s.virtualKb);
+        const r = run(s.args, dir, s);
+        if (s.fullDisk) assert.deepEqual(r.left, [], `${c.name} (${label}): left on the full disk`);
         const outcome = check(c, s, r, label);
         if (s.verify) s.verify(r);  // the case's own checks of what it wrote (e.g. under a non-UTF-8 name)
         for (const [p, h] of before) assert.equal(sha(p), h, `${c.name} (${label}): input ${path.basename(p)} was changed`);

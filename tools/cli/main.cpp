@@ -1,4 +1,5 @@
 // morphkit: same-topology OBJ expression meshes -> glTF 2.0 morph targets and weight animation.
+#include <csignal>
 #include "cli.hpp"
 #include "output_options.hpp"
 #include "table_options.hpp"
@@ -58,6 +59,9 @@ int main(int argc, char** argv) {
     using namespace morphkit::cli;
     useHugePages(argc, argv);
     escapeTerminalControls();
+    // A write past `ulimit -f` then fails with EFBIG, an output error (exit 4) whose temporaries are
+    // removed, instead of SIGXFSZ killing the process (CPython ignores it too).
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"morphkit: turns a neutral OBJ and one OBJ per expression into a glTF 2.0 file with morph "
                  "targets and weight animation.",
                  "morphkit"};

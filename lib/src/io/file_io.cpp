@@ -28,9 +28,15 @@ namespace {
 // seconds it takes to write one file).
 constexpr std::time_t kStaleSeconds = 15 * 60;
 
+// The advice follows the cause: a full disk or a quota is not a folder to check.
+std::string outputAdvice(int err) {
+    if (err == ENOSPC || err == EDQUOT) return "free space on the output's file system (or its quota), or write elsewhere";
+    if (err == EFBIG) return "the output passes the file size this process may write (ulimit -f) or the file system holds";
+    return "check that the folder exists and is writable";
+}
+
 Error outputError(const std::string& path, const std::string& what, int err = errno) {
-    return Error{ErrorKind::Output, path, 0, what + ": " + std::strerror(err),
-                 "check that the folder exists and is writable"};
+    return Error{ErrorKind::Output, path, 0, what + ": " + std::strerror(err), outputAdvice(err)};
 }
 
 std::string folderOf(const std::string& target) {
