@@ -136,13 +136,13 @@ Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Li
     if (!bytes) return bytes.error();
     EditDoc d;
     d.path = path;
-    auto model = parseModel(bytes.value(), path, diag, limits);
-    if (!model) return model.error();
-    d.model = std::move(model.value());
-    Diagnostics again;  // the same warnings as parseModel's
-    auto raw = readRawGltf(bytes.value(), path, again, limits);
+    // One read of the text (a .gltf's base64 buffers are decoded once): the model is made from it.
+    auto raw = readRawGltf(bytes.value(), path, diag, limits);
     if (!raw) return raw.error();
     RawGltf& r = raw.value();
+    auto model = modelOfRaw(r, bytes.value().size(), path, diag, limits);
+    if (!model) return model.error();
+    d.model = std::move(model.value());
     d.doc = std::move(r.doc);
     // The input and its external buffers: an output named like one (-o X.gltf writes X.bin) must not
     // replace it (encodeEditDoc checks).

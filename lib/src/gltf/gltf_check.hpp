@@ -58,6 +58,10 @@ struct RawGltf {
 };
 Result<RawGltf> readRawGltf(const std::vector<uint8_t>& bytes, const std::string& path, Diagnostics& diag,
                             const Limits& limits);
+// The model parseModel would give for the file `raw` was read from (fileBytes: its size), without
+// reading it again: the editing commands need both (the JSON as it is, and the decoded model).
+Result<tinygltf::Model> modelOfRaw(const RawGltf& raw, uint64_t fileBytes, const std::string& path, Diagnostics& diag,
+                                   const Limits& limits);
 // A relative URI named at `pointer` of `path`, percent-decoded and resolved under the folder policy.
 Result<std::string> resolveGltfUri(const std::string& uri, const std::string& pointer, const std::string& path,
                                    const Limits& limits);

@@ -611,23 +611,23 @@ Result<RawGltf> readChecked(const std::vector<uint8_t>& b, const std::string& pa
     return raw;
 }
 
-Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
-                                     const Limits& limits, std::vector<std::string>* files) {
-    auto raw = readChecked(b, path, diag, limits);
-    if (!raw) return raw.error();
-    if (files) *files = raw.value().files;
-    json& doc = raw.value().doc;
-    uint64_t presentTotal = b.size();
-    for (const auto& d : raw.value().buffers) presentTotal += d.size();
+// The model of a checked document: buffers joined into one, Draco and meshopt decoded, read by
+// tinygltf. `release`, when given, is `buffers` itself, freed once joined (parseModel owns them;
+// an edit keeps its own).
+Result<tinygltf::Model> modelOf(json doc, const std::vector<std::vector<uint8_t>>& buffers, uint64_t fileBytes,
+                                const std::string& path, Diagnostics& diag, const Limits& limits,
+                                std::vector<std::vector<uint8_t>>* release) {
+    uint64_t presentTotal = fileBytes;
+    for (const auto& d : buffers) presentTotal += d.size();
     // Decoders may expand data: at most kMaxExpansion times the bytes the file brings, and never
     // beyond the input size limit. meshopt's version 0 codec cannot beat about 64:1; version 1
     // (KHR_meshopt_compression) reaches 1024:1 on an all-zero stride-4 stream, but a whole file
     // stays far below 128:1 (the ICT rig with KHR: 6.9:1).
     constexpr uint64_t kMaxExpansion = 128, kSlack = uint64_t(1) << 20;
     uint64_t budget = std::min<uint64_t>(limits.maxInputBytes, presentTotal * kMaxExpansion + kSlack);
-    auto joined = joinBuffers(doc, raw.value().buffers, budget, path);
+    auto joined = joinBuffers(doc, buffers, budget, path);
     if (!joined) return joined.error();
-    raw.value().buffers.clear();
+    if (release) release->clear();
     if (auto ok = decodeAllDraco(doc, joined.value(), budget, path); !ok) return ok.error();
     doc.erase("buffers");
     if (!joined.value().empty()) doc["buffers"] = json::array({json{{"byteLength", joined.value().size()}}});
@@ -653,6 +653,14 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
     return model;
 }
 
+Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
+                                     const Limits& limits, std::vector<std::string>* files) {
+    auto raw = readChecked(b, path, diag, limits);
+    if (!raw) return raw.error();
+    if (files) *files = raw.value().files;
+    return modelOf(std::move(raw.value().doc), raw.value().buffers, b.size(), path, diag, limits, &raw.value().buffers);
+}
+
 }  // namespace
 
 Result<tinygltf::Model> parseModel(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
@@ -662,6 +670,16 @@ Result<tinygltf::Model> parseModel(const std::vector<uint8_t>& b, const std::str
     } catch (const nlohmann::json::exception& e) {
         // Every member is type-checked first; this is a backstop so that a missed one is still an
         // input error rather than an internal one.
+        return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
+                     "check the file with the Khronos glTF-Validator"};
+    }
+}
+
+Result<tinygltf::Model> modelOfRaw(const RawGltf& raw, uint64_t fileBytes, const std::string& path, Diagnostics& diag,
+                                   const Limits& limits) {
+    try {
+        return modelOf(raw.doc, raw.buffers, fileBytes, path, diag, limits, nullptr);
+    } catch (const nlohmann::json::exception& e) {
         return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
                      "check the file with the Khronos glTF-Validator"};
     }
