@@ -140,7 +140,9 @@ Result<EditDoc> openEditDoc(const std::string& path, Diagnostics& diag, const Li
     auto raw = readRawGltf(bytes.value(), path, diag, limits);
     if (!raw) return raw.error();
     RawGltf& r = raw.value();
-    auto model = modelOfRaw(r, bytes.value().size(), path, diag, limits);
+    const uint64_t fileBytes = bytes.value().size();
+    std::vector<uint8_t>().swap(bytes.value());  // all of it is in `r` now (a .gltf's text can be 200 MB)
+    auto model = modelOfRaw(r, fileBytes, path, diag, limits);
     if (!model) return model.error();
     d.model = std::move(model.value());
     d.doc = std::move(r.doc);
