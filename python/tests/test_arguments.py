@@ -197,7 +197,7 @@ def arguments(env):
          ("object", object(), (U,)), ("bytes", b"x", (U,)), ("dict", {"a": 1}, (U,))])
     add("build", "report", lambda v: morphkit.build(e.neutral, {"up": e.up}, out, report=v),
         [x for x in path_values(e, "out") if x[0] != "None"] + [("the output", out, (U,))])
-    for row in rows(lambda r: True):
+    for row in rows(lambda r: "build" in r["commands"]):
         add("build", row["name"], lambda v, n=row["name"]: morphkit.build(e.neutral, {"up": e.up}, out, **{n: v}),
             row_values(e, row))
     deep = []
@@ -248,7 +248,8 @@ def arguments(env):
         values = [v for v in path_values(e, "in") if v[0] != "bytes"]
         return values + [("not glTF bytes", b"x", (I,)), ("bytearray", bytearray(b"{"), (I,))] + list(extra)
 
-    limit_rows = rows(lambda r: r["limit"])
+    def limit_rows(command):  # the limits the table says bound `command`
+        return rows(lambda r: r["limit"] and command in r["commands"])
     add("inspect", "source", lambda v: morphkit.inspect(v), source_values())
     add("sample", "source", lambda v: morphkit.sample(v), source_values())
     add("sample", "clip", lambda v: morphkit.sample(e.glb, clip=v),
@@ -261,7 +262,7 @@ def arguments(env):
     for function, call in (("inspect", lambda **kw: morphkit.inspect(e.glb, **kw)),
                            ("sample", lambda **kw: morphkit.sample(e.glb, **kw)),
                            ("validate", lambda **kw: morphkit.validate(e.glb, **kw))):
-        for row in limit_rows:
+        for row in limit_rows(function):
             add(function, row["name"], lambda v, n=row["name"], c=call: c(**{n: v}), row_values(e, row))
 
     # extract(), animate(), targets()
@@ -273,7 +274,7 @@ def arguments(env):
         [x for x in path_values(e, "outdir") if x[0] != "None"])
     add("extract", "mesh", lambda v: morphkit.extract(e.glb, outdir, mesh=v), mesh_values)
     add("extract", "scale", lambda v: morphkit.extract(e.glb, outdir, scale=v), scale_values)
-    for row in limit_rows:
+    for row in limit_rows("extract"):
         add("extract", row["name"], lambda v, n=row["name"]: morphkit.extract(e.glb, outdir, **{n: v}),
             row_values(e, row))
 
@@ -321,7 +322,7 @@ def arguments(env):
     add("targets", "add_visemes", lambda v: t(add_visemes=v),
         [("int", 1, (U,)), ("list", ["oculus"], (U,)), ("NUL", "oculus\0", (U,)), ("unknown", "nope", (U,)),
          ("object", object(), (U,)), ("empty", "", (U,))])
-    for row in limit_rows:
+    for row in limit_rows("targets"):
         add("targets", row["name"], lambda v, n=row["name"]: t(**keep, **{n: v}), row_values(e, row))
 
     # batch() and morphkit.dask.run()
@@ -424,6 +425,29 @@ def test_the_baselines_succeed(env):
         ["second", "up"]
     [line] = morphkit.batch(env.manifest, jobs=1, cores=1, job_timeout=60, job_memory=1 << 30, lines=[1])
     assert line["status"] == "ok", line
+
+
+def test_a_limit_is_taken_only_by_the_commands_it_bounds(env):
+    """Each limit row names its commands (the "commands" of morphkit._morphkit.option_table()); another command refuses
+    the keyword as unknown instead of ignoring it, as its CLI --help lacks the flag."""
+    out = env.root / "limits"
+    out.mkdir()
+    calls = {"build": lambda **kw: morphkit.build(env.neutral, {"up": env.up}, out / "a.glb", **kw),
+             "inspect": lambda **kw: morphkit.inspect(env.glb, **kw),
+             "sample": lambda **kw: morphkit.sample(env.glb, **kw),
+             "validate": lambda **kw: morphkit.validate(env.glb, **kw),
+             "extract": lambda **kw: morphkit.extract(env.glb, out / "x", **kw),
+             "targets": lambda **kw: morphkit.targets(env.glb, out / "t.glb", rename={"up": "raised"}, **kw)}
+    refused = 0
+    for row in rows(lambda r: r["limit"]):
+        for command, call in calls.items():
+            if command in row["commands"]:
+                continue
+            with pytest.raises(morphkit.UsageError) as e:
+                call(**{row["name"]: row["default"]})
+            assert e.value.option == row["name"] and "unknown option" in str(e.value), (command, row["name"])
+            refused += 1
+    assert refused >= 20  # maxValidateBytes alone is refused by five of them
 
 
 DEEP = """

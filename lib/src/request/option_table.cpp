@@ -476,7 +476,7 @@ std::vector<OptionSpec> limitRows() {
                        kLimits),
                everyReader),
     };
-    for (auto& r : rows) r.rigOverride = true;
+    for (auto& r : rows) r.rigOverride = (r.commands & kBuildCommand) != 0;  // build --rig takes build's limits
     return rows;
 }
 
