@@ -85,6 +85,24 @@ TEST_CASE("batch: every bad line is reported with its number, the good ones plan
     fs::remove_all(dir);
 }
 
+// A limit row names the commands it bounds: another command's line refuses it, naming the key.
+TEST_CASE("batch: a limit is an option only of the commands it bounds", "[batch]") {
+    const fs::path dir = quadFolder();
+    const std::string text =
+        R"({"command":"extract","input":"q/in.glb","output":"x","options":{"maxFrames":5}})" "\n"
+        R"({"command":"build","neutral":"q/neutral.obj","output":"v.glb","options":{"maxValidateBytes":5}})" "\n"
+        R"({"command":"extract","input":"q/in.glb","output":"y","options":{"maxInputBytes":100000}})" "\n";
+    const BatchPlan plan = planBatchText(text, "m.jsonl", dir.string());
+    REQUIRE(plan.invalid.size() == 2);
+    CHECK(plan.invalid[0].line == 1);
+    CHECK_THAT(plan.invalid[0].message, Catch::Contains("\"maxFrames\" is not an option of extract"));
+    CHECK(plan.invalid[1].line == 2);
+    CHECK_THAT(plan.invalid[1].message, Catch::Contains("\"maxValidateBytes\" is not an option of build"));
+    REQUIRE(plan.jobs.size() == 1);
+    CHECK(plan.jobs[0].extract.options.limits.maxInputBytes == 100000);
+    fs::remove_all(dir);
+}
+
 TEST_CASE("batch: a job runs, then is up to date until an input or the request changes", "[batch]") {
     const fs::path dir = quadFolder();
     auto plan = planBatchText(std::string(kGood) + "\n", "m.jsonl", dir.string());
