@@ -24,7 +24,9 @@ if [ "${MORPHKIT_SANITIZE_RUN:-1}" != 0 ]; then
   # Reports are fatal (-fno-sanitize-recover=all); leaks count too.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  "$root/build-asan/tests/morphkit_tests" || status=1
+  # From its own folder: the tests find their files relative to __FILE__, which a compiler cache
+  # with a base_dir (ccache) makes relative to the build folder.
+  (cd "$root/build-asan/tests" && ./morphkit_tests) || status=1
   # A bounded subset of the end-to-end tests: the error paths, the plain build and the animation
   # paths; the slow engine and browser tests (three.js, Blender, Chromium) only run in release above.
   (cd "$root/build-asan" && ctest --output-on-failure -j "$(nproc)" \
