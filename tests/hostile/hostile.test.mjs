@@ -28,7 +28,7 @@ const SANITIZER = /(AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|ru
 // string cannot carry: $'\\xff.glb'); bash execs the CLI, so the limits measure the CLI alone.
 // `virtualKb`: run under `ulimit -v` (not for a sanitizer build, which reserves terabytes of address space).
 // `fileSizeKb`: under `ulimit -f`. `fullDisk` ({ mount, kb }): a tmpfs of kb KiB is mounted on the
-// folder `mount` in a private mount namespace (unshare -rm) for the run; what is left in it after
+// folder `mount` in a private mount namespace (unshare -m, or -rm) for the run; what is left in it after
 // the run is returned as `left` (the mount is gone once the namespace ends).
 const quoted = (a) => `'${a.replace(/'/g, "'\\''")}'`;
 function run(args, cwd, { shell, virtualKb, fileSizeKb, fullDisk } = {}) {
@@ -40,7 +40,7 @@ function run(args, cwd, { shell, virtualKb, fileSizeKb, fullDisk } = {}) {
     ? `mount -t tmpfs -o size=${fullDisk.kb}k tmpfs ${quoted(fullDisk.mount)} || exit 90; ${limit}"$0" ${shell}; rc=$?; ` +
       `find ${quoted(fullDisk.mount)} -mindepth 1 > ${quoted(leftFile)}; exit $rc`
     : `${limit}exec "$0" ${shell}`;
-  const argv = shell ? ['timeout', '-s', 'KILL', String(TIMEOUT), ...(fullDisk ? ['unshare', '-rm'] : []), 'bash', '-c', body, BIN]
+  const argv = shell ? ['timeout', '-s', 'KILL', String(TIMEOUT), ...(fullDisk ? ['unshare', ...UNSHARE] : []), 'bash', '-c', body, BIN]
     : ['timeout', '-s', 'KILL', String(TIMEOUT), BIN, ...args];
   const cmd = TIME ? [TIME, '-f', '%M', '-o', mem, ...argv] : argv;
   const t0 = process.hrtime.bigint();
@@ -146,13 +146,15 @@ function base(name) {
 }
 
 const SANITIZED = spawnSync('grep', ['-q', '__asan_init', BIN]).status === 0;
-// Full-disk cases mount a small tmpfs in a private mount namespace (util-linux unshare; a user
-// namespace where the kernel allows it, so root is not needed).
-const MOUNTS = spawnSync('unshare', ['-rm', 'bash', '-c', 'd=$(mktemp -d) && mount -t tmpfs -o size=64k tmpfs "$d"; r=$?; umount "$d" 2>/dev/null; rmdir "$d"; exit $r']).status === 0;
+// Full-disk cases mount a small tmpfs in a private mount namespace (util-linux unshare): as root a
+// mount namespace alone, else inside a user namespace where the kernel allows one. null: neither.
+const UNSHARE = [['-m'], ['-rm']].find((flags) => spawnSync('unshare', [...flags, 'bash', '-c',
+  'd=$(mktemp -d) && mount -t tmpfs -o size=64k tmpfs "$d"; r=$?; umount "$d" 2>/dev/null; rmdir "$d"; exit $r']).status === 0) || null;
+const MOUNTS = UNSHARE !== null;
 for (const c of cases()) {
   if (ONLY && !ONLY.test(c.name)) continue;
   const skip = c.unsanitized && SANITIZED ? 'ulimit -v cannot bound a sanitizer build'
-    : c.fullDisk && !MOUNTS ? 'cannot mount a tmpfs in a private mount namespace here (unshare -rm)' : false;
+    : c.fullDisk && !MOUNTS ? 'cannot mount a tmpfs in a private mount namespace here (unshare -m or -rm)' : false;
   test(c.name, { skip }, () => {
     const dir = mkdtempSync(path.join(tmpdir(), 'morphkit-hostile-'));
     const ctx = {
