@@ -93,8 +93,8 @@ struct Limits {
     uint64_t maxCaptureColumns = 10000;
     bool allowOutsidePaths = false;              // mtllib, map_Kd, glTF URIs may leave the input's folder
     // Bytes `validate` hands the validator at once: a file and every file it names, checked before
-    // each is read. The validator holds about three copies of them in node and morphkit one while
-    // it sends them (docs/limits.md measures it): 512 MiB costs about 2 GB.
+    // each is read. The validator holds about three copies of them in node, and morphkit one until
+    // they are sent: a 500 MB GLB peaks at 1.5 GB in node (docs/limits.md, tools/bench/validate_memory.sh).
     uint64_t maxValidateBytes = uint64_t(512) << 20;
 };
 
