@@ -4,6 +4,7 @@ file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(REMOVE_ITEM UNIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/headgen_test.cpp)
 add_executable(morphkit_tests test_main.cpp ${UNIT_TESTS})
 target_link_libraries(morphkit_tests PRIVATE morphkit_internal Catch2::Catch2)
+target_compile_definitions(morphkit_tests PRIVATE MORPHKIT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 morphkit_warnings(morphkit_tests)
 catch_discover_tests(morphkit_tests)
 

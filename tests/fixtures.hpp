@@ -6,12 +6,17 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 #include "obj/obj.hpp"
 #include "mesh/mesh.hpp"
 
 namespace fixtures {
+
+// The repository (tests/CMakeLists.txt defines it), so the tests find samples/ and schema/ from any
+// working directory; a relative __FILE__ (a compiler cache's base_dir) did not.
+inline const std::filesystem::path kSourceDir = MORPHKIT_TEST_SOURCE_DIR;
 
 // An asset of one unit quad (two triangles, one material) and no targets: the smallest mesh
 // encodeAsset takes; each test adds its own targets and clips.

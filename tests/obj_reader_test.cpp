@@ -118,7 +118,7 @@ const Difference* documentedDifference(const std::string& file) {
 }
 
 std::vector<fs::path> corpus() {
-    const fs::path src = fs::absolute(fs::path(__FILE__)).parent_path().parent_path();  // the repository
+    const fs::path src = fixtures::kSourceDir;  // the repository
     std::vector<fs::path> dirs = {src / "samples/head", src / "samples/head/au", src.parent_path() / "shared/data/ict-facekit",
                                   "/usr/share/assimp/models/OBJ"};
     std::vector<fs::path> files;

@@ -155,7 +155,7 @@ TEST_CASE("samples/timelines/au/layers.json passes the schema and resolves again
                                       "AU05_upper_lid_raise",  "AU06_cheek_raise",      "AU07_lid_tighten",
                                       "AU09_nose_wrinkle",     "AU12_lip_corner_pull",  "AU15_lip_corner_depress",
                                       "AU20_lip_stretch",      "AU23_lip_tighten",      "AU26_jaw_drop"};
-    const std::filesystem::path root = std::filesystem::path(__FILE__).parent_path().parent_path();  // the repository
+    const std::filesystem::path root = fixtures::kSourceDir;  // the repository
     auto t = loadTimeline((root / "samples" / "timelines" / "au" / "layers.json").string(), au);
     INFO((t.ok() ? std::string() : t.error().message));
     REQUIRE(t.ok());

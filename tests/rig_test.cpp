@@ -354,7 +354,7 @@ TEST_CASE("rig files: schema errors carry the pointer; a build's rig file reads 
 }
 
 TEST_CASE("the embedded rig schema is schema/rig.schema.json, and the sample rig reads and plans", "[rig]") {
-    const std::filesystem::path root = std::filesystem::path(__FILE__).parent_path().parent_path();
+    const std::filesystem::path root = fixtures::kSourceDir;
     auto text = readInputText((root / "schema" / "rig.schema.json").string(), 1 << 20);
     REQUIRE(text);
     CHECK(std::string(rigSchemaText()) == text.value());

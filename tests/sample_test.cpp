@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kEkman{"anger", "disgust", "fear", "happiness", "sadness", "surprise"};
-const fs::path kRoot = fs::path(__FILE__).parent_path().parent_path();
+const fs::path kRoot = fixtures::kSourceDir;
 
 // A quad with one target per Ekman name, each moving one corner: the smallest rig encodeAsset takes.
 Asset tinyRig() {

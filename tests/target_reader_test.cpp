@@ -180,7 +180,7 @@ TEST_CASE("streamed targets: every correspondence error is the full reader's") {
 }
 
 TEST_CASE("streamed targets: every OBJ we have, read as a target of itself and of the ICT neutral") {
-    const fs::path src = fs::absolute(fs::path(__FILE__)).parent_path().parent_path();  // the repository
+    const fs::path src = fixtures::kSourceDir;  // the repository
     const fs::path ict = src.parent_path() / "shared/data/ict-facekit";
     std::vector<std::pair<fs::path, fs::path>> pairs;  // neutral, target
     for (const fs::path& dir : {src / "samples/head", src / "samples/head/au", ict, fs::path("/usr/share/assimp/models/OBJ")}) {

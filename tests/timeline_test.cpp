@@ -1,5 +1,6 @@
 // Timeline files: what parses, and that every malformed file is refused with its JSON pointer and value.
 #include "morphkit/morphkit.hpp"
+#include "fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -13,7 +14,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kEkman{"anger", "disgust", "fear", "happiness", "sadness", "surprise"};
-const fs::path kRoot = fs::path(__FILE__).parent_path().parent_path();  // the repository
+const fs::path kRoot = fixtures::kSourceDir;  // the repository
 
 std::string readAll(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
