@@ -454,7 +454,6 @@ py::list optionTable() {
         d["rig_override"] = spec.rigOverride;
         d["limit"] = spec.group.rfind("Limits", 0) == 0;
         d["path"] = spec.type == OptionType::Path;  // str or os.PathLike in Python
-        d["animate"] = bool(spec.commands & kAnimateCommand);
         d["commands"] = optionCommandNames(spec.commands);
         rows.append(d);
     }

@@ -82,7 +82,7 @@ _LIMITS = {command: {row["name"] for row in _TABLE if row["limit"] and command i
            for command in ("inspect", "sample", "validate", "extract", "targets")}
 _PATHS = {row["name"] for row in _TABLE if row["path"]}
 _RIG_OVERRIDES = {row["name"] for row in _TABLE if row["rig_override"]}
-_ANIMATE = {row["name"] for row in _TABLE if row["animate"]}
+_ANIMATE = {row["name"] for row in _TABLE if "animate" in row["commands"]}
 
 
 def _options_doc(rows):

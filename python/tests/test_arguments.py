@@ -283,7 +283,7 @@ def arguments(env):
         [x for x in path_values(e, "out") if x[0] not in ("None", "an input")] + [("the input", e.glb, (U,))])
     add("animate", "mesh", lambda v: morphkit.animate(e.glb, out, mesh=v, frames=3, replace_clips=True), mesh_values)
     add("animate", "replace_clips", lambda v: morphkit.animate(e.glb, out, replace_clips=v, frames=3), flag_values())
-    for row in rows(lambda r: r["animate"]):
+    for row in rows(lambda r: "animate" in r["commands"]):
         add("animate", row["name"], lambda v, n=row["name"]: morphkit.animate(e.glb, out, replace_clips=True, **{n: v}),
             row_values(e, row))
 

@@ -663,36 +663,35 @@ Result<tinygltf::Model> parseChecked(const std::vector<uint8_t>& b, const std::s
 
 }  // namespace
 
-Result<tinygltf::Model> parseModel(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
-                                   const Limits& limits, std::vector<std::string>* externalFiles) {
+namespace {
+
+// Every member is type-checked first; this is a backstop so that a missed one is still an input
+// error rather than an internal one.
+template <class Read>
+auto typeChecked(const std::string& path, Read read) -> decltype(read()) {
     try {
-        return parseChecked(b, path, diag, limits, externalFiles);
+        return read();
     } catch (const nlohmann::json::exception& e) {
-        // Every member is type-checked first; this is a backstop so that a missed one is still an
-        // input error rather than an internal one.
         return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
                      "check the file with the Khronos glTF-Validator"};
     }
+}
+
+}  // namespace
+
+Result<tinygltf::Model> parseModel(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
+                                   const Limits& limits, std::vector<std::string>* externalFiles) {
+    return typeChecked(path, [&] { return parseChecked(b, path, diag, limits, externalFiles); });
 }
 
 Result<tinygltf::Model> modelOfRaw(const RawGltf& raw, uint64_t fileBytes, const std::string& path, Diagnostics& diag,
                                    const Limits& limits) {
-    try {
-        return modelOf(raw.doc, raw.buffers, fileBytes, path, diag, limits, nullptr);
-    } catch (const nlohmann::json::exception& e) {
-        return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
-                     "check the file with the Khronos glTF-Validator"};
-    }
+    return typeChecked(path, [&] { return modelOf(raw.doc, raw.buffers, fileBytes, path, diag, limits, nullptr); });
 }
 
 Result<RawGltf> readRawGltf(const std::vector<uint8_t>& b, const std::string& path, Diagnostics& diag,
                             const Limits& limits) {
-    try {
-        return readChecked(b, path, diag, limits);
-    } catch (const nlohmann::json::exception& e) {
-        return Error{ErrorKind::Input, path, 0, std::string("unexpected JSON member type: ") + e.what(),
-                     "check the file with the Khronos glTF-Validator"};
-    }
+    return typeChecked(path, [&] { return readChecked(b, path, diag, limits); });
 }
 
 Result<std::string> resolveGltfUri(const std::string& uri, const std::string& pointer, const std::string& path,

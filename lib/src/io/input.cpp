@@ -55,8 +55,7 @@ Result<std::pair<int, uint64_t>> openRegular(const std::string& path, uint64_t m
 }
 
 template <class Buffer>
-Result<Unit> readAllInto(const std::string& path, uint64_t maxBytes, Buffer& out,
-                         const std::function<Result<Unit>(uint64_t)>& admit = {}) {
+Result<Unit> readAllInto(const std::string& path, uint64_t maxBytes, Buffer& out, const Admit& admit = {}) {
     auto opened = openRegular(path, maxBytes);
     if (!opened) return opened.error();
     const auto [fd, size] = opened.value();
@@ -84,9 +83,9 @@ Result<Unit> readAllInto(const std::string& path, uint64_t maxBytes, Buffer& out
 }
 
 template <class Buffer>
-Result<Buffer> readAll(const std::string& path, uint64_t maxBytes) {
+Result<Buffer> readAll(const std::string& path, uint64_t maxBytes, const Admit& admit = {}) {
     Buffer out;
-    if (auto ok = readAllInto(path, maxBytes, out); !ok) return ok.error();
+    if (auto ok = readAllInto(path, maxBytes, out, admit); !ok) return ok.error();
     return out;
 }
 
@@ -99,15 +98,8 @@ std::string pathWithNul(const std::string& path) {
     return shown;
 }
 
-Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes) {
-    return readAll<std::vector<uint8_t>>(path, maxBytes);
-}
-
-Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes,
-                                           const std::function<Result<Unit>(uint64_t)>& admit) {
-    std::vector<uint8_t> out;
-    if (auto ok = readAllInto(path, maxBytes, out, admit); !ok) return ok.error();
-    return out;
+Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes, const Admit& admit) {
+    return readAll<std::vector<uint8_t>>(path, maxBytes, admit);
 }
 
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes) {
@@ -185,12 +177,8 @@ Result<uint64_t> gltfLength(int fd, uint64_t size, const std::string& path, Diag
 
 }  // namespace
 
-Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag) {
-    return readGltfInput(path, maxBytes, diag, {});
-}
-
 Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag,
-                                           const std::function<Result<Unit>(uint64_t)>& admit) {
+                                           const Admit& admit) {
     auto opened = openRegular(path, maxBytes);
     if (!opened) return opened.error();
     const auto [fd, size] = opened.value();

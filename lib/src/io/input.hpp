@@ -17,20 +17,18 @@ std::string pathWithNul(const std::string& path);
 
 // Every input file is read through this: it must be a regular file (a FIFO, device or folder is an
 // input error before any byte is read) of at most `maxBytes` bytes.
-Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes);
-// The same, `admit` asked about the file's size before any byte is read (see readGltfInput).
-Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes,
-                                           const std::function<Result<Unit>(uint64_t)>& admit);
+// `admit`, when given, is asked about the file's size before any byte is read; its error is
+// returned instead (validate's own limit).
+using Admit = std::function<Result<Unit>(uint64_t)>;
+Result<std::vector<uint8_t>> readInputFile(const std::string& path, uint64_t maxBytes, const Admit& admit = {});
 Result<std::string> readInputText(const std::string& path, uint64_t maxBytes);
 // A glTF input (.glb or .gltf) through the same checks, its kind decided from its first bytes
 // before the rest is read: a GLB's 12-byte header (version 2, a length no larger than the file; only
 // that length is read, bytes after it are a warning), or a '{' after a UTF-8 BOM and white space.
 // Anything else is "not a glTF file" at once, whatever its size (docs/limits.md).
-Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag);
-// The same, with `admit` asked about the bytes to be read (the GLB's declared length, else the
-// file's size) before any is: its error is returned instead (validate's own limit).
+// `admit` is asked about the bytes to be read: the GLB's declared length, else the file's size.
 Result<std::vector<uint8_t>> readGltfInput(const std::string& path, uint64_t maxBytes, Diagnostics& diag,
-                                           const std::function<Result<Unit>(uint64_t)>& admit);
+                                           const Admit& admit = {});
 // An input file read in blocks, for parsers that stream: opened with the same checks.
 class InputFile {
 public:
